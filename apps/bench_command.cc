@@ -78,6 +78,9 @@ int bench_command(const BenchOptions& options, const char* self) {
       {"hertz_sphere_tnnmg", "hertz_sphere.toml",
        {fmt::format("mesh.levels={}", q ? 1 : 3), "solver.compare_linear=true"}},
       {"indentation_tnnmg", "indentation.toml", {fmt::format("mesh.levels={}", q ? 1 : 3)}},
+      {"hertz_two_cylinders_mortar_tnnmg", "hertz_two_cylinders.toml", {fmt::format("mesh.levels={}", q ? 2 : 5)}},
+      {"hertz_sphere_on_block_mortar_tnnmg", "hertz_sphere_on_block.toml",
+       {fmt::format("mesh.levels={}", q ? 1 : 3)}},
       {"cube_tet4_mg_cg", "cube.toml", {fmt::format("mesh.levels={}", q ? 2 : 4)}},
       {"cube_hex8_mg_cg", "cube_hex.toml", {fmt::format("mesh.levels={}", q ? 2 : 4)}},
   };
@@ -114,9 +117,16 @@ int bench_command(const BenchOptions& options, const char* self) {
     try {
       entry["report"] = Json::parse(slurp((work / (c.name + ".json")).string()));
       const Json& l = entry.at("report").at("levels").at(entry.at("report").at("levels").size() - 1);
-      std::printf("bench: %-32s %9.0f dofs  %3.0f iterations  solve %8.3f s  (%s, %.1f s wall)\n", c.name.c_str(),
+      std::string extra;
+      if (l.has("time_mortar")) {
+        // The mortar share of the whole solve (setup + iterations).
+        const double total = l.at("time").at("setup").number() + l.at("time").at("solve").number();
+        extra = fmt::format("  mortar {:.3f} s = {:.1f} %", l.at("time_mortar").number(),
+                            100 * l.at("time_mortar").number() / total);
+      }
+      std::printf("bench: %-36s %9.0f dofs  %3.0f iterations  solve %8.3f s%s  (%s, %.1f s wall)\n", c.name.c_str(),
                   l.at("dofs").number(), l.at("iterations").number(), l.at("time").at("solve").number(),
-                  code == 0 ? "ok" : "FAILED", wall);
+                  extra.c_str(), code == 0 ? "ok" : "FAILED", wall);
     } catch (const std::exception&) {
       std::printf("bench: %-32s FAILED (status %d, no report)\n", c.name.c_str(), code);
     }

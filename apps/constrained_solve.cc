@@ -70,6 +70,8 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
         mo.boundary = pin.crosspoints == "remove" ? transfer::SurfaceBoundary::remove : transfer::SurfaceBoundary::keep;
         mo.search_distance = pin.search_distance;
         transfer::MortarCoupling coupling(mesh, {pin.slave}, mesh, {pin.master}, mo);
+        out.t_mortar_coupling += seconds_since(tm);
+        out.mortar_summaries.push_back(coupling.summary());
         if (coupling.overlap_area() <= 0)
           std::fprintf(stderr, "contactmg: warning: [%s]: the surfaces '%s' and '%s' never meet within the search "
                        "distance; the pair is left out\n", pin.where.c_str(), pin.slave.c_str(), pin.master.c_str());

@@ -22,6 +22,8 @@ struct ConstrainedLevel {
   solver::BoxSolveResult result;
   double t_setup = 0.0, t_solve = 0.0;
   double t_mortar = 0.0;  ///< building the mortar couplings and basis changes (inside t_setup)
+  double t_mortar_coupling = 0.0;  ///< of which the couplings (search, integration)
+  std::vector<std::string> mortar_summaries;  ///< MortarCoupling::summary() per pair
   solver::Vector x;  ///< solution in global coordinates
   double energy = 0.0;
   long n_active = 0;

@@ -258,7 +258,12 @@ int run_command(const RunOptions& options, Json* report_out) {
       t_solve = cl.t_solve;
       x = cl.x;
       lj["active_dofs"] = cl.n_active;
-      if (!cfg.contact.pairs.empty()) lj["time_mortar"] = cl.t_mortar;
+      if (!cfg.contact.pairs.empty()) {
+        lj["time_mortar"] = cl.t_mortar;
+        lj["time_mortar_coupling"] = cl.t_mortar_coupling;
+        if (verbose)
+          for (const auto& m : cl.mortar_summaries) std::printf("contactmg: %s\n", m.c_str());
+      }
       lj["energy_increases"] = cl.result.energy_increases;
       if (cl.linear_reference) {
         Json& lr = lj["linear_reference"];

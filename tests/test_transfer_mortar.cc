@@ -15,6 +15,7 @@
 
 #include "test_transfer_meshes.hh"
 #include "transfer/face_geometry.hh"
+#include "transfer/contact_search.hh"
 #include "transfer/mortar_coupling.hh"
 
 using namespace cmg;
@@ -323,6 +324,27 @@ TEST(TransferMortar, NoCouplingBeyondSearchDistance) {
   const MortarCoupling c(f.slave, f.slave_side, f.master, f.master_side, o);
   EXPECT_EQ(c.M().nonZeros(), 0);
   EXPECT_EQ(c.overlap_area(), 0.0);
+}
+
+// The search looks along the slave normals: a search distance much larger
+// than the faces finds the master across a gap of that size, but does not
+// widen the slave boxes sideways (an isotropic box of 20 face sizes found
+// hundreds of candidates per slave face).
+TEST(TransferMortar, SearchIsANormalPrism) {
+  const Flat f = flat_interface(CellType::hex8, CellType::hex8, 8, 13, {-0.07, -0.11, 0}, {1.09, 1.05, 0}, 0.5);
+  MortarOptions o;
+  o.search_distance = 0.45;
+  EXPECT_EQ(MortarCoupling(f.slave, f.slave_side, f.master, f.master_side, o).overlap_area(), 0.0);
+  o.search_distance = 2.5;  // 20 slave faces wide
+  const MortarCoupling c(f.slave, f.slave_side, f.master, f.master_side, o);
+  EXPECT_NEAR(c.overlap_area(), f.overlap, 1e-12);
+  // The interface is tilted (by 0.47 and 0.31 rad), so the axis-aligned box
+  // of a prism is wider than the face by about 2.5 sin(tilt) — still a
+  // fraction of the isotropic box, which holds every master face.
+  const long isotropic = static_cast<long>(candidate_pairs(c.slave(), c.master(), 2.5).size());
+  EXPECT_EQ(isotropic, static_cast<long>(c.slave().n_faces()) * c.master().n_faces());
+  EXPECT_LT(c.statistics().candidate_pairs, isotropic / 3) << c.summary();
+  EXPECT_NEAR(c.weighted_gap()[0] / c.d_diagonal()[0], 0.5, 1e-12);
 }
 
 TEST(TransferMortar, TimingGrowsLinearly) {

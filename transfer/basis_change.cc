@@ -1,5 +1,6 @@
 #include "transfer/basis_change.hh"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -73,28 +74,141 @@ MortarBasisChange::MortarBasisChange(const MortarCoupling& c, const DofLayout& l
       if (it.col() != p) add(p, check(layout.slave_node[it.col()]), -it.value() / dpp);
   }
   const int n = d_ * layout.n_nodes;
-  Matrix E(n, n);
-  E.setFromTriplets(e.begin(), e.end());
+  E_.resize(n, n);
+  E_.setFromTriplets(e.begin(), e.end());
+  E_.makeCompressed();
+  Et_ = E_.transpose();
+  Et_.makeCompressed();
   Matrix I(n, n);
   I.setIdentity();
-  T_ = I + E;
-  T_inv_ = I - E;
+  T_ = I + E_;
+  T_inv_ = I - E_;
   T_.makeCompressed();
   T_inv_.makeCompressed();
 }
 
+namespace {
+
+/// Row-wise sparse accumulator: a dense value array plus the list of touched
+/// columns. A touched column stays in the row even if its value cancels to
+/// zero, so structural d×d blocks of the inputs stay full blocks.
+class RowAccumulator {
+ public:
+  explicit RowAccumulator(long n) : value_(n, 0.0), mark_(n, 0) {}
+  void add(int col, double v) {
+    if (!mark_[col]) mark_[col] = 1, cols_.push_back(col);
+    value_[col] += v;
+  }
+  void add_row(const Matrix& A, int row, double w) {
+    for (Matrix::InnerIterator it(A, row); it; ++it) add(static_cast<int>(it.col()), w * it.value());
+  }
+  /// Appends the row (sorted) to the CSR arrays and resets.
+  void flush(std::vector<int>& cols, std::vector<double>& vals) {
+    std::sort(cols_.begin(), cols_.end());
+    for (int c : cols_) {
+      cols.push_back(c);
+      vals.push_back(value_[c]);
+      value_[c] = 0.0;
+      mark_[c] = 0;
+    }
+    cols_.clear();
+  }
+
+ private:
+  std::vector<double> value_;
+  std::vector<char> mark_;
+  std::vector<int> cols_;
+};
+
+Matrix from_csr(long rows, long cols, const std::vector<int>& ptr, const std::vector<int>& idx,
+                const std::vector<double>& val) {
+  Matrix R(rows, cols);
+  R.resizeNonZeros(static_cast<Eigen::Index>(val.size()));
+  std::copy(ptr.begin(), ptr.end(), R.outerIndexPtr());
+  std::copy(idx.begin(), idx.end(), R.innerIndexPtr());
+  std::copy(val.begin(), val.end(), R.valuePtr());
+  return R;
+}
+
+}  // namespace
+
+// Both products exploit T = I + E with E nonzero in the few slave rows only:
+// rows that E does not touch are copied. (Eigen's general sparse products
+// converted storage orders and took ~17 % of a whole solve on the 2D
+// two-body Hertz example; these cost about one copy of A.)
 Matrix MortarBasisChange::transform_matrix(const Matrix& A) const {
   if (A.rows() != T_.rows() || A.cols() != T_.rows())
     throw std::invalid_argument("MortarBasisChange::transform_matrix: size mismatch");
-  const Matrix Tt = T_.transpose();
-  Matrix AT = A * T_;
-  return Tt * AT;
+  const long n = A.rows();
+  // (AT)_k = A_k + Σ_s A_ks E_s; rows k without a slave column are A_k.
+  // (TᵀAT)_i = (AT)_i + Σ_{s: E_si ≠ 0} E_si (AT)_s.
+  auto is_slave = [&](int k) { return E_.outerIndexPtr()[k + 1] > E_.outerIndexPtr()[k]; };
+  RowAccumulator acc(n);
+  auto add_AT_row = [&](int k, double w) {
+    for (Matrix::InnerIterator it(A, k); it; ++it) {
+      const int s = static_cast<int>(it.col());
+      acc.add(s, w * it.value());
+      if (is_slave(s)) acc.add_row(E_, s, w * it.value());
+    }
+  };
+  // The rows (AT)_s of the slave dofs, each needed by every master row it
+  // couples to: computed once.
+  std::vector<int> slave_index(n, -1), sptr(1, 0), sidx;
+  std::vector<double> sval;
+  for (long k = 0; k < n; ++k)
+    if (is_slave(static_cast<int>(k))) {
+      slave_index[k] = static_cast<int>(sptr.size()) - 1;
+      add_AT_row(static_cast<int>(k), 1.0);
+      acc.flush(sidx, sval);
+      sptr.push_back(static_cast<int>(sidx.size()));
+    }
+  auto add_slave_AT_row = [&](int s, double w) {
+    const int r = slave_index[s];
+    for (int j = sptr[r]; j < sptr[r + 1]; ++j) acc.add(sidx[j], w * sval[j]);
+  };
+  std::vector<int> ptr(n + 1, 0), idx;
+  std::vector<double> val;
+  idx.reserve(static_cast<std::size_t>(A.nonZeros()) + static_cast<std::size_t>(E_.nonZeros()) * 64);
+  val.reserve(idx.capacity());
+  for (long i = 0; i < n; ++i) {
+    bool touched = Et_.outerIndexPtr()[i + 1] > Et_.outerIndexPtr()[i];
+    for (Matrix::InnerIterator it(A, i); it && !touched; ++it) touched = is_slave(static_cast<int>(it.col()));
+    if (!touched) {
+      for (Matrix::InnerIterator it(A, i); it; ++it) idx.push_back(static_cast<int>(it.col())), val.push_back(it.value());
+    } else {
+      if (slave_index[i] >= 0)
+        add_slave_AT_row(static_cast<int>(i), 1.0);
+      else
+        add_AT_row(static_cast<int>(i), 1.0);
+      for (Matrix::InnerIterator it(Et_, i); it; ++it) add_slave_AT_row(static_cast<int>(it.col()), it.value());
+      acc.flush(idx, val);
+    }
+    ptr[i + 1] = static_cast<int>(idx.size());
+  }
+  return from_csr(n, n, ptr, idx, val);
 }
 
 Matrix MortarBasisChange::transform_prolongation(const Matrix& P) const {
   if (P.rows() != T_.rows())
     throw std::invalid_argument("MortarBasisChange::transform_prolongation: size mismatch");
-  return T_inv_ * P;
+  // (T⁻¹P)_i = P_i − Σ_c E_ic P_c: only the slave rows change.
+  const long n = P.rows();
+  RowAccumulator acc(P.cols());
+  std::vector<int> ptr(n + 1, 0), idx;
+  std::vector<double> val;
+  idx.reserve(static_cast<std::size_t>(P.nonZeros()) + static_cast<std::size_t>(E_.nonZeros()) * 16);
+  val.reserve(idx.capacity());
+  for (long i = 0; i < n; ++i) {
+    if (E_.outerIndexPtr()[i + 1] == E_.outerIndexPtr()[i]) {
+      for (Matrix::InnerIterator it(P, i); it; ++it) idx.push_back(static_cast<int>(it.col())), val.push_back(it.value());
+    } else {
+      acc.add_row(P, static_cast<int>(i), 1.0);
+      for (Matrix::InnerIterator it(E_, i); it; ++it) acc.add_row(P, static_cast<int>(it.col()), -it.value());
+      acc.flush(idx, val);
+    }
+    ptr[i + 1] = static_cast<int>(idx.size());
+  }
+  return from_csr(n, P.cols(), ptr, idx, val);
 }
 
 Vector MortarBasisChange::transform_rhs(const Vector& b) const { return T_.transpose() * b; }

@@ -75,6 +75,7 @@ class MortarBasisChange {
 
  private:
   int d_;
+  Matrix E_, Et_;  // T = I + E: E in the slave rows only, and its transpose
   Matrix T_, T_inv_;
   std::vector<int> nodes_;
   std::vector<grid::Point> normals_;

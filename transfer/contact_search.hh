@@ -17,9 +17,18 @@
 namespace cmg::transfer {
 
 /// Pairs {slave face, master face}, sorted by slave face, then master face.
-/// Slave boxes grow by `search_distance` (≥ 0) in every direction; all boxes
-/// also by a relative 1e-10 of their size, so touching faces are found.
+/// Without `slave_normals`, slave boxes grow by `search_distance` (≥ 0) in
+/// every direction. With the nodal normals n_i of the slave surface, a slave
+/// box is that of the prism its face sweeps along the normal field out to
+/// ±search_distance (the points X_i ± δ n_i, with δ enlarged for the
+/// normalisation of the interpolated field: |Σ N_i n_i| ≥ min_i n_i·ē): all
+/// master points within that normal distance, and only a thin layer beside
+/// it — on a large search distance the isotropic box found ~150 candidates
+/// per overlapping pair. Faces whose normals spread too much (min_i n_i·ē <
+/// 0.2) keep the isotropic box. All boxes also grow by a relative 1e-10 of
+/// their size, so touching faces are found.
 std::vector<std::array<int, 2>> candidate_pairs(const Surface& slave, const Surface& master,
-                                                double search_distance);
+                                                double search_distance,
+                                                const std::vector<grid::Point>* slave_normals = nullptr);
 
 }  // namespace cmg::transfer

@@ -41,8 +41,9 @@ class SegmentIntegrator {
  public:
   SegmentIntegrator(const Surface& slave, const Surface& master,
                     const std::vector<grid::Point>& normals, const MortarOptions& options,
-                    MortarStatistics& stats)
-      : slave_(slave),
+                    double search_distance, MortarStatistics& stats)
+      : search_distance_(search_distance),
+        slave_(slave),
         master_(master),
         normals_(normals),
         options_(options),
@@ -96,17 +97,19 @@ class SegmentIntegrator {
     for (int i = 0; i < n_masters; ++i) {
       const int m = masters[i];
       if (!opposing(n0, m)) continue;
-      double a[2];
+      double a[2], t[2];
       bool ok = true;
       for (int k = 0; k < 2 && ok; ++k) {
         const Projected p = project_vertex(g, m, k);
         ok = p.ok;
         a[k] = p.xi[0];
+        t[k] = p.t;
       }
       if (!ok) {
         ++stats_.projection_failures;
         continue;
       }
+      if (beyond_search_distance(t, 2)) continue;
       const double lo = std::max(-1.0, std::min(a[0], a[1]));
       const double hi = std::min(1.0, std::max(a[0], a[1]));
       if (!(hi - lo > 2 * options_.min_relative_area)) continue;
@@ -152,16 +155,19 @@ class SegmentIntegrator {
       if (!opposing(n0, m)) continue;
       const FaceGeometry& gm = geometry_[m];
       std::array<PlanePoint, 4> mp;
+      double t[4];
       bool ok = true;
       for (int k = 0; k < gm.n && ok; ++k) {
         const Projected p = project_vertex(g, m, k);
         ok = p.ok;
         mp[k] = to_plane(g.point(p.xi));
+        t[k] = p.t;
       }
       if (!ok) {
         ++stats_.projection_failures;
         continue;
       }
+      if (beyond_search_distance(t, gm.n)) continue;
       std::array<PlaneTriangle, 2> master_tris;
       int n_master_tris = 1;
       if (gm.n == 3) {
@@ -212,16 +218,27 @@ class SegmentIntegrator {
     int node;
     bool ok;
     Vec2 xi;
+    double t;  // along the (unnormalised) normal field: ≥ the distance
   };
   Projected project_vertex(const FaceGeometry& g, int m, int k) {
     const int node = master_.face_node(m, k);
     for (const auto& p : cache_)
       if (p.node == node) return p;
     const FaceProjection p = project_along_normal_field(g, geometry_[m].X[k]);
-    cache_.push_back({node, p.converged, p.xi});
+    cache_.push_back({node, p.converged, p.xi, p.t});
     return cache_.back();
   }
 
+  // A master face all of whose vertices lie farther than this along the
+  // slave normals, on one side, is not coupled: the search distance means
+  // a normal distance (the box search is only conservative).
+  bool beyond_search_distance(const double* t, int n) const {
+    bool above = true, below = true;
+    for (int k = 0; k < n; ++k) above = above && t[k] > search_distance_, below = below && t[k] < -search_distance_;
+    return above || below;
+  }
+
+  double search_distance_;
   const Surface& slave_;
   const Surface& master_;
   std::vector<Projected> cache_;
@@ -280,12 +297,12 @@ void MortarCoupling::build() {
   auto t0 = Clock::now();
   const double distance =
       options_.search_distance > 0 ? options_.search_distance : largest_face_diameter(slave_);
-  const std::vector<std::array<int, 2>> pairs = candidate_pairs(slave_, master_, distance);
+  const std::vector<std::array<int, 2>> pairs = candidate_pairs(slave_, master_, distance, &normals_);
   stats_.candidate_pairs = static_cast<long>(pairs.size());
   stats_.search_seconds = seconds_since(t0);
 
   t0 = Clock::now();
-  SegmentIntegrator integrator(slave_, master_, normals_, options_, stats_);
+  SegmentIntegrator integrator(slave_, master_, normals_, options_, distance, stats_);
   std::vector<Eigen::Triplet<double>> dt, mt;
   dt.reserve(static_cast<std::size_t>(npf) * ns);
   mt.reserve(pairs.size() * npf);  // about a quarter of the candidates overlap

@@ -69,10 +69,11 @@ enum class SurfaceBoundary {
 struct MortarOptions {
   MultiplierBasis basis = MultiplierBasis::dual;
   SurfaceBoundary boundary = SurfaceBoundary::keep;
-  /// Slave face boxes grow by this much in the contact search (absolute,
-  /// a length). ≤ 0: the largest slave face diameter. Faces whose boxes
-  /// are farther apart than this are never coupled, so it must exceed the
-  /// largest initial gap at which contact is to be detected.
+  /// How far along the slave normals the contact search looks (absolute,
+  /// a length): a slave face's box is that of the prism it sweeps to ± this
+  /// distance along its normal field (contact_search.hh). ≤ 0: the largest
+  /// slave face diameter. Master faces outside are never coupled, so it
+  /// must exceed the largest initial gap at which contact is to be detected.
   double search_distance = 0.0;
   /// Gauss rule on the integration triangles (total degree; 2D: on the
   /// intervals). D and M of affine faces need 2; warped quads / curved
