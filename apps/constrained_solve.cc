@@ -193,6 +193,9 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
     to.linear = linear;
     to.pre_smoothing = cfg.solver.nonlinear_pre_smoothing;
     to.post_smoothing = cfg.solver.nonlinear_post_smoothing;
+    to.linear_correction = cfg.solver.linear_correction == "pcg" ? solver::TnnmgOptions::LinearCorrection::pcg
+                                                                 : solver::TnnmgOptions::LinearCorrection::cycles;
+    to.linear_cycles = cfg.solver.linear_steps;
     auto t = std::make_unique<solver::TNNMG>(problem, std::move(prolongations), to);
     tnnmg = t.get();
     step = std::move(t);

@@ -185,6 +185,12 @@ RunConfig read_run_config(const std::string& file, const std::vector<std::string
           static_cast<int>(s->integer("nonlinear_post_smoothing", v.nonlinear_post_smoothing));
       if (v.nonlinear_pre_smoothing < 0 || v.nonlinear_post_smoothing < 0)
         s->fail("nonlinear_pre_smoothing", "must be >= 0");
+      v.linear_correction = s->string("linear_correction", v.linear_correction, {"cycle", "pcg"});
+      v.linear_steps = static_cast<int>(s->integer("linear_steps", v.linear_steps));
+      if (v.linear_steps < 1) s->fail("linear_steps", "must be at least 1");
+      if (v.linear_correction == "pcg" && (v.smoother != "symmetric" || v.pre_smoothing != v.post_smoothing))
+        s->fail("linear_correction", "pcg needs a symmetric cycle: smoother = \"symmetric\" and pre_smoothing = "
+                                     "post_smoothing");
     }
     s->check_all_used();
   }

@@ -18,7 +18,9 @@
 //               traction = [..] (neumann; laplace: flux)
 //   [load]      body_force = [..] (elasticity), source (laplace)
 //   [solver]    type, tolerance, max_iterations, pre_smoothing,
-//               post_smoothing, cycle, smoother, levels, nested, verbose
+//               post_smoothing, cycle, smoother, levels, nested, verbose;
+//               tnnmg: nonlinear_pre/post_smoothing, linear_correction =
+//               "cycle" | "pcg", linear_steps
 //   [output]    name, write, per_level
 #pragma once
 
@@ -85,6 +87,11 @@ struct SolverInput {
   bool verbose = true;
   int nonlinear_pre_smoothing = 1;   ///< tnnmg: projected sweeps before the truncated cycle
   int nonlinear_post_smoothing = 0;  ///< tnnmg: projected sweeps after the line search
+  /// tnnmg: the inexact solve of the truncated linear problem: `linear_steps`
+  /// cycles ("cycle"), or as many CG iterations preconditioned by one cycle
+  /// each ("pcg"; needs a symmetric cycle).
+  std::string linear_correction = "cycle";
+  int linear_steps = 1;
   /// Constrained runs: also solve the same problem without its constraints
   /// by linear multigrid (same hierarchy, cycle and tolerance) and report
   /// both times: the benchmark of "what does contact cost".

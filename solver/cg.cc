@@ -16,8 +16,12 @@ SolveResult pcg(const LinearOperator& A, const Vector& b, Vector& x, Preconditio
                                 std::to_string(b.size()) + ", x " + std::to_string(x.size()));
   SolveResult result;
   Vector r(n), z(n), p(n), q(n);
-  A.apply(x, q);
-  r = b - q;
+  if (x.isZero(0.0)) {
+    r = b;  // the usual start of inner solves: saves a matvec
+  } else {
+    A.apply(x, q);
+    r = b - q;
+  }
   const double r0 = r.norm();
   result.initial_norm = r0;
   result.final_norm = r0;

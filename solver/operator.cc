@@ -20,4 +20,13 @@ void multiply(const Matrix& A, const Vector& x, Vector& y) {
   }
 }
 
+void TruncatedOperator::apply(const Vector& v, Vector& y) const {
+  w_ = v;
+  for (long i = 0; i < v.size(); ++i)
+    if (masked_[i]) w_[i] = 0.0;
+  multiply(A_, w_, y);
+  for (long i = 0; i < v.size(); ++i)
+    if (masked_[i]) y[i] = v[i];
+}
+
 }  // namespace cmg::solver

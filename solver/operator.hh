@@ -37,4 +37,23 @@ class MatrixOperator : public LinearOperator {
   const Matrix& A_;
 };
 
+/// The truncated matrix without forming it: on unmasked rows A applied to v
+/// with its masked entries zeroed (the columns of masked dofs removed),
+/// identity on masked rows. A Krylov method started from a vector that is
+/// zero on the masked dofs, with a right-hand side zero there, keeps it zero:
+/// this is A_II in disguise (the inner systems of TNNMG and of the
+/// active-set method). Both arguments are lent; the mask may change between
+/// applications.
+class TruncatedOperator : public LinearOperator {
+ public:
+  TruncatedOperator(const Matrix& A, const DofMask& masked) : A_(A), masked_(masked) {}
+  void apply(const Vector& v, Vector& y) const override;
+  int rows() const override { return static_cast<int>(A_.rows()); }
+
+ private:
+  const Matrix& A_;
+  const DofMask& masked_;
+  mutable Vector w_;
+};
+
 }  // namespace cmg::solver

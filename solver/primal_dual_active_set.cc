@@ -20,29 +20,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The reduced Newton matrix of pdas-mg without forming it: on inactive rows
-// A applied to v with its masked entries zeroed (the columns of active dofs
-// removed), identity on masked rows. CG started from a correction that is
-// zero on the masked dofs keeps it zero there, so this is A_II in disguise.
-class ReducedOperator : public LinearOperator {
- public:
-  ReducedOperator(const Matrix& A, const DofMask& masked) : A_(A), masked_(masked) {}
-  void apply(const Vector& v, Vector& y) const override {
-    w_ = v;
-    for (long i = 0; i < v.size(); ++i)
-      if (masked_[i]) w_[i] = 0.0;
-    multiply(A_, w_, y);
-    for (long i = 0; i < v.size(); ++i)
-      if (masked_[i]) y[i] = v[i];
-  }
-  int rows() const override { return static_cast<int>(A_.rows()); }
-
- private:
-  const Matrix& A_;
-  const DofMask& masked_;
-  mutable Vector w_;
-};
-
 // splitmix64 finaliser: spreads dof indices over 64 bits, so that the sum
 // over a set is a set hash independent of the order.
 std::uint64_t mix(std::uint64_t z) {
@@ -282,7 +259,7 @@ PrimalDualActiveSet::StepOutcome PrimalDualActiveSet::solve_inexact(Vector& x, d
     // iterate: ‖r_I‖ ≤ η_k ‖F_{k−1}‖ is the inexact Newton condition.
     CgOptions cg = options_.cg;
     cg.tolerance = target / r0;
-    const ReducedOperator op(problem_.matrix(), masked_);
+    const TruncatedOperator op(problem_.matrix(), masked_);  // the reduced Newton matrix A_II
     y_.setZero(n);
     SolveResult r;
     try {

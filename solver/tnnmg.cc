@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+
+#include "solver/cg.hh"
 
 namespace cmg::solver {
 
@@ -27,8 +30,15 @@ TNNMG::TNNMG(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongat
       options_(options),
       mg_(problem.matrix(), problem.fixed(), std::move(prolongations),
           inner_options(options, problem.block_size())),
-      D_(problem.matrix(), problem.block_size()) {
+      D_(problem.matrix(), problem.block_size()),
+      truncated_(problem.matrix(), mg_.hierarchy().mask(mg_.hierarchy().finest())) {
   frozen_.assign(problem.size(), 0);
+  if (options_.linear_cycles < 1) throw std::invalid_argument("TNNMG: linear_cycles < 1");
+  if (options_.linear_correction == TnnmgOptions::LinearCorrection::pcg &&
+      (options_.linear.smoother != SweepDirection::symmetric ||
+       options_.linear.pre_smoothing != options_.linear.post_smoothing))
+    throw std::invalid_argument(
+        "TNNMG: the pcg linear correction needs a symmetric cycle (symmetric smoother, pre = post smoothing)");
 }
 
 void TNNMG::smooth(Vector& x, int sweeps) {
@@ -60,7 +70,14 @@ void TNNMG::iterate(Vector& x) {
   for (long i = 0; i < n; ++i)
     if (mask[i]) r_[i] = 0.0;
   c_.setZero(n);
-  for (int k = 0; k < options_.linear_cycles; ++k) mg_.cycle(r_, c_);
+  if (options_.linear_correction == TnnmgOptions::LinearCorrection::pcg) {
+    CgOptions cg;
+    cg.max_iterations = options_.linear_cycles;
+    cg.tolerance = 0.0;  // a fixed number of steps: the line search does the rest
+    pcg(truncated_, r_, c_, &mg_, cg);
+  } else {
+    for (int k = 0; k < options_.linear_cycles; ++k) mg_.cycle(r_, c_);
+  }
   info_.linear_seconds = seconds_since(t0);
 
   // Projection onto the defect box and the largest feasible step.

@@ -9,7 +9,9 @@
 //     columns of A, rows of the finest prolongation cut);
 //  3. one linear multigrid V-cycle on the truncated linear problem for the
 //     residual, giving a correction c (coarse matrices kept up to date by
-//     recomputing only the dirty rows);
+//     recomputing only the dirty rows) — or, the inexact solve being free
+//     (Gräser & Kornhuber 2009, Sec. 4: any correction that the line search
+//     makes descending), a few CG steps preconditioned by that cycle;
 //  4. projection of c onto the defect box [lo − x, hi − x];
 //  5. exact line search on J along the projected correction, step in
 //     [0, α_max] (α_max ≥ 1 the largest feasible step);
@@ -23,6 +25,7 @@
 #include "solver/box_problem.hh"
 #include "solver/linear_multigrid.hh"
 #include "solver/loop_solver.hh"
+#include "solver/operator.hh"
 #include "solver/projected_gauss_seidel.hh"
 
 namespace cmg::solver {
@@ -36,7 +39,15 @@ struct TnnmgOptions {
   SweepDirection smoother = SweepDirection::symmetric;
   /// The inner linear cycle (block_size is taken from the problem).
   MultigridOptions linear;
-  int linear_cycles = 1;  ///< linear cycles on the truncated problem per iteration
+  /// How the truncated linear problem is solved inexactly: `cycles` linear
+  /// cycles one after the other, or as many CG iterations on the truncated
+  /// matrix, each preconditioned by one cycle (needs a symmetric cycle:
+  /// symmetric smoother, pre = post). CG pays where the cycle's rate is
+  /// poor on a few modes (P1 elasticity: V-cycle rates 0.4–0.7 in 3D, with
+  /// CG about 0.3 per cycle).
+  enum class LinearCorrection { cycles, pcg };
+  LinearCorrection linear_correction = LinearCorrection::cycles;
+  int linear_cycles = 1;  ///< cycles (or preconditioned CG iterations) per iteration
   TruncationUpdate truncation_update = TruncationUpdate::dirty_rows;
 };
 
@@ -81,6 +92,7 @@ class TNNMG : public IterationStep {
   TnnmgOptions options_;
   LinearMultigrid mg_;
   BlockDiagonal D_;  // unrestricted diagonal blocks for the projected smoother
+  TruncatedOperator truncated_;  // the truncated matrix, for the pcg correction
   DofMask frozen_;
   Vector r_, c_, Ac_;
   TnnmgStepInfo info_;
