@@ -64,9 +64,16 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
     // rotation of all constrained nodes' frames, x̂ = R x̃.
     for (const auto& pin : cfg.contact.pairs) {
       const auto tm = Clock::now();
+      const bool glued = pin.type == "glued";
+      // run_config refuses this already (with the line); a RunConfig built
+      // in code gets the same message here.
+      if (pin.basis == "standard" && !glued)
+        throw InputError(fmt::format("{}: [{}]: basis = \"standard\" is for glued pairs only (the weak "
+                                     "non-penetration condition does not decouple into one box per node); use "
+                                     "basis = \"dual\" for contact", cfg.file, pin.where));
       try {
         transfer::MortarOptions mo;
-        mo.basis = transfer::MultiplierBasis::dual;
+        mo.basis = pin.basis == "standard" ? transfer::MultiplierBasis::standard : transfer::MultiplierBasis::dual;
         mo.boundary = pin.crosspoints == "remove" ? transfer::SurfaceBoundary::remove : transfer::SurfaceBoundary::keep;
         mo.search_distance = pin.search_distance;
         transfer::MortarCoupling coupling(mesh, {pin.slave}, mesh, {pin.master}, mo);
@@ -74,7 +81,7 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
           std::fprintf(stderr, "contactmg: warning: [%s]: the surfaces '%s' and '%s' never meet within the search "
                        "distance; the pair is left out\n", pin.where.c_str(), pin.slave.c_str(), pin.master.c_str());
         const transfer::DofLayout layout = transfer::same_mesh_layout(coupling, mesh.n_nodes(), d);
-        changes.emplace_back(coupling, layout);
+        changes.emplace_back(coupling, layout, glued ? transfer::Interface::tied : transfer::Interface::contact);
         const auto& ch = changes.back();
         std::vector<double> dpp(mesh.n_nodes(), 0.0);
         for (std::size_t i = 0; i < layout.slave_node.size(); ++i) dpp[layout.slave_node[i]] = coupling.d_diagonal()[i];
@@ -91,7 +98,7 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
         sys.b = ch.transform_rhs(sys.b);
         if (!prolongations.empty()) prolongations.back() = ch.transform_prolongation(prolongations.back());
         pair_constraints.emplace_back(mesh.n_nodes(), ch.constrained_nodes(), ch.constraint_normals(), ch.normal_bound(),
-                                      areas, sys.fixed, d, pin.type == "glued");
+                                      areas, sys.fixed, d, glued);
       } catch (const std::exception& e) {
         throw InputError(fmt::format("{}: [{}]: {}", cfg.file, pin.where, e.what()));
       }

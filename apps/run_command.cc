@@ -258,7 +258,11 @@ int run_command(const RunOptions& options, Json* report_out) {
       t_solve = cl.t_solve;
       x = cl.x;
       lj["active_dofs"] = cl.n_active;
-      if (!cfg.contact.pairs.empty()) lj["time_mortar"] = cl.t_mortar;
+      if (!cfg.contact.pairs.empty()) {
+        lj["time_mortar"] = cl.t_mortar;
+        // The matrix the solver saw (Tᵀ A T, rotated): the mortar fill-in.
+        lj["solver_nonzeros"] = static_cast<long>(sys.A.nonZeros());
+      }
       lj["energy_increases"] = cl.result.energy_increases;
       if (cl.linear_reference) {
         Json& lr = lj["linear_reference"];

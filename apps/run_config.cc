@@ -102,7 +102,11 @@ RunConfig read_run_config(const std::string& file, const std::vector<std::string
       in.slave = p.string("slave");
       in.master = p.string("master");
       in.type = p.string("type", in.type, {"contact", "glued"});
-      in.basis = p.string("basis", in.basis, {"dual"});
+      in.basis = p.string("basis", in.basis, {"dual", "standard"});
+      if (in.basis == "standard" && in.type == "contact")
+        p.fail("basis", "the standard multiplier basis is for type = \"glued\" only: with it the weak "
+                        "non-penetration condition does not decouple into one box per slave node; use "
+                        "basis = \"dual\" for contact");
       in.crosspoints = p.string("crosspoints", in.crosspoints, {"keep", "remove"});
       in.search_distance = p.number("search_distance", in.search_distance);
       in.where = p.path();

@@ -9,6 +9,12 @@
 //               expression d(x,y,z), positive outside), allow_initial_penetration;
 //               obstacle problem: upper and/or lower (expressions)
 //   [contact]   boundaries = [...], search_distance (signorini)
+//   [[contact.pair]]  signorini, two bodies of one mesh: slave, master
+//               (boundary names), type = "contact" | "glued", basis =
+//               "dual" (default) | "standard" (Lagrange multipliers; glued
+//               only: D_SS⁻¹ couples the whole interface densely, see
+//               transfer/basis_change.hh), crosspoints = "keep" | "remove",
+//               search_distance
 //   [mesh]      file (relative to the parameter file), size, levels,
 //               parameters = { N = 4 } (a .geo's DefineConstant values)
 //   [materials.NAME]   per gmsh physical name of a volume (or "default"):
@@ -60,7 +66,7 @@ struct ObstacleInput {
 struct PairInput {
   std::string slave, master;     ///< boundary names
   std::string type = "contact";  ///< contact | glued
-  std::string basis = "dual";    ///< dual (the basis change needs it)
+  std::string basis = "dual";    ///< dual | standard (glued only; dense interface coupling)
   std::string crosspoints = "keep";  ///< keep | remove (Wohlmuth's modification)
   double search_distance = 0.0;  ///< 0: the largest slave face diameter
   std::string where;

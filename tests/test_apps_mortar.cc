@@ -28,7 +28,7 @@ Json run_file(const std::string& file, std::vector<std::string> sets) {
 /// A patch test parameter file: the field u = (a x, b y, c z) (+ shear
 /// terms when glued) on every outer boundary, the interface glued or in
 /// contact (then b < 0: compression across it, no shear).
-std::string patch_file(int dim, bool glued, int recombine, int levels) {
+std::string patch_file(int dim, bool glued, int recombine, int levels, const std::string& basis = "dual") {
   const std::vector<std::string> field =
       glued ? std::vector<std::string>{"0.001*x + 0.0005*y - 0.0002*z", "-0.0003*x + 0.002*y + 0.0004*z",
                                        "0.0001*x - 0.0006*y + 0.0015*z"}
@@ -49,23 +49,25 @@ std::string patch_file(int dim, bool glued, int recombine, int levels) {
   }
   t += "[[contact.pair]]\nslave = \"upper_interface\"\nmaster = \"lower_interface\"\ntype = \"";
   t += glued ? "glued" : "contact";
-  t += "\"\ncrosspoints = \"remove\"\n[solver]\ntype = \"tnnmg\"\ntolerance = 1e-13\nmax_iterations = 100\n";
+  t += "\"\ncrosspoints = \"remove\"\nbasis = \"" + basis + "\"\n[solver]\ntype = \"tnnmg\"\ntolerance = 1e-13\nmax_iterations = 100\n";
   t += "[verification]\nexact = [";
   for (int k = 0; k < dim; ++k) t += (k ? ", \"" : "\"") + field[k] + "\"";
   t += "]\n";
   const auto dir = fs::temp_directory_path() / "contactmg_test_mortar";
   fs::create_directories(dir);
-  const auto file = dir / ("patch_" + std::to_string(dim) + (glued ? "g" : "c") + std::to_string(recombine) + ".toml");
+  const auto file =
+      dir / ("patch_" + std::to_string(dim) + (glued ? "g" : "c") + std::to_string(recombine) + basis + ".toml");
   std::ofstream(file) << t;
   return file.string();
 }
 
-void expect_patch(int dim, bool glued, int recombine, int levels) {
-  SCOPED_TRACE(std::to_string(dim) + "D " + (glued ? "glued" : "contact") + (recombine ? " quad/hex" : " simplex"));
-  Json r = run_file(patch_file(dim, glued, recombine, levels), {});
+void expect_patch(int dim, bool glued, int recombine, int levels, const std::string& basis = "dual") {
+  SCOPED_TRACE(std::to_string(dim) + "D " + (glued ? "glued" : "contact") + (recombine ? " quad/hex " : " simplex ") +
+               basis);
+  Json r = run_file(patch_file(dim, glued, recombine, levels, basis), {});
   const Json& v = r.at("result").at("verification");
-  std::printf("patch test %dD %s %s: nodal error %.2e, stress spread %.2e\n", dim, glued ? "glued" : "contact",
-              recombine ? "quad/hex" : "simplex", v.at("relative_nodal_error").number(),
+  std::printf("patch test %dD %s %s %s basis: nodal error %.2e, stress spread %.2e\n", dim, glued ? "glued" : "contact",
+              recombine ? "quad/hex" : "simplex", basis.c_str(), v.at("relative_nodal_error").number(),
               v.at("relative_stress_spread").number());
   EXPECT_LE(v.at("relative_nodal_error").number(), 1e-10);
   EXPECT_LE(v.at("relative_stress_spread").number(), 1e-10);
@@ -81,6 +83,10 @@ TEST(MortarPatch, Glued2DQuads) { expect_patch(2, true, 1, 1); }
 TEST(MortarPatch, Contact2DTriangles) { expect_patch(2, false, 0, 1); }
 TEST(MortarPatch, Contact2DQuads) { expect_patch(2, false, 1, 1); }
 TEST(MortarPatch, Glued3DHexahedra) { expect_patch(3, true, 1, 0); }
+// The standard (Lagrange) multiplier basis, tied interfaces only.
+TEST(MortarPatch, Glued2DTrianglesStandardBasis) { expect_patch(2, true, 0, 1, "standard"); }
+TEST(MortarPatch, Glued2DQuadsStandardBasis) { expect_patch(2, true, 1, 1, "standard"); }
+TEST(MortarPatch, Glued3DHexahedraStandardBasis) { expect_patch(3, true, 1, 0, "standard"); }
 TEST(MortarPatch, Contact3DHexahedra) { expect_patch(3, false, 1, 0); }
 // Known gap (left for the mortar issue): on tri3 interfaces with the
 // crosspoint modification the corner triangles whose nodes all lie on the
@@ -157,6 +163,34 @@ TEST(MortarBadInput, UnknownSlaveBoundaryIsNamed) {
   EXPECT_NE(message.find("bad_slave.toml"), std::string::npos) << message;
 }
 
+TEST(MortarBadInput, StandardBasisForContactIsRefusedWithTheLine) {
+  RunOptions o;
+  o.parameter_file = variant_of_two_cylinders("type = \"contact\"", "type = \"contact\"\nbasis = \"standard\"",
+                                              "standard_contact.toml");
+  o.overrides = {"output.write=false", "mesh.levels=1"};
+  o.quiet = true;
+  std::string message;
+  try {
+    run_command(o);
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("standard_contact.toml:38"), std::string::npos) << message;
+  EXPECT_NE(message.find("basis"), std::string::npos) << message;
+  EXPECT_NE(message.find("one box per slave node"), std::string::npos) << message;
+
+  o.parameter_file = variant_of_two_cylinders("type = \"contact\"", "type = \"contact\"\nbasis = \"lagrange\"",
+                                              "unknown_basis.toml");
+  message.clear();
+  try {
+    run_command(o);
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("unknown_basis.toml:38"), std::string::npos) << message;
+  EXPECT_NE(message.find("'lagrange' is not one of: dual, standard"), std::string::npos) << message;
+}
+
 TEST(MortarBadInput, SurfacesThatNeverMeetAreSolvedWithoutThePair) {
   Json r = run_file(variant_of_two_cylinders("master = \"lower_contact\"", "master = \"lower_bottom\"", "apart.toml"),
                     {"mesh.levels=1"});
@@ -179,39 +213,77 @@ TEST(MultiBody, LeafSpringOfThreeBeams) {
   EXPECT_GT(r.at("result").at("contact").at("active_nodes").number(), 100);
 }
 
-// Optimal convergence across a glued non-matching interface (dual basis):
-// u = (sin(pi x) sin(pi y), 0) on the unit square of two glued parts (3 and
-// 7 divisions), the body force that makes it exact, u = 0 on the boundary.
-TEST(MortarConvergence, GluedNonMatchingOrders) {
+// Optimal convergence across a glued non-matching interface, dual and
+// standard multiplier basis: in 2D u = (sin(pi x) sin(pi y), 0) on the unit
+// square of two glued parts (3 and 7 divisions), levels 1-4; in 3D u =
+// (sin(pi x) sin(pi y) sin(pi z), 0, 0) on the unit cube of two glued hex
+// blocks (2 and 3 divisions, to stay small), levels 0-3; the body force that
+// makes it exact, u = 0 on the boundary (the interface rim nodes on it carry
+// no multiplier). L2 order 2 and energy order 1 (+-0.15) at the last step.
+namespace {
+
+void expect_optimal_orders(int dim, const std::string& basis) {
+  SCOPED_TRACE(std::to_string(dim) + "D " + basis);
   const double lambda = 0.3 / (1.3 * 0.4), mu = 1.0 / 2.6;
-  const std::string fx = "pi^2*" + std::to_string(lambda + 3 * mu) + "*sin(pi*x)*sin(pi*y)";
-  const std::string fy = "-pi^2*" + std::to_string(lambda + mu) + "*cos(pi*x)*cos(pi*y)";
-  std::string t = "[problem]\ntype = \"signorini\"\n[mesh]\nfile = \"" + kData +
-                  "/glued_blocks_2d.geo\"\nlevels = 1\n[materials.default]\nyoung = 1.0\npoisson = 0.3\n";
-  for (const char* b : {"left", "right", "bottom", "top"})
-    t += std::string("[[boundary]]\nname = \"") + b + "\"\ntype = \"dirichlet\"\nx = 0.0\ny = 0.0\n";
-  t += "[load]\nbody_force = [\"" + fx + "\", \"" + fy + "\"]\n";
+  const std::string pi2 = "pi^2*";
+  std::string t = "[problem]\ntype = \"signorini\"\n[mesh]\nfile = \"" + kData + "/glued_blocks_" +
+                  std::to_string(dim) + "d.geo\"\nlevels = 1\n";
+  if (dim == 3) t += "parameters = { recombine = 1, N = 2, M = 3 }\n";
+  t += "[materials.default]\nyoung = 1.0\npoisson = 0.3\n";
+  std::vector<std::string> outer = {"left", "right", "bottom", "top"};
+  if (dim == 3) outer.insert(outer.end(), {"front", "back"});
+  for (const auto& b : outer) {
+    t += "[[boundary]]\nname = \"" + b + "\"\ntype = \"dirichlet\"\nx = 0.0\ny = 0.0\n";
+    if (dim == 3) t += "z = 0.0\n";
+  }
+  if (dim == 2) {
+    // -div sigma = -(lambda + mu) grad div u - mu laplace u.
+    t += "[load]\nbody_force = [\"" + pi2 + std::to_string(lambda + 3 * mu) + "*sin(pi*x)*sin(pi*y)\", \"-" + pi2 +
+         std::to_string(lambda + mu) + "*cos(pi*x)*cos(pi*y)\"]\n";
+  } else {
+    t += "[load]\nbody_force = [\"" + pi2 + std::to_string(lambda + 4 * mu) + "*sin(pi*x)*sin(pi*y)*sin(pi*z)\", \"-" +
+         pi2 + std::to_string(lambda + mu) + "*cos(pi*x)*cos(pi*y)*sin(pi*z)\", \"-" + pi2 +
+         std::to_string(lambda + mu) + "*cos(pi*x)*sin(pi*y)*cos(pi*z)\"]\n";
+  }
   t += "[[contact.pair]]\nslave = \"upper_interface\"\nmaster = \"lower_interface\"\ntype = \"glued\"\n"
-       "crosspoints = \"remove\"\n[solver]\ntype = \"tnnmg\"\ntolerance = 1e-12\nmax_iterations = 300\n"
-       "[verification]\nexact = [\"sin(pi*x)*sin(pi*y)\", \"0\"]\n"
-       "gradient = [\"pi*cos(pi*x)*sin(pi*y)\", \"pi*sin(pi*x)*cos(pi*y)\", \"0\", \"0\"]\n";
-  const auto file = fs::temp_directory_path() / "contactmg_test_mortar" / "glued_manufactured.toml";
+       "crosspoints = \"remove\"\nbasis = \"" + basis + "\"\n[solver]\ntype = \"tnnmg\"\ntolerance = " +
+       (dim == 2 ? "1e-12" : "1e-10") + "\nmax_iterations = 300\n[verification]\n";
+  if (dim == 2)
+    t += "exact = [\"sin(pi*x)*sin(pi*y)\", \"0\"]\n"
+         "gradient = [\"pi*cos(pi*x)*sin(pi*y)\", \"pi*sin(pi*x)*cos(pi*y)\", \"0\", \"0\"]\n";
+  else
+    t += "exact = [\"sin(pi*x)*sin(pi*y)*sin(pi*z)\", \"0\", \"0\"]\n"
+         "gradient = [\"pi*cos(pi*x)*sin(pi*y)*sin(pi*z)\", \"pi*sin(pi*x)*cos(pi*y)*sin(pi*z)\", "
+         "\"pi*sin(pi*x)*sin(pi*y)*cos(pi*z)\", \"0\", \"0\", \"0\", \"0\", \"0\", \"0\"]\n";
+  const auto file = fs::temp_directory_path() / "contactmg_test_mortar" /
+                    ("glued_manufactured_" + std::to_string(dim) + "d_" + basis + ".toml");
   fs::create_directories(file.parent_path());
   std::ofstream(file) << t;
   std::vector<double> l2, en;
-  for (int level = 1; level <= 4; ++level) {
+  const int first = dim == 2 ? 1 : 0;
+  for (int level = first; level < first + 4; ++level) {
     Json r = run_file(file.string(), {"mesh.levels=" + std::to_string(level)});
+    const Json& l = r.at("levels").at(0);
     l2.push_back(r.at("result").at("verification").at("l2_error").number());
     en.push_back(r.at("result").at("verification").at("energy_error").number());
-    std::printf("glued manufactured: level %d, %g dofs, L2 %.4e, energy %.4e\n", level,
-                r.at("levels").at(0).at("dofs").number(), l2.back(), en.back());
+    std::printf("glued manufactured %dD %s: level %d, %g dofs, L2 %.4e, energy %.4e, %g iterations, "
+                "%g solver nonzeros, mortar %.3f s\n",
+                dim, basis.c_str(), level, l.at("dofs").number(), l2.back(), en.back(), l.at("iterations").number(),
+                l.at("solver_nonzeros").number(), l.at("time_mortar").number());
   }
   for (std::size_t k = 1; k < l2.size(); ++k) {
     const double r2 = std::log2(l2[k - 1] / l2[k]), r1 = std::log2(en[k - 1] / en[k]);
-    std::printf("glued manufactured: orders L2 %.3f, energy %.3f\n", r2, r1);
+    std::printf("glued manufactured %dD %s: orders L2 %.3f, energy %.3f\n", dim, basis.c_str(), r2, r1);
     if (k == l2.size() - 1) {
       EXPECT_NEAR(r2, 2.0, 0.15);
       EXPECT_NEAR(r1, 1.0, 0.15);
     }
   }
 }
+
+}  // namespace
+
+TEST(MortarConvergence, GluedNonMatchingOrders) { expect_optimal_orders(2, "dual"); }
+TEST(MortarConvergence, GluedNonMatchingOrdersStandardBasis) { expect_optimal_orders(2, "standard"); }
+TEST(MortarConvergence, GluedNonMatchingOrders3D) { expect_optimal_orders(3, "dual"); }
+TEST(MortarConvergence, GluedNonMatchingOrders3DStandardBasis) { expect_optimal_orders(3, "standard"); }

@@ -2,7 +2,9 @@
 // stacked non-matching bodies (2D quad4, 3D hex8 and tet4): T T⁻¹ = I,
 // linear displacement fields have ũ_p = 0 at every constrained slave node
 // (the patch test in the new variables), Tᵀ A T and T⁻¹ P agree with dense
-// products and keep the block pattern, the normal bounds are the gap.
+// products and keep the block pattern, the normal bounds are the gap; and
+// the standard (Lagrange) basis on tied interfaces, where W = D_SS⁻¹[M, −D_SB]:
+// x = T x̃ with x̃_S = 0 satisfies D u_s − M u_m = 0 exactly.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -169,13 +171,112 @@ TEST(TransferBasisChange, TwoBodies) {
       }
 }
 
+TEST(TransferBasisChange, StandardBasisTied) {
+  // hex8 "distorted": non-parallelogram slave faces, on which the crosspoint
+  // modification makes D_SS unsymmetric (the LU path).
+  struct Case {
+    CellType t;
+    SurfaceBoundary boundary;
+    bool distorted;
+  };
+  const Case cases[] = {{CellType::quad4, SurfaceBoundary::keep, false},
+                        {CellType::quad4, SurfaceBoundary::remove, false},
+                        {CellType::hex8, SurfaceBoundary::keep, false},
+                        {CellType::hex8, SurfaceBoundary::remove, false},
+                        {CellType::hex8, SurfaceBoundary::remove, true},
+                        {CellType::tet4, SurfaceBoundary::keep, false}};
+  for (const Case& k : cases) {
+    const std::string what = std::string(grid::name(k.t)) +
+                             (k.boundary == SurfaceBoundary::keep ? " keep" : " remove") +
+                             (k.distorted ? " distorted" : "");
+    const int d = grid::cell_dimension(k.t);
+    TwoBodies b = two_bodies(k.t, 0.0);
+    if (k.distorted)
+      b.slave = test::block_mesh(k.t, {3, 4, 2}, {0, 0, -0.5}, {1, 1, 0},
+                                 test::rigid_map(0.3, 0.2, {0.1, 0.2, 0.0},
+                                                 test::distortion(0.08, {0, 0, -0.5}, {1, 1, 0})));
+    MortarOptions o;
+    o.basis = MultiplierBasis::standard;
+    o.boundary = k.boundary;
+    o.search_distance = 0.05;
+    const MortarCoupling c(b.slave, top(b.slave), b.master, bottom(b.master), o);
+    const MortarBasisChange bc(c, stacked_layout(c, b.slave.n_nodes(), b.master.n_nodes(), d), Interface::tied);
+    const int n = bc.n_dofs();
+    const int ns = b.slave.n_nodes();
+    std::printf("standard basis %s: %d constrained nodes, %ld entries of W\n", what.c_str(),
+                static_cast<int>(bc.constrained_nodes().size()), bc.coupling_entries());
+
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> r(-1, 1);
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v[i] = r(rng);
+    EXPECT_LT((bc.T() * (bc.T_inverse() * v) - v).cwiseAbs().maxCoeff(), 1e-13) << what;
+
+    // Random x̃ with x̃_S = 0: x = T x̃ satisfies the tied constraint
+    // Σ_q D_pq u_q − Σ_k M_pk u_k = 0 at every multiplier row p.
+    Eigen::VectorXd xt = v;
+    for (int p : bc.constrained_nodes())
+      for (int j = 0; j < d; ++j) xt[d * p + j] = 0.0;
+    const Eigen::VectorXd x = bc.to_original(xt);
+    double worst = 0, scale = 0;
+    for (int j = 0; j < d; ++j) {
+      Eigen::VectorXd us(c.n_slave_nodes()), um(c.n_master_nodes());
+      for (int q = 0; q < c.n_slave_nodes(); ++q) us[q] = x[d * c.slave().mesh_node[q] + j];
+      for (int m = 0; m < c.n_master_nodes(); ++m) um[m] = x[d * (ns + c.master().mesh_node[m]) + j];
+      const Eigen::VectorXd res = c.D() * us - c.M() * um;
+      const Eigen::VectorXd mu = c.M() * um;
+      for (int p = 0; p < c.n_slave_nodes(); ++p)
+        if (c.has_multiplier()[p]) worst = std::max(worst, std::fabs(res[p])), scale = std::max(scale, std::fabs(mu[p]));
+    }
+    EXPECT_GT(scale, 0.0) << what;
+    EXPECT_LT(worst, 1e-13 * scale) << what;
+
+    // Patch test in the new variables: linear fields have ũ_S = 0.
+    const Eigen::VectorXd u = linear_displacement(b, d);
+    const Eigen::VectorXd ut = bc.to_transformed(u);
+    double err = 0;
+    for (int p : bc.constrained_nodes())
+      for (int j = 0; j < d; ++j) err = std::max(err, std::fabs(ut[d * p + j]));
+    EXPECT_LT(err, 1e-12) << what;
+
+    // Tᵀ A T against the product, symmetric, full blocks.
+    const Matrix A = block_spd(b, d);
+    const Matrix At = bc.transform_matrix(A);
+    const Eigen::VectorXd Av = At * v;
+    const double s = Av.cwiseAbs().maxCoeff();
+    EXPECT_LT((Av - bc.T().transpose() * (A * (bc.T() * v))).cwiseAbs().maxCoeff(), 1e-13 * s) << what;
+    const Matrix Att = At.transpose();
+    EXPECT_LT((Av - Att * v).cwiseAbs().maxCoeff(), 1e-13 * s) << what;
+    EXPECT_TRUE(full_blocks(At, d)) << what;
+  }
+}
+
+TEST(TransferBasisChange, StandardBasisBoundIsTheGap) {
+  // Parallel flat surfaces at distance g, slave fully covered, no rim
+  // removal: G = g n D_SS 1, so n_p·(D_SS⁻¹ G)_p = g.
+  for (CellType t : {CellType::quad4, CellType::hex8}) {
+    const TwoBodies b = two_bodies(t, 0.02);
+    MortarOptions o;
+    o.basis = MultiplierBasis::standard;
+    o.search_distance = 0.05;
+    const MortarCoupling c(b.slave, top(b.slave), b.master, bottom(b.master), o);
+    const int d = grid::cell_dimension(t);
+    const MortarBasisChange bc(c, stacked_layout(c, b.slave.n_nodes(), b.master.n_nodes(), d), Interface::tied);
+    ASSERT_EQ(static_cast<int>(bc.normal_bound().size()), c.n_slave_nodes());
+    for (double g : bc.normal_bound()) EXPECT_NEAR(g, 0.02, 1e-13) << grid::name(t);
+  }
+}
+
 TEST(TransferBasisChange, RejectsWhatItCannotDo) {
   const TwoBodies b = two_bodies(CellType::quad4, 0.0);
   MortarOptions o;
   o.basis = MultiplierBasis::standard;
   const MortarCoupling standard(b.slave, top(b.slave), b.master, bottom(b.master), o);
   const DofLayout layout = stacked_layout(standard, b.slave.n_nodes(), b.master.n_nodes(), 2);
+  // The standard basis for contact: no box per node.
   EXPECT_THROW(MortarBasisChange(standard, layout), std::invalid_argument);
+  EXPECT_THROW(MortarBasisChange(standard, layout, Interface::contact), std::invalid_argument);
+  EXPECT_NO_THROW(MortarBasisChange(standard, layout, Interface::tied));
 
   const MortarCoupling dual(b.slave, top(b.slave), b.master, bottom(b.master));
   DofLayout bad = stacked_layout(dual, b.slave.n_nodes(), b.master.n_nodes(), 2);

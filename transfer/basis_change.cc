@@ -1,7 +1,12 @@
 #include "transfer/basis_change.hh"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
 
 namespace cmg::transfer {
 
@@ -24,10 +29,72 @@ DofLayout stacked_layout(const MortarCoupling& c, int n_slave_mesh_nodes, int n_
   return l;
 }
 
-MortarBasisChange::MortarBasisChange(const MortarCoupling& c, const DofLayout& layout)
+namespace {
+
+// |W_pk| below this is round-off of D_SS⁻¹ (rows of W sum to 1).
+constexpr double kDropTolerance = 1e-14;
+// Columns of [M, −D_SB] solved at a time: bounds the dense work space.
+constexpr int kColumnBlock = 256;
+
+using ColMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+// D_SS⁻¹ by a sparse factorisation: LDLᵀ when D_SS is symmetric (standard
+// basis without the crosspoint modification, or with it on parallelogram
+// faces), otherwise LU, which the modification needs on general faces (its
+// rows of D are mass rows plus shares of the rim nodes' rows).
+class SlaveMassSolver {
+ public:
+  explicit SlaveMassSolver(const ColMatrix& Dss) {
+    const ColMatrix asym = ColMatrix(Dss.transpose()) - Dss;
+    const double scale = Dss.coeffs().cwiseAbs().maxCoeff();
+    symmetric_ = asym.nonZeros() == 0 || asym.coeffs().cwiseAbs().maxCoeff() <= 1e-12 * scale;
+    if (symmetric_) {
+      ldlt_.compute(Dss);
+      if (ldlt_.info() != Eigen::Success || (ldlt_.vectorD().array() <= 0).any())
+        throw std::invalid_argument("MortarBasisChange: D_SS (standard basis) is not positive definite");
+    } else {
+      lu_.analyzePattern(Dss);
+      lu_.factorize(Dss);
+      if (lu_.info() != Eigen::Success)
+        throw std::invalid_argument("MortarBasisChange: D_SS (standard basis) is singular: " +
+                                    lu_.lastErrorMessage());
+    }
+  }
+
+  /// Y = D_SS⁻¹ X, a block of columns at a time, calling keep(i, j, Y_ij)
+  /// for the entries with |Y_ij| ≥ drop.
+  template <class Keep>
+  void solve(const ColMatrix& X, double drop, Keep&& keep) const {
+    Eigen::MatrixXd y;
+    for (int j0 = 0; j0 < X.cols(); j0 += kColumnBlock) {
+      const int nc = std::min<int>(kColumnBlock, static_cast<int>(X.cols()) - j0);
+      const Eigen::MatrixXd rhs = Eigen::MatrixXd(X.middleCols(j0, nc));
+      if (symmetric_)
+        y = ldlt_.solve(rhs);
+      else
+        y = lu_.solve(rhs);
+      for (int j = 0; j < nc; ++j)
+        for (int i = 0; i < y.rows(); ++i)
+          if (y(i, j) != 0.0 && std::fabs(y(i, j)) >= drop) keep(i, j0 + j, y(i, j));
+    }
+  }
+
+ private:
+  bool symmetric_ = true;
+  Eigen::SimplicialLDLT<ColMatrix> ldlt_;
+  Eigen::SparseLU<ColMatrix> lu_;
+};
+
+}  // namespace
+
+MortarBasisChange::MortarBasisChange(const MortarCoupling& c, const DofLayout& layout, Interface interface)
     : d_(layout.block_size) {
-  if (c.options().basis != MultiplierBasis::dual)
-    throw std::invalid_argument("MortarBasisChange: needs the dual multiplier basis (D diagonal)");
+  const bool dual = c.options().basis == MultiplierBasis::dual;
+  if (!dual && interface == Interface::contact)
+    throw std::invalid_argument(
+        "MortarBasisChange: the standard multiplier basis works for tied interfaces only: its D is not "
+        "diagonal, so the weak non-penetration condition n_p·(D u_S - M u_M)_p <= g_p couples all slave nodes "
+        "and does not decouple into one box per node; use the dual basis for contact");
   if (d_ < 1 || d_ > 3) throw std::invalid_argument("MortarBasisChange: block size not in 1..3");
   if (static_cast<int>(layout.slave_node.size()) != c.n_slave_nodes() ||
       static_cast<int>(layout.master_node.size()) != c.n_master_nodes())
@@ -48,7 +115,8 @@ MortarBasisChange::MortarBasisChange(const MortarCoupling& c, const DofLayout& l
   for (int p = 0; p < c.n_slave_nodes(); ++p)
     if (has[p]) row[check(layout.slave_node[p])] = 1;
 
-  // W = D_pp⁻¹ (M_pk on master columns, −D_pb on slave columns b ≠ p).
+  // E = W ⊗ I_d; W: dual D_pp⁻¹ (M_pk on master columns, −D_pb on slave
+  // columns b ≠ p), standard D_SS⁻¹ [M, −D_SB] (see the header).
   std::vector<Eigen::Triplet<double>> e;
   auto add = [&](int p, int col_node, double w) {
     if (row[col_node])
@@ -62,15 +130,66 @@ MortarBasisChange::MortarBasisChange(const MortarCoupling& c, const DofLayout& l
   };
   const Matrix& D = c.D();
   const Matrix& M = c.M();
-  for (int p = 0; p < c.n_slave_nodes(); ++p) {
-    if (!has[p]) continue;
-    const double dpp = c.d_diagonal()[p];
-    nodes_.push_back(layout.slave_node[p]);
-    normals_.push_back(c.normals()[p]);
-    bound_.push_back(c.weighted_gap()[p] / dpp);
-    for (Matrix::InnerIterator it(M, p); it; ++it) add(p, check(layout.master_node[it.col()]), it.value() / dpp);
-    for (Matrix::InnerIterator it(D, p); it; ++it)
-      if (it.col() != p) add(p, check(layout.slave_node[it.col()]), -it.value() / dpp);
+  if (dual) {
+    for (int p = 0; p < c.n_slave_nodes(); ++p) {
+      if (!has[p]) continue;
+      const double dpp = c.d_diagonal()[p];
+      nodes_.push_back(layout.slave_node[p]);
+      normals_.push_back(c.normals()[p]);
+      bound_.push_back(c.weighted_gap()[p] / dpp);
+      for (Matrix::InnerIterator it(M, p); it; ++it) add(p, check(layout.master_node[it.col()]), it.value() / dpp);
+      for (Matrix::InnerIterator it(D, p); it; ++it)
+        if (it.col() != p) add(p, check(layout.slave_node[it.col()]), -it.value() / dpp);
+    }
+    w_entries_ = static_cast<long>(e.size()) / d_;
+  } else {
+    // Numbering: S = slave nodes with a multiplier (rows), C = master nodes,
+    // then the slave nodes without a multiplier that D couples to.
+    std::vector<int> s_of(c.n_slave_nodes(), -1), slave_of_s, b_of(c.n_slave_nodes(), -1), slave_of_b;
+    for (int p = 0; p < c.n_slave_nodes(); ++p)
+      if (has[p]) s_of[p] = static_cast<int>(slave_of_s.size()), slave_of_s.push_back(p);
+    const int ns = static_cast<int>(slave_of_s.size()), nm = c.n_master_nodes();
+    std::vector<Eigen::Triplet<double>> dss, x;
+    for (int i = 0; i < ns; ++i) {
+      const int p = slave_of_s[i];
+      for (Matrix::InnerIterator it(M, p); it; ++it) x.emplace_back(i, static_cast<int>(it.col()), it.value());
+      for (Matrix::InnerIterator it(D, p); it; ++it) {
+        const int q = static_cast<int>(it.col());
+        if (s_of[q] >= 0) {
+          dss.emplace_back(i, s_of[q], it.value());
+        } else {
+          if (b_of[q] < 0) b_of[q] = static_cast<int>(slave_of_b.size()), slave_of_b.push_back(q);
+          x.emplace_back(i, nm + b_of[q], -it.value());
+        }
+      }
+    }
+    ColMatrix Dss(ns, ns), X(ns, nm + static_cast<int>(slave_of_b.size()));
+    Dss.setFromTriplets(dss.begin(), dss.end());
+    X.setFromTriplets(x.begin(), x.end());
+    if (ns > 0) {
+      const SlaveMassSolver solver(Dss);
+      solver.solve(X, kDropTolerance, [&](int i, int k, double w) {
+        const int col = k < nm ? check(layout.master_node[k]) : check(layout.slave_node[slave_of_b[k - nm]]);
+        add(slave_of_s[i], col, w);
+      });
+      // The bounds: n_p·(D_SS⁻¹ G)_p, with G the weighted gap vectors (the
+      // dual case's g̃_p / D_pp).
+      ColMatrix G(ns, 3);
+      std::vector<Eigen::Triplet<double>> g;
+      for (int i = 0; i < ns; ++i)
+        for (int j = 0; j < 3; ++j) g.emplace_back(i, j, c.weighted_gap_vector()[slave_of_s[i]][j]);
+      G.setFromTriplets(g.begin(), g.end());
+      Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(ns, 3);
+      solver.solve(G, 0.0, [&](int i, int j, double v) { Y(i, j) = v; });
+      for (int i = 0; i < ns; ++i) {
+        const int p = slave_of_s[i];
+        const grid::Point& np = c.normals()[p];
+        nodes_.push_back(layout.slave_node[p]);
+        normals_.push_back(np);
+        bound_.push_back(np[0] * Y(i, 0) + np[1] * Y(i, 1) + np[2] * Y(i, 2));
+      }
+    }
+    w_entries_ = static_cast<long>(e.size()) / d_;
   }
   const int n = d_ * layout.n_nodes;
   Matrix E(n, n);

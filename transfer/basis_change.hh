@@ -18,9 +18,31 @@
 // caller composes it (contact/ has it for the obstacle case); normal_bound()
 // gives the bound of n_p·ũ_p. Glued interfaces fix ũ_p = 0 instead.
 //
-// Requires the dual basis (D diagonal on the multiplier rows); D_pp is read
-// from the coupling. The system numbering is the caller's: DofLayout names
-// the system node of every slave and master surface node.
+// D_pp is read from the coupling. The system numbering is the caller's:
+// DofLayout names the system node of every slave and master surface node.
+//
+// Standard (Lagrange) multiplier basis, tied interfaces only: D is the
+// slave-surface mass matrix, not diagonal, and the change becomes
+//
+//   ũ_S = u_S − W u_C,   W = D_SS⁻¹ [M, −D_SB]
+//
+// (S: slave nodes with a multiplier, C: the master nodes and B, the slave
+// nodes without one), so that D_SS u_S + D_SB u_B − M u_M = 0 ⟺ ũ_S = 0
+// still holds exactly. D_SS is factorised once (sparse LDLᵀ; sparse LU if
+// the crosspoint modification on non-parallelogram faces left it
+// unsymmetric) and applied to the columns of [M, −D_SB]. D_SS⁻¹ is dense:
+// every row of W couples to every master node of its connected interface,
+// with entries decaying geometrically away from the node (about 0.27 per
+// mesh layer for P1/Q1), so E, Tᵀ A T and T⁻¹ P get dense interface blocks.
+// Entries |W_pk| < 1e-14 are dropped as round-off (the rows of W sum to 1,
+// Σ_k M_pk = Σ_q D_pq, so this is relative to the row scale); that keeps
+// the constraint and the patch test to ~1e-14 and only pays off on
+// interfaces wider than ~25 mesh layers. That is why the dual basis is the
+// default, and the only one for contact: with the standard basis the weak
+// non-penetration condition n_p·(D u_S − M u_M)_p ≤ g̃_p couples all slave
+// nodes and does not decouple into one box per node, so the constructor
+// refuses it for Interface::contact. E² = 0, T⁻¹ = I − E and the
+// transformations below are the same for both bases.
 #pragma once
 
 #include <vector>
@@ -44,14 +66,23 @@ DofLayout same_mesh_layout(const MortarCoupling& c, int n_mesh_nodes, int block_
 DofLayout stacked_layout(const MortarCoupling& c, int n_slave_mesh_nodes, int n_master_mesh_nodes,
                          int block_size);
 
+/// What the constraint at the slave nodes will be: the non-penetration
+/// inequality (contact) or ũ_p = 0 (tied / glued).
+enum class Interface { contact, tied };
+
 class MortarBasisChange {
  public:
-  /// Throws std::invalid_argument if the coupling uses the standard basis,
-  /// if the layout's sizes do not fit the coupling, or if a system node is
-  /// both a constrained slave node and a coupled (master / removed) node.
-  MortarBasisChange(const MortarCoupling& coupling, const DofLayout& layout);
+  /// Throws std::invalid_argument for the standard basis with
+  /// Interface::contact (see top), if the layout's sizes do not fit the
+  /// coupling, or if a system node is both a constrained slave node and a
+  /// coupled (master / removed) node.
+  MortarBasisChange(const MortarCoupling& coupling, const DofLayout& layout,
+                    Interface interface = Interface::contact);
 
   int block_size() const { return d_; }
+  /// Stored entries of W (per node pair, before the ⊗ I_d): for the standard
+  /// basis, what the dropping of round-off entries kept.
+  long coupling_entries() const { return w_entries_; }
   int n_dofs() const { return static_cast<int>(T_.rows()); }
   /// x = T x̃ (n_dofs × n_dofs).
   const Matrix& T() const { return T_; }
@@ -68,13 +99,16 @@ class MortarBasisChange {
   Vector to_original(const Vector& x_tilde) const;
 
   /// System nodes of the constrained slave nodes, with their normals n_p
-  /// and bounds n_p·ũ_p ≤ g̃_p / D_pp, in slave surface order.
+  /// and bounds n_p·ũ_p ≤ g̃_p / D_pp, in slave surface order. Standard
+  /// basis: the bound is n_p·(D_SS⁻¹ G)_p (G the weighted gap vectors), the
+  /// value of n_p·ũ_p that closes the gap; not a box (tied use only).
   const std::vector<int>& constrained_nodes() const { return nodes_; }
   const std::vector<grid::Point>& constraint_normals() const { return normals_; }
   const std::vector<double>& normal_bound() const { return bound_; }
 
  private:
   int d_;
+  long w_entries_ = 0;
   Matrix T_, T_inv_;
   std::vector<int> nodes_;
   std::vector<grid::Point> normals_;
