@@ -263,6 +263,8 @@ int run_command(const RunOptions& options, Json* report_out) {
         lj["time_mortar_coupling"] = cl.t_mortar_coupling;
         if (verbose)
           for (const auto& m : cl.mortar_summaries) std::printf("contactmg: %s\n", m.c_str());
+        // The matrix the solver saw (Tᵀ A T, rotated): the mortar fill-in.
+        lj["solver_nonzeros"] = static_cast<long>(sys.A.nonZeros());
       }
       lj["energy_increases"] = cl.result.energy_increases;
       if (cl.linear_reference) {
