@@ -1,9 +1,17 @@
 // 3D Hertz between two deformable bodies, meshed independently (a
 // non-matching interface): the hemisphere of radius 1 centred at (0,0,1)
 // (curved part below, touching z = 0 at the origin) on the block
-// [-1,1]x[-1,1]x[-1,0], whose mesh near the contact is `ratio` times coarser
-// (default 1: the same target size, still independent meshes; with ratio = 2
-// the pressure peak is 42 % too high at level 2 -- an open item).
+// [-1,1]x[-1,1]x[-1,0], whose mesh is `ratio` times coarser (default 1: the
+// same target size, still independent meshes). Only the block's point sizes
+// carry `ratio`: they used to be set for both volumes, so ratio = 2 coarsened
+// the sphere as well (the "42 % too high p_max at level 2" was that coarse
+// slave, edges ~0.3 at the pole, not the mortar transfer). Caveats, gmsh
+// 4.8: the Threshold field does not grade the sphere near its pole (the
+// degenerate point of the OCC parametrisation; edges there ~0.15, not hc),
+// and at ratio = 2 it does not grade the block either (edges ~0.24 near the
+// contact, not 2 hc). Nodal peak pressures on these meshes scatter by
+// 10-40 % around the Hertz profile (the same with a rigid plane instead of
+// the block), so check the force and the radius, and p_max loosely.
 // Both meshes are graded towards the origin (Distance + Threshold fields,
 // each restricted to its body). Tet4, OpenCASCADE.
 // Physical surfaces: "sphere_contact", "sphere_top" (z = 1), "block_top"
@@ -17,7 +25,8 @@ DefineConstant[ r_coarse = {0.8, Name "r_coarse"} ];
 
 Sphere(1) = {0, 0, 1, 1, -Pi / 2, 0, 2 * Pi};
 Box(2) = {-1, -1, -1, 2, 2, 1};
-MeshSize{PointsOf{Volume{1, 2};}} = ratio * h;
+MeshSize{PointsOf{Volume{1};}} = h;
+MeshSize{PointsOf{Volume{2};}} = ratio * h;
 
 e = 1e-6;
 pole() = Point In BoundingBox{-e, -e, -e, e, e, e};

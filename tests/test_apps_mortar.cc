@@ -130,6 +130,62 @@ TEST(TwoBodyHertz, SphereOnBlockPressure) {
 }
 
 namespace {
+
+/// Sphere on block at mesh.parameters.ratio = 2, level 2, with the given
+/// slave and master (a copy of the shipped file with the pair swapped).
+Json sphere_on_block(bool swapped) {
+  std::ifstream in(kData + "/hertz_sphere_on_block.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  };
+  replace("file = \"hertz_sphere_on_block.geo\"", "file = \"" + kData + "/hertz_sphere_on_block.geo\"");
+  if (swapped) {
+    replace("slave = \"sphere_contact\"", "slave = \"block_top\"");
+    replace("master = \"block_top\"", "master = \"sphere_contact\"");
+  }
+  const auto file = fs::temp_directory_path() / "contactmg_test_mortar" /
+                    (swapped ? "sphere_on_block_swapped.toml" : "sphere_on_block.toml");
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << text;
+  return run_file(file.string(), {"mesh.levels=2", "mesh.parameters.ratio=2"});
+}
+
+}  // namespace
+
+// Either side may be the slave: the curved master above a flat slave used to
+// take 106 TNNMG iterations (level 1), 47 (level 2), because slave nodes
+// beyond the search distance, covered by slivers of master faces where the
+// search stopped, got multipliers with Σ|M_pk|/D_pp up to 17 (now 18 and 18
+// iterations). The force is the one on the slave body, so it changes sign.
+// Measured (level 2): F = 2.478e-3 / -2.515e-3, radius 0.156 / 0.171 for
+// a = 0.150 / 0.151; p_max / p0 = 1.29 / 1.01 -- nodal peak values scatter
+// on these meshes (see the .geo), so p_max is only checked loosely.
+TEST(TwoBodyHertz, SphereOnBlockEitherSideIsSlave) {
+  const Json a = sphere_on_block(false), b = sphere_on_block(true);
+  const Json& ca = a.at("result").at("contact");
+  const Json& cb = b.at("result").at("contact");
+  const double Fa = ca.at("total_force").at(2).number(), Fb = cb.at("total_force").at(2).number();
+  const double Estar = 1.0 / (2 * (1 - 0.3 * 0.3));
+  std::printf("sphere on block, ratio 2: F %.6g / %.6g, p_max %.5g / %.5g, radius %.4g / %.4g, iterations %g / %g\n",
+              Fa, Fb, ca.at("max_pressure").number(), cb.at("max_pressure").number(),
+              ca.at("contact_radius").number(), cb.at("contact_radius").number(),
+              a.at("levels").at(0).at("iterations").number(), b.at("levels").at(0).at("iterations").number());
+  EXPECT_GT(Fa, 0);
+  EXPECT_NEAR(-Fb, Fa, 0.03 * Fa);
+  for (const Json* r : {&a, &b}) {
+    const Json& c = r->at("result").at("contact");
+    const double F = std::fabs(c.at("total_force").at(2).number());
+    const double radius = std::cbrt(3 * F / (4 * Estar)), p0 = 3 * F / (2 * M_PI * radius * radius);
+    EXPECT_LE(r->at("levels").at(0).at("iterations").number(), 30);
+    EXPECT_NEAR(c.at("contact_radius").number(), radius, 0.03);  // about one slave mesh size
+    EXPECT_NEAR(c.at("max_pressure").number(), p0, 0.4 * p0);
+  }
+}
+
+namespace {
 std::string variant_of_two_cylinders(const std::string& from, const std::string& to, const std::string& name) {
   std::ifstream in(kData + "/hertz_two_cylinders.toml");
   std::string text((std::istreambuf_iterator<char>(in)), {});

@@ -350,3 +350,45 @@ TEST(TransferMortar, TimingGrowsLinearly) {
   // 16x the faces: allow for noise on a shared machine, but not quadratic growth.
   EXPECT_LT(seconds[2] / seconds[0], 3.0 * faces[2] / faces[0]);
 }
+
+TEST(TransferMortar, NoMultiplierBeyondSearchDistance) {
+  // A flat slave under a finer curved master, the paraboloid z = (x² + y²)/2
+  // (the sphere-on-block example with the roles swapped): the search
+  // distance cuts the master off above the slave faces around r ≈ 0.45, so
+  // these are covered only in part. Rows of slave nodes covered by slivers
+  // there have tiny D_pp and huge, alternating M_pk / D_pp; they must carry
+  // no multiplier (their gap exceeds the search distance), and every row
+  // that does stay must be a bounded combination of master values.
+  const grid::Mesh slave = test::block_mesh(CellType::tet4, {8, 8, 2}, {-1, -1, -0.5}, {1, 1, 0});
+  const grid::Mesh master = test::block_mesh(CellType::tet4, {19, 19, 2}, {-1, -1, 0}, {1, 1, 0.5},
+                                             [](const grid::Point& p) {
+                                               return grid::Point{p[0], p[1], p[2] + 0.5 * (p[0] * p[0] + p[1] * p[1])};
+                                             });
+  MortarOptions o;
+  o.search_distance = 0.1;
+  const MortarCoupling c(slave, {"zmax"}, master, {"zmin"}, o);
+  double worst_kept = 0, worst_dropped = 0;
+  int kept = 0;
+  for (int p = 0; p < c.n_slave_nodes(); ++p) {
+    if (!(c.d_diagonal()[p] > 0)) continue;
+    double s = 0;
+    for (Matrix::InnerIterator it(c.M(), p); it; ++it) s += std::fabs(it.value());
+    s /= c.d_diagonal()[p];
+    if (c.has_multiplier()[p]) {
+      ++kept;
+      worst_kept = std::max(worst_kept, s);
+      EXPECT_LE(c.weighted_gap()[p] / c.d_diagonal()[p], o.search_distance) << "slave node " << p;
+    } else {
+      worst_dropped = std::max(worst_dropped, s);
+      EXPECT_GT(c.weighted_gap()[p] / c.d_diagonal()[p], o.search_distance) << "slave node " << p;
+    }
+  }
+  std::printf("flat slave, curved master: %d rows kept (max sum|M|/D %.2f), %ld beyond the search distance "
+              "(max sum|M|/D %.2f)\n",
+              kept, worst_kept, c.statistics().distant_nodes, worst_dropped);
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(c.statistics().distant_nodes, 0);
+  // Dual basis on a fully covered tri3 face: ∫|φ_p| / ∫φ_p N_p ≈ 1.6; a
+  // little more where the slave face is covered only in part.
+  EXPECT_LT(worst_kept, 3.0);
+}

@@ -278,9 +278,9 @@ void MortarCoupling::build() {
   on_boundary_ = boundary_nodes(slave_);
 
   auto t0 = Clock::now();
-  const double distance =
+  search_distance_ =
       options_.search_distance > 0 ? options_.search_distance : largest_face_diameter(slave_);
-  const std::vector<std::array<int, 2>> pairs = candidate_pairs(slave_, master_, distance);
+  const std::vector<std::array<int, 2>> pairs = candidate_pairs(slave_, master_, search_distance_);
   stats_.candidate_pairs = static_cast<long>(pairs.size());
   stats_.search_seconds = seconds_since(t0);
 
@@ -400,6 +400,12 @@ void MortarCoupling::build() {
     gap_[p] = n[0] * gap[p][0] + n[1] * gap[p][1] + n[2] * gap[p][2];
     coverage_[p] = area_[p] > 0 ? covered[p] / area_[p] : 0.0;
     has_multiplier_[p] = d_diag_[p] > 0 && !(remove && on_boundary_[p]);
+    // Beyond the search distance the coverage is an artefact of where the
+    // search stopped (header, has_multiplier()): no constraint there.
+    if (has_multiplier_[p] && gap_[p] > search_distance_ * d_diag_[p]) {
+      has_multiplier_[p] = 0;
+      ++stats_.distant_nodes;
+    }
   }
   stats_.integration_seconds = seconds_since(t0);
 }
@@ -411,14 +417,16 @@ std::string MortarCoupling::summary() const {
                 "mortar coupling: slave %s (%d %s faces, %d nodes), master %s (%d faces, %d nodes); "
                 "%s basis, surface boundary %s, quadrature order %d; %ld candidate pairs, %ld "
                 "overlapping, %ld segments, overlap area %.6g; %ld projection failures, %ld lost "
-                "points, %ld sliver faces, %ld dropped faces; search %.3f s, integration %.3f s",
+                "points, %ld sliver faces, %ld dropped faces, %ld nodes beyond the search "
+                "distance %.4g; search %.3f s, integration %.3f s",
                 slave_.source.c_str(), slave_.n_faces(), grid::name(slave_.face_type),
                 slave_.n_nodes(), master_.source.c_str(), master_.n_faces(), master_.n_nodes(),
                 options_.basis == MultiplierBasis::dual ? "dual" : "standard",
                 options_.boundary == SurfaceBoundary::keep ? "kept" : "removed",
                 options_.quadrature_order, st.candidate_pairs, st.overlapping_pairs, st.segments,
                 overlap_area_, st.projection_failures, st.lost_points, st.sliver_faces,
-                st.dropped_faces, st.search_seconds, st.integration_seconds);
+                st.dropped_faces, st.distant_nodes, search_distance_, st.search_seconds,
+                st.integration_seconds);
   return buf;
 }
 

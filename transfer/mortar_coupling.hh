@@ -72,7 +72,9 @@ struct MortarOptions {
   /// Slave face boxes grow by this much in the contact search (absolute,
   /// a length). ≤ 0: the largest slave face diameter. Faces whose boxes
   /// are farther apart than this are never coupled, so it must exceed the
-  /// largest initial gap at which contact is to be detected.
+  /// largest initial gap at which contact is to be detected. It also bounds
+  /// the gap of a multiplier: a slave node whose normalised weighted gap
+  /// g̃_p / D_pp exceeds it carries none (see has_multiplier()).
   double search_distance = 0.0;
   /// Gauss rule on the integration triangles (total degree; 2D: on the
   /// intervals). D and M of affine faces need 2; warped quads / curved
@@ -94,6 +96,7 @@ struct MortarStatistics {
   long lost_points = 0;         ///< quadrature points whose projection failed (left out)
   long sliver_faces = 0;        ///< dual: ω too thin for biorthogonality, lumped φ = N used
   long dropped_faces = 0;       ///< covered faces left out (all nodes on the removed rim)
+  long distant_nodes = 0;       ///< covered slave nodes without a multiplier: gap beyond the search distance
   double search_seconds = 0;
   double integration_seconds = 0;  ///< segments, bases, assembly
 };
@@ -138,8 +141,19 @@ class MortarCoupling {
   /// 1 for slave nodes on the boundary of the slave surface.
   const std::vector<char>& on_surface_boundary() const { return on_boundary_; }
   /// 1 for slave nodes that carry a multiplier (covered, D_pp > 0, not
-  /// removed at the surface boundary): the rows of the constraints.
+  /// removed at the surface boundary, g̃_p / D_pp ≤ the search distance):
+  /// the rows of the constraints. The gap bound matters where the search
+  /// distance cuts the master surface short of a slave face (a slave facing
+  /// a steep or curved master): such faces are covered only in part, and a
+  /// node covered by a sliver gets a tiny D_pp and, through the biorthogonal
+  /// basis on that sliver, M_pk / D_pp of order 1–10 with alternating signs
+  /// (measured: Σ_k |M_pk| / D_pp = 17 at a node with 1e-4 coverage). Such
+  /// a row makes the basis change T = I + E ill-conditioned and the smoother
+  /// in the transformed variables slow, although the node, farther away than
+  /// the search distance, can never touch.
   const std::vector<char>& has_multiplier() const { return has_multiplier_; }
+  /// The search distance used (options().search_distance, or the default).
+  double search_distance() const { return search_distance_; }
   /// Σ over slave faces of the covered measure |ω| (= Σ_pq D_pq): the part
   /// of the slave surface that projects onto the master surface.
   double overlap_area() const { return overlap_area_; }
@@ -157,6 +171,7 @@ class MortarCoupling {
   std::vector<grid::Point> gap_vector_, normals_;
   std::vector<char> on_boundary_, has_multiplier_;
   double overlap_area_ = 0.0;
+  double search_distance_ = 0.0;
   MortarStatistics stats_;
 };
 
