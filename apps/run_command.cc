@@ -12,6 +12,7 @@
 #include "apps/constrained_solve.hh"
 #include "apps/json.hh"
 #include "apps/memory.hh"
+#include "apps/mesh_input.hh"
 #include "apps/parameters.hh"
 #include "apps/run_config.hh"
 #include "apps/solution_file.hh"
@@ -21,6 +22,7 @@
 #include "contact/error_norms.hh"
 #include "contact/postprocess.hh"
 #include "contact/rigid_modes.hh"
+#include "grid/bodies.hh"
 #include "grid/gmsh_reader.hh"
 #include "grid/grid_hierarchy.hh"
 #include "solver/block_structure.hh"
@@ -48,7 +50,9 @@ struct ProblemData {
   contact::Expression source{0.0};
 };
 
-ProblemData resolve_problem(const RunConfig& c, const grid::Mesh& mesh) {
+/// forced: material id -> [materials.NAME] given by a [[body]]'s material key
+/// (takes precedence over the volume names).
+ProblemData resolve_problem(const RunConfig& c, const grid::Mesh& mesh, const std::map<int, std::string>& forced) {
   ProblemData p;
   const bool elastic = c.problem == "elasticity" || c.problem == "signorini";
   p.block_size = elastic ? mesh.dim : 1;
@@ -61,7 +65,10 @@ ProblemData resolve_problem(const RunConfig& c, const grid::Mesh& mesh) {
       fallback = &m;
       continue;
     }
+    bool for_body = false;
+    for (const auto& b : c.bodies) for_body = for_body || b.material == m.name;
     auto it = mesh.material_names.find(m.name);
+    if (it == mesh.material_names.end() && for_body) continue;
     if (it == mesh.material_names.end()) {
       std::vector<std::string> names;
       for (auto& [n, id] : mesh.material_names) names.push_back(n);
@@ -71,6 +78,9 @@ ProblemData resolve_problem(const RunConfig& c, const grid::Mesh& mesh) {
     }
     chosen[it->second] = &m;
   }
+  for (const auto& [id, name] : forced)
+    for (const auto& m : c.materials)
+      if (m.name == name) chosen[id] = &m;
   for (int id : ids) {
     const MaterialInput* m = chosen.count(id) ? chosen[id] : fallback;
     if (!m)
@@ -156,16 +166,9 @@ int run_command(const RunOptions& options, Json* report_out) {
   const RunConfig cfg = read_run_config(options.parameter_file, options.overrides);
   const bool verbose = cfg.solver.verbose && !options.quiet;
 
-  grid::LoadedMesh loaded;
-  try {
-    grid::MeshReadOptions mro;
-    mro.mesh_size = cfg.mesh_size;
-    mro.parameters = cfg.geo_parameters;
-    loaded = grid::load_mesh(cfg.mesh_file, mro);
-  } catch (const std::exception& e) {
-    throw InputError(fmt::format("{}: [mesh]: {}", cfg.file, e.what()));
-  }
-  const ProblemData data = resolve_problem(cfg, loaded.mesh);
+  grid::LoadedMesh loaded = load_run_mesh(cfg);
+  check_ambiguous_names(cfg, loaded.mesh);
+  const ProblemData data = resolve_problem(cfg, loaded.mesh, body_materials(cfg, loaded.mesh));
   const int d = data.block_size;
   const int dim = loaded.mesh.dim;
   const bool elastic = cfg.problem == "elasticity" || cfg.problem == "signorini";
@@ -194,6 +197,20 @@ int run_command(const RunOptions& options, Json* report_out) {
   report["dimension"] = dim;
   report["mesh"] = cfg.mesh_file;
   report["cell_type"] = grid::name(hierarchy.finest().cell_type);
+  if (!hierarchy.finest().bodies.empty()) {
+    // Sizes on the finest solved level, the one the results belong to.
+    const grid::Mesh& m = hierarchy.level(solve_levels.back());
+    report["bodies"] = Json::array();
+    for (int b = 0; b < m.n_bodies(); ++b) {
+      const grid::BodyPart part = grid::body_part(m, b);
+      Json bj = Json::object();
+      bj["name"] = m.bodies[b].name;
+      bj["file"] = m.bodies[b].source;
+      bj["nodes"] = static_cast<long>(part.nodes.size());
+      bj["cells"] = static_cast<long>(part.cells.size());
+      report["bodies"].push_back(std::move(bj));
+    }
+  }
   report["levels"] = Json::array();
 
   bool all_converged = true;

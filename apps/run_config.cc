@@ -1,6 +1,7 @@
 #include "apps/run_config.hh"
 
 #include <filesystem>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -24,21 +25,54 @@ RunConfig read_run_config(const std::string& file, const std::vector<std::string
     s.check_all_used();
   }
   {
-    auto s = top.section("mesh");
-    const std::string mesh = s.string("file");
-    fs::path p(mesh);
-    if (p.is_relative()) p = fs::path(file).parent_path() / p;
-    c.mesh_file = p.lexically_normal().string();
-    c.mesh_size = s.number("size", 0.0);
-    if (c.mesh_size < 0) s.fail("size", "must be >= 0 (0: as in the .geo file)");
-    c.levels = static_cast<int>(s.integer("levels", 0));
-    if (c.levels < 0 || c.levels > 12) s.fail("levels", "must be between 0 and 12");
-    c.tet_refinement = s.string("tet_refinement", c.tet_refinement, {"bey", "shortest-diagonal"});
-    if (auto g = s.optional_section("parameters")) {
-      for (const std::string& k : g->keys()) c.geo_parameters[k] = g->number(k);
-      g->check_all_used();
+    auto resolve = [&](const std::string& mesh) {
+      fs::path p(mesh);
+      if (p.is_relative()) p = fs::path(file).parent_path() / p;
+      return p.lexically_normal().string();
+    };
+    auto bodies = top.table_array("body");
+    auto section = top.optional_section("mesh");
+    if (!section && bodies.empty())
+      top.fail("mesh", "give [mesh] file = \"...\" or one [[body]] entry per body");
+    if (section) {
+      auto& s = *section;
+      if (bodies.empty()) {
+        c.mesh_file = resolve(s.string("file"));
+      } else if (s.has("file") || s.has("parameters")) {
+        s.fail(s.has("file") ? "file" : "parameters",
+               "with [[body]] entries, each body gives its own file and parameters");
+      }
+      c.mesh_size = s.number("size", 0.0);
+      if (c.mesh_size < 0) s.fail("size", "must be >= 0 (0: as in the .geo file)");
+      c.levels = static_cast<int>(s.integer("levels", 0));
+      if (c.levels < 0 || c.levels > 12) s.fail("levels", "must be between 0 and 12");
+      c.tet_refinement = s.string("tet_refinement", c.tet_refinement, {"bey", "shortest-diagonal"});
+      if (auto g = s.optional_section("parameters")) {
+        for (const std::string& k : g->keys()) c.geo_parameters[k] = g->number(k);
+        g->check_all_used();
+      }
+      s.check_all_used();
     }
-    s.check_all_used();
+    std::set<std::string> names;
+    for (auto& b : bodies) {
+      BodyInput in;
+      in.name = b.string("name");
+      if (in.name.empty() || in.name.find('/') != std::string::npos)
+        b.fail("name", "must be non-empty and without '/' (it separates body and physical names)");
+      if (!names.insert(in.name).second) b.fail("name", fmt::format("a second body named '{}'", in.name));
+      in.file = resolve(b.string("file"));
+      in.mesh_size = b.number("size", c.mesh_size);
+      if (in.mesh_size < 0) b.fail("size", "must be >= 0 (0: as in the .geo file)");
+      if (auto g = b.optional_section("parameters")) {
+        for (const std::string& k : g->keys()) in.parameters[k] = g->number(k);
+        g->check_all_used();
+      }
+      in.material = b.string("material", "");
+      in.where = b.path();
+      b.check_all_used();
+      c.mesh_file += (c.bodies.empty() ? "" : " + ") + in.file;
+      c.bodies.push_back(std::move(in));
+    }
   }
   {
     auto mats = top.section("materials");
@@ -61,6 +95,14 @@ RunConfig read_run_config(const std::string& file, const std::vector<std::string
     }
     mats.check_all_used();
     if (c.materials.empty()) mats.fail("materials", "no material given");
+    for (const BodyInput& b : c.bodies) {
+      if (b.material.empty()) continue;
+      bool found = false;
+      for (const auto& m : c.materials) found = found || m.name == b.material;
+      if (!found)
+        throw InputError(fmt::format("{}: [{}]: material '{}' of body '{}' has no [materials.{}]", file, b.where,
+                                     b.material, b.name, b.material));
+    }
   }
   for (auto& b : top.table_array("boundary")) {
     BoundaryInput in;

@@ -10,7 +10,13 @@
 //               obstacle problem: upper and/or lower (expressions)
 //   [contact]   boundaries = [...], search_distance (signorini)
 //   [mesh]      file (relative to the parameter file), size, levels,
-//               parameters = { N = 4 } (a .geo's DefineConstant values)
+//               tet_refinement, parameters = { N = 4 } (a .geo's
+//               DefineConstant values)
+//   [[body]]    instead of [mesh] file: one entry per body, name, file,
+//               size (default: [mesh] size), parameters, material (a
+//               [materials.NAME] for all its cells). Physical names are then
+//               "body/name", or "name" alone where only one body has it (see
+//               grid/bodies.hh); all bodies need the same cell type.
 //   [materials.NAME]   per gmsh physical name of a volume (or "default"):
 //               young, poisson (elasticity), conductivity (laplace)
 //   [[boundary]] name, type = "dirichlet" | "neumann",
@@ -72,6 +78,16 @@ struct ContactInput {
   std::vector<PairInput> pairs;
 };
 
+/// [[body]]: one deformable body with its own mesh file.
+struct BodyInput {
+  std::string name;
+  std::string file;         ///< resolved path
+  double mesh_size = 0.0;   ///< 0: as in the .geo file
+  std::map<std::string, double> parameters;  ///< overrides of the .geo's DefineConstant values
+  std::string material;     ///< empty: by the volumes' physical names
+  std::string where;        ///< "body[i]" for messages
+};
+
 struct SolverInput {
   std::string type;  ///< mg | mg-cg | direct (linear); tnnmg | mmg | pgs (contact)
   double tolerance = 1e-8;
@@ -95,7 +111,8 @@ struct SolverInput {
 struct RunConfig {
   std::string file;           ///< the parameter file
   std::string problem = "elasticity";
-  std::string mesh_file;      ///< resolved path
+  std::string mesh_file;      ///< resolved path ([[body]]: the files joined by " + ")
+  std::vector<BodyInput> bodies;  ///< [[body]] entries; empty: [mesh] file
   double mesh_size = 0.0;
   int levels = 0;             ///< refinements of the gmsh mesh
   std::map<std::string, double> geo_parameters;      ///< overrides of a .geo's DefineConstant values

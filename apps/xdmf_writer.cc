@@ -7,6 +7,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "grid/bodies.hh"
+
 #include <fmt/format.h>
 
 namespace cmg::apps {
@@ -65,19 +67,64 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
   const fs::path h5_tmp = h5_path.string() + ".tmp";
   const fs::path xdmf_tmp = xdmf_path.string() + ".tmp";
 
-  const hsize_t n_nodes = mesh.nodes.size();
+  // One Uniform grid for a mesh without bodies (the file layout of earlier
+  // versions); with bodies, a spatial collection of one grid per body, each
+  // with its own local node numbering (ParaView shows them as blocks).
+  const bool split = mesh.n_bodies() > 1;
   const int npc = grid::nodes_per_cell(mesh.cell_type);
-  const hsize_t n_cells = mesh.n_cells();
+  std::string grids;
   try {
     H5File file(h5_tmp.string());
-    file.write("/mesh/geometry", mesh.nodes.data()->data(), n_nodes, 3, H5T_NATIVE_DOUBLE);
-    file.write("/mesh/topology", mesh.cells.data(), n_cells, npc, H5T_NATIVE_INT);
-    for (const Field& f : fields) {
-      const hsize_t n = f.center == Field::Center::node ? n_nodes : n_cells;
-      if (f.values.size() != n * f.components)
-        throw std::logic_error(fmt::format("field '{}' has {} values, expected {}", f.name,
-                                           f.values.size(), n * f.components));
-      file.write("/fields/" + f.name, f.values.data(), n, f.components, H5T_NATIVE_DOUBLE);
+    for (int b = 0; b < mesh.n_bodies(); ++b) {
+      const grid::BodyPart part = grid::body_part(mesh, b);
+      const std::string prefix = split ? fmt::format("/bodies/{}", b) : std::string();
+      const hsize_t n_nodes = part.nodes.size(), n_cells = part.cells.size();
+      std::vector<int> local(split ? mesh.n_nodes() : 0, -1);
+      for (std::size_t i = 0; i < part.nodes.size() && split; ++i) local[part.nodes[i]] = static_cast<int>(i);
+      std::vector<grid::Point> nodes;
+      std::vector<int> cells;
+      if (split) {
+        for (int v : part.nodes) nodes.push_back(mesh.nodes[v]);
+        for (int c : part.cells)
+          for (int k = 0; k < npc; ++k) cells.push_back(local[mesh.cell_node(c, k)]);
+      }
+      const grid::Point* xyz = split ? nodes.data() : mesh.nodes.data();
+      const int* topo = split ? cells.data() : mesh.cells.data();
+      file.write(prefix + "/mesh/geometry", xyz->data(), n_nodes, 3, H5T_NATIVE_DOUBLE);
+      file.write(prefix + "/mesh/topology", topo, n_cells, npc, H5T_NATIVE_INT);
+      const std::string indent = split ? "  " : "";
+      grids += fmt::format("{}  <Grid Name=\"{}\" GridType=\"Uniform\">\n", indent,
+                           split ? mesh.bodies[b].name : name);
+      grids += fmt::format(
+          "{0}   <Topology TopologyType=\"{1}\" NumberOfElements=\"{2}\">\n{0}    <DataItem Dimensions=\"{2} {3}\" "
+          "NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{4}:{5}/mesh/topology</DataItem>\n{0}   </Topology>\n",
+          indent, xdmf_topology(mesh.cell_type), n_cells, npc, h5_name, prefix);
+      grids += fmt::format(
+          "{0}   <Geometry GeometryType=\"XYZ\">\n{0}    <DataItem Dimensions=\"{1} 3\" NumberType=\"Float\" "
+          "Precision=\"8\" Format=\"HDF\">{2}:{3}/mesh/geometry</DataItem>\n{0}   </Geometry>\n",
+          indent, n_nodes, h5_name, prefix);
+      for (const Field& f : fields) {
+        const bool at_nodes = f.center == Field::Center::node;
+        const std::size_t n_all = at_nodes ? mesh.nodes.size() : mesh.n_cells();
+        if (f.values.size() != n_all * f.components)
+          throw std::logic_error(fmt::format("field '{}' has {} values, expected {}", f.name,
+                                             f.values.size(), n_all * f.components));
+        const std::vector<int>& entities = at_nodes ? part.nodes : part.cells;
+        std::vector<double> values;
+        if (split)
+          for (int e : entities)
+            values.insert(values.end(), f.values.begin() + std::size_t(e) * f.components,
+                          f.values.begin() + std::size_t(e + 1) * f.components);
+        const hsize_t n = entities.size();
+        file.write(prefix + "/fields/" + f.name, split ? values.data() : f.values.data(), n, f.components,
+                   H5T_NATIVE_DOUBLE);
+        const char* type = f.components == 1 ? "Scalar" : f.components == 3 ? "Vector" : f.components == 6 ? "Tensor6" : "Matrix";
+        grids += fmt::format(
+            "{0}   <Attribute Name=\"{1}\" AttributeType=\"{2}\" Center=\"{3}\">\n{0}    <DataItem Dimensions=\"{4} {5}\" "
+            "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{6}:{7}/fields/{1}</DataItem>\n{0}   </Attribute>\n",
+            indent, f.name, type, at_nodes ? "Node" : "Cell", n, f.components, h5_name, prefix);
+      }
+      grids += indent + "  </Grid>\n";
     }
   } catch (...) {
     std::error_code ec;
@@ -87,24 +134,11 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
 
   std::string x;
   x += "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
-  x += fmt::format("  <Grid Name=\"{}\" GridType=\"Uniform\">\n", name);
-  x += fmt::format(
-      "   <Topology TopologyType=\"{}\" NumberOfElements=\"{}\">\n    <DataItem Dimensions=\"{} {}\" "
-      "NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{}:/mesh/topology</DataItem>\n   </Topology>\n",
-      xdmf_topology(mesh.cell_type), n_cells, n_cells, npc, h5_name);
-  x += fmt::format(
-      "   <Geometry GeometryType=\"XYZ\">\n    <DataItem Dimensions=\"{} 3\" NumberType=\"Float\" "
-      "Precision=\"8\" Format=\"HDF\">{}:/mesh/geometry</DataItem>\n   </Geometry>\n",
-      n_nodes, h5_name);
-  for (const Field& f : fields) {
-    const char* type = f.components == 1 ? "Scalar" : f.components == 3 ? "Vector" : f.components == 6 ? "Tensor6" : "Matrix";
-    const hsize_t n = f.center == Field::Center::node ? n_nodes : n_cells;
-    x += fmt::format(
-        "   <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"{}\">\n    <DataItem Dimensions=\"{} {}\" "
-        "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:/fields/{}</DataItem>\n   </Attribute>\n",
-        f.name, type, f.center == Field::Center::node ? "Node" : "Cell", n, f.components, h5_name, f.name);
-  }
-  x += "  </Grid>\n </Domain>\n</Xdmf>\n";
+  if (split) x += fmt::format("  <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n", name);
+  x += grids;
+  if (split) x += "  </Grid>\n";
+  x += " </Domain>\n</Xdmf>\n";
+
   {
     std::ofstream out(xdmf_tmp);
     out << x;

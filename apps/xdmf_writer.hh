@@ -1,6 +1,11 @@
 // Output of a solution on one mesh as HDF5 heavy data plus an XDMF 3 light
 // file that ParaView (and VisIt) open directly: "Xdmf3ReaderS" in ParaView.
 //
+// A mesh with several bodies (grid/bodies.hh) becomes a spatial collection
+// of one grid per body, named after it, each with its own copy of the nodes
+// and fields (datasets /bodies/<index>/...); a mesh without bodies is one
+// Uniform grid (datasets /mesh/..., /fields/...).
+//
 // One call writes a complete pair name.h5 / name.xdmf; the files are first
 // written under temporary names and renamed at the end, so a failure never
 // leaves a half-written pair behind.

@@ -6,11 +6,14 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
+
+#include <unistd.h>  // getpid
 
 #include "grid/topology.hh"
 
@@ -33,26 +36,19 @@ std::atomic<bool> gmsh_finalized{false};
 // One gmsh model kept alive for projection, shared by the projectors of all
 // meshes loaded from it. Removes its gmsh model when the last user goes away.
 struct ModelRecord {
-  std::string name;       // gmsh model name (= the file's base name, gmsh's choice)
+  std::string name;       // gmsh model name, unique per load (see open_model)
   std::string path;       // for error messages
   std::string signature;  // canonical path + parameters: identical CAD?
-  bool valid = true;
-  std::string replaced_by;
   std::map<int, std::vector<int>> surface_curves;  // cache for common_boundary
 
   // Make this model gmsh's current one; the caller holds the mutex.
   void select() const {
-    if (!valid)
-      throw std::runtime_error("BoundaryProjector of '" + path + "': its gmsh model '" + name +
-                               "' was replaced by the later load of '" + replaced_by +
-                               "' (same base name); load meshes with distinct base names " +
-                               "or refine before loading the next one");
     std::string current;
     gmsh::model::getCurrent(current);
     if (current != name) gmsh::model::setCurrent(name);
   }
   ~ModelRecord() {
-    if (!valid || gmsh_finalized) return;
+    if (gmsh_finalized) return;
     std::lock_guard lock(gmsh_mutex());
     gmsh::model::setCurrent(name);
     gmsh::model::remove();
@@ -72,7 +68,7 @@ struct Session {
     gmsh_finalized = true;
     gmsh::finalize();
   }
-  std::map<std::string, std::weak_ptr<ModelRecord>> models;  // by gmsh model name
+  std::map<std::string, std::weak_ptr<ModelRecord>> models;  // by signature
   int counter = 0;
 };
 
@@ -167,6 +163,31 @@ void check_gmsh_errors(const std::string& path, const char* stage) {
   fail(path, msg);
 }
 
+// Give the current (empty) model the unique name `name` and a clean parser
+// state. Mutex held.
+//
+// Why the detour: gmsh::open names the model after the file's base name (and
+// 4.8 has no call to rename it), and gmsh selects models by name, so two
+// loads of files with the same base name (the same .geo with different
+// parameters, typically) would collide. gmsh::merge keeps the current name
+// but also keeps the parser's variables, so a DefineConstant of the second
+// load would silently keep the first load's value. Opening an empty .geo
+// named `name` first clears the parser and names the model; the real file is
+// then merged into it.
+void open_named_model(const std::string& path, const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dummy = fs::temp_directory_path(ec) / (name + ".geo");
+  if (ec) fail(path, "no temporary directory for gmsh's model name: " + ec.message());
+  {
+    std::ofstream out(dummy);
+    out << "// empty: names a gmsh model (contactmg grid/gmsh_reader.cc)\n";
+    if (!out) fail(path, "cannot write the temporary file '" + dummy.string() + "'");
+  }
+  gmsh::open(dummy.string());
+  fs::remove(dummy, ec);
+}
+
 // Open `path` in a fresh gmsh model and mesh it if it is not a .msh and has no
 // top-dimensional elements yet. Mutex held. On error the model is removed.
 void open_model(const std::string& path, const MeshReadOptions& options) {
@@ -178,12 +199,20 @@ void open_model(const std::string& path, const MeshReadOptions& options) {
   gmsh::option::setNumber("General.Verbosity", options.verbosity > 0 ? options.verbosity : 2);
   gmsh::option::setNumber("Mesh.MeshSizeMax", 1e22);  // gmsh's defaults: undo earlier loads
   gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
+  // The process id keeps the temporary files of parallel test runs apart.
+  const std::string name =
+      "contactmg_" + std::to_string(::getpid()) + "_" + std::to_string(s.counter++);
+  const bool msh = has_extension(path, ".msh");
+  gmsh::model::add(name);  // empty: open reuses it
+  if (!msh) open_named_model(path, name);
   gmsh::onelab::clear();  // else DefineConstant values of earlier loads persist
   for (const auto& [k, v] : options.parameters) gmsh::onelab::setNumber(k, {v});
-  gmsh::model::add("contactmg_" + std::to_string(s.counter++));  // empty: open reuses it
   gmsh::logger::start();
   try {
-    gmsh::open(path);
+    if (msh)
+      gmsh::open(path);  // no projector for .msh: the model name does not matter
+    else
+      gmsh::merge(path);
     check_gmsh_errors(path, "reading");
     if (!has_extension(path, ".msh")) {
       const int dim = gmsh::model::getDimension();
@@ -400,21 +429,15 @@ LoadedMesh load_mesh(const std::string& path, const MeshReadOptions& options) {
     sig << std::filesystem::weakly_canonical(path).string();
     for (const auto& [k, v] : options.parameters) sig << '|' << k << '=' << v;
     Session& s = session();
-    std::shared_ptr<ModelRecord> record = s.models[name].lock();
-    if (record && record->signature == sig.str()) {
+    std::shared_ptr<ModelRecord> record = s.models[sig.str()].lock();
+    if (record) {
       gmsh::model::remove();  // same CAD already loaded: share it
     } else {
-      if (record) {                     // gmsh selects models by name: the old one must go
-        gmsh::model::setCurrent(name);  // the first added, i.e. the old one
-        gmsh::model::remove();
-        record->valid = false;
-        record->replaced_by = path;
-      }
       record = std::make_shared<ModelRecord>();
       record->name = name;
       record->path = path;
       record->signature = sig.str();
-      s.models[name] = record;
+      s.models[sig.str()] = record;
     }
     out.projector = std::make_unique<GmshProjector>(record);
   }

@@ -58,11 +58,10 @@ class BoundaryProjector {
 /// projector: null if the file has no geometry (.msh: its entities are
 /// discrete, gmsh cannot project onto them — load the .geo instead). It owns
 /// its gmsh model (the mesh is dropped from it, the CAD kept) and stays valid
-/// across later loads, with one exception forced by gmsh: a model is named
-/// after the file's base name, so a later load of a *different* file (or the
-/// same file with different parameters) with the same base name replaces the
-/// model, and the old projector then throws std::runtime_error when used.
-/// Loading the very same file again shares the model.
+/// across later loads: every load gets a gmsh model of its own, named
+/// contactmg_<pid>_<n> (so the same .geo loaded twice with different
+/// parameters gives two independent projectors). Loading the very same file
+/// with the same parameters again shares the model.
 struct LoadedMesh {
   Mesh mesh;
   std::unique_ptr<BoundaryProjector> projector;

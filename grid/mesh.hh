@@ -35,6 +35,12 @@ struct GeometricEntity {
   int tag = -1;
 };
 
+/// One body of a mesh assembled from several (see grid/bodies.hh).
+struct BodyInfo {
+  std::string name;    ///< as given by the user; prefixes its physical names ("name/...")
+  std::string source;  ///< the file it came from (for error messages)
+};
+
 struct Mesh {
   int dim = 0;  ///< spatial dimension 2 or 3 (= cell dimension)
   CellType cell_type = CellType::tri3;
@@ -48,10 +54,18 @@ struct Mesh {
   std::map<std::string, int> material_names;  ///< physical name -> material id
   std::map<std::string, int> boundary_names;  ///< physical name -> boundary tag
   std::string source;                         ///< file it came from (for error messages)
+  /// Several disjoint bodies (merge_bodies, label_connected_bodies): their
+  /// names and the body index of every node and cell. All three empty for a
+  /// mesh that is not split into bodies; refinement keeps them (children
+  /// belong to their parent's body).
+  std::vector<BodyInfo> bodies;
+  std::vector<int> node_body;
+  std::vector<int> cell_body;
 
   int n_nodes() const { return static_cast<int>(nodes.size()); }
   int n_cells() const;
   int n_facets() const;
+  int n_bodies() const { return bodies.empty() ? 1 : static_cast<int>(bodies.size()); }
   int cell_node(int c, int k) const { return cells[c * nodes_per_cell(cell_type) + k]; }
   int facet_node(int f, int k) const {
     return facets[f * nodes_per_facet(facet_type(cell_type)) + k];

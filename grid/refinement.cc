@@ -106,6 +106,7 @@ RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projec
   fine.material_names = coarse.material_names;
   fine.boundary_names = coarse.boundary_names;
   fine.source = coarse.source;
+  fine.bodies = coarse.bodies;
 
   // Prolongation rows in fine node order; its rows also give the positions.
   const size_t nnz = size_t(nc) + 2 * size_t(ne) + 4 * size_t(nface) + 8 * size_t(ncentre);
@@ -321,6 +322,16 @@ RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projec
       projector->project({ent.first, ent.second}, pts);
       for (size_t i = 0; i < nodes.size(); ++i) fine.nodes[nodes[i]] = pts[i];
     }
+  }
+  if (!coarse.cell_body.empty()) {
+    // Bodies are disjoint, so every new node lies inside one parent's body.
+    fine.cell_body.resize(fine.n_cells());
+    const int children = fine.n_cells() / std::max(ncell, 1);
+    for (int c = 0; c < fine.n_cells(); ++c) fine.cell_body[c] = coarse.cell_body[c / children];
+    fine.node_body.assign(fine.n_nodes(), 0);
+    const int npf_cell = nodes_per_cell(ct);
+    for (int c = 0; c < fine.n_cells(); ++c)
+      for (int k = 0; k < npf_cell; ++k) fine.node_body[fine.cell_node(c, k)] = fine.cell_body[c];
   }
   return out;
 }

@@ -4,6 +4,7 @@
 // with the file name in the message.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -191,19 +192,35 @@ TEST(GmshReader, ProjectorSurvivesLaterLoads) {
   EXPECT_EQ(cube.projector->common_boundary(top, bottom3, {0, 0, 0}).dim, -1);
 }
 
-TEST(GmshReader, SameBaseNameReplacesOldModel) {
+// Every load has a gmsh model of its own: a later load of another file with
+// the same base name, or of the same file with other parameters, leaves the
+// earlier projectors valid (they used to be invalidated by gmsh's naming of
+// models after the file).
+TEST(GmshReader, SameBaseNameKeepsBothModels) {
   const std::string copy = scratch("square.geo");
   std::filesystem::copy_file(data("square.geo"), copy,
                              std::filesystem::copy_options::overwrite_existing);
   LoadedMesh a = load_mesh(data("square.geo"));
   LoadedMesh b = load_mesh(copy);  // another file named square.geo
-  std::vector<Point> p = {{0.5, 0.5, 0.0}};
+  std::vector<Point> p = {{0.5, 0.5, 0.0}}, q = p;
   EXPECT_NO_THROW(b.projector->project({1, 1}, p));
-  try {
-    a.projector->project({1, 1}, p);
-    ADD_FAILURE() << "stale projector did not throw";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("replaced"), std::string::npos) << e.what();
+  EXPECT_NO_THROW(a.projector->project({1, 1}, q));
+  EXPECT_EQ(p, q);
+}
+
+TEST(GmshReader, SameFileWithOtherParametersKeepsBothModels) {
+  // hertz_halfdisc.geo's arc {Circle 1, 2}: only the mesh size differs, so
+  // check the parameters did reach the second load (more cells) and that
+  // both projectors still project onto the unit circle around (0, 1).
+  LoadedMesh coarse = load_mesh(data("hertz_halfdisc.geo"), {.parameters = {{"hc", 0.2}, {"h", 0.4}}});
+  LoadedMesh fine = load_mesh(data("hertz_halfdisc.geo"), {.parameters = {{"hc", 0.05}, {"h", 0.2}}});
+  LoadedMesh coarse_again = load_mesh(data("hertz_halfdisc.geo"), {.parameters = {{"hc", 0.2}, {"h", 0.4}}});
+  EXPECT_LT(coarse.mesh.n_cells(), fine.mesh.n_cells());
+  EXPECT_EQ(coarse.mesh.n_cells(), coarse_again.mesh.n_cells());  // parser state does not leak
+  for (const LoadedMesh* m : {&coarse, &fine, &coarse_again}) {
+    std::vector<Point> p = {{0.5, 0.2, 0.0}};
+    m->projector->project({1, 2}, p);
+    EXPECT_NEAR(std::hypot(p[0][0], p[0][1] - 1.0), 1.0, 1e-12);
   }
 }
 
