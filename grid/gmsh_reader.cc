@@ -339,6 +339,15 @@ Mesh read_current_model(const std::string& path) {
       mesh.cell_material.insert(mesh.cell_material.end(), n, b.material);
     }
 
+  for (int low = 0; low < dim - 1; ++low) {
+    gmsh::model::getPhysicalGroups(groups, low);
+    for (auto [d, g] : groups) {
+      std::string name;
+      gmsh::model::getPhysicalName(d, g, name);
+      if (!name.empty()) mesh.lower_dimensional_names[name] = d;
+    }
+  }
+
   // Facets: elements of the (dim-1)-dimensional physical groups.
   const FacetType ft = facet_type(mesh.cell_type);
   const int npf = nodes_per_facet(ft);

@@ -47,6 +47,9 @@ struct Mesh {
   std::vector<GeometricEntity> facet_entity;  ///< gmsh entity per facet (may be empty)
   std::map<std::string, int> material_names;  ///< physical name -> material id
   std::map<std::string, int> boundary_names;  ///< physical name -> boundary tag
+  /// Physical names of groups of dimension < dim − 1 (curves and points in
+  /// 3D, points in 2D) -> their dimension: not read, kept for messages.
+  std::map<std::string, int> lower_dimensional_names;
   std::string source;                         ///< file it came from (for error messages)
 
   int n_nodes() const { return static_cast<int>(nodes.size()); }

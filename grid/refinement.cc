@@ -105,6 +105,7 @@ RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projec
   fine.cell_type = ct;
   fine.material_names = coarse.material_names;
   fine.boundary_names = coarse.boundary_names;
+  fine.lower_dimensional_names = coarse.lower_dimensional_names;
   fine.source = coarse.source;
 
   // Prolongation rows in fine node order; its rows also give the positions.

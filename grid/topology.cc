@@ -198,6 +198,7 @@ FacetCells match_facets_to_cells(const Mesh& mesh) {
   FacetCells fc;
   fc.cell.assign(nf, -1);
   fc.local_facet.assign(nf, -1);
+  fc.n_cells.assign(nf, 0);
   int local[4];
   for (int c = 0; c < mesh.n_cells(); ++c)
     for (int k = 0; k < nlf; ++k) {
@@ -207,7 +208,9 @@ FacetCells match_facets_to_cells(const Mesh& mesh) {
       sort_small(q.data(), npf);
       for (int i = offset[q[0]]; i < offset[q[0] + 1]; ++i) {
         const int f = order[i];
-        if (fc.cell[f] < 0 && key[f] == q) fc.cell[f] = c, fc.local_facet[f] = k;
+        if (key[f] != q) continue;
+        if (fc.cell[f] < 0) fc.cell[f] = c, fc.local_facet[f] = k;
+        ++fc.n_cells[f];
       }
     }
   for (int f = 0; f < nf; ++f)

@@ -56,6 +56,7 @@ FaceNumbering number_quad_faces(const Mesh& mesh);
 struct FacetCells {
   std::vector<int> cell;
   std::vector<int> local_facet;
+  std::vector<int> n_cells;  ///< cells the facet bounds: 1 on the boundary, 2 inside the mesh
 };
 FacetCells match_facets_to_cells(const Mesh& mesh);
 

@@ -1,6 +1,6 @@
 // Two bodies on non-matching meshes through `contactmg run` (mortar issue):
-// the patch tests, tied and in contact, in 2D (tri3, quad4) and 3D (hex8)
-// with a mesh size ratio of 7/3: a linear displacement field (constant
+// the patch tests, tied and in contact, in 2D (line2 faces of tri3 / quad4) and 3D (tri3 / quad4 faces of tet4 / hex8)
+// with mesh size ratios 10/3 and 3/10: a linear displacement field (constant
 // stress) prescribed on the outer boundary is reproduced across the
 // interface to round-off; and two-body Hertz.
 #include <gtest/gtest.h>
@@ -28,7 +28,7 @@ Json run_file(const std::string& file, std::vector<std::string> sets) {
 /// A patch test parameter file: the field u = (a x, b y, c z) (+ shear
 /// terms when glued) on every outer boundary, the interface glued or in
 /// contact (then b < 0: compression across it, no shear).
-std::string patch_file(int dim, bool glued, int recombine, int levels) {
+std::string patch_file(int dim, bool glued, int recombine, int levels, int n_lower, int n_upper) {
   const std::vector<std::string> field =
       glued ? std::vector<std::string>{"0.001*x + 0.0005*y - 0.0002*z", "-0.0003*x + 0.002*y + 0.0004*z",
                                        "0.0001*x - 0.0006*y + 0.0015*z"}
@@ -41,7 +41,7 @@ std::string patch_file(int dim, bool glued, int recombine, int levels) {
   std::string t = "[problem]\ntype = \"signorini\"\n[mesh]\nfile = \"" + kData + "/glued_blocks_" +
                   std::to_string(dim) + "d.geo\"\nlevels = " + std::to_string(levels) +
                   "\nparameters = { recombine = " + std::to_string(recombine) +
-                  " }\n[materials.default]\nyoung = 1.0\npoisson = 0.3\n";
+                  ", N = " + std::to_string(n_lower) + ", M = " + std::to_string(n_upper) + " }\n[materials.default]\nyoung = 1.0\npoisson = 0.3\n";
   const char* comp[3] = {"x", "y", "z"};
   for (const auto& b : outer) {
     t += "[[boundary]]\nname = \"" + b + "\"\ntype = \"dirichlet\"\n";
@@ -55,18 +55,23 @@ std::string patch_file(int dim, bool glued, int recombine, int levels) {
   t += "]\n";
   const auto dir = fs::temp_directory_path() / "contactmg_test_mortar";
   fs::create_directories(dir);
-  const auto file = dir / ("patch_" + std::to_string(dim) + (glued ? "g" : "c") + std::to_string(recombine) + ".toml");
+  const auto file = dir / ("patch_" + std::to_string(dim) + (glued ? "g" : "c") + std::to_string(recombine) + "_" +
+                           std::to_string(n_lower) + "_" + std::to_string(n_upper) + ".toml");
   std::ofstream(file) << t;
   return file.string();
 }
 
-void expect_patch(int dim, bool glued, int recombine, int levels) {
-  SCOPED_TRACE(std::to_string(dim) + "D " + (glued ? "glued" : "contact") + (recombine ? " quad/hex" : " simplex"));
-  Json r = run_file(patch_file(dim, glued, recombine, levels), {});
+/// Slave: the upper body, n_upper divisions per unit length; master: the
+/// lower one, n_lower.
+void expect_patch(int dim, bool glued, int recombine, int levels, int n_lower, int n_upper) {
+  const std::string what = std::to_string(dim) + "D " + (glued ? "glued" : "contact") +
+                           (recombine ? " quad/hex" : " simplex") + " master:slave " + std::to_string(n_lower) +
+                           ":" + std::to_string(n_upper);
+  SCOPED_TRACE(what);
+  Json r = run_file(patch_file(dim, glued, recombine, levels, n_lower, n_upper), {});
   const Json& v = r.at("result").at("verification");
-  std::printf("patch test %dD %s %s: nodal error %.2e, stress spread %.2e\n", dim, glued ? "glued" : "contact",
-              recombine ? "quad/hex" : "simplex", v.at("relative_nodal_error").number(),
-              v.at("relative_stress_spread").number());
+  std::printf("patch test %s: nodal error %.2e, stress spread %.2e\n", what.c_str(),
+              v.at("relative_nodal_error").number(), v.at("relative_stress_spread").number());
   EXPECT_LE(v.at("relative_nodal_error").number(), 1e-10);
   EXPECT_LE(v.at("relative_stress_spread").number(), 1e-10);
   if (!glued) {
@@ -74,19 +79,27 @@ void expect_patch(int dim, bool glued, int recombine, int levels) {
   }
 }
 
+// Mesh size ratio 10/3 with the fine side as slave, and 3/10 (a coarse
+// slave against a fine master); 2D meshes on level 1 (ratio kept).
+void expect_patch_both_ways(int dim, bool glued, int recombine, int levels) {
+  expect_patch(dim, glued, recombine, levels, 3, 10);
+  expect_patch(dim, glued, recombine, levels, 10, 3);
+}
+
 }  // namespace
 
-TEST(MortarPatch, Glued2DTriangles) { expect_patch(2, true, 0, 1); }
-TEST(MortarPatch, Glued2DQuads) { expect_patch(2, true, 1, 1); }
-TEST(MortarPatch, Contact2DTriangles) { expect_patch(2, false, 0, 1); }
-TEST(MortarPatch, Contact2DQuads) { expect_patch(2, false, 1, 1); }
-TEST(MortarPatch, Glued3DHexahedra) { expect_patch(3, true, 1, 0); }
-TEST(MortarPatch, Contact3DHexahedra) { expect_patch(3, false, 1, 0); }
-// Known gap (left for the mortar issue): on tri3 interfaces with the
-// crosspoint modification the corner triangles whose nodes all lie on the
-// surface rim are dropped, and the patch test then holds only to ~1e-5.
-TEST(MortarPatch, DISABLED_Glued3DTetrahedra) { expect_patch(3, true, 0, 0); }
-TEST(MortarPatch, DISABLED_Contact3DTetrahedra) { expect_patch(3, false, 0, 0); }
+TEST(MortarPatch, Glued2DTriangles) { expect_patch_both_ways(2, true, 0, 1); }
+TEST(MortarPatch, Glued2DQuads) { expect_patch_both_ways(2, true, 1, 1); }
+TEST(MortarPatch, Contact2DTriangles) { expect_patch_both_ways(2, false, 0, 1); }
+TEST(MortarPatch, Contact2DQuads) { expect_patch_both_ways(2, false, 1, 1); }
+TEST(MortarPatch, Glued3DHexahedra) { expect_patch_both_ways(3, true, 1, 0); }
+TEST(MortarPatch, Contact3DHexahedra) { expect_patch_both_ways(3, false, 1, 0); }
+// tri3 faces: held to 1e-5 only while CGAL's inexact-constructions triangle
+// intersection lost area where slave and master edges lie on one grid line
+// (transfer/polygon_clipping.hh); the faces with only rim nodes of the
+// crosspoint modification are now given to the neighbouring multipliers.
+TEST(MortarPatch, Glued3DTetrahedra) { expect_patch_both_ways(3, true, 0, 0); }
+TEST(MortarPatch, Contact3DTetrahedra) { expect_patch_both_ways(3, false, 0, 0); }
 
 TEST(TwoBodyHertz, CylindersPressureRadiusAndRates) {
   Json r = run_file(kData + "/hertz_two_cylinders.toml", {"mesh.levels=4", "solver.levels=all"});
@@ -213,5 +226,61 @@ TEST(MortarConvergence, GluedNonMatchingOrders) {
       EXPECT_NEAR(r2, 2.0, 0.15);
       EXPECT_NEAR(r1, 1.0, 0.15);
     }
+  }
+}
+
+namespace {
+
+/// The InputError of a [[contact.pair]] with these surfaces on one of the
+/// meshes in data/bad/.
+std::string bad_pair_error(int dim, const std::string& slave, const std::string& master) {
+  const std::string mesh = kData + "/bad/contact_surfaces_" + std::to_string(dim) + "d.geo";
+  std::string t = "[problem]\ntype = \"signorini\"\n[mesh]\nfile = \"" + mesh + "\"\nlevels = 0\n"
+                  "[materials.default]\nyoung = 1.0\npoisson = 0.3\n"
+                  "[[boundary]]\nname = \"" + std::string(dim == 3 ? "top" : "lower_bottom") +
+                  "\"\ntype = \"dirichlet\"\nx = 0.0\ny = 0.0\n" + (dim == 3 ? "z = 0.0\n" : "") +
+                  "[[contact.pair]]\nslave = \"" + slave + "\"\nmaster = \"" + master + "\"\n"
+                  "[solver]\ntype = \"tnnmg\"\n";
+  const auto file = fs::temp_directory_path() / "contactmg_test_mortar" / ("bad_pair_" + slave + ".toml");
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << t;
+  const std::string message = test::input_error_of(file.string(), {});
+  std::printf("%dD slave '%s', master '%s': %s\n", dim, slave.c_str(), master.c_str(), message.c_str());
+  EXPECT_NE(message.find(file.filename().string()), std::string::npos) << message;
+  EXPECT_NE(message.find("[contact.pair"), std::string::npos) << message;
+  return message;
+}
+
+void expect_has(const std::string& message, const std::string& part) {
+  EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
+}
+
+}  // namespace
+
+TEST(MortarBadInput, SurfaceOfTheWrongDimensionIsNamed) {
+  expect_has(bad_pair_error(3, "block", "edge_box_bottom"),
+             "'block' is a volume, a contact surface must be a boundary surface");
+  expect_has(bad_pair_error(3, "top_edge", "edge_box_bottom"), "'top_edge' is a curve");
+  expect_has(bad_pair_error(3, "edge_box_bottom", "corner"), "'corner' is a point group");
+  expect_has(bad_pair_error(2, "tip", "upper_top"), "'tip' is a point group, a contact surface must be a boundary curve");
+  expect_has(bad_pair_error(2, "upper", "lower_bottom"), "'upper' is a surface (a 2D body)");
+}
+
+TEST(MortarBadInput, InteriorFacetsAreRejected) {
+  for (int dim : {2, 3}) {
+    const std::string name = dim == 3 ? "glued_face" : "glued_edge";
+    const std::string m = bad_pair_error(dim, name, dim == 3 ? "edge_box_bottom" : "upper_top");
+    expect_has(m, "[" + name + "]");
+    expect_has(m, "bounds 2 cells: it is inside the mesh");
+    expect_has(m, "facet with nodes");
+  }
+}
+
+TEST(MortarBadInput, FoldedSurfaceIsRejected) {
+  for (int dim : {2, 3}) {
+    const std::string m = bad_pair_error(dim, "fold", dim == 3 ? "edge_box_bottom" : "lower_bottom");
+    expect_has(m, "[fold]");
+    expect_has(m, "with opposite orientations");
+    expect_has(m, dim == 3 ? "meet at edge" : "meet at node");
   }
 }

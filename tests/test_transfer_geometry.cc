@@ -104,6 +104,36 @@ TEST(TransferGeometry, TriangleIntersection) {
   EXPECT_TRUE(poly.empty());
 }
 
+// Slave and master edges on one grid line (from the tet4 patch test: the
+// slave triangle lies in the master one, its edge BC on the master's
+// hypotenuse up to round-off). CGAL's inexact-constructions intersection
+// returned a non-convex quadrilateral with a wrong vertex here (7 % of the
+// area lost); the clip must give the whole slave triangle.
+TEST(TransferGeometry, TriangleIntersectionWithNearlyCollinearEdges) {
+  const PlaneTriangle s = {{{-0.047619047619047561, -0.047619047619047616},
+                            {0.095238095238095344, -0.047619047619047616},
+                            {-0.047619047619047672, 0.095238095238095233}}};
+  const PlaneTriangle m = {{{-0.23809523809523836, -0.047619047619047616},
+                            {-0.23809523809523792, 0.2857142857142857},
+                            {0.095238095238095344, -0.047619047619047616}}};
+  const PlaneTriangle other = {{{-0.23809523809523792, 0.2857142857142857},
+                                {0.095238095238095344, 0.2857142857142857},
+                                {0.095238095238095344, -0.047619047619047616}}};
+  std::vector<PlanePoint> poly;
+  auto area = [&] {
+    double a2 = 0;
+    for (std::size_t k = 0; k < poly.size(); ++k)
+      a2 += poly[k][0] * poly[(k + 1) % poly.size()][1] - poly[k][1] * poly[(k + 1) % poly.size()][0];
+    return a2 / 2;
+  };
+  intersect_triangles(s, m, poly);
+  const double inside = area();
+  intersect_triangles(s, other, poly);
+  const double outside = area();
+  EXPECT_NEAR(inside, signed_area2(s) / 2, 1e-16);
+  EXPECT_NEAR(outside, 0.0, 1e-16);
+}
+
 TEST(TransferGeometry, QuadrilateralSplit) {
   std::array<PlaneTriangle, 2> t;
   // Non-convex ("dart") quadrilateral: only the diagonal 1-3 lies inside.

@@ -214,8 +214,9 @@ TEST(TransferMortar, FlatInterfacePartiallyCovered) {
 TEST(TransferMortar, SurfaceBoundaryRemoved) {
   // Wohlmuth's crosspoint modification: no multipliers on the slave rim,
   // D gets rim columns; the mortar identities hold on the interior rows.
+  // tri3 slaves have corner triangles with only rim nodes: they are given
+  // to the nearest interior multipliers, so Σ D is still the overlap.
   for (const FlatCase& fc : flat_cases) {
-    if (fc.slave == CellType::tet4) continue;  // corner triangles with only rim nodes
     const Flat f = flat_interface(fc.slave, fc.master, fc.ns, fc.nm, {-0.07, -0.11, 0}, {1.09, 1.05, 0}, 0.0,
                                   fc.distort);
     for (MultiplierBasis basis : {MultiplierBasis::dual, MultiplierBasis::standard}) {
@@ -228,6 +229,10 @@ TEST(TransferMortar, SurfaceBoundaryRemoved) {
       EXPECT_LT(r.row_sum, 1e-12) << what;
       EXPECT_LT(r.patch, 1e-12) << what;
       EXPECT_NEAR(sum_all(c.D()), f.overlap, 1e-12) << what;  // constants stay in the multiplier space
+      EXPECT_EQ(c.statistics().dropped_faces, 0) << what;
+      if (fc.slave == CellType::tet4) {
+        EXPECT_GT(c.statistics().rim_faces, 0) << what;
+      }
       for (int p = 0; p < c.n_slave_nodes(); ++p) {
         EXPECT_EQ(c.has_multiplier()[p], !c.on_surface_boundary()[p]) << what;
         if (c.on_surface_boundary()[p]) {

@@ -1,8 +1,8 @@
 # contactmg::transfer -- mortar L2-projection between non-matching surfaces:
 # contact search, projection, polygon clipping, segment integration, standard
 # and dual multiplier bases, weighted gaps, averaged normals, basis change.
-# CGAL (header-only) is a private dependency and is included by two source
-# files only (contact_search.cc, polygon_clipping.cc); no public header
+# CGAL (header-only) is a private dependency and is included by one source
+# file only (contact_search.cc); no public header
 # includes it.
 find_package(CGAL REQUIRED)
 file(GLOB TRANSFER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)

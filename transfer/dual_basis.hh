@@ -21,7 +21,15 @@
 //    other nodes, so the multiplier space still contains the constants
 //    (on a line2 face with one boundary node the interior multiplier
 //    becomes φ ≡ 1, Wohlmuth's choice). A face with only boundary nodes
-//    keeps no multiplier.
+//    (corner triangles of tri3 surfaces, a one-face-wide strip) has no
+//    multiplier of its own: the mortar coupling extends the multipliers of
+//    the nearest interior nodes (in the face graph; ties share equally)
+//    over it as the constant 1 / (number of them), so the multiplier space still
+//    contains the constants on every covered face and the face's integral
+//    is not lost. That extension is ours, on the idea of the modification
+//    itself (move the rim part of the multiplier space to interior nodes so
+//    that constants stay in it). D keeps its structure: those faces only
+//    add entries in rim columns, the interior part of D stays diagonal.
 #pragma once
 
 #include <Eigen/Core>

@@ -244,6 +244,53 @@ double largest_face_diameter(const Surface& s) {
   return h;
 }
 
+/// Faces of a surface that share an edge (2D: a node), for finding the
+/// multiplier nodes nearest to a face.
+class FaceNeighbours {
+ public:
+  explicit FaceNeighbours(const Surface& s) : s_(s), node_faces_(s.n_nodes()) {
+    for (int f = 0; f < s.n_faces(); ++f)
+      for (int k = 0; k < s.nodes_per_face(); ++k) node_faces_[s.face_node(f, k)].push_back(f);
+  }
+
+  /// The nodes with `eligible` of the faces nearest to face f in the face
+  /// graph (f itself excluded; ties: all of them, ascending); empty if no
+  /// face of f's connected component has one.
+  std::vector<int> nearest_nodes(int f, const std::vector<char>& eligible) const {
+    const int npf = s_.nodes_per_face(), shared = s_.dim - 1;
+    std::vector<char> seen(s_.n_faces(), 0);
+    std::vector<int> front = {f}, next, found;
+    seen[f] = 1;
+    while (!front.empty() && found.empty()) {
+      next.clear();
+      for (int g : front)
+        for (int k = 0; k < npf; ++k)
+          for (int h : node_faces_[s_.face_node(g, k)]) {
+            if (seen[h] || common_nodes(g, h) < shared) continue;
+            seen[h] = 1;
+            next.push_back(h);
+            for (int j = 0; j < npf; ++j)
+              if (eligible[s_.face_node(h, j)]) found.push_back(s_.face_node(h, j));
+          }
+      front.swap(next);
+    }
+    std::sort(found.begin(), found.end());
+    found.erase(std::unique(found.begin(), found.end()), found.end());
+    return found;
+  }
+
+ private:
+  int common_nodes(int f, int g) const {
+    int n = 0;
+    for (int a = 0; a < s_.nodes_per_face(); ++a)
+      for (int b = 0; b < s_.nodes_per_face(); ++b) n += s_.face_node(f, a) == s_.face_node(g, b);
+    return n;
+  }
+
+  const Surface& s_;
+  std::vector<std::vector<int>> node_faces_;
+};
+
 }  // namespace
 
 MortarCoupling::MortarCoupling(Surface slave, Surface master, const MortarOptions& options)
@@ -299,13 +346,53 @@ void MortarCoupling::build() {
   const grid::Shape master_shape = grid::shape_of(master_.face_type);
   const int mpf = master_.nodes_per_face();
 
-  for (std::size_t i = 0; i < pairs.size();) {
-    const int s = pairs[i][0];
-    masters.clear();
-    for (; i < pairs.size() && pairs[i][0] == s; ++i) masters.push_back(pairs[i][1]);
-    integrator.integrate(s, masters.data(), static_cast<int>(masters.size()), points);
-    if (points.empty()) continue;
+  // The D, M and gap contributions of slave face s from its integration
+  // points, for the multipliers φ_r = Σ_b A(r,b) N_b of the slave nodes
+  // row_node[r] (zero rows: no multiplier).
+  auto assemble = [&](int s, const LocalMatrix& A, const int* row_node, const char* bnd) {
+    // D_e = (∫_ω φ_r N_b). Dual: by biorthogonality diagonal (plus the
+    // columns of removed rim nodes) up to round-off; the other columns are
+    // lumped into the diagonal, which makes that exact and keeps the row
+    // sums (Σ_k M_pk = Σ_q D_pq) also on sliver faces.
+    De = A * Me;
+    for (int r = 0; r < A.rows(); ++r)
+      for (int b = 0; b < npf; ++b) {
+        const int q = slave_.face_node(s, b);
+        if (dual && !bnd[b] && q != row_node[r]) De(r, r) += De(r, b), De(r, b) = 0.0;
+      }
+    for (int r = 0; r < A.rows(); ++r)
+      for (int b = 0; b < npf; ++b)
+        if (De(r, b) != 0.0) dt.emplace_back(row_node[r], slave_.face_node(s, b), De(r, b));
+    // M and the weighted gap, one local block per master face (the points
+    // come grouped by master face).
+    double N[4], phi[4], Nm[4];
+    for (std::size_t k = 0; k < points.size();) {
+      const int m = points[k].master;
+      block.setZero(A.rows(), mpf);
+      for (; k < points.size() && points[k].master == m; ++k) {
+        const auto& q = points[k];
+        face_shape(shape, q.xi, N);
+        face_shape(master_shape, q.eta, Nm);
+        for (int r = 0; r < A.rows(); ++r) {
+          phi[r] = 0;
+          for (int b = 0; b < npf; ++b) phi[r] += A(r, b) * N[b];
+          gap[row_node[r]] += q.w * phi[r] * q.gap;
+          for (int b = 0; b < mpf; ++b) block(r, b) += q.w * phi[r] * Nm[b];
+        }
+      }
+      for (int r = 0; r < A.rows(); ++r)
+        for (int b = 0; b < mpf; ++b)
+          if (block(r, b) != 0.0)
+            mt.emplace_back(row_node[r], master_.face_node(m, b), block(r, b));
+    }
+  };
 
+  // Integrates slave face s against `masters` into `points`, Me and de;
+  // false if it is not covered (beyond min_relative_area).
+  double face_nodal[4];
+  auto integrate_face = [&](int s) {
+    integrator.integrate(s, masters.data(), static_cast<int>(masters.size()), points);
+    if (points.empty()) return false;
     // Local mass matrix and ∫N_i on the covered part ω of the face.
     Me.setZero(npf, npf);
     de.setZero(npf);
@@ -317,14 +404,40 @@ void MortarCoupling::build() {
         for (int b = 0; b < npf; ++b) Me(a, b) += q.w * N[a] * N[b];
       }
     }
-    const double omega = de.sum();
-    double face_nodal[4];
     face_node_areas(slave_, s, face_nodal);
     const double full = std::accumulate(face_nodal, face_nodal + npf, 0.0);
-    if (!(omega > options_.min_relative_area * full)) continue;
+    return de.sum() > options_.min_relative_area * full;
+  };
+  // Coverage: a face whose segments add up to its area is fully covered
+  // (exact on flat faces, where ∫_ω N_a itself carries quadrature error
+  // if the face is not affine).
+  auto add_coverage = [&](int s) {
+    const double omega = de.sum();
+    const double full = std::accumulate(face_nodal, face_nodal + npf, 0.0);
+    const bool whole = omega >= (1 - 1e-10) * full;
+    for (int a = 0; a < npf; ++a) covered[slave_.face_node(s, a)] += whole ? face_nodal[a] : de[a];
+    overlap_area_ += omega;
+  };
+
+  // Covered faces with every node on the removed rim, with their candidate
+  // master faces: assembled once the multiplier nodes are known (below).
+  std::vector<std::pair<int, std::vector<int>>> rim_only;
+  for (std::size_t i = 0; i < pairs.size();) {
+    const int s = pairs[i][0];
+    masters.clear();
+    for (; i < pairs.size() && pairs[i][0] == s; ++i) masters.push_back(pairs[i][1]);
+    char bnd[4] = {0, 0, 0, 0};
+    int n_rim = 0;
+    if (remove)
+      for (int a = 0; a < npf; ++a) n_rim += bnd[a] = on_boundary_[slave_.face_node(s, a)];
+    if (n_rim == npf) {
+      rim_only.emplace_back(s, masters);
+      continue;
+    }
+    if (!integrate_face(s)) continue;
 
     // Multiplier basis φ = A N, biorthogonal on ω; on a sliver ω (mass
-    // matrix too ill-conditioned for that) φ = N with D lumped below.
+    // matrix too ill-conditioned for that) φ = N with D lumped.
     if (dual) {
       if (!dual_coefficients(Me, de, A)) {
         ++stats_.sliver_faces;
@@ -333,54 +446,37 @@ void MortarCoupling::build() {
     } else {
       A.setIdentity(npf, npf);
     }
-    char bnd[4] = {0, 0, 0, 0};
-    if (remove) {
-      for (int a = 0; a < npf; ++a) bnd[a] = on_boundary_[slave_.face_node(s, a)];
-      if (!remove_boundary_multipliers(A, bnd)) {
-        ++stats_.dropped_faces;
+    if (remove) remove_boundary_multipliers(A, bnd);
+    int rows[4];
+    for (int a = 0; a < npf; ++a) rows[a] = slave_.face_node(s, a);
+    assemble(s, A, rows, bnd);
+    add_coverage(s);
+  }
+
+  // Faces with only rim nodes (remove): their multiplier is the constant 1,
+  // shared in equal parts by the nearest slave nodes that carry a
+  // multiplier (dual_basis.hh, boundary modification), so that the
+  // multiplier space still contains the constants on every covered face.
+  if (!rim_only.empty()) {
+    std::vector<double> diagonal(ns, 0.0);
+    for (const auto& t : dt)
+      if (t.row() == t.col()) diagonal[t.row()] += t.value();
+    std::vector<char> carrier(ns, 0);
+    for (int p = 0; p < ns; ++p) carrier[p] = !on_boundary_[p] && diagonal[p] > 0;
+    const FaceNeighbours neighbours(slave_);
+    const char all_rim[4] = {1, 1, 1, 1};
+    for (auto& [s, ms] : rim_only) {
+      masters.swap(ms);
+      if (!integrate_face(s)) continue;
+      const std::vector<int> hosts = neighbours.nearest_nodes(s, carrier);
+      if (hosts.empty()) {
+        ++stats_.dropped_faces;  // no multiplier anywhere on its part of the surface
         continue;
       }
-    }
-    // D_e = (∫_ω φ_a N_b). Dual: by biorthogonality diagonal (plus the
-    // columns of removed rim nodes) up to round-off; the other columns are
-    // lumped into the diagonal, which makes that exact and keeps the row
-    // sums (Σ_k M_pk = Σ_q D_pq) also on sliver faces.
-    De = A * Me;
-    if (dual)
-      for (int a = 0; a < npf; ++a)
-        for (int b = 0; b < npf; ++b)
-          if (b != a && !bnd[b]) De(a, a) += De(a, b), De(a, b) = 0.0;
-    for (int a = 0; a < npf; ++a)
-      for (int b = 0; b < npf; ++b)
-        if (De(a, b) != 0.0) dt.emplace_back(slave_.face_node(s, a), slave_.face_node(s, b), De(a, b));
-    // Coverage: a face whose segments add up to its area is fully covered
-    // (exact on flat faces, where ∫_ω N_a itself carries quadrature error
-    // if the face is not affine).
-    const bool whole = omega >= (1 - 1e-10) * full;
-    for (int a = 0; a < npf; ++a) covered[slave_.face_node(s, a)] += whole ? face_nodal[a] : de[a];
-    overlap_area_ += omega;
-
-    // M and the weighted gap, one local block per master face (the points
-    // come grouped by master face).
-    double phi[4], Nm[4];
-    for (std::size_t k = 0; k < points.size();) {
-      const int m = points[k].master;
-      block.setZero(npf, mpf);
-      for (; k < points.size() && points[k].master == m; ++k) {
-        const auto& q = points[k];
-        face_shape(shape, q.xi, N);
-        face_shape(master_shape, q.eta, Nm);
-        for (int a = 0; a < npf; ++a) {
-          phi[a] = 0;
-          for (int b = 0; b < npf; ++b) phi[a] += A(a, b) * N[b];
-          gap[slave_.face_node(s, a)] += q.w * phi[a] * q.gap;
-          for (int b = 0; b < mpf; ++b) block(a, b) += q.w * phi[a] * Nm[b];
-        }
-      }
-      for (int a = 0; a < npf; ++a)
-        for (int b = 0; b < mpf; ++b)
-          if (block(a, b) != 0.0)
-            mt.emplace_back(slave_.face_node(s, a), master_.face_node(m, b), block(a, b));
+      ++stats_.rim_faces;
+      A.setConstant(1, npf, 1.0 / static_cast<double>(hosts.size()));
+      for (int h : hosts) assemble(s, A, &h, all_rim);
+      add_coverage(s);
     }
   }
 
@@ -411,14 +507,15 @@ std::string MortarCoupling::summary() const {
                 "mortar coupling: slave %s (%d %s faces, %d nodes), master %s (%d faces, %d nodes); "
                 "%s basis, surface boundary %s, quadrature order %d; %ld candidate pairs, %ld "
                 "overlapping, %ld segments, overlap area %.6g; %ld projection failures, %ld lost "
-                "points, %ld sliver faces, %ld dropped faces; search %.3f s, integration %.3f s",
+                "points, %ld sliver faces, %ld rim faces, %ld dropped faces; search %.3f s, "
+                "integration %.3f s",
                 slave_.source.c_str(), slave_.n_faces(), grid::name(slave_.face_type),
                 slave_.n_nodes(), master_.source.c_str(), master_.n_faces(), master_.n_nodes(),
                 options_.basis == MultiplierBasis::dual ? "dual" : "standard",
                 options_.boundary == SurfaceBoundary::keep ? "kept" : "removed",
                 options_.quadrature_order, st.candidate_pairs, st.overlapping_pairs, st.segments,
                 overlap_area_, st.projection_failures, st.lost_points, st.sliver_faces,
-                st.dropped_faces, st.search_seconds, st.integration_seconds);
+                st.rim_faces, st.dropped_faces, st.search_seconds, st.integration_seconds);
   return buf;
 }
 

@@ -20,7 +20,7 @@
 //    face there; the slave face is projected into it orthogonally, each
 //    candidate master face by projecting its vertices onto the slave face
 //    along the slave normal field, then into the plane;
-// 3. the two polygons are intersected (CGAL, polygon_clipping.hh), the
+// 3. the two polygons are intersected (polygon_clipping.hh), the
 //    intersection triangulated, and on each triangle a Gauss rule of
 //    `quadrature_order` is mapped back to the (possibly warped) slave face
 //    (along the plane normal; weight × dΓ/dA) and on to the master face
@@ -61,8 +61,10 @@ enum class SurfaceBoundary {
   keep,
   /// Wohlmuth's crosspoint modification (dual_basis.hh): no multiplier at
   /// surface boundary nodes; D gets entries D_pb in their columns, which the
-  /// basis change treats like master couplings. For tied interfaces whose
-  /// slave boundary meets a Dirichlet boundary or another interface.
+  /// basis change treats like master couplings. Faces with only boundary
+  /// nodes are given to the multipliers of the nearest interior nodes
+  /// (MortarStatistics::rim_faces). For interfaces whose slave boundary
+  /// meets a Dirichlet boundary or another interface.
   remove,
 };
 
@@ -93,7 +95,9 @@ struct MortarStatistics {
   long projection_failures = 0; ///< pairs skipped: a master vertex did not project
   long lost_points = 0;         ///< quadrature points whose projection failed (left out)
   long sliver_faces = 0;        ///< dual: ω too thin for biorthogonality, lumped φ = N used
-  long dropped_faces = 0;       ///< covered faces left out (all nodes on the removed rim)
+  long rim_faces = 0;           ///< remove: covered faces with only rim nodes, given to neighbours
+  long dropped_faces = 0;       ///< remove: covered rim-only faces left out (no multiplier node
+                                ///< anywhere on their connected part of the surface)
   double search_seconds = 0;
   double integration_seconds = 0;  ///< segments, bases, assembly
 };

@@ -1,8 +1,5 @@
 #include "transfer/polygon_clipping.hh"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Intersections_2/Triangle_2_Triangle_2.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -10,18 +7,38 @@ namespace cmg::transfer {
 
 namespace {
 
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point_2 = Kernel::Point_2;
-using Triangle_2 = Kernel::Triangle_2;
-
-Triangle_2 to_cgal(const PlaneTriangle& t) {
-  Point_2 p[3] = {{t[0][0], t[0][1]}, {t[1][0], t[1][1]}, {t[2][0], t[2][1]}};
-  if (CGAL::orientation(p[0], p[1], p[2]) == CGAL::CLOCKWISE) std::swap(p[1], p[2]);
-  return Triangle_2(p[0], p[1], p[2]);
+double polygon_area2(const std::vector<PlanePoint>& p) {
+  double a2 = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const auto& u = p[k];
+    const auto& v = p[(k + 1) % p.size()];
+    a2 += u[0] * v[1] - u[1] * v[0];
+  }
+  return a2;
 }
 
-void append(const Point_2& p, std::vector<PlanePoint>& out) {
-  out.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y())});
+// Keeps the part of the convex polygon `in` left of the line e0 → e1.
+// A cut point is p + t (q − p) with t = s_p / (s_p − s_q) computed from the
+// same two side values that decided the cut, so 0 ≤ t ≤ 1 in floating
+// point: the point lies on the edge pq whatever the rounding. That makes the
+// clip backward stable when edges of the two triangles are (nearly)
+// collinear, which non-matching structured meshes produce all the time.
+void clip(const std::vector<PlanePoint>& in, const PlanePoint& e0, const PlanePoint& e1,
+          std::vector<PlanePoint>& out) {
+  out.clear();
+  const double dx = e1[0] - e0[0], dy = e1[1] - e0[1];
+  auto side = [&](const PlanePoint& p) { return dx * (p[1] - e0[1]) - dy * (p[0] - e0[0]); };
+  const std::size_t n = in.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const PlanePoint& p = in[k];
+    const PlanePoint& q = in[(k + 1) % n];
+    const double sp = side(p), sq = side(q);
+    if (sp >= 0) out.push_back(p);
+    if ((sp > 0 && sq < 0) || (sp < 0 && sq > 0)) {
+      const double t = sp / (sp - sq);
+      out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+    }
+  }
 }
 
 }  // namespace
@@ -30,36 +47,29 @@ double signed_area2(const PlaneTriangle& t) {
   return (t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]);
 }
 
-void intersect_triangles(const PlaneTriangle& a, const PlaneTriangle& b, std::vector<PlanePoint>& out) {
+void intersect_triangles(const PlaneTriangle& a, const PlaneTriangle& b,
+                         std::vector<PlanePoint>& out) {
   out.clear();
-  // Cheap rejection by bounding boxes before the exact predicates.
+  // Cheap rejection by bounding boxes.
   for (int j = 0; j < 2; ++j) {
     const double alo = std::min({a[0][j], a[1][j], a[2][j]}), ahi = std::max({a[0][j], a[1][j], a[2][j]});
     const double blo = std::min({b[0][j], b[1][j], b[2][j]}), bhi = std::max({b[0][j], b[1][j], b[2][j]});
     if (ahi < blo || bhi < alo) return;
   }
-  const Triangle_2 ta = to_cgal(a), tb = to_cgal(b);
-  if (ta.is_degenerate() || tb.is_degenerate()) return;
-  const auto result = CGAL::intersection(ta, tb);
-  if (!result) return;
-  if (const Triangle_2* t = boost::get<Triangle_2>(&*result)) {
-    for (int k = 0; k < 3; ++k) append(t->vertex(k), out);
-  } else if (const auto* poly = boost::get<std::vector<Point_2>>(&*result)) {
-    for (const auto& p : *poly) append(p, out);
+  const double sa = signed_area2(a), sb = signed_area2(b);
+  if (sa == 0 || sb == 0) return;
+  // a, counterclockwise, clipped by the three edges of b, counterclockwise.
+  std::vector<PlanePoint> poly = {a[0], sa > 0 ? a[1] : a[2], sa > 0 ? a[2] : a[1]};
+  const PlaneTriangle cb = {b[0], sb > 0 ? b[1] : b[2], sb > 0 ? b[2] : b[1]};
+  for (int k = 0; k < 3 && poly.size() >= 3; ++k) {
+    clip(poly, cb[k], cb[(k + 1) % 3], out);
+    poly.swap(out);
   }
-  if (out.size() < 3) {
-    out.clear();
-    return;
-  }
-  // Counterclockwise (CGAL returns the polygon in the orientation of its
-  // inputs, made counterclockwise above; keep the check cheap and local).
-  double a2 = 0;
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    const auto& p = out[k];
-    const auto& q = out[(k + 1) % out.size()];
-    a2 += p[0] * q[1] - p[1] * q[0];
-  }
-  if (a2 < 0) std::reverse(out.begin(), out.end());
+  out.swap(poly);
+  // Touching at an edge or a vertex: a polygon of no area (up to round-off
+  // of the side values) is no intersection.
+  const double tiny = 1e-14 * std::min(std::fabs(sa), std::fabs(sb));
+  if (out.size() < 3 || !(polygon_area2(out) > tiny)) out.clear();
 }
 
 bool split_quadrilateral(const std::array<PlanePoint, 4>& q, std::array<PlaneTriangle, 2>& out) {

@@ -1,10 +1,19 @@
-// Intersection of two triangles in a plane, with CGAL's exact predicates
-// (Exact_predicates_inexact_constructions_kernel: the combinatorics of the
-// intersection are decided exactly, the vertices computed in double). The
-// mortar integration splits slave and master quadrilaterals into two
-// triangles each, so that every clipped piece is convex and is triangulated
-// as a fan (Puso & Laursen, CMAME 193, 2004, do the same with a
-// Sutherland–Hodgman clip).
+// Intersection of two triangles in a plane, by Sutherland–Hodgman clipping
+// of one against the three edges of the other (Puso & Laursen, CMAME 193,
+// 2004, clip the same way). The mortar integration splits slave and master
+// quadrilaterals into two triangles each, so that every clipped piece is
+// convex and is triangulated as a fan.
+//
+// Why not CGAL's Triangle_2/Triangle_2 intersection: with the
+// exact-predicates-inexact-constructions kernel it applies exact predicates
+// to constructed (rounded) points, and when edges of the two triangles are
+// nearly collinear — slave and master edges on the same grid line, which
+// non-matching structured meshes produce everywhere — it returned polygons
+// with wrong vertices (area lost: the tet4 patch test held to 1e-5 only).
+// The exact-constructions kernel is right but made the whole coupling build
+// about 4x slower. Clipping with cut points that are convex combinations of
+// the clipped edge's end points is backward stable: the result is the exact
+// intersection of triangles perturbed by round-off.
 #pragma once
 
 #include <array>
@@ -19,8 +28,9 @@ using PlaneTriangle = std::array<PlanePoint, 3>;
 double signed_area2(const PlaneTriangle& t);
 
 /// Intersection of a and b (either orientation) as a counterclockwise
-/// convex polygon in `out` (cleared first). Empty if the intersection is
-/// empty, a point or a segment.
+/// convex polygon in `out` (cleared first; up to round-off convex, it may
+/// repeat a vertex). Empty if the intersection is empty, a point or a
+/// segment (area below 1e-14 of the smaller triangle).
 void intersect_triangles(const PlaneTriangle& a, const PlaneTriangle& b, std::vector<PlanePoint>& out);
 
 /// Split a planar quadrilateral (vertices in order, either orientation)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -18,33 +19,75 @@ std::string source_of(const grid::Mesh& mesh) {
   return mesh.source.empty() ? std::string("mesh") : mesh.source;
 }
 
-}  // namespace
-
-Surface make_surface(const grid::Mesh& mesh, const std::vector<std::string>& boundary_names) {
-  std::vector<int> tags;
-  std::string names;
-  for (const auto& n : boundary_names) {
-    const auto it = mesh.boundary_names.find(n);
-    if (it == mesh.boundary_names.end()) {
-      std::string have;
-      for (const auto& [k, v] : mesh.boundary_names) have += (have.empty() ? "" : ", ") + k;
-      throw std::runtime_error(source_of(mesh) + ": no boundary named '" + n + "' (the mesh has: " +
-                               (have.empty() ? std::string("none") : have) + ")");
-    }
-    tags.push_back(it->second);
-    names += (names.empty() ? "" : ", ") + n;
+std::string describe_facet(const grid::Mesh& mesh, int f) {
+  const int npf = grid::nodes_per_facet(grid::facet_type(mesh.cell_type));
+  std::string t = "facet with nodes";
+  double c[3] = {0, 0, 0};
+  for (int k = 0; k < npf; ++k) {
+    const int p = mesh.facet_node(f, k);
+    t += " " + std::to_string(p);
+    for (int j = 0; j < 3; ++j) c[j] += mesh.nodes[p][j] / npf;
   }
-  Surface s = make_surface_by_tags(mesh, tags);
-  s.source = source_of(mesh) + " [" + names + "]";
-  return s;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, " at (%.6g, %.6g, %.6g)", c[0], c[1], c[2]);
+  return t + buf;
 }
 
-Surface make_surface_by_tags(const grid::Mesh& mesh, const std::vector<int>& tags) {
+// A contact surface must be a consistently oriented 2-manifold (with
+// boundary) of boundary facets: the averaged normals, the rim of the
+// crosspoint modification and the projection all rely on it. Facets come
+// oriented outward from their cells, so two facets that share an edge
+// must run along it in opposite directions, and no edge may have more than
+// two facets; otherwise the tag mixes facets of the two sides of a fold (two
+// bodies touching along an edge, say), where the averaged normals cancel.
+void check_manifold(const grid::Mesh& mesh, const Surface& s) {
+  const int npf = s.nodes_per_face();
+  struct Edge {
+    int a, b, face;
+    bool forward;
+  };
+  std::vector<Edge> edges;
+  for (int f = 0; f < s.n_faces(); ++f)
+    for (int k = 0; k < (s.dim == 2 ? 1 : npf); ++k) {
+      const int p = s.face_node(f, k), q = s.face_node(f, (k + 1) % npf);
+      if (s.dim == 2) {  // line2: its two nodes are its "edges"; one face starts, one ends there
+        edges.push_back({p, p, f, true});
+        edges.push_back({q, q, f, false});
+      } else {
+        edges.push_back({std::min(p, q), std::max(p, q), f, p < q});
+      }
+    }
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
+    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.face < y.face;
+  });
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
+    const bool too_many = j - i > 2;
+    const bool same_way = j - i == 2 && edges[i].forward == edges[i + 1].forward;
+    if (too_many || same_way) {
+      const std::string a = std::to_string(s.mesh_node[edges[i].a]);
+      const std::string where = s.dim == 2 ? "node " + a
+                                           : "edge " + a + "-" + std::to_string(s.mesh_node[edges[i].b]);
+      throw std::runtime_error(
+          s.source + ": the " + describe_facet(mesh, s.mesh_facet[edges[i].face]) + " and the " +
+          describe_facet(mesh, s.mesh_facet[edges[i + 1].face]) + " meet at " + where + " " +
+          (too_many ? "with " + std::to_string(j - i) + " facets (not a surface)"
+                    : "with opposite orientations (their outward normals fold onto each other)") +
+          ": a contact surface must be a consistently oriented part of one body's boundary");
+    }
+    i = j;
+  }
+}
+
+// `source` names the surface in messages and in Surface::source.
+Surface build_surface(const grid::Mesh& mesh, const std::vector<int>& tags,
+                      const std::string& source) {
   const std::set<int> wanted(tags.begin(), tags.end());
   Surface s;
   s.dim = mesh.dim;
   s.face_type = grid::facet_type(mesh.cell_type);
-  s.source = source_of(mesh);
+  s.source = source;
   const int npf = grid::nodes_per_facet(s.face_type);
   const int npc = grid::nodes_per_cell(mesh.cell_type);
 
@@ -57,6 +100,12 @@ Surface make_surface_by_tags(const grid::Mesh& mesh, const std::vector<int>& tag
     throw std::runtime_error(s.source + ": no boundary facet has tag(s) " + t);
   }
   const grid::FacetCells owners = grid::match_facets_to_cells(mesh);
+  for (int f : facets)
+    if (owners.n_cells[f] > 1)
+      throw std::runtime_error(s.source + ": the " + describe_facet(mesh, f) + " bounds " +
+                               std::to_string(owners.n_cells[f]) +
+                               " cells: it is inside the mesh, a contact surface must lie on "
+                               "the boundary of a body");
 
   std::vector<int> index(mesh.n_nodes(), -1);
   for (int f : facets)
@@ -91,8 +140,46 @@ Surface make_surface_by_tags(const grid::Mesh& mesh, const std::vector<int>& tag
       if (npf == 4) std::swap(w[1], w[3]);  // (0,1,2,3) -> (0,3,2,1)
     }
   }
+  check_manifold(mesh, s);
   return s;
 }
+
+}  // namespace
+
+Surface make_surface(const grid::Mesh& mesh, const std::vector<std::string>& boundary_names) {
+  std::vector<int> tags;
+  std::string names;
+  for (const auto& n : boundary_names) {
+    const auto it = mesh.boundary_names.find(n);
+    if (it == mesh.boundary_names.end()) {
+      // A name of the wrong dimension is a common slip: say what it is.
+      const char* what_it_is = nullptr;
+      if (mesh.material_names.count(n))
+        what_it_is = mesh.dim == 3 ? "a volume" : "a surface (a 2D body)";
+      const auto low = mesh.lower_dimensional_names.find(n);
+      if (low != mesh.lower_dimensional_names.end())
+        what_it_is = low->second == 0 ? "a point group" : "a curve";
+      if (what_it_is)
+        throw std::runtime_error(source_of(mesh) + ": '" + n + "' is " + what_it_is +
+                                 ", a contact surface must be " +
+                                 (mesh.dim == 3 ? "a boundary surface" : "a boundary curve") +
+                                 " (a physical group of dimension " +
+                                 std::to_string(mesh.dim - 1) + ")");
+      std::string have;
+      for (const auto& [k, v] : mesh.boundary_names) have += (have.empty() ? "" : ", ") + k;
+      throw std::runtime_error(source_of(mesh) + ": no boundary named '" + n + "' (the mesh has: " +
+                               (have.empty() ? std::string("none") : have) + ")");
+    }
+    tags.push_back(it->second);
+    names += (names.empty() ? "" : ", ") + n;
+  }
+  return build_surface(mesh, tags, source_of(mesh) + " [" + names + "]");
+}
+
+Surface make_surface_by_tags(const grid::Mesh& mesh, const std::vector<int>& tags) {
+  return build_surface(mesh, tags, source_of(mesh));
+}
+
 
 void validate_surface(const Surface& s) {
   const std::string where = (s.source.empty() ? std::string("surface") : s.source) + ": ";

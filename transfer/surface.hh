@@ -40,11 +40,16 @@ struct Surface {
 
 /// The facets of `mesh` whose tag has one of the physical `boundary_names`.
 /// Throws std::runtime_error naming the mesh source and the name if the
-/// mesh lacks a name, if no facet carries the tags, or if a facet is no face
-/// of any cell.
+/// mesh lacks a name (saying so if it is a volume, curve or point group
+/// instead: the wrong dimension), if no facet carries the tags, if a facet
+/// is no face of any cell or bounds two cells (an interior facet), or if
+/// the facets are no consistently oriented surface: an edge (2D: a node)
+/// shared by more than two facets or by two that run along it the same way
+/// once oriented outward — the two sides of a fold, e.g. two bodies
+/// touching along an edge. Those name the facets (mesh node ids, centre).
 Surface make_surface(const grid::Mesh& mesh, const std::vector<std::string>& boundary_names);
 
-/// The same by boundary tags (gmsh physical tags).
+/// The same by boundary tags (gmsh physical tags), with the same checks.
 Surface make_surface_by_tags(const grid::Mesh& mesh, const std::vector<int>& tags);
 
 /// Checks the arrays of a (hand-built) surface: sizes, node indices, dim
