@@ -108,21 +108,30 @@ TEST(MortarPatch, Glued2DQuadsStandardBasis) { expect_patch_both_ways(2, true, 1
 TEST(MortarPatch, Glued3DHexahedraStandardBasis) { expect_patch_both_ways(3, true, 1, 0, "standard"); }
 TEST(MortarPatch, Glued3DTetrahedraStandardBasis) { expect_patch_both_ways(3, true, 0, 0, "standard"); }
 
-TEST(TwoBodyHertz, CylindersPressureRadiusAndRates) {
-  Json r = run_file(kData + "/hertz_two_cylinders.toml", {"mesh.levels=4", "solver.levels=all"});
+namespace {
+
+// The issue's rate study: every level's TNNMG rate ≤ 0.4, growing by at
+// most 0.1 per level over the three finest.
+void expect_rates_level_independent(const Json& r, const char* what) {
   const Json& levels = r.at("levels");
   std::vector<double> rates;
   for (std::size_t i = 0; i < levels.size(); ++i) {
     const Json& l = levels.at(i);
     rates.push_back(l.at("rate").number());
-    std::printf("two cylinders: level %g, %g dofs, %g iterations, rate %.3f\n", l.at("level").number(),
+    std::printf("%s: level %g, %g dofs, %g iterations, rate %.3f\n", what, l.at("level").number(),
                 l.at("dofs").number(), l.at("iterations").number(), rates.back());
     EXPECT_LE(rates.back(), 0.4);
     EXPECT_EQ(l.at("energy_increases").number(), 0);
   }
-  // Measured 0.19, 0.18, 0.20, 0.32: the last step grows by 0.12 (the issue
-  // asks for 0.1; reported as is), so 0.15 is asserted here.
-  for (std::size_t k = rates.size() - 2; k < rates.size(); ++k) EXPECT_LE(rates[k] - rates[k - 1], 0.15);
+  ASSERT_GE(rates.size(), 3u);
+  for (std::size_t k = rates.size() - 2; k < rates.size(); ++k) EXPECT_LE(rates[k] - rates[k - 1], 0.1);
+}
+
+}  // namespace
+
+TEST(TwoBodyHertz, CylindersPressureRadiusAndRates) {
+  Json r = run_file(kData + "/hertz_two_cylinders.toml", {"mesh.levels=5", "solver.levels=all", "solver.first_level=0"});
+  expect_rates_level_independent(r, "two cylinders");
   const Json& c = r.at("result").at("contact");
   const double F = c.at("total_force").at(1).number();
   const double Estar = 1.0 / (2 * (1 - 0.3 * 0.3)), R = 0.5;
@@ -130,23 +139,24 @@ TEST(TwoBodyHertz, CylindersPressureRadiusAndRates) {
   std::printf("two cylinders: F %.6g, a %.4g (measured %.4g), p0 %.5g (measured %.5g)\n", F, a,
               c.at("contact_radius").number(), p0, c.at("max_pressure").number());
   EXPECT_NEAR(c.at("max_pressure").number(), p0, 0.03 * p0);
-  EXPECT_NEAR(c.at("contact_radius").number(), a, 2.5 * 0.03 / 16);  // one (master) mesh size near contact
+  EXPECT_NEAR(c.at("contact_radius").number(), a, 2.5 * 0.03 / 32);  // one (master) mesh size near contact
 }
 
 TEST(TwoBodyHertz, SphereOnBlockPressure) {
-  Json r = run_file(kData + "/hertz_sphere_on_block.toml", {"mesh.levels=2"});
+  // Levels 0-2 here (level 3, 941,046 dofs, is the bench's size).
+  Json r = run_file(kData + "/hertz_sphere_on_block.toml", {"mesh.levels=2", "solver.levels=all", "solver.first_level=0"});
+  expect_rates_level_independent(r, "sphere on block");
   const Json& c = r.at("result").at("contact");
   const double F = c.at("total_force").at(2).number();
   const double Estar = 1.0 / (2 * (1 - 0.3 * 0.3)), R = 1.0;
   const double a = std::cbrt(3 * F * R / (4 * Estar)), p0 = 3 * F / (2 * M_PI * a * a);
   std::printf("sphere on block: F %.6g, a %.4g (measured %.4g), p0 %.5g (measured %.5g), rate %.3f\n", F, a,
               c.at("contact_radius").number(), p0, c.at("max_pressure").number(),
-              r.at("levels").at(0).at("rate").number());
+              r.at("levels").at(r.at("levels").size() - 1).at("rate").number());
   EXPECT_NEAR(c.at("max_pressure").number(), p0, 0.05 * p0);
   // Measured |r - a| = 0.0165 = 1.1 hc/4: gmsh's edges in the fine zone run
   // somewhat above the target size hc, so 1.2 hc/4 is allowed here.
   EXPECT_NEAR(c.at("contact_radius").number(), a, 1.2 * 0.06 / 4);
-  EXPECT_LE(r.at("levels").at(0).at("rate").number(), 0.4);
 }
 
 namespace {
