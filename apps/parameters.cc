@@ -204,12 +204,32 @@ toml::value parse_parameter_file(const std::string& file, const std::vector<std:
       value = toml::value(text);  // a bare word: take it as a string
     }
     toml::value* node = &root;
-    std::string rest = path;
+    std::string rest = path, parent = "the file";
     for (;;) {
       const auto dot = rest.find('.');
       const std::string part = rest.substr(0, dot);
       if (part.empty()) throw InputError(fmt::format("--set '{}': empty key", o));
-      if (!node->is_table()) throw InputError(fmt::format("--set '{}': '{}' is not a section", o, part));
+      if (node->is_array()) {
+        // [[section]] entries are addressed by their index: contact.pair.0.key.
+        auto& entries = node->as_array();
+        const bool number = part.find_first_not_of("0123456789") == std::string::npos;
+        if (!number)
+          throw InputError(fmt::format("--set '{}': '{}' is a list of [[{}]] entries: address one by its index, "
+                                       "e.g. {}.0.{}", o, parent, parent, path.substr(0, path.size() - rest.size() - 1),
+                                       part));
+        const std::size_t k = std::stoul(part);
+        if (k >= entries.size())
+          throw InputError(fmt::format("--set '{}': '{}' has {} entries (indices from 0)", o, parent, entries.size()));
+        if (dot == std::string::npos) {
+          entries[k] = value;
+          break;
+        }
+        node = &entries[k];
+        parent = part;
+        rest = rest.substr(dot + 1);
+        continue;
+      }
+      if (!node->is_table()) throw InputError(fmt::format("--set '{}': '{}' is not a section", o, parent));
       auto& table = node->as_table();
       if (dot == std::string::npos) {
         table[part] = value;
@@ -217,6 +237,7 @@ toml::value parse_parameter_file(const std::string& file, const std::vector<std:
       }
       if (!table.count(part)) table[part] = toml::table{};
       node = &table[part];
+      parent = part;
       rest = rest.substr(dot + 1);
     }
   }

@@ -1,6 +1,7 @@
 #include "transfer/basis_change.hh"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -238,13 +239,50 @@ class RowAccumulator {
   std::vector<int> cols_;
 };
 
-Matrix from_csr(long rows, long cols, const std::vector<int>& ptr, const std::vector<int>& idx,
-                const std::vector<double>& val) {
-  Matrix R(rows, cols);
-  R.resizeNonZeros(static_cast<Eigen::Index>(val.size()));
-  std::copy(ptr.begin(), ptr.end(), R.outerIndexPtr());
-  std::copy(idx.begin(), idx.end(), R.innerIndexPtr());
-  std::copy(val.begin(), val.end(), R.valuePtr());
+/// The rows of `base` (compressed CSR), except those with changed(i),
+/// whose new contents make_row(i) adds to `acc`. Written straight into the
+/// result's storage: the changed rows (few: the interface) are computed
+/// first and kept aside, then everything is copied once.
+template <class Changed, class MakeRow>
+Matrix rows_with_changes(const Matrix& base, long cols, RowAccumulator& acc, Changed changed, MakeRow make_row) {
+  const long n = base.rows();
+  const int* bp = base.outerIndexPtr();
+  std::vector<int> side_ptr(1, 0), side_idx, side_row;
+  std::vector<double> side_val;
+  std::vector<long> count(n);
+  for (long i = 0; i < n; ++i) {
+    if (changed(i)) {
+      make_row(i);
+      acc.flush(side_idx, side_val);
+      side_ptr.push_back(static_cast<int>(side_idx.size()));
+      side_row.push_back(static_cast<int>(i));
+      count[i] = side_ptr.back() - side_ptr[side_ptr.size() - 2];
+    } else {
+      count[i] = bp[i + 1] - bp[i];
+    }
+  }
+  Matrix R(n, cols);
+  long total = 0;
+  for (long i = 0; i < n; ++i) total += count[i];
+  if (total > std::numeric_limits<int>::max())
+    throw std::length_error("MortarBasisChange: transformed matrix exceeds the int index range");
+  R.resizeNonZeros(static_cast<Eigen::Index>(total));
+  int* rp = R.outerIndexPtr();
+  int* ri = R.innerIndexPtr();
+  double* rv = R.valuePtr();
+  rp[0] = 0;
+  std::size_t next = 0;  // into side_row
+  for (long i = 0; i < n; ++i) {
+    rp[i + 1] = rp[i] + static_cast<int>(count[i]);
+    if (next < side_row.size() && side_row[next] == i) {
+      std::copy(side_idx.begin() + side_ptr[next], side_idx.begin() + side_ptr[next + 1], ri + rp[i]);
+      std::copy(side_val.begin() + side_ptr[next], side_val.begin() + side_ptr[next + 1], rv + rp[i]);
+      ++next;
+    } else {
+      std::copy(base.innerIndexPtr() + bp[i], base.innerIndexPtr() + bp[i + 1], ri + rp[i]);
+      std::copy(base.valuePtr() + bp[i], base.valuePtr() + bp[i + 1], rv + rp[i]);
+    }
+  }
   return R;
 }
 
@@ -254,9 +292,12 @@ Matrix from_csr(long rows, long cols, const std::vector<int>& ptr, const std::ve
 // rows that E does not touch are copied. (Eigen's general sparse products
 // converted storage orders and took ~17 % of a whole solve on the 2D
 // two-body Hertz example; these cost about one copy of A.)
-Matrix MortarBasisChange::transform_matrix(const Matrix& A) const {
-  if (A.rows() != T_.rows() || A.cols() != T_.rows())
+Matrix MortarBasisChange::transform_matrix(const Matrix& A_in) const {
+  if (A_in.rows() != T_.rows() || A_in.cols() != T_.rows())
     throw std::invalid_argument("MortarBasisChange::transform_matrix: size mismatch");
+  Matrix compressed;
+  if (!A_in.isCompressed()) compressed = A_in, compressed.makeCompressed();
+  const Matrix& A = A_in.isCompressed() ? A_in : compressed;
   const long n = A.rows();
   // (AT)_k = A_k + Σ_s A_ks E_s; rows k without a slave column are A_k.
   // (TᵀAT)_i = (AT)_i + Σ_{s: E_si ≠ 0} E_si (AT)_s.
@@ -284,49 +325,36 @@ Matrix MortarBasisChange::transform_matrix(const Matrix& A) const {
     const int r = slave_index[s];
     for (int j = sptr[r]; j < sptr[r + 1]; ++j) acc.add(sidx[j], w * sval[j]);
   };
-  std::vector<int> ptr(n + 1, 0), idx;
-  std::vector<double> val;
-  idx.reserve(static_cast<std::size_t>(A.nonZeros()) + static_cast<std::size_t>(E_.nonZeros()) * 64);
-  val.reserve(idx.capacity());
-  for (long i = 0; i < n; ++i) {
-    bool touched = Et_.outerIndexPtr()[i + 1] > Et_.outerIndexPtr()[i];
-    for (Matrix::InnerIterator it(A, i); it && !touched; ++it) touched = is_slave(static_cast<int>(it.col()));
-    if (!touched) {
-      for (Matrix::InnerIterator it(A, i); it; ++it) idx.push_back(static_cast<int>(it.col())), val.push_back(it.value());
-    } else {
-      if (slave_index[i] >= 0)
-        add_slave_AT_row(static_cast<int>(i), 1.0);
-      else
-        add_AT_row(static_cast<int>(i), 1.0);
-      for (Matrix::InnerIterator it(Et_, i); it; ++it) add_slave_AT_row(static_cast<int>(it.col()), it.value());
-      acc.flush(idx, val);
-    }
-    ptr[i + 1] = static_cast<int>(idx.size());
-  }
-  return from_csr(n, n, ptr, idx, val);
+  auto changed = [&](long i) {
+    if (Et_.outerIndexPtr()[i + 1] > Et_.outerIndexPtr()[i]) return true;
+    for (Matrix::InnerIterator it(A, i); it; ++it)
+      if (is_slave(static_cast<int>(it.col()))) return true;
+    return false;
+  };
+  auto make_row = [&](long i) {
+    if (slave_index[i] >= 0)
+      add_slave_AT_row(static_cast<int>(i), 1.0);
+    else
+      add_AT_row(static_cast<int>(i), 1.0);
+    for (Matrix::InnerIterator it(Et_, i); it; ++it) add_slave_AT_row(static_cast<int>(it.col()), it.value());
+  };
+  return rows_with_changes(A, n, acc, changed, make_row);
 }
 
-Matrix MortarBasisChange::transform_prolongation(const Matrix& P) const {
-  if (P.rows() != T_.rows())
+Matrix MortarBasisChange::transform_prolongation(const Matrix& P_in) const {
+  if (P_in.rows() != T_.rows())
     throw std::invalid_argument("MortarBasisChange::transform_prolongation: size mismatch");
+  Matrix compressed;
+  if (!P_in.isCompressed()) compressed = P_in, compressed.makeCompressed();
+  const Matrix& P = P_in.isCompressed() ? P_in : compressed;
   // (T⁻¹P)_i = P_i − Σ_c E_ic P_c: only the slave rows change.
-  const long n = P.rows();
   RowAccumulator acc(P.cols());
-  std::vector<int> ptr(n + 1, 0), idx;
-  std::vector<double> val;
-  idx.reserve(static_cast<std::size_t>(P.nonZeros()) + static_cast<std::size_t>(E_.nonZeros()) * 16);
-  val.reserve(idx.capacity());
-  for (long i = 0; i < n; ++i) {
-    if (E_.outerIndexPtr()[i + 1] == E_.outerIndexPtr()[i]) {
-      for (Matrix::InnerIterator it(P, i); it; ++it) idx.push_back(static_cast<int>(it.col())), val.push_back(it.value());
-    } else {
-      acc.add_row(P, static_cast<int>(i), 1.0);
-      for (Matrix::InnerIterator it(E_, i); it; ++it) acc.add_row(P, static_cast<int>(it.col()), -it.value());
-      acc.flush(idx, val);
-    }
-    ptr[i + 1] = static_cast<int>(idx.size());
-  }
-  return from_csr(n, P.cols(), ptr, idx, val);
+  auto changed = [&](long i) { return E_.outerIndexPtr()[i + 1] > E_.outerIndexPtr()[i]; };
+  auto make_row = [&](long i) {
+    acc.add_row(P, static_cast<int>(i), 1.0);
+    for (Matrix::InnerIterator it(E_, i); it; ++it) acc.add_row(P, static_cast<int>(it.col()), -it.value());
+  };
+  return rows_with_changes(P, P.cols(), acc, changed, make_row);
 }
 
 Vector MortarBasisChange::transform_rhs(const Vector& b) const { return T_.transpose() * b; }
