@@ -10,6 +10,8 @@
 #include <map>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "apps/compare_command.hh"
 #include "apps/json.hh"
 
@@ -18,13 +20,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Per process: the same tests run at once from two build trees must not
+// remove each other's files.
+fs::path scratch_directory(const std::string& name) {
+  return fs::temp_directory_path() / (name + "_" + std::to_string(getpid()));
+}
+
 Json compare(const std::string& example, const std::string& levels, const std::vector<std::string>& sets = {}) {
   CompareOptions o;
   o.parameter_file = std::string(CONTACTMG_DATA_DIR) + "/" + example;
   o.solvers = {"tnnmg", "mmg", "pdas-cholmod", "pdas-mg"};
   o.levels = levels;
   o.overrides = sets;
-  o.output_directory = (fs::temp_directory_path() / "contactmg_test_compare" / fs::path(example).stem()).string();
+  o.output_directory = (scratch_directory("contactmg_test_compare") / fs::path(example).stem()).string();
   o.executable = std::string(CONTACTMG_BINARY_DIR) + "/apps/contactmg";
   fs::remove_all(o.output_directory);
   EXPECT_EQ(compare_command(o, "contactmg"), 0) << example;
@@ -70,7 +78,7 @@ TEST(Compare, HertzSphere) { expect_agreement(compare("hertz_sphere.toml", "1:1"
 TEST(Compare, Indentation) { expect_agreement(compare("indentation.toml", "1:2"), "indentation"); }
 
 TEST(Bench, QuickSetWritesOneReport) {
-  const auto file = fs::temp_directory_path() / "contactmg_test_bench" / "bench.json";
+  const auto file = scratch_directory("contactmg_test_bench") / "bench.json";
   fs::remove_all(file.parent_path());
   BenchOptions o;
   o.quick = true;

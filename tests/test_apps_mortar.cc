@@ -57,7 +57,7 @@ std::string patch_file(int dim, bool glued, int recombine, int levels, int n_low
   const auto dir = fs::temp_directory_path() / "contactmg_test_mortar";
   fs::create_directories(dir);
   const auto file = dir / ("patch_" + std::to_string(dim) + (glued ? "g" : "c") + std::to_string(recombine) + "_" +
-                           std::to_string(n_lower) + "_" + std::to_string(n_upper) + basis + ".toml");
+                           std::to_string(n_lower) + "_" + std::to_string(n_upper) + basis + "_l" + std::to_string(levels) + ".toml");
   std::ofstream(file) << t;
   return file.string();
 }
@@ -68,7 +68,7 @@ void expect_patch(int dim, bool glued, int recombine, int levels, int n_lower, i
                   const std::string& basis = "dual") {
   const std::string what = std::to_string(dim) + "D " + (glued ? "glued" : "contact") +
                            (recombine ? " quad/hex" : " simplex") + " master:slave " + std::to_string(n_lower) +
-                           ":" + std::to_string(n_upper) + " " + basis + " basis";
+                           ":" + std::to_string(n_upper) + " " + basis + " basis, level " + std::to_string(levels);
   SCOPED_TRACE(what);
   Json r = run_file(patch_file(dim, glued, recombine, levels, n_lower, n_upper, basis), {});
   const Json& v = r.at("result").at("verification");
@@ -107,6 +107,11 @@ TEST(MortarPatch, Glued2DTrianglesStandardBasis) { expect_patch_both_ways(2, tru
 TEST(MortarPatch, Glued2DQuadsStandardBasis) { expect_patch_both_ways(2, true, 1, 1, "standard"); }
 TEST(MortarPatch, Glued3DHexahedraStandardBasis) { expect_patch_both_ways(3, true, 1, 0, "standard"); }
 TEST(MortarPatch, Glued3DTetrahedraStandardBasis) { expect_patch_both_ways(3, true, 0, 0, "standard"); }
+// Level 2 with 3 and 7 divisions (12 and 28): grid lines of the two sides
+// coincide every 1/4 and on the whole rim; collinear edges made CGAL's
+// inexact triangle intersection count some slave faces up to 1.9 times
+// (nodal error 8.2e-5; polygon_clipping.hh).
+TEST(MortarPatch, Glued3DHexahedraFinerLevel) { expect_patch(3, true, 1, 2, 3, 7); }
 
 namespace {
 

@@ -74,6 +74,19 @@ TEST(Parameters, OverridesApply) {
   EXPECT_DOUBLE_EQ(c.solver.tolerance, 1e-6);
 }
 
+TEST(Parameters, OverridesAddressListEntriesByIndex) {
+  auto f = write_file("valid3.toml", kValid);
+  RunConfig c = read_run_config(f, {"boundary.0.name=right", "boundary.0.x=0.5"});
+  ASSERT_EQ(c.boundaries.size(), 1u);
+  EXPECT_EQ(c.boundaries[0].name, "right");
+  EXPECT_EQ(std::get<double>(*c.boundaries[0].components[0]), 0.5);
+  const std::string not_indexed = error_of(f, {"boundary.type=neumann"});
+  EXPECT_NE(not_indexed.find("'boundary' is a list of [[boundary]] entries"), std::string::npos) << not_indexed;
+  EXPECT_NE(not_indexed.find("boundary.0.type"), std::string::npos) << not_indexed;
+  const std::string out_of_range = error_of(f, {"boundary.1.type=neumann"});
+  EXPECT_NE(out_of_range.find("has 1 entries"), std::string::npos) << out_of_range;
+}
+
 TEST(Parameters, UnknownKeyNamesFileLineAndKey) {
   std::string text = kValid;
   text += "tolerence = 1e-3\n";  // typo, inside [solver], line 18

@@ -4,6 +4,8 @@
 //    both directions, rotated out of the coordinate planes: Σ_k M_pk = D_pp
 //    on covered slave nodes, Σ D = overlapped area, the patch test
 //    M·u_master = D·u_slave for linear u, weighted gaps — all to 1e-12;
+//  * the same where slave and master grid lines coincide (refined glued
+//    blocks of data/), every face covered at most once;
 //  * curved interfaces (concentric cylinder arcs / sectors, warped quads):
 //    Σ D converges to the exact overlap area, weighted gaps to the gap;
 //  * the timing of the coupling build at three surface sizes.
@@ -13,6 +15,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "grid/gmsh_reader.hh"
+#include "grid/grid_hierarchy.hh"
 #include "test_transfer_meshes.hh"
 #include "transfer/face_geometry.hh"
 #include "transfer/contact_search.hh"
@@ -242,6 +246,71 @@ TEST(TransferMortar, SurfaceBoundaryRemoved) {
       }
     }
   }
+}
+
+namespace {
+
+// Per slave face f: the covered measure ω_f against the whole master (a
+// coupling of f alone; flat faces, so its normals are the surface's) and
+// |f|. Returns max ω_f / |f| − 1 and min ω_f / |f| − 1.
+std::array<double, 2> face_coverage_excess(const MortarCoupling& c) {
+  const Surface& s = c.slave();
+  std::array<double, 2> r = {-1e300, 1e300};
+  for (int f = 0; f < s.n_faces(); ++f) {
+    Surface one = s;
+    one.faces.assign(s.faces.begin() + f * s.nodes_per_face(), s.faces.begin() + (f + 1) * s.nodes_per_face());
+    one.mesh_facet = {s.mesh_facet[f]};
+    double nodal[4], area = 0;
+    face_node_areas(s, f, nodal);
+    for (int a = 0; a < s.nodes_per_face(); ++a) area += nodal[a];
+    const double ratio = MortarCoupling(one, c.master(), c.options()).overlap_area() / area - 1;
+    r[0] = std::max(r[0], ratio), r[1] = std::min(r[1], ratio);
+  }
+  return r;
+}
+
+void expect_exact_flat_overlap(const MortarCoupling& c, double overlap, const std::string& what) {
+  EXPECT_NEAR(sum_all(c.D()), overlap, 1e-12) << what;
+  EXPECT_NEAR(c.overlap_area(), overlap, 1e-12) << what;
+  const auto excess = face_coverage_excess(c);
+  std::printf("%s: overlap area - exact %.2e, per face omega/|f| - 1 in [%.2e, %.2e]\n", what.c_str(),
+              c.overlap_area() - overlap, excess[1], excess[0]);
+  EXPECT_LE(excess[0], 1e-12) << what;  // no face covered more than once
+}
+
+}  // namespace
+
+// Non-matching meshes whose grid lines partly coincide — the flat cases
+// above shift the master so that they never do: the glued blocks of
+// data/glued_blocks_3d.geo (3 and 7, 2 and 3 divisions, refined: lines
+// shared every 1/4 or 1/2, and the whole rim), and the same division counts
+// as rotated blocks. Slave and master edges are then collinear up to
+// round-off, where CGAL's triangle intersection with inexact constructions
+// put vertices far outside both triangles: faces counted up to 1.9 times
+// (3/7 level 2, hex: overlap area 1.00138; 2/3 level 2: 0.99916; tet 3/7
+// level 1: 0.99773), and the hex glued patch test failed from level 2 on.
+TEST(TransferMortar, FlatInterfaceWithCoincidingGridLines) {
+  MortarOptions o;  // surface boundary kept: every face counts
+  for (int recombine : {1, 0})
+    for (const auto& [n, m, level] : {std::array<int, 3>{3, 7, 2}, std::array<int, 3>{2, 3, 3}}) {
+      grid::MeshReadOptions ro;
+      ro.parameters = {{"N", n}, {"M", m}, {"recombine", recombine}};
+      grid::LoadedMesh loaded = grid::load_mesh(std::string(CONTACTMG_DATA_DIR) + "/glued_blocks_3d.geo", ro);
+      const grid::GridHierarchy h(std::move(loaded.mesh), level, loaded.projector.get());
+      const MortarCoupling c(h.finest(), {"upper_interface"}, h.finest(), {"lower_interface"}, o);
+      expect_exact_flat_overlap(c, 1.0, std::string("glued_blocks_3d ") + (recombine ? "hex" : "tet") + " N=" +
+                                            std::to_string(n) + " M=" + std::to_string(m) + " level " +
+                                            std::to_string(level));
+    }
+  const auto rigid = test::rigid_map(0.47, 0.31, {0.2, -0.1, 0.05});
+  for (CellType t : {CellType::hex8, CellType::tet4})
+    for (const auto& [ns, nm] : {std::array<int, 2>{28, 12}, std::array<int, 2>{12, 28}}) {
+      const grid::Mesh slave = test::block_mesh(t, {ns, ns, 1}, {0, 0, -0.3}, {1, 1, 0}, rigid);
+      const grid::Mesh master = test::block_mesh(t, {nm, nm, 1}, {0, 0, 0}, {1, 1, 0.4}, rigid);
+      const MortarCoupling c(slave, {"zmax"}, master, {"zmin"}, o);
+      expect_exact_flat_overlap(c, 1.0, std::string("rotated blocks ") + grid::name(t) + " " + std::to_string(ns) +
+                                            ":" + std::to_string(nm));
+    }
 }
 
 namespace {
