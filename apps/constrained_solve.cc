@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "apps/parameters.hh"
+#include "contact/mortar_pairs.hh"
 #include "solver/block_structure.hh"
 #include "solver/linear_multigrid.hh"
 #include "solver/loop_solver.hh"
@@ -16,6 +17,7 @@
 #include "solver/tnnmg.hh"
 #include "transfer/basis_change.hh"
 #include "transfer/mortar_coupling.hh"
+#include "transfer/surface.hh"
 
 namespace cmg::apps {
 namespace {
@@ -61,8 +63,29 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
   std::vector<contact::SignoriniContact> pair_constraints;
   if (cfg.problem == "signorini") {
     // Mortar pairs first: x = T x̂ with the slave rows changed, then the
-    // rotation of all constrained nodes' frames, x̂ = R x̃.
+    // rotation of all constrained nodes' frames, x̂ = R x̃. The changes are
+    // composed in an order that keeps each pair's condition exact
+    // (contact/mortar_pairs.hh).
+    std::vector<contact::PairNodes> pair_nodes;
     for (const auto& pin : cfg.contact.pairs) {
+      contact::PairNodes pn;
+      pn.name = fmt::format("[{}] ({} / {})", pin.where, pin.slave, pin.master);
+      try {
+        pn.slave = transfer::make_surface(mesh, {pin.slave}).mesh_node;
+        pn.master = transfer::make_surface(mesh, {pin.master}).mesh_node;
+      } catch (const std::exception& e) {
+        throw InputError(fmt::format("{}: [{}]: {}", cfg.file, pin.where, e.what()));
+      }
+      pair_nodes.push_back(std::move(pn));
+    }
+    std::vector<int> pair_order;
+    try {
+      pair_order = contact::mortar_pair_order(pair_nodes, mesh.n_nodes());
+    } catch (const std::exception& e) {
+      throw InputError(fmt::format("{}: [contact]: {}", cfg.file, e.what()));
+    }
+    for (int pair_index : pair_order) {
+      const auto& pin = cfg.contact.pairs[pair_index];
       const auto tm = Clock::now();
       const bool glued = pin.type == "glued";
       // run_config refuses this already (with the line); a RunConfig built
