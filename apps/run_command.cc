@@ -30,6 +30,7 @@
 #include "solver/direct_solver.hh"
 #include "solver/linear_multigrid.hh"
 #include "solver/loop_solver.hh"
+#include "transfer/surface.hh"
 
 namespace cmg::apps {
 namespace {
@@ -159,6 +160,24 @@ void print_row(const solver::IterationRecord& r, const char* what, bool constrai
   std::fflush(stdout);
 }
 
+/// The pairs of bodies joined by glued [[contact.pair]]s (for the rigid-mode
+/// check); names that do not resolve are reported later by the pair setup.
+std::vector<std::pair<int, int>> glued_bodies(const RunConfig& cfg, const grid::Mesh& mesh) {
+  std::vector<std::pair<int, int>> out;
+  if (mesh.node_body.size() != mesh.nodes.size()) return out;
+  for (const auto& pin : cfg.contact.pairs) {
+    if (pin.type != "glued") continue;
+    try {
+      const transfer::Surface s = transfer::make_surface(mesh, {pin.slave});
+      const transfer::Surface m = transfer::make_surface(mesh, {pin.master});
+      if (!s.mesh_node.empty() && !m.mesh_node.empty())
+        out.emplace_back(mesh.node_body[s.mesh_node[0]], mesh.node_body[m.mesh_node[0]]);
+    } catch (const std::exception&) {
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options, Json* report_out) {
@@ -231,7 +250,7 @@ int run_command(const RunOptions& options, Json* report_out) {
     try {
       sys = elastic ? contact::assemble_elasticity(mesh, data.elastic, data.body_force, data.conditions)
                 : contact::assemble_laplace(mesh, data.conductivity, data.source, data.conditions);
-      contact::check_rigid_modes_fixed(mesh, sys.fixed, d);
+      contact::check_rigid_modes_fixed(mesh, sys.fixed, d, glued_bodies(cfg, mesh));
     } catch (const std::exception& e) {
       throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
     }

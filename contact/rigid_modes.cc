@@ -116,13 +116,43 @@ int n_fixed_rigid_modes(const grid::Mesh& mesh, const solver::DofMask& fixed, in
   return top > 0.0 ? rank : 0;
 }
 
-void check_rigid_modes_fixed(const grid::Mesh& mesh, const solver::DofMask& fixed, int block_size) {
+void check_rigid_modes_fixed(const grid::Mesh& mesh, const solver::DofMask& fixed, int block_size,
+                             const std::vector<std::pair<int, int>>& glued) {
   const int m = n_rigid_modes(mesh, block_size);
-  const int k = n_fixed_rigid_modes(mesh, fixed, block_size);
-  if (k == m) return;
   const std::string what = block_size == 1 ? "the constant functions" : "the rigid body motions";
-  throw std::runtime_error("the problem is floating: the Dirichlet data do not fix " + what + " (" +
-                           std::to_string(k) + " of " + std::to_string(m) + " fixed)");
+  const int nb = mesh.n_bodies();
+  if (nb == 1 || mesh.node_body.size() != mesh.nodes.size()) {
+    const int k = n_fixed_rigid_modes(mesh, fixed, block_size);
+    if (k == m) return;
+    throw std::runtime_error("the problem is floating: the Dirichlet data do not fix " + what + " (" +
+                             std::to_string(k) + " of " + std::to_string(m) + " fixed)");
+  }
+  // Bodies joined by glue form one unit (union-find on body indices).
+  std::vector<int> unit(nb);
+  for (int b = 0; b < nb; ++b) unit[b] = b;
+  auto find = [&](int b) {
+    while (unit[b] != b) b = unit[b] = unit[unit[b]];
+    return b;
+  };
+  for (const auto& [a, b] : glued)
+    if (a >= 0 && a < nb && b >= 0 && b < nb) unit[find(a)] = find(b);
+  for (int root = 0; root < nb; ++root) {
+    if (find(root) != root) continue;
+    solver::DofMask unit_fixed(fixed.size(), 0);
+    for (int p = 0; p < mesh.n_nodes(); ++p)
+      if (find(mesh.node_body[p]) == root)
+        for (int j = 0; j < block_size; ++j) unit_fixed[block_size * p + j] = fixed[block_size * p + j];
+    const int k = n_fixed_rigid_modes(mesh, unit_fixed, block_size);
+    if (k == m) continue;
+    std::string names;
+    for (int b = 0; b < nb; ++b)
+      if (find(b) == root) names += (names.empty() ? "'" : ", '") + mesh.bodies[b].name + "'";
+    const bool several = names.find(',') != std::string::npos;
+    throw std::runtime_error("body " + names + (several ? " (glued together)" : "") + " is floating: its Dirichlet data do not fix " +
+                             what + " (" + std::to_string(k) + " of " + std::to_string(m) +
+                             " fixed); contact does not hold a body (frictionless), only Dirichlet data or a glued "
+                             "interface to a held body do");
+  }
 }
 
 }  // namespace cmg::contact

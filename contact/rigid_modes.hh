@@ -11,6 +11,9 @@
 // / length ~ 1e-5).
 #pragma once
 
+#include <utility>
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "grid/mesh.hh"
@@ -30,6 +33,12 @@ int n_fixed_rigid_modes(const grid::Mesh& mesh, const solver::DofMask& fixed, in
 
 /// Throws std::runtime_error ("the problem is floating: the Dirichlet data do
 /// not fix the rigid body motions (k of 6 fixed)") unless all modes are fixed.
-void check_rigid_modes_fixed(const grid::Mesh& mesh, const solver::DofMask& fixed, int block_size);
+/// A mesh of several bodies (mesh.bodies) is checked body by body — one
+/// clamped body does not hold another — except that bodies joined by glued
+/// interfaces (`glued`: pairs of body indices) are one rigid unit. Contact
+/// (frictionless) does not count: a body held by contact alone can slide,
+/// and the message says which body it is.
+void check_rigid_modes_fixed(const grid::Mesh& mesh, const solver::DofMask& fixed, int block_size,
+                             const std::vector<std::pair<int, int>>& glued = {});
 
 }  // namespace cmg::contact

@@ -428,3 +428,56 @@ TEST(MortarBadInput, FoldedSurfaceIsRejected) {
     expect_has(m, dim == 3 ? "meet at edge" : "meet at node");
   }
 }
+
+namespace {
+
+std::string write_parameters(const std::string& name, const std::string& text) {
+  const auto file = fs::temp_directory_path() / "contactmg_test_mortar" / name;
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << text;
+  return file.string();
+}
+
+}  // namespace
+
+// Rigid modes are checked body by body: a body glued to a clamped one is
+// held; a body touching another only by (frictionless) contact is not.
+TEST(MortarBadInput, RigidModesPerBodyWithGlue) {
+  const std::string glued = write_parameters("held_by_glue.toml", R"(
+[problem]
+type = "signorini"
+[mesh]
+file = ")" + kData + R"(/glued_blocks_3d.geo"
+levels = 0
+parameters = { N = 2, M = 3, recombine = 1 }
+[materials.default]
+young = 1.0
+poisson = 0.3
+[[boundary]]
+name = "bottom"
+type = "dirichlet"
+x = 0.0
+y = 0.0
+z = 0.0
+[[boundary]]
+name = "top"
+type = "neumann"
+traction = [1e-3, -1e-3, 0.0]
+[[contact.pair]]
+slave = "upper_interface"
+master = "lower_interface"
+type = "glued"
+[solver]
+type = "tnnmg"
+tolerance = 1e-10
+)");
+  Json r = run_file(glued, {});
+  EXPECT_TRUE(r.at("converged").boolean());
+  // The same without the glue: the upper block floats, and is named.
+  std::ifstream in(glued);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(text.find("type = \"glued\""), 14, "type = \"contact\"");
+  const std::string m = test::input_error_of(write_parameters("held_by_contact.toml", text), {});
+  EXPECT_NE(m.find("body 'upper' is floating"), std::string::npos) << m;
+  EXPECT_NE(m.find("held_by_contact.toml"), std::string::npos) << m;
+}
