@@ -225,7 +225,10 @@ RunConfig read_run_config(const std::string& file, const std::vector<std::string
       v.pdas_c = s->number("pdas_c", v.pdas_c);
       if (!(v.pdas_c > 0)) s->fail("pdas_c", "must be positive");
     }
-    if (c.solver.type == "tnnmg") {
+    // TNNMG's own keys are read for every constrained solver, so that one
+    // file serves `contactmg compare` (which switches solver.type); the
+    // other solvers do not use them.
+    if (c.constrained()) {
       v.nonlinear_pre_smoothing = static_cast<int>(s->integer("nonlinear_pre_smoothing", v.nonlinear_pre_smoothing));
       v.nonlinear_post_smoothing =
           static_cast<int>(s->integer("nonlinear_post_smoothing", v.nonlinear_post_smoothing));

@@ -76,6 +76,10 @@ TEST(Compare, MembraneObstacle) { expect_agreement(compare("membrane_obstacle.to
 TEST(Compare, HertzCylinder) { expect_agreement(compare("hertz_cylinder.toml", "1:3"), "hertz cylinder"); }
 TEST(Compare, HertzSphere) { expect_agreement(compare("hertz_sphere.toml", "1:1", {"mesh.size=0.3"}), "hertz sphere"); }
 TEST(Compare, Indentation) { expect_agreement(compare("indentation.toml", "1:2"), "indentation"); }
+// Two bodies: the mortar basis change feeds all four solvers the same problem.
+TEST(Compare, TwoCylindersMortar) {
+  expect_agreement(compare("hertz_two_cylinders.toml", "1:3"), "two cylinders (mortar)");
+}
 
 TEST(Bench, QuickSetWritesOneReport) {
   const auto file = scratch_directory("contactmg_test_bench") / "bench.json";
