@@ -481,3 +481,28 @@ tolerance = 1e-10
   EXPECT_NE(m.find("body 'upper' is floating"), std::string::npos) << m;
   EXPECT_NE(m.find("held_by_contact.toml"), std::string::npos) << m;
 }
+
+// A rigid obstacle beside a mortar pair: a rigid disc pressed 0.01 into the
+// side of the lower (master) cylinder. TNNMG and the active-set method
+// agree, and the obstacle does work (the energy grows).
+TEST(TwoBodyHertz, RigidObstacleBesideAMortarPair) {
+  const std::string file = variant_of_two_cylinders("[[contact.pair]]", R"([obstacle]
+type = "sphere"
+centre = [1.12583, -0.35, 0.0]
+radius = 0.31
+allow_initial_penetration = true
+
+[contact]
+boundaries = ["lower_contact"]
+search_distance = 0.1
+
+[[contact.pair]])", "with_obstacle.toml");
+  const Json t = run_file(file, {"mesh.levels=2"});
+  const Json p = run_file(file, {"mesh.levels=2", "solver.type=pdas-cholmod"});
+  const Json free = run_file(kData + "/hertz_two_cylinders.toml", {"mesh.levels=2"});
+  const double et = t.at("result").at("energy").number(), ep = p.at("result").at("energy").number();
+  const double ef = free.at("result").at("energy").number();
+  std::printf("two cylinders with a rigid disc: energy %.12e (tnnmg) %.12e (pdas-cholmod), without %.12e\n", et, ep, ef);
+  EXPECT_NEAR(et, ep, 1e-9 * std::fabs(ep));
+  EXPECT_GT(et, 1.2 * ef);
+}
