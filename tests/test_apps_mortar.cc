@@ -25,6 +25,14 @@ Json run_file(const std::string& file, std::vector<std::string> sets) {
   return test::run_parameters(file, std::move(sets));
 }
 
+/// Writes a generated parameter file into the tests' scratch folder.
+std::string write_parameters(const std::string& name, const std::string& text) {
+  const auto file = fs::temp_directory_path() / "contactmg_test_mortar" / name;
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << text;
+  return file.string();
+}
+
 /// A patch test parameter file: the field u = (a x, b y, c z) (+ shear
 /// terms when glued) on every outer boundary, the interface glued or in
 /// contact (then b < 0: compression across it, no shear).
@@ -226,10 +234,7 @@ std::string variant_of_two_cylinders(const std::string& from, const std::string&
   std::string text((std::istreambuf_iterator<char>(in)), {});
   text.replace(text.find(from), from.size(), to);
   text.replace(text.find("file = \"hertz_two_cylinders.geo\""), 32, "file = \"" + kData + "/hertz_two_cylinders.geo\"");
-  const auto file = fs::temp_directory_path() / "contactmg_test_mortar" / name;
-  fs::create_directories(file.parent_path());
-  std::ofstream(file) << text;
-  return file.string();
+  return write_parameters(name, text);
 }
 }  // namespace
 
@@ -249,31 +254,18 @@ TEST(MortarBadInput, UnknownSlaveBoundaryIsNamed) {
 }
 
 TEST(MortarBadInput, StandardBasisForContactIsRefusedWithTheLine) {
-  RunOptions o;
-  o.parameter_file = variant_of_two_cylinders("type = \"contact\"", "type = \"contact\"\nbasis = \"standard\"",
-                                              "standard_contact.toml");
-  o.overrides = {"output.write=false", "mesh.levels=1"};
-  o.quiet = true;
-  std::string message;
-  try {
-    run_command(o);
-  } catch (const InputError& e) {
-    message = e.what();
-  }
+  const std::string message = test::input_error_of(
+      variant_of_two_cylinders("type = \"contact\"", "type = \"contact\"\nbasis = \"standard\"", "standard_contact.toml"),
+      {"mesh.levels=1"});
   EXPECT_NE(message.find("standard_contact.toml:38"), std::string::npos) << message;
   EXPECT_NE(message.find("basis"), std::string::npos) << message;
   EXPECT_NE(message.find("one box per slave node"), std::string::npos) << message;
 
-  o.parameter_file = variant_of_two_cylinders("type = \"contact\"", "type = \"contact\"\nbasis = \"lagrange\"",
-                                              "unknown_basis.toml");
-  message.clear();
-  try {
-    run_command(o);
-  } catch (const InputError& e) {
-    message = e.what();
-  }
-  EXPECT_NE(message.find("unknown_basis.toml:38"), std::string::npos) << message;
-  EXPECT_NE(message.find("'lagrange' is not one of: dual, standard"), std::string::npos) << message;
+  const std::string unknown = test::input_error_of(
+      variant_of_two_cylinders("type = \"contact\"", "type = \"contact\"\nbasis = \"lagrange\"", "unknown_basis.toml"),
+      {"mesh.levels=1"});
+  EXPECT_NE(unknown.find("unknown_basis.toml:38"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("'lagrange' is not one of: dual, standard"), std::string::npos) << unknown;
 }
 
 TEST(MortarBadInput, SurfacesThatNeverMeetAreSolvedWithoutThePair) {
@@ -385,12 +377,10 @@ std::string bad_pair_error(int dim, const std::string& slave, const std::string&
                   "\"\ntype = \"dirichlet\"\nx = 0.0\ny = 0.0\n" + (dim == 3 ? "z = 0.0\n" : "") +
                   "[[contact.pair]]\nslave = \"" + slave + "\"\nmaster = \"" + master + "\"\n"
                   "[solver]\ntype = \"tnnmg\"\n";
-  const auto file = fs::temp_directory_path() / "contactmg_test_mortar" / ("bad_pair_" + slave + ".toml");
-  fs::create_directories(file.parent_path());
-  std::ofstream(file) << t;
-  const std::string message = test::input_error_of(file.string(), {});
+  const std::string file = write_parameters("bad_pair_" + slave + ".toml", t);
+  const std::string message = test::input_error_of(file, {});
   std::printf("%dD slave '%s', master '%s': %s\n", dim, slave.c_str(), master.c_str(), message.c_str());
-  EXPECT_NE(message.find(file.filename().string()), std::string::npos) << message;
+  EXPECT_NE(message.find(fs::path(file).filename().string()), std::string::npos) << message;
   EXPECT_NE(message.find("[contact.pair"), std::string::npos) << message;
   return message;
 }
@@ -428,17 +418,6 @@ TEST(MortarBadInput, FoldedSurfaceIsRejected) {
     expect_has(m, dim == 3 ? "meet at edge" : "meet at node");
   }
 }
-
-namespace {
-
-std::string write_parameters(const std::string& name, const std::string& text) {
-  const auto file = fs::temp_directory_path() / "contactmg_test_mortar" / name;
-  fs::create_directories(file.parent_path());
-  std::ofstream(file) << text;
-  return file.string();
-}
-
-}  // namespace
 
 // Rigid modes are checked body by body: a body glued to a clamped one is
 // held; a body touching another only by (frictionless) contact is not.
