@@ -17,6 +17,9 @@ foreach(src ${TEST_SOURCES})
     CONTACTMG_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+# CGAL's exact kernel is the oracle of the polygon clipping test.
+find_package(CGAL REQUIRED)
+target_link_libraries(test_transfer_geometry PRIVATE CGAL::CGAL)
 
 # find_package(ContactMG) from an install prefix, with a consumer program.
 add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBIN=${PROJECT_BINARY_DIR}

@@ -4,6 +4,9 @@
 // closed forms, the boundary modification, surfaces from meshes.
 #include <gtest/gtest.h>
 
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Intersections_2/Triangle_2_Triangle_2.h>
+
 #include <cmath>
 #include <random>
 
@@ -132,6 +135,79 @@ TEST(TransferGeometry, TriangleIntersectionWithNearlyCollinearEdges) {
   const double outside = area();
   EXPECT_NEAR(inside, signed_area2(s) / 2, 1e-16);
   EXPECT_NEAR(outside, 0.0, 1e-16);
+}
+
+// The clip against CGAL's exact-constructions intersection (the oracle):
+// random triangle pairs, and pairs from two grids of 7 and 12 divisions
+// rotated by the same inexact angle, whose edges lie on common lines up to
+// round-off (the case that CGAL's inexact kernel got wrong).
+TEST(TransferGeometry, TriangleIntersectionAgreesWithExactCgal) {
+  using K = CGAL::Exact_predicates_exact_constructions_kernel;
+  auto exact_area = [](const PlaneTriangle& a, const PlaneTriangle& b) {
+    auto tri = [](const PlaneTriangle& t) {
+      return K::Triangle_2(K::Point_2(t[0][0], t[0][1]), K::Point_2(t[1][0], t[1][1]), K::Point_2(t[2][0], t[2][1]));
+    };
+    const auto r = CGAL::intersection(tri(a), tri(b));
+    if (!r) return 0.0;
+    if (const auto* t = boost::get<K::Triangle_2>(&*r)) return std::fabs(CGAL::to_double(t->area()));
+    if (const auto* p = boost::get<std::vector<K::Point_2>>(&*r)) {
+      K::FT a2 = 0;
+      for (std::size_t k = 0; k < p->size(); ++k) {
+        const auto &u = (*p)[k], &v = (*p)[(k + 1) % p->size()];
+        a2 += u.x() * v.y() - u.y() * v.x();
+      }
+      return std::fabs(CGAL::to_double(a2)) / 2;
+    }
+    return 0.0;  // a point or a segment
+  };
+  auto clip_area = [](const PlaneTriangle& a, const PlaneTriangle& b) {
+    std::vector<PlanePoint> poly;
+    intersect_triangles(a, b, poly);
+    double a2 = 0;
+    for (std::size_t k = 0; k < poly.size(); ++k)
+      a2 += poly[k][0] * poly[(k + 1) % poly.size()][1] - poly[k][1] * poly[(k + 1) % poly.size()][0];
+    return a2 / 2;
+  };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0;
+  int overlapping = 0;
+  auto check = [&](const PlaneTriangle& a, const PlaneTriangle& b) {
+    // Round-off of an area scales with the squared size, not with the area
+    // (random triangles may be slivers).
+    double size = 0;
+    for (const auto* t : {&a, &b})
+      for (const auto& p : *t)
+        for (const auto& q : *t) size = std::max(size, std::hypot(p[0] - q[0], p[1] - q[1]));
+    const double scale = size * size;
+    const double e = exact_area(a, b), c = clip_area(a, b);
+    overlapping += e > 1e-12 * scale;
+    worst = std::max(worst, std::fabs(c - e) / scale);
+  };
+  for (int i = 0; i < 2000; ++i) {
+    PlaneTriangle a, b;
+    for (auto* t : {&a, &b})
+      for (auto& p : *t) p = {u(rng), u(rng)};
+    check(a, b);
+  }
+  const double c = std::cos(0.47), sn = std::sin(0.47);
+  auto grid_triangle = [&](int n, int i, int j, bool upper) {
+    auto at = [&](int a, int b) {
+      const double x = static_cast<double>(a) / n, y = static_cast<double>(b) / n;
+      return PlanePoint{c * x - sn * y, sn * x + c * y};
+    };
+    return upper ? PlaneTriangle{at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)}
+                 : PlaneTriangle{at(i, j), at(i + 1, j), at(i, j + 1)};
+  };
+  for (int i = 0; i < 7; ++i)
+    for (int j = 0; j < 7; ++j)
+      for (int k = 0; k < 12; ++k)
+        for (int l = 0; l < 12; ++l)
+          for (int ua = 0; ua < 2; ++ua)
+            for (int ub = 0; ub < 2; ++ub) check(grid_triangle(7, i, j, ua), grid_triangle(12, k, l, ub));
+  std::printf("clip vs exact CGAL: %d overlapping pairs, worst area difference %.2e (relative to the squared size)\n", overlapping, worst);
+  EXPECT_GT(overlapping, 1000);
+  EXPECT_LT(worst, 1e-13);
 }
 
 TEST(TransferGeometry, QuadrilateralSplit) {

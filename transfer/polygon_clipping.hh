@@ -13,7 +13,9 @@
 // The exact-constructions kernel is right but made the whole coupling build
 // about 4x slower. Clipping with cut points that are convex combinations of
 // the clipped edge's end points is backward stable: the result is the exact
-// intersection of triangles perturbed by round-off.
+// intersection of triangles perturbed by round-off. CGAL's exact kernel
+// stays the oracle: tests/test_transfer_geometry.cc compares the areas
+// (to 4e-15 of the squared size on random and grid-aligned pairs).
 #pragma once
 
 #include <array>
