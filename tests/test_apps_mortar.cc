@@ -148,7 +148,8 @@ TEST(TwoBodyHertz, CylindersPressureRadiusAndRates) {
 }
 
 TEST(TwoBodyHertz, SphereOnBlockPressure) {
-  // Levels 0-2 here (level 3, 941,046 dofs, is the bench's size).
+  // Levels 0-2 here (level 3, 1,051,170 dofs, is the bench's size: p_max/p0
+  // 1.033, |r - a| = 0.0002, rate 0.042).
   Json r = run_file(kData + "/hertz_sphere_on_block.toml", {"mesh.levels=2", "solver.levels=all", "solver.first_level=0"});
   expect_rates_level_independent(r, "sphere on block");
   const Json& c = r.at("result").at("contact");
@@ -159,9 +160,11 @@ TEST(TwoBodyHertz, SphereOnBlockPressure) {
               c.at("contact_radius").number(), p0, c.at("max_pressure").number(),
               r.at("levels").at(r.at("levels").size() - 1).at("rate").number());
   EXPECT_NEAR(c.at("max_pressure").number(), p0, 0.05 * p0);
-  // Measured |r - a| = 0.0165 = 1.1 hc/4: gmsh's edges in the fine zone run
-  // somewhat above the target size hc, so 1.2 hc/4 is allowed here.
-  EXPECT_NEAR(c.at("contact_radius").number(), a, 1.2 * 0.06 / 4);
+  // Measured (level 2): p_max/p0 1.045, |r - a| = 0.0007 = 0.05 hc/4 (rates
+  // 0.092, 0.022, 0.032). It was 0.0165 while the sphere's seam curve was
+  // left out of the grading (edges ~0.17 at the pole on level 0, see the
+  // .geo); a quarter of the level's slave mesh size hc/4 is allowed.
+  EXPECT_NEAR(c.at("contact_radius").number(), a, 0.25 * 0.06 / 4);
 }
 
 namespace {
@@ -194,10 +197,12 @@ Json sphere_on_block(bool swapped) {
 // take 106 TNNMG iterations (level 1), 47 (level 2), because slave nodes
 // beyond the search distance, covered by slivers of master faces where the
 // search stopped, got multipliers with Σ|M_pk|/D_pp up to 17 (now 18 and 18
-// iterations). The force is the one on the slave body, so it changes sign.
-// Measured (level 2): F = 2.478e-3 / -2.515e-3, radius 0.156 / 0.171 for
-// a = 0.150 / 0.151; p_max / p0 = 1.29 / 1.01 -- nodal peak values scatter
-// on these meshes (see the .geo), so p_max is only checked loosely.
+// iterations; 9 and 8 since the sphere is graded at its pole, see the .geo).
+// The force is the one on the slave body, so it changes sign.
+// Measured (level 2): F = 2.509e-3 / -2.540e-3, radius 0.139 / 0.167 for
+// a = 0.151 / 0.151; p_max / p0 = 1.29 / 1.06 -- the block is not graded at
+// ratio 2 (edges ~0.25 near the contact, see the .geo) and nodal peak values
+// scatter, so radius and p_max are only checked loosely.
 TEST(TwoBodyHertz, SphereOnBlockEitherSideIsSlave) {
   const Json a = sphere_on_block(false), b = sphere_on_block(true);
   const Json& ca = a.at("result").at("contact");
@@ -215,7 +220,7 @@ TEST(TwoBodyHertz, SphereOnBlockEitherSideIsSlave) {
     const double F = std::fabs(c.at("total_force").at(2).number());
     const double radius = std::cbrt(3 * F / (4 * Estar)), p0 = 3 * F / (2 * M_PI * radius * radius);
     EXPECT_LE(r->at("levels").at(0).at("iterations").number(), 30);
-    EXPECT_NEAR(c.at("contact_radius").number(), radius, 0.03);  // about one slave mesh size
+    EXPECT_NEAR(c.at("contact_radius").number(), radius, 0.03);  // half the block's mesh size (~0.06)
     EXPECT_NEAR(c.at("max_pressure").number(), p0, 0.4 * p0);
   }
 }
