@@ -69,7 +69,8 @@ int bench_command(const BenchOptions& options, const char* self) {
   if (data.empty()) data = "data";
   const bool q = options.quick;
   // The fixed set. Sizes: quick runs in well under a minute; the full set
-  // reaches about 1e6 dofs in 3D (hertz_sphere level 3: 0.88e6, cube level 4: 0.82e6).
+  // reaches about 1e6 dofs in 3D (hertz_sphere level 3: 0.88e6, cube level 4:
+  // 0.82e6, sphere on block level 3: 1.05e6).
   std::vector<BenchCase> cases = {
       {"membrane_obstacle_tnnmg", "membrane_obstacle.toml", {fmt::format("mesh.levels={}", q ? 4 : 8)}},
       {"membrane_obstacle_tnnmg_nested", "membrane_obstacle.toml",
