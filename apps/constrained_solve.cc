@@ -139,6 +139,48 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
                      pin.where.c_str(), pc.max_penetration(), pc.deepest_node(), q[0], q[1], q[2]);
       }
     }
+    // Glued pairs: the same coupling and basis change on every coarse level,
+    // P̂_l = T_l⁻¹ P_l T_{l−1} without the columns of the coarse slave dofs
+    // (transfer/basis_change.hh, "Coarse levels"). P_L's rows got T_L⁻¹
+    // above. Contact pairs keep the change on the finest level only (their
+    // slave dofs are free unless active).
+    const auto tc = Clock::now();
+    for (int l = level - 1; l >= 0; --l) {
+      const grid::Mesh& cmesh = hierarchy.level(l);
+      std::vector<transfer::MortarBasisChange> level_changes;
+      try {
+        for (int pair_index : pair_order) {
+          const auto& pin = cfg.contact.pairs[pair_index];
+          if (pin.type != "glued") continue;
+          transfer::MortarOptions mo;
+          mo.basis = pin.basis == "standard" ? transfer::MultiplierBasis::standard : transfer::MultiplierBasis::dual;
+          mo.boundary = pin.crosspoints == "remove" ? transfer::SurfaceBoundary::remove : transfer::SurfaceBoundary::keep;
+          mo.search_distance = pin.search_distance;
+          transfer::MortarCoupling coupling(cmesh, {pin.slave}, cmesh, {pin.master}, mo);
+          if (coupling.overlap_area() <= 0) continue;
+          level_changes.emplace_back(coupling, transfer::same_mesh_layout(coupling, cmesh.n_nodes(), d),
+                                     transfer::Interface::tied);
+        }
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "contactmg: warning: no mortar basis change on coarse level %d (%s); that level keeps "
+                     "the nodal basis\n", l, e.what());
+        level_changes.clear();
+      }
+      if (level_changes.empty()) continue;
+      solver::Matrix& up = prolongations[l];  // level l -> l + 1
+      for (const auto& ch : level_changes) up = ch.transform_prolongation_columns(up);
+      std::vector<char> removed(up.cols(), 0);
+      for (const auto& ch : level_changes)
+        for (int p : ch.constrained_nodes())
+          for (int k = 0; k < d; ++k) removed[d * p + k] = 1;
+      up.prune([&](int, int col, double) { return !removed[col]; });
+      up.makeCompressed();
+      if (l > 0) {
+        solver::Matrix& down = prolongations[l - 1];  // level l - 1 -> l
+        for (const auto& ch : level_changes) down = ch.transform_prolongation(down);
+      }
+    }
+    out.t_mortar += seconds_since(tc);
     if (obstacle) {
       contact::SignoriniOptions so;
       so.search_distance = cfg.contact.search_distance;

@@ -14,9 +14,13 @@
 // support of the dirty set of the level above.
 //
 // Dead coarse dofs: a coarse basis function whose fine children are all
-// frozen is zero; its row of the coarse matrix vanishes and gets a unit
-// diagonal (so that smoothers and CHOLMOD see an SPD matrix). Such dofs are
-// masked in the next coarser product so the artificial 1 never propagates.
+// frozen is zero; so is one whose column of P_l is zero to begin with (the
+// mortar basis change removes the coarse glued slave dofs that way,
+// transfer/basis_change.hh, "Coarse levels"). Both are found the same way,
+// by a zero coarse diagonal p̂_Iᵀ A p̂_I (the pattern always has the
+// diagonal); the row of the coarse matrix vanishes and gets a unit diagonal
+// (so that smoothers and CHOLMOD see an SPD matrix). Such dofs are masked in
+// the next coarser product so the artificial 1 never propagates.
 #pragma once
 
 #include <vector>

@@ -304,8 +304,8 @@ TEST(MultiBody, LeafSpringOfThreeBeams) {
 // no multiplier). L2 order 2 and energy order 1 (+-0.15) at the last step.
 namespace {
 
-void expect_optimal_orders(int dim, const std::string& basis) {
-  SCOPED_TRACE(std::to_string(dim) + "D " + basis);
+/// The manufactured glued problem's parameter file (levels = 1).
+std::string glued_manufactured_file(int dim, const std::string& basis) {
   const double lambda = 0.3 / (1.3 * 0.4), mu = 1.0 / 2.6;
   const std::string pi2 = "pi^2*";
   std::string t = "[problem]\ntype = \"signorini\"\n[mesh]\nfile = \"" + kData + "/glued_blocks_" +
@@ -341,10 +341,16 @@ void expect_optimal_orders(int dim, const std::string& basis) {
                     ("glued_manufactured_" + std::to_string(dim) + "d_" + basis + ".toml");
   fs::create_directories(file.parent_path());
   std::ofstream(file) << t;
+  return file.string();
+}
+
+void expect_optimal_orders(int dim, const std::string& basis) {
+  SCOPED_TRACE(std::to_string(dim) + "D " + basis);
+  const std::string file = glued_manufactured_file(dim, basis);
   std::vector<double> l2, en;
   const int first = dim == 2 ? 1 : 0;
   for (int level = first; level < first + 4; ++level) {
-    Json r = run_file(file.string(), {"mesh.levels=" + std::to_string(level)});
+    Json r = run_file(file, {"mesh.levels=" + std::to_string(level)});
     const Json& l = r.at("levels").at(0);
     l2.push_back(r.at("result").at("verification").at("l2_error").number());
     en.push_back(r.at("result").at("verification").at("energy_error").number());
@@ -369,6 +375,27 @@ TEST(MortarConvergence, GluedNonMatchingOrders) { expect_optimal_orders(2, "dual
 TEST(MortarConvergence, GluedNonMatchingOrdersStandardBasis) { expect_optimal_orders(2, "standard"); }
 TEST(MortarConvergence, GluedNonMatchingOrders3D) { expect_optimal_orders(3, "dual"); }
 TEST(MortarConvergence, GluedNonMatchingOrders3DStandardBasis) { expect_optimal_orders(3, "standard"); }
+
+// The mortar basis change on every level (transfer/basis_change.hh, "Coarse
+// levels") keeps the V-cycle rate level independent on glued interfaces.
+// Measured 0.276, 0.335, 0.344 on levels 2, 4, 6 (iterations 21, 24, 24);
+// with the change on the finest level only it was 0.28, 0.45, 0.65 (21, 32,
+// 55 iterations), the W-cycle 0.24, 0.25, 0.25.
+TEST(MortarConvergence, GluedVCycleRateIsLevelIndependent) {
+  const std::string file = glued_manufactured_file(2, "dual");
+  std::vector<double> rate;
+  for (int level : {2, 4, 6}) {
+    Json r = run_file(file, {"mesh.levels=" + std::to_string(level), "output.write=false"});
+    const Json& l = r.at("levels").at(0);
+    EXPECT_TRUE(r.at("converged").boolean());
+    rate.push_back(l.at("rate").number());
+    std::printf("glued manufactured 2D dual, V-cycle: level %d, %g iterations, rate %.3f\n", level,
+                l.at("iterations").number(), rate.back());
+  }
+  EXPECT_LE(rate[2], 0.38);
+  EXPECT_LE((rate[2] - rate[0]) / 4, 0.03);  // per level, levels 2 to 6
+  EXPECT_LE(rate[2] - rate[1], 0.03);        // levels 4 to 6
+}
 
 namespace {
 

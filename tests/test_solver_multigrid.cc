@@ -1,9 +1,12 @@
 // Linear multigrid: V/W-cycle rates (level independence), CG preconditioning,
-// elasticity with block smoothing, truncation updates, singular coarse grids.
+// elasticity with block smoothing, truncation updates, singular coarse grids,
+// coarse dofs removed by zero prolongation columns.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
+#include "solver/block_structure.hh"
 #include "solver/cg.hh"
 #include "solver/linear_multigrid.hh"
 #include "solver/loop_solver.hh"
@@ -231,6 +234,66 @@ TEST(LinearMultigrid, TruncationDirtyRowsEqualsFullRecompute) {
     }
   }
   EXPECT_LT(dirty.timings().rows_recomputed, full.timings().rows_recomputed / 3);
+}
+
+TEST(LinearMultigrid, ZeroProlongationColumnsAreDeadCoarseDofs) {
+  // A coarse dof whose column of P_l is zero (the mortar basis change drops
+  // the coarse glued slave dofs that way, apps/constrained_solve.cc) is
+  // dead: unit diagonal, masked, and the 1 never reaches the coarser levels.
+  // One column is removed structurally, one keeps explicit zeros, on two
+  // levels.
+  const auto p = make_problem(2, Pde::laplace, 3, 3);
+  std::vector<Matrix> P = p.P;
+  const Grid coarse2{2, fine_n(3, 2)}, coarse1{2, fine_n(3, 1)};
+  const std::vector<int> dead2 = {coarse2.n + 2, 4 * coarse2.n + 4};  // interior nodes of level 2
+  const std::vector<int> dead1 = {2 * coarse1.n + 2};                 // interior node of level 1
+  auto kill = [](Matrix& Pl, const std::vector<int>& cols) {
+    Pl.prune([&](int, int c, double) { return c != cols[0]; });
+    for (int k = 0; k < Pl.outerSize(); ++k)
+      for (Matrix::InnerIterator it(Pl, k); it; ++it)
+        if (std::find(cols.begin() + 1, cols.end(), it.col()) != cols.end()) it.valueRef() = 0.0;
+    Pl.makeCompressed();
+  };
+  kill(P[2], dead2);
+  kill(P[1], dead1);
+  LinearMultigrid mg(p.A, p.fixed, P, {});
+  const GalerkinHierarchy& h = mg.hierarchy();
+  // The references: plain Galerkin products with the dead rows removed.
+  // Dead are the listed dofs and those whose fine children are all fixed
+  // (two corners of the triangulated square): zero reference diagonal.
+  auto galerkin = [](const Matrix& Pl, const Matrix& A) { return Matrix(Matrix(Pl.transpose()) * A * Pl); };
+  auto dead_of = [](const Matrix& C) {
+    DofMask m(C.rows(), 0);
+    for (long I = 0; I < C.rows(); ++I) m[I] = C.coeff(I, I) == 0.0;
+    return m;
+  };
+  const Matrix A2 = galerkin(truncate_rows(P[2], p.fixed), p.A);
+  const DofMask m2 = dead_of(A2);
+  const Matrix A1 = galerkin(truncate_rows(P[1], m2), A2);
+  const DofMask m1 = dead_of(A1);
+  const Matrix A0 = galerkin(truncate_rows(P[0], m1), A1);
+  for (int I : dead2) EXPECT_TRUE(m2[I]);
+  for (int I : dead1) EXPECT_TRUE(m1[I]);
+  const Matrix* ref[] = {&A0, &A1, &A2};
+  const DofMask* dead[] = {nullptr, &m1, &m2};
+  for (int l = 0; l <= 2; ++l) {
+    Matrix expected = *ref[l];
+    for (long I = 0; I < expected.rows(); ++I) {
+      const bool is_dead = dead[l] && (*dead[l])[I];
+      EXPECT_EQ(h.mask(l)[I], is_dead ? 1 : 0) << "level " << l << " dof " << I;
+      if (is_dead) expected.coeffRef(I, I) = 1.0;
+    }
+    const Matrix D = h.matrix(l) - expected;
+    EXPECT_LT(D.cwiseAbs().sum(), 1e-12 * expected.cwiseAbs().sum()) << "level " << l;
+  }
+  // The smaller coarse spaces still give a convergent V-cycle whose dead
+  // dofs receive nothing.
+  Vector b = random_vector(p.A.rows(), 3);
+  zero_masked(b, p.fixed);
+  Vector x = Vector::Zero(p.A.rows());
+  for (int k = 0; k < 40; ++k) mg.cycle(b, x);
+  EXPECT_LT((p.A * x - b).norm(), 1e-10 * b.norm());
+  EXPECT_LT(measure_rate(mg, p), 0.6);  // 0.53: V(2,2) with three interior coarse functions gone
 }
 
 }  // namespace

@@ -357,6 +357,15 @@ Matrix MortarBasisChange::transform_prolongation(const Matrix& P_in) const {
   return rows_with_changes(P, P.cols(), acc, changed, make_row);
 }
 
+Matrix MortarBasisChange::transform_prolongation_columns(const Matrix& P) const {
+  if (P.cols() != T_.rows())
+    throw std::invalid_argument("MortarBasisChange::transform_prolongation_columns: size mismatch");
+  // P T = P + P E; E has few rows (the slave dofs), so P E is cheap.
+  Matrix R = P + Matrix(P * E_);
+  R.makeCompressed();
+  return R;
+}
+
 Vector MortarBasisChange::transform_rhs(const Vector& b) const { return T_.transpose() * b; }
 
 Vector MortarBasisChange::to_transformed(const Vector& x) const { return T_inv_ * x; }

@@ -43,6 +43,21 @@
 // nodes and does not decouple into one box per node, so the constructor
 // refuses it for Interface::contact. E² = 0, T⁻¹ = I − E and the
 // transformations below are the same for both bases.
+//
+// Coarse levels (tied interfaces; Braess, Dryja & Hackbusch, Computing 63,
+// 1999; Wohlmuth & Krause 2003): with the change on the finest level only,
+// the coarse spaces keep the plain nodal bases of both bodies, and a coarse
+// slave function touching the interface is cut at the fixed fine slave dofs
+// (ũ_s = 0): a kink whose energy grows like h_coarse / h_fine, so the
+// V-cycle rate grows with the number of levels. The caller
+// (apps/constrained_solve.cc) therefore builds the coupling and the change
+// T_l on every level l of the hierarchy, transforms each prolongation to
+// P̂_l = T_l⁻¹ P_l T_{l−1} (transform_prolongation for the rows,
+// transform_prolongation_columns for the columns) and removes the coarse
+// slave dofs (the rows of E_{l−1}) from the coarse space by dropping those
+// columns of P̂_l: the coarse functions then satisfy the coarse tied
+// condition, and the GalerkinHierarchy treats the zero columns as dead
+// coarse dofs (solver/hierarchy.hh).
 #pragma once
 
 #include <vector>
@@ -92,6 +107,11 @@ class MortarBasisChange {
   Matrix transform_matrix(const Matrix& A) const;
   /// T⁻¹ P for the finest prolongation P (n_dofs × coarse dofs).
   Matrix transform_prolongation(const Matrix& P) const;
+  /// P T for a prolongation P from this change's level (P's columns,
+  /// n_dofs of them) to the next finer one: with a change on both levels the
+  /// prolongation becomes T_fine⁻¹ P T_coarse (see "Coarse levels" at the
+  /// top).
+  Matrix transform_prolongation_columns(const Matrix& P) const;
   /// b̃ = Tᵀ b.
   Vector transform_rhs(const Vector& b) const;
   /// x̃ = T⁻¹ x and x = T x̃.
