@@ -1,5 +1,6 @@
 #include "apps/constrained_solve.hh"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -26,6 +27,15 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 grid::Point point3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+/// The coupling options of a [[contact.pair]] (the same on every level).
+transfer::MortarOptions mortar_options(const PairInput& pin) {
+  transfer::MortarOptions mo;
+  mo.basis = pin.basis == "standard" ? transfer::MultiplierBasis::standard : transfer::MultiplierBasis::dual;
+  mo.boundary = pin.crosspoints == "remove" ? transfer::SurfaceBoundary::remove : transfer::SurfaceBoundary::keep;
+  mo.search_distance = pin.search_distance;
+  return mo;
+}
 
 }  // namespace
 
@@ -67,15 +77,17 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
     // composed in an order that keeps each pair's condition exact
     // (contact/mortar_pairs.hh).
     std::vector<contact::PairNodes> pair_nodes;
+    std::vector<std::array<transfer::Surface, 2>> pair_surfaces;  // slave, master: built once
     for (const auto& pin : cfg.contact.pairs) {
       contact::PairNodes pn;
       pn.name = fmt::format("[{}] ({} / {})", pin.where, pin.slave, pin.master);
       try {
-        pn.slave = transfer::make_surface(mesh, {pin.slave}).mesh_node;
-        pn.master = transfer::make_surface(mesh, {pin.master}).mesh_node;
+        pair_surfaces.push_back({transfer::make_surface(mesh, {pin.slave}), transfer::make_surface(mesh, {pin.master})});
       } catch (const std::exception& e) {
         throw InputError(fmt::format("{}: [{}]: {}", cfg.file, pin.where, e.what()));
       }
+      pn.slave = pair_surfaces.back()[0].mesh_node;
+      pn.master = pair_surfaces.back()[1].mesh_node;
       pair_nodes.push_back(std::move(pn));
     }
     std::vector<int> pair_order;
@@ -95,11 +107,8 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
                                      "non-penetration condition does not decouple into one box per node); use "
                                      "basis = \"dual\" for contact", cfg.file, pin.where));
       try {
-        transfer::MortarOptions mo;
-        mo.basis = pin.basis == "standard" ? transfer::MultiplierBasis::standard : transfer::MultiplierBasis::dual;
-        mo.boundary = pin.crosspoints == "remove" ? transfer::SurfaceBoundary::remove : transfer::SurfaceBoundary::keep;
-        mo.search_distance = pin.search_distance;
-        transfer::MortarCoupling coupling(mesh, {pin.slave}, mesh, {pin.master}, mo);
+        transfer::MortarCoupling coupling(std::move(pair_surfaces[pair_index][0]),
+                                          std::move(pair_surfaces[pair_index][1]), mortar_options(pin));
         out.t_mortar_coupling += seconds_since(tm);
         out.mortar_summaries.push_back(coupling.summary());
         if (coupling.overlap_area() <= 0)
@@ -152,11 +161,7 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
         for (int pair_index : pair_order) {
           const auto& pin = cfg.contact.pairs[pair_index];
           if (pin.type != "glued") continue;
-          transfer::MortarOptions mo;
-          mo.basis = pin.basis == "standard" ? transfer::MultiplierBasis::standard : transfer::MultiplierBasis::dual;
-          mo.boundary = pin.crosspoints == "remove" ? transfer::SurfaceBoundary::remove : transfer::SurfaceBoundary::keep;
-          mo.search_distance = pin.search_distance;
-          transfer::MortarCoupling coupling(cmesh, {pin.slave}, cmesh, {pin.master}, mo);
+          transfer::MortarCoupling coupling(cmesh, {pin.slave}, cmesh, {pin.master}, mortar_options(pin));
           if (coupling.overlap_area() <= 0) continue;
           level_changes.emplace_back(coupling, transfer::same_mesh_layout(coupling, cmesh.n_nodes(), d),
                                      transfer::Interface::tied);

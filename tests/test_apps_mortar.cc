@@ -62,12 +62,10 @@ std::string patch_file(int dim, bool glued, int recombine, int levels, int n_low
   t += "[verification]\nexact = [";
   for (int k = 0; k < dim; ++k) t += (k ? ", \"" : "\"") + field[k] + "\"";
   t += "]\n";
-  const auto dir = fs::temp_directory_path() / "contactmg_test_mortar";
-  fs::create_directories(dir);
-  const auto file = dir / ("patch_" + std::to_string(dim) + (glued ? "g" : "c") + std::to_string(recombine) + "_" +
-                           std::to_string(n_lower) + "_" + std::to_string(n_upper) + basis + "_l" + std::to_string(levels) + ".toml");
-  std::ofstream(file) << t;
-  return file.string();
+  return write_parameters("patch_" + std::to_string(dim) + (glued ? "g" : "c") + std::to_string(recombine) + "_" +
+                              std::to_string(n_lower) + "_" + std::to_string(n_upper) + basis + "_l" +
+                              std::to_string(levels) + ".toml",
+                          t);
 }
 
 /// Slave: the upper body, n_upper divisions per unit length; master: the
@@ -192,11 +190,8 @@ Json sphere_on_block(bool swapped) {
     replace("slave = \"sphere_contact\"", "slave = \"block_top\"");
     replace("master = \"block_top\"", "master = \"sphere_contact\"");
   }
-  const auto file = fs::temp_directory_path() / "contactmg_test_mortar" /
-                    (swapped ? "sphere_on_block_swapped.toml" : "sphere_on_block.toml");
-  fs::create_directories(file.parent_path());
-  std::ofstream(file) << text;
-  return run_file(file.string(), {"mesh.levels=2", "mesh.parameters.ratio=2"});
+  return run_file(write_parameters(swapped ? "sphere_on_block_swapped.toml" : "sphere_on_block.toml", text),
+                  {"mesh.levels=2", "mesh.parameters.ratio=2"});
 }
 
 }  // namespace
@@ -244,16 +239,9 @@ std::string variant_of_two_cylinders(const std::string& from, const std::string&
 }  // namespace
 
 TEST(MortarBadInput, UnknownSlaveBoundaryIsNamed) {
-  RunOptions o;
-  o.parameter_file = variant_of_two_cylinders("slave = \"upper_contact\"", "slave = \"upper_kontakt\"", "bad_slave.toml");
-  o.overrides = {"output.write=false", "mesh.levels=1"};
-  o.quiet = true;
-  std::string message;
-  try {
-    run_command(o);
-  } catch (const InputError& e) {
-    message = e.what();
-  }
+  const std::string message = test::input_error_of(
+      variant_of_two_cylinders("slave = \"upper_contact\"", "slave = \"upper_kontakt\"", "bad_slave.toml"),
+      {"mesh.levels=1"});
   EXPECT_NE(message.find("upper_kontakt"), std::string::npos) << message;
   EXPECT_NE(message.find("bad_slave.toml"), std::string::npos) << message;
 }
@@ -337,11 +325,7 @@ std::string glued_manufactured_file(int dim, const std::string& basis) {
     t += "exact = [\"sin(pi*x)*sin(pi*y)*sin(pi*z)\", \"0\", \"0\"]\n"
          "gradient = [\"pi*cos(pi*x)*sin(pi*y)*sin(pi*z)\", \"pi*sin(pi*x)*cos(pi*y)*sin(pi*z)\", "
          "\"pi*sin(pi*x)*sin(pi*y)*cos(pi*z)\", \"0\", \"0\", \"0\", \"0\", \"0\", \"0\"]\n";
-  const auto file = fs::temp_directory_path() / "contactmg_test_mortar" /
-                    ("glued_manufactured_" + std::to_string(dim) + "d_" + basis + ".toml");
-  fs::create_directories(file.parent_path());
-  std::ofstream(file) << t;
-  return file.string();
+  return write_parameters("glued_manufactured_" + std::to_string(dim) + "d_" + basis + ".toml", t);
 }
 
 void expect_optimal_orders(int dim, const std::string& basis) {
