@@ -14,3 +14,6 @@ target_compile_definitions(contactmg_apps PRIVATE CONTACTMG_SCRIPTS_DIR="${PROJE
 add_executable(contactmg main.cc)
 target_link_libraries(contactmg PRIVATE contactmg_apps CLI11::CLI11)
 install(TARGETS contactmg RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Programs that use ContactMG as a library (no apps/ code): run by CTest.
+add_subdirectory(examples)

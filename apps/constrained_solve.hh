@@ -1,8 +1,10 @@
 // One level of a constrained run (`problem.type = "signorini"` or
-// `"obstacle"`): turn the assembled linear system into the box-constrained
-// problem of solver/ (rotated local frames for Signorini contact, DESIGN.md
-// "The discrete problem"), solve it with TNNMG, the truncated monotone
-// multigrid or projected Gauss-Seidel, and read off the contact quantities.
+// `"obstacle"`): the parameter file's [obstacle], [contact], [[contact.pair]]
+// and [solver] mapped onto a contact::ContactProblem and its solver options.
+// The pipeline itself (frames, basis changes, bounds, solve, contact
+// quantities) is contact/contact_problem.hh; this file only translates
+// settings and turns the library's errors and warnings into messages that
+// name the parameter file's keys.
 #pragma once
 
 #include <functional>
@@ -10,43 +12,34 @@
 #include <optional>
 
 #include "apps/run_config.hh"
-#include "contact/assembly.hh"
-#include "contact/obstacle.hh"
-#include "contact/signorini.hh"
+#include "contact/contact_problem.hh"
 #include "grid/grid_hierarchy.hh"
-#include "solver/box_loop.hh"
 
 namespace cmg::apps {
 
 struct ConstrainedLevel {
-  solver::BoxSolveResult result;
-  double t_setup = 0.0, t_solve = 0.0;
-  double t_mortar = 0.0;  ///< building the mortar couplings and basis changes (inside t_setup)
-  double t_mortar_coupling = 0.0;  ///< of which the couplings (search, integration)
-  std::vector<std::string> mortar_summaries;  ///< MortarCoupling::summary() per pair
-  solver::Vector x;  ///< solution in global coordinates
-  double energy = 0.0;
-  long n_active = 0;
-  double reference_error = -1.0;  ///< ‖x − x_ref‖_A / ‖x_ref‖_A with a reference, else −1
-  solver::DofMask active;  ///< per dof, at a bound (local coordinates)
-  std::optional<contact::ContactSummary> contact;  ///< signorini only
-  std::vector<int> contact_nodes;                  ///< node of each summary entry
-  std::optional<solver::SolveResult> linear_reference;  ///< compare_linear: the unconstrained solve
-  double linear_reference_seconds = 0.0, linear_reference_setup_seconds = 0.0;
-  double linear_reference_energy = 0.0;
-  std::vector<double> tnnmg_phase_seconds;         ///< tnnmg: {smoothing, linear, truncation, line search}
+  contact::Solution solution;
+  contact::ContactSetupInfo setup;
+  double t_setup = 0.0;       ///< transformation and solver set-up
+  long solver_nonzeros = 0;   ///< of the matrix the solver saw (Tᵀ A T, rotated)
+  std::optional<contact::LinearReference> linear_reference;  ///< compare_linear
 };
 
 /// The rigid obstacle of a signorini run (throws InputError on bad data).
-std::unique_ptr<contact::Obstacle> make_obstacle(const RunConfig& cfg);
+std::shared_ptr<const contact::Obstacle> make_obstacle(const RunConfig& cfg);
 
-/// `sys` is consumed (its matrix is rotated in place). `initial` (global
-/// coordinates, may be null) is the start, e.g. a prolongated coarser
-/// solution. Throws InputError for problems the data make impossible
-/// (initial penetration, Dirichlet/contact conflicts).
+/// The box solvers' options from [solver].
+solver::BoxSolverOptions box_solver_options(const SolverInput& s);
+
+/// Solves one level; `previous` (may be null) is the solution of a coarser
+/// level to start from (nested iteration), `reference` (global coordinates,
+/// may be null) a solution to measure the error against. Throws InputError
+/// for problems the data make impossible (initial penetration,
+/// Dirichlet/contact conflicts), naming the key.
 ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridHierarchy& hierarchy, int level,
-                                         contact::LinearSystem& sys, const contact::Obstacle* obstacle,
-                                         const solver::Vector* initial, const solver::Vector* reference,
+                                         contact::LinearSystem sys,
+                                         const std::shared_ptr<const contact::Obstacle>& obstacle,
+                                         const contact::Solution* previous, const solver::Vector* reference,
                                          const std::function<void(const solver::IterationRecord&)>& printer);
 
 }  // namespace cmg::apps

@@ -256,6 +256,7 @@ int run_command(const RunOptions& options, Json* report_out) {
     }
     const double t_assembly = seconds_since(t0);
     const long n = sys.A.rows();
+    long matrix_nonzeros = static_cast<long>(sys.A.nonZeros());  // of the matrix solved with
     lj["dofs"] = n;
     lj["nonzeros"] = static_cast<long>(sys.A.nonZeros());
     lj["solver"] = cfg.solver.type;
@@ -265,7 +266,7 @@ int run_command(const RunOptions& options, Json* report_out) {
 
     // Initial guess: Dirichlet values, or the prolongated coarser solution.
     x = sys.dirichlet_values;
-    if (cfg.solver.nested && previous_level >= 0) {
+    if (cfg.solver.nested && previous_level >= 0 && !cfg.constrained()) {  // constrained: ContactProblem::prolongate
       solver::Vector v = previous;
       for (int k = previous_level + 1; k <= level; ++k) {
         solver::Vector w = solver::expand_blocks(hierarchy.prolongation(k), d) * v;
@@ -285,49 +286,51 @@ int run_command(const RunOptions& options, Json* report_out) {
     };
 
     if (cfg.constrained()) {
-      const solver::Vector* start = cfg.solver.nested && previous_level >= 0 ? &x : nullptr;
+      const contact::Solution* start =
+          cfg.solver.nested && last_constrained ? &last_constrained->solution : nullptr;
       const solver::Vector* ref = references.count(level) ? &references[level] : nullptr;
-      ConstrainedLevel cl = solve_constrained_level(cfg, hierarchy, level, sys, obstacle.get(), start, ref, printer);
-      if (ref) lj["reference_error"] = cl.reference_error;
-      result = cl.result;
+      ConstrainedLevel cl =
+          solve_constrained_level(cfg, hierarchy, level, std::move(sys), obstacle, start, ref, printer);
+      const contact::Solution& sol = cl.solution;
+      if (ref) lj["reference_error"] = sol.reference_error;
+      result = sol.result;
       t_setup = cl.t_setup;
-      t_solve = cl.t_solve;
-      x = cl.x;
-      lj["active_dofs"] = cl.n_active;
+      t_solve = sol.solve_seconds;
+      x = sol.u;
+      lj["active_dofs"] = sol.n_active;
       if (!cfg.contact.pairs.empty()) {
-        lj["time_mortar"] = cl.t_mortar;
-        lj["time_mortar_coupling"] = cl.t_mortar_coupling;
+        lj["time_mortar"] = cl.setup.mortar_seconds;
+        lj["time_mortar_coupling"] = cl.setup.coupling_seconds;
         if (verbose)
-          for (const auto& m : cl.mortar_summaries) std::printf("contactmg: %s\n", m.c_str());
+          for (const auto& m : cl.setup.mortar_summaries) std::printf("contactmg: %s\n", m.c_str());
         // The matrix the solver saw (Tᵀ A T, rotated): the mortar fill-in.
-        lj["solver_nonzeros"] = static_cast<long>(sys.A.nonZeros());
+        lj["solver_nonzeros"] = cl.solver_nonzeros;
       }
-      lj["energy_increases"] = cl.result.energy_increases;
+      lj["energy_increases"] = sol.result.energy_increases;
       if (cl.linear_reference) {
+        const contact::LinearReference& lr_in = *cl.linear_reference;
         Json& lr = lj["linear_reference"];
-        lr["iterations"] = cl.linear_reference->iterations;
-        lr["converged"] = cl.linear_reference->converged;
-        lr["rate"] = cl.linear_reference->rate;
-        lr["setup"] = cl.linear_reference_setup_seconds;
-        lr["solve"] = cl.linear_reference_seconds;
-        lr["energy"] = cl.linear_reference_energy;
+        lr["iterations"] = lr_in.result.iterations;
+        lr["converged"] = lr_in.result.converged;
+        lr["rate"] = lr_in.result.rate;
+        lr["setup"] = lr_in.setup_seconds;
+        lr["solve"] = lr_in.solve_seconds;
+        lr["energy"] = lr_in.energy;
         if (!options.quiet)
           std::printf("level %d: without contact, linear multigrid: %d iterations (rate %.3f), solve %.3f s\n", level,
-                      cl.linear_reference->iterations, cl.linear_reference->rate, cl.linear_reference_seconds);
+                      lr_in.result.iterations, lr_in.result.rate, lr_in.solve_seconds);
       }
-      if (!cl.tnnmg_phase_seconds.empty()) {
+      if (!sol.phase_seconds.empty()) {
         Json& ph = lj["tnnmg_phases"];
-        ph["smoothing"] = cl.tnnmg_phase_seconds[0];
-        ph["linear_cycle"] = cl.tnnmg_phase_seconds[1];
-        ph["truncation"] = cl.tnnmg_phase_seconds[2];
-        ph["line_search"] = cl.tnnmg_phase_seconds[3];
+        for (const auto& [phase, seconds] : sol.phase_seconds) ph[phase] = seconds;
       }
-      if (cl.contact) {
-        lj["contact_nodes"] = cl.contact->n_contact_nodes;
-        lj["active_nodes"] = cl.contact->n_active;
-        lj["max_pressure"] = cl.contact->max_pressure;
-        lj["contact_radius"] = cl.contact->contact_radius;
+      if (sol.contact) {
+        lj["contact_nodes"] = sol.contact->n_contact_nodes;
+        lj["active_nodes"] = sol.contact->n_active;
+        lj["max_pressure"] = sol.contact->max_pressure;
+        lj["contact_radius"] = sol.contact->contact_radius;
       }
+      matrix_nonzeros = cl.solver_nonzeros;
       last_constrained = std::move(cl);
     } else if (cfg.solver.type == "direct") {
       t0 = Clock::now();
@@ -383,7 +386,7 @@ int run_command(const RunOptions& options, Json* report_out) {
       }
     }
     if (!options.solutions_out.empty()) solutions[level] = x;
-    energy = cfg.constrained() ? last_constrained->energy : 0.5 * x.dot(sys.A * x) - sys.b.dot(x) + sys.energy_offset;
+    energy = cfg.constrained() ? last_constrained->solution.energy : 0.5 * x.dot(sys.A * x) - sys.b.dot(x) + sys.energy_offset;
     all_converged = all_converged && result.converged;
     if (!options.quiet)
       std::printf("level %d: %s %s after %d iterations (rate %.3f), setup %.3f s, solve %.3f s, matvec %.4f s, "
@@ -421,7 +424,7 @@ int run_command(const RunOptions& options, Json* report_out) {
     lj["energy"] = energy;
     lj["peak_memory_bytes"] = peak_memory_bytes();
     lj["matrix_memory_bytes"] =
-        static_cast<long>(sys.A.nonZeros() * (sizeof(double) + sizeof(int)) + (n + 1) * sizeof(int));
+        static_cast<long>(matrix_nonzeros * (sizeof(double) + sizeof(int)) + (n + 1) * sizeof(int));
     report["levels"].push_back(std::move(lj));
 
     if (cfg.write_output && cfg.output_per_level && level != solve_levels.back()) {
@@ -536,13 +539,13 @@ int run_command(const RunOptions& options, Json* report_out) {
       u.values.assign(x.data(), x.data() + x.size());
       fields.push_back(std::move(u));
     }
-    if (last_constrained && last_constrained->contact) {
-      const auto& cs = *last_constrained->contact;
+    if (last_constrained && last_constrained->solution.contact) {
+      const auto& cs = *last_constrained->solution.contact;
       Field pr{Field::Center::node, "contact_pressure", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
       Field gap{Field::Center::node, "contact_gap", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
       Field act{Field::Center::node, "contact_active", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
-      for (std::size_t i = 0; i < last_constrained->contact_nodes.size(); ++i) {
-        const int p = last_constrained->contact_nodes[i];
+      for (std::size_t i = 0; i < last_constrained->solution.contact_nodes.size(); ++i) {
+        const int p = last_constrained->solution.contact_nodes[i];
         pr.values[p] = cs.pressure[i];
         gap.values[p] = cs.gap[i];
         act.values[p] = cs.active[i];
@@ -552,7 +555,7 @@ int run_command(const RunOptions& options, Json* report_out) {
       fields.push_back(std::move(act));
     } else if (last_constrained) {
       Field act{Field::Center::node, "active", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
-      for (int i = 0; i < mesh.n_nodes(); ++i) act.values[i] = last_constrained->active[i];
+      for (int i = 0; i < mesh.n_nodes(); ++i) act.values[i] = last_constrained->solution.active[i];
       fields.push_back(std::move(act));
     }
     Field mat{Field::Center::cell, "material_id", 1, {}};
@@ -565,9 +568,9 @@ int run_command(const RunOptions& options, Json* report_out) {
       std::printf("output: %s/%s.xdmf\n", options.output_directory.c_str(), name.c_str());
   }
   if (last_constrained) {
-    result["active_dofs"] = last_constrained->n_active;
-    if (last_constrained->contact) {
-      const auto& cs = *last_constrained->contact;
+    result["active_dofs"] = last_constrained->solution.n_active;
+    if (last_constrained->solution.contact) {
+      const auto& cs = *last_constrained->solution.contact;
       Json& cj = result["contact"];
       cj["contact_nodes"] = cs.n_contact_nodes;
       cj["active_nodes"] = cs.n_active;

@@ -1,3 +1,4 @@
+#include "solver/timer.hh"
 #include "contact/assembly.hh"
 
 #include <chrono>
@@ -8,12 +9,11 @@
 #include "contact/stiffness.hh"
 
 namespace cmg::contact {
+using solver::seconds_since;
+using solver::Clock;
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 void check_mesh(const grid::Mesh& mesh) {
   if (mesh.dim != grid::cell_dimension(mesh.cell_type))

@@ -126,4 +126,12 @@ std::unique_ptr<Obstacle> make_expression_obstacle(const Expression& distance, d
   return std::make_unique<ExpressionObstacle>(distance, length_scale);
 }
 
+std::unique_ptr<Obstacle> make_obstacle(const ObstacleSpec& s) {
+  if (s.type == "plane") return make_plane_obstacle(s.point, s.normal);
+  if (s.type == "sphere") return make_sphere_obstacle(s.centre, s.radius);
+  if (s.type == "cylinder") return make_cylinder_obstacle(s.point, s.axis, s.radius);
+  if (s.type == "distance") return make_expression_obstacle(Expression(s.distance), 1.0);
+  throw std::invalid_argument("unknown obstacle type '" + s.type + "' (known: plane, sphere, cylinder, distance)");
+}
+
 }  // namespace cmg::contact

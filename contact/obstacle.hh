@@ -40,4 +40,17 @@ std::unique_ptr<Obstacle> make_cylinder_obstacle(const grid::Point& point, const
 /// step of the gradient (1e-6 × length_scale).
 std::unique_ptr<Obstacle> make_expression_obstacle(const Expression& distance, double length_scale);
 
+/// An obstacle by name, for parameter files and comparison loops:
+/// "plane" (point, normal), "sphere" (centre, radius), "cylinder" (point,
+/// axis, radius) or "distance" (an expression d(x, y, z), positive outside).
+struct ObstacleSpec {
+  std::string type;
+  grid::Point point{}, normal{}, centre{}, axis{};
+  double radius = 0.0;
+  std::string distance;
+};
+/// Throws std::invalid_argument for an unknown type and whatever the
+/// factories throw (a zero normal, a bad expression, ...).
+std::unique_ptr<Obstacle> make_obstacle(const ObstacleSpec& spec);
+
 }  // namespace cmg::contact

@@ -19,6 +19,8 @@ namespace cmg::solver {
 class BoxConstrainedProblem {
  public:
   BoxConstrainedProblem(const Matrix& A, Vector b, Vector lower, Vector upper, int block_size = 1);
+  /// A temporary matrix would dangle: lend one that outlives the problem.
+  BoxConstrainedProblem(Matrix&&, Vector, Vector, Vector, int = 1) = delete;
 
   const Matrix& matrix() const { return A_; }
   const Vector& rhs() const { return b_; }

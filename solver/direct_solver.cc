@@ -1,3 +1,4 @@
+#include "solver/timer.hh"
 #include "solver/direct_solver.hh"
 
 #include <Eigen/CholmodSupport>
@@ -11,9 +12,6 @@ namespace {
 
 using CholMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Eigen's wrapper keeps the CHOLMOD factor protected; the pivot check needs it.
 class Cholesky : public Eigen::CholmodDecomposition<CholMatrix, Eigen::Lower> {

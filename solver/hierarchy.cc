@@ -1,3 +1,4 @@
+#include "solver/timer.hh"
 #include "solver/hierarchy.hh"
 
 #include <cmath>
@@ -14,9 +15,6 @@ namespace cmg::solver {
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::vector<int> all_rows(long n) {
   std::vector<int> rows(n);

@@ -64,6 +64,7 @@ class GalerkinHierarchy {
  public:
   GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vector<Matrix> prolongations,
                     int block_size, DirectSolverOptions coarse_options = {});
+  GalerkinHierarchy(Matrix&&, DofMask, std::vector<Matrix>, int, DirectSolverOptions = {}) = delete;  // would dangle
 
   int finest() const { return static_cast<int>(products_.size()) - 1; }
   int n_levels() const { return finest() + 1; }

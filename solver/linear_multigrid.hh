@@ -45,6 +45,7 @@ class LinearMultigrid : public Preconditioner {
  public:
   LinearMultigrid(const Matrix& A, DofMask fixed, std::vector<Matrix> prolongations,
                   MultigridOptions options = {});
+  LinearMultigrid(Matrix&&, DofMask, std::vector<Matrix>, MultigridOptions = {}) = delete;  // would dangle
 
   /// One V- or W-cycle for A x = b on the finest level, starting from x.
   /// Fixed and frozen dofs of x are left unchanged.

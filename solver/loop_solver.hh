@@ -26,6 +26,7 @@ class IterationStep {
 class EnergyNorm {
  public:
   explicit EnergyNorm(const Matrix& A) : A_(A) {}
+  explicit EnergyNorm(Matrix&&) = delete;  // would dangle
   double operator()(const Vector& v) const;
   /// vᵀ A w (no temporaries).
   double inner(const Vector& v, const Vector& w) const;
@@ -58,6 +59,7 @@ SolveResult solve_loop(IterationStep& step, Vector& x, const EnergyNorm& norm,
 class LinearMultigridStep : public IterationStep {
  public:
   LinearMultigridStep(LinearMultigrid& mg, const Vector& b) : mg_(mg), b_(b) {}
+  LinearMultigridStep(LinearMultigrid&, Vector&&) = delete;  // would dangle
   void iterate(Vector& x) override;
   std::string name() const override { return "linear multigrid cycle"; }
 

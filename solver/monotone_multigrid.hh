@@ -65,6 +65,8 @@ class TruncatedMonotoneMultigrid : public IterationStep {
   TruncatedMonotoneMultigrid(const BoxConstrainedProblem& problem,
                              std::vector<Matrix> prolongations,
                              MonotoneMultigridOptions options = {});
+  TruncatedMonotoneMultigrid(BoxConstrainedProblem&&, std::vector<Matrix>,
+                             MonotoneMultigridOptions = {}) = delete;  // would dangle
   void iterate(Vector& x) override;
   std::string name() const override { return "truncated monotone multigrid"; }
 

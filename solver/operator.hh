@@ -29,6 +29,7 @@ void multiply(const Matrix& A, const Vector& x, Vector& y);
 class MatrixOperator : public LinearOperator {
  public:
   explicit MatrixOperator(const Matrix& A) : A_(A) {}
+  explicit MatrixOperator(Matrix&&) = delete;  // would dangle
   void apply(const Vector& x, Vector& y) const override { multiply(A_, x, y); }
   int rows() const override { return static_cast<int>(A_.rows()); }
   const Matrix& matrix() const { return A_; }
@@ -47,6 +48,8 @@ class MatrixOperator : public LinearOperator {
 class TruncatedOperator : public LinearOperator {
  public:
   TruncatedOperator(const Matrix& A, const DofMask& masked) : A_(A), masked_(masked) {}
+  TruncatedOperator(Matrix&&, const DofMask&) = delete;  // would dangle
+  TruncatedOperator(const Matrix&, DofMask&&) = delete;
   void apply(const Vector& v, Vector& y) const override;
   int rows() const override { return static_cast<int>(A_.rows()); }
 

@@ -1,3 +1,4 @@
+#include "solver/timer.hh"
 #include "solver/primal_dual_active_set.hh"
 
 #include <algorithm>
@@ -14,11 +15,7 @@ namespace cmg::solver {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // splitmix64 finaliser: spreads dof indices over 64 bits, so that the sum
 // over a set is a set hash independent of the order.
@@ -284,7 +281,14 @@ PrimalDualActiveSet::StepOutcome PrimalDualActiveSet::solve_inexact(Vector& x, d
   return out;
 }
 
-PdasResult PrimalDualActiveSet::solve(Vector& x) {
+void PrimalDualActiveSet::set_stop_criterion(int max_steps, double tolerance) {
+  if (max_steps < 1) throw std::invalid_argument("PrimalDualActiveSet: max_steps must be >= 1");
+  if (!(tolerance >= 0.0)) throw std::invalid_argument("PrimalDualActiveSet: tolerance must be >= 0");
+  options_.max_steps = max_steps;
+  options_.tolerance = tolerance;
+}
+
+PdasResult PrimalDualActiveSet::solve(Vector& x, const Monitor& monitor) {
   const auto t_start = Clock::now();
   const int n = problem_.size();
   if (x.size() != n)
@@ -324,6 +328,7 @@ PdasResult PrimalDualActiveSet::solve(Vector& x) {
     rec.active = active;
     rec.active_changes = changes;
     rec.inner_iterations = inner;
+    if (monitor) monitor(rec, x);
     res.history.push_back(rec);
   };
   record(0, -1, -1, -1);

@@ -30,6 +30,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -165,11 +166,18 @@ class PrimalDualActiveSet {
  public:
   PrimalDualActiveSet(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations = {},
                       PdasOptions options = {});
+  PrimalDualActiveSet(BoxConstrainedProblem&&, std::vector<Matrix> = {}, PdasOptions = {}) = delete;
   ~PrimalDualActiveSet();
 
   /// Runs PDAS from x (fixed dofs are set to their value first). On return x
   /// is the last iterate, whether converged or not — check the result.
-  PdasResult solve(Vector& x);
+  PdasResult solve(Vector& x) { return solve(x, {}); }
+  /// The same, calling `monitor` on every history row before it is stored,
+  /// with the iterate it belongs to (to add e.g. the error to a reference).
+  using Monitor = std::function<void(IterationRecord&, const Vector& x)>;
+  PdasResult solve(Vector& x, const Monitor& monitor);
+  /// Replaces max_steps and tolerance of the options (checked as at construction).
+  void set_stop_criterion(int max_steps, double tolerance);
 
   /// Side of each dof in the last active set: −1 lower, +1 upper, 0 inactive
   /// or fixed.

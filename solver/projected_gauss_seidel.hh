@@ -63,6 +63,7 @@ class ProjectedBlockGaussSeidel : public IterationStep {
  public:
   explicit ProjectedBlockGaussSeidel(const BoxConstrainedProblem& problem,
                                      ProjectedGaussSeidelOptions options = {});
+  explicit ProjectedBlockGaussSeidel(BoxConstrainedProblem&&, ProjectedGaussSeidelOptions = {}) = delete;
   void iterate(Vector& x) override;
   std::string name() const override { return "projected block Gauss-Seidel"; }
 

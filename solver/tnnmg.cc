@@ -1,3 +1,4 @@
+#include "solver/timer.hh"
 #include "solver/tnnmg.hh"
 
 #include <algorithm>
@@ -18,9 +19,6 @@ MultigridOptions inner_options(const TnnmgOptions& o, int block_size) {
   return m;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 }  // namespace
 

@@ -77,6 +77,7 @@ class TNNMG : public IterationStep {
  public:
   TNNMG(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations,
         TnnmgOptions options = {});
+  TNNMG(BoxConstrainedProblem&&, std::vector<Matrix>, TnnmgOptions = {}) = delete;  // would dangle
   void iterate(Vector& x) override;
   std::string name() const override { return "TNNMG"; }
 

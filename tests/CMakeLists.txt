@@ -25,3 +25,8 @@ target_link_libraries(test_transfer_geometry PRIVATE CGAL::CGAL)
 add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBIN=${PROJECT_BINARY_DIR}
   -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# The library examples must exist before their comparison with `contactmg run`.
+if(TARGET example_signorini_one_body)
+  add_dependencies(test_library_examples example_signorini_one_body example_mortar_two_bodies)
+endif()

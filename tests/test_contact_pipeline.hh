@@ -1,9 +1,9 @@
-// The Signorini pipeline of DESIGN.md ("The discrete problem") for the
-// contact tests, built from library calls only: assemble on one level of a
-// grid hierarchy, build the contact constraints, rotate the system and the
-// finest prolongation, set the bounds, and hand a BoxConstrainedProblem to
-// the solvers; plus the helpers that move a solution between levels (in
-// global coordinates) and read the contact quantities off it.
+// The one-body Signorini problems of the contact tests, through the
+// library's ContactProblem (contact/contact_problem.hh): one level of a grid
+// hierarchy with its assembled system and a rigid obstacle, exposing what
+// the solver tests need (the box problem, the prolongations in solver
+// coordinates, the constraint set) and the contact quantities of a solution
+// given in solver coordinates.
 #pragma once
 
 #include <map>
@@ -12,37 +12,24 @@
 #include <vector>
 
 #include "contact/assembly.hh"
+#include "contact/contact_problem.hh"
 #include "contact/obstacle.hh"
-#include "contact/signorini.hh"
 #include "grid/grid_hierarchy.hh"
-#include "solver/block_structure.hh"
-#include "solver/box_problem.hh"
 
 namespace cmg::contact::test {
 
-/// One level of a contact problem. Not movable: the problem lends sys.A.
 struct ContactLevel {
+  std::unique_ptr<ContactProblem> cp;
   const grid::Mesh* mesh = nullptr;
   int level = 0;
-  LinearSystem sys;  ///< A, b rotated in place (local coordinates)
-  std::unique_ptr<SignoriniContact> contact;
-  std::vector<solver::Matrix> P;  ///< P_1..P_level (dofs), the finest one rotated
-  solver::Vector lower, upper;
-  std::unique_ptr<solver::BoxConstrainedProblem> problem;
+  const SignoriniContact* contact = nullptr;
+  const solver::BoxConstrainedProblem* problem = nullptr;
+  std::vector<solver::Matrix> P;  ///< P_1..P_level in solver coordinates (a copy, for the solvers to own)
 
-  ContactLevel() = default;
-  ContactLevel(const ContactLevel&) = delete;
-  ContactLevel& operator=(const ContactLevel&) = delete;
-
-  int d() const { return sys.block_size; }
-  long n_dofs() const { return static_cast<long>(sys.b.size()); }
-  /// Local solution → global displacement.
-  solver::Vector global(const solver::Vector& x_local) const {
-    solver::Vector u = x_local;
-    contact->to_global(u);
-    return u;
-  }
-  /// r̃ = b̃ − Ãx̃.
+  const TransformedSystem& system() const { return cp->system(); }
+  int d() const { return cp->block_size(); }
+  long n_dofs() const { return cp->n_dofs(); }
+  solver::Vector global(const solver::Vector& x_local) const { return system().to_global(x_local); }
   solver::Vector residual(const solver::Vector& x_local) const {
     solver::Vector r;
     problem->residual(x_local, r);
@@ -60,30 +47,26 @@ inline std::unique_ptr<ContactLevel> make_contact_level(
     const std::vector<std::string>& contact_boundaries, const Obstacle& obstacle,
     const SignoriniOptions& options = {}) {
   auto c = std::make_unique<ContactLevel>();
+  c->cp = std::make_unique<ContactProblem>(h, l, assemble_elasticity(h.level(l), materials, body_force, bcs));
+  // The caller keeps the obstacle alive: share it without ownership.
+  c->cp->add_obstacle(std::shared_ptr<const Obstacle>(&obstacle, [](const Obstacle*) {}),
+                      {contact_boundaries, options});
   c->mesh = &h.level(l);
   c->level = l;
-  c->sys = assemble_elasticity(*c->mesh, materials, body_force, bcs);
-  const int d = c->sys.block_size;
-  c->contact = std::make_unique<SignoriniContact>(*c->mesh, contact_boundaries, obstacle,
-                                                  c->sys.fixed, d, options);
-  c->contact->rotate_system(c->sys.A, c->sys.b);
-  for (int k = 1; k <= l; ++k) c->P.push_back(solver::expand_blocks(h.prolongation(k), d));
-  if (l >= 1) c->P.back() = c->contact->rotate_prolongation(c->P.back());
-  c->contact->bounds(c->sys.fixed, c->sys.dirichlet_values, c->lower, c->upper);
-  c->problem =
-      std::make_unique<solver::BoxConstrainedProblem>(c->sys.A, c->sys.b, c->lower, c->upper, d);
+  c->contact = c->cp->system().obstacle_constraint();
+  c->problem = &c->cp->system().problem();
+  c->P = c->cp->system().prolongations();
   return c;
 }
 
 /// Nested iteration: the level-(l−1) local solution, prolongated in global
 /// coordinates and turned into level-l local coordinates.
-inline solver::Vector prolongate_solution(const grid::GridHierarchy& h, const ContactLevel& coarse,
-                                          const ContactLevel& fine,
-                                          const solver::Vector& x_coarse_local) {
-  const solver::Matrix P = solver::expand_blocks(h.prolongation(fine.level), fine.d());
-  solver::Vector x = P * coarse.global(x_coarse_local);
-  fine.contact->to_local(x);
-  return x;
+inline solver::Vector prolongate_solution(const grid::GridHierarchy&, const ContactLevel& coarse,
+                                          const ContactLevel& fine, const solver::Vector& x_coarse_local) {
+  Solution s;
+  s.level = coarse.level;
+  s.u = coarse.global(x_coarse_local);
+  return fine.system().to_solver(fine.cp->prolongate(s));
 }
 
 }  // namespace cmg::contact::test

@@ -21,6 +21,7 @@
 
 #include "contact/contact_boundary.hh"
 #include "grid/gmsh_reader.hh"
+#include "solver/block_structure.hh"
 #include "solver/box_loop.hh"
 #include "solver/direct_solver.hh"
 #include "solver/monotone_multigrid.hh"
@@ -338,7 +339,7 @@ TEST_P(SignoriniDim, KktConditionsAtTheTnnmgSolution) {
   EXPECT_EQ(lev->problem->infeasibility(x), 0.0);
 
   const Vector r = lev->residual(x);
-  const double tol = 1e-9 * lev->sys.b.cwiseAbs().maxCoeff();
+  const double tol = 1e-9 * lev->system().rhs().cwiseAbs().maxCoeff();
   const auto& p = *lev->problem;
   std::vector<char> contact_dof(lev->n_dofs(), 0);
   for (const auto& cn : lev->contact->nodes()) contact_dof[d * cn.node + cn.component] = 1;
@@ -393,7 +394,7 @@ TEST_P(SignoriniDim, KktConditionsAtTheTnnmgSolution) {
   o.loop.relative_to_iterate = true;
   const auto rm = solve_box_loop(mmg, *lev->problem, y, o);
   EXPECT_EQ(rm.energy_increases, 0);
-  const solver::EnergyNorm norm(lev->sys.A);
+  const solver::EnergyNorm norm(lev->system().matrix());
   EXPECT_LT(norm(y - x), 1e-8 * norm(x)) << rm.iterations << " iterations: " << rm.reason;
   std::printf(
       "%dD ball: %ld dofs, %d of %d contact nodes active (%d rotated); TNNMG %d, TMMG %d "

@@ -1,0 +1,133 @@
+// The mortar pairs of a ContactProblem: couplings, basis changes composed in
+// a valid order (contact/mortar_pairs.hh), and for glued pairs the changes
+// on every coarse level (transfer/basis_change.hh, "Coarse levels").
+#include <array>
+
+#include <fmt/format.h>
+
+#include "contact/contact_problem.hh"
+#include "contact/mortar_pairs.hh"
+#include "solver/timer.hh"
+#include "transfer/surface.hh"
+
+namespace cmg::contact {
+
+using solver::Clock;
+using solver::seconds_since;
+
+namespace {
+
+/// D_pp of the change's constrained nodes (their "area" for pressures).
+std::vector<double> constrained_areas(const transfer::MortarCoupling& coupling, const transfer::DofLayout& layout,
+                                      const transfer::MortarBasisChange& ch, int n_nodes) {
+  std::vector<double> dpp(n_nodes, 0.0);
+  for (std::size_t i = 0; i < layout.slave_node.size(); ++i) dpp[layout.slave_node[i]] = coupling.d_diagonal()[i];
+  std::vector<double> areas;
+  for (int p : ch.constrained_nodes()) areas.push_back(dpp[p]);
+  return areas;
+}
+
+}  // namespace
+
+void ContactProblem::build_pairs() {
+  TransformedSystem& ts = *system_;
+  const grid::Mesh& m = mesh();
+  const int d = block_size_;
+  std::vector<PairNodes> pair_nodes;
+  std::vector<std::array<transfer::Surface, 2>> surfaces;  // slave, master: built once
+  for (int k = 0; k < static_cast<int>(pairs_.size()); ++k) {
+    try {
+      surfaces.push_back({transfer::make_surface(m, {pairs_[k].slave}), transfer::make_surface(m, {pairs_[k].master})});
+    } catch (const std::exception& e) {
+      throw ProblemDataError(ProblemPart::pair, k, pair_name(k), e.what());
+    }
+    pair_nodes.push_back({surfaces.back()[0].mesh_node, surfaces.back()[1].mesh_node, pair_name(k)});
+  }
+  try {
+    ts.pair_order_ = mortar_pair_order(pair_nodes, m.n_nodes());
+  } catch (const std::exception& e) {
+    throw ProblemDataError(ProblemPart::pairs, -1, "the contact pairs", e.what());
+  }
+  for (int k : ts.pair_order_) {
+    const PairOptions& pair = pairs_[k];
+    try {
+      const auto tc = Clock::now();
+      transfer::MortarCoupling coupling(std::move(surfaces[k][0]), std::move(surfaces[k][1]), pair.mortar);
+      info_.coupling_seconds += seconds_since(tc);
+      info_.mortar_summaries.push_back(coupling.summary());
+      if (coupling.overlap_area() <= 0)
+        warn(ProblemPart::pair, k, fmt::format("the surfaces '{}' and '{}' never meet within the search distance; "
+                                               "the pair is left out", pair.slave, pair.master));
+      const transfer::DofLayout layout = transfer::same_mesh_layout(coupling, m.n_nodes(), d);
+      ts.changes_.emplace_back(coupling, layout, pair.glued ? transfer::Interface::tied : transfer::Interface::contact);
+      const auto& ch = ts.changes_.back();
+      for (int p : ch.constrained_nodes())
+        for (int c = 0; c < d; ++c)
+          if (ts.sys_.fixed[d * p + c])
+            throw std::runtime_error(fmt::format("slave node {} of '{}' has Dirichlet data: make the other side "
+                                                 "the slave or move the Dirichlet boundary", p, pair.slave));
+      solver::Matrix At = ch.transform_matrix(ts.sys_.A);
+      ts.sys_.A.swap(At);
+      ts.sys_.b = ch.transform_rhs(ts.sys_.b);
+      if (!ts.prolongations_.empty()) ts.prolongations_.back() = ch.transform_prolongation(ts.prolongations_.back());
+      ts.pair_constraints_.emplace_back(m.n_nodes(), ch.constrained_nodes(), ch.constraint_normals(),
+                                        ch.normal_bound(), constrained_areas(coupling, layout, ch, m.n_nodes()),
+                                        ts.sys_.fixed, d, pair.glued);
+    } catch (const ProblemDataError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw ProblemDataError(ProblemPart::pair, k, pair_name(k), e.what());
+    }
+    // Curved surfaces discretised independently overlap by O(h^2) at most;
+    // only report what is more than round-off of the geometry.
+    const auto& pc = ts.pair_constraints_.back();
+    if (pc.max_penetration() > 1e-6 * extent_) {
+      const auto& q = m.nodes[pc.deepest_node()];
+      warn(ProblemPart::pair, k,
+           fmt::format("the bodies overlap initially by up to {:.4g}, deepest at slave node {} ({:.6g}, {:.6g}, "
+                       "{:.6g}); the constraint pushes them apart",
+                       pc.max_penetration(), pc.deepest_node(), q[0], q[1], q[2]));
+    }
+  }
+}
+
+// Glued pairs: the same coupling and basis change on every coarse level,
+// P̂_l = T_l⁻¹ P_l T_{l−1} without the columns of the coarse glued slave
+// dofs. P_L's rows got T_L⁻¹ in build_pairs(). Contact pairs keep the change
+// on the finest level only (their slave dofs are free unless active).
+void ContactProblem::build_coarse_glued_changes() {
+  TransformedSystem& ts = *system_;
+  const int d = block_size_;
+  for (int l = level_ - 1; l >= 0; --l) {
+    const grid::Mesh& cmesh = hierarchy_.level(l);
+    std::vector<transfer::MortarBasisChange> changes;
+    try {
+      for (int k : ts.pair_order_) {
+        if (!pairs_[k].glued) continue;
+        transfer::MortarCoupling coupling(cmesh, {pairs_[k].slave}, cmesh, {pairs_[k].master}, pairs_[k].mortar);
+        if (coupling.overlap_area() <= 0) continue;
+        changes.emplace_back(coupling, transfer::same_mesh_layout(coupling, cmesh.n_nodes(), d),
+                             transfer::Interface::tied);
+      }
+    } catch (const std::exception& e) {
+      warn(ProblemPart::pairs, -1, fmt::format("no mortar basis change on coarse level {} ({}); that level keeps "
+                                               "the nodal basis", l, e.what()));
+      changes.clear();
+    }
+    if (changes.empty()) continue;
+    solver::Matrix& up = ts.prolongations_[l];  // level l -> l + 1
+    for (const auto& ch : changes) up = ch.transform_prolongation_columns(up);
+    std::vector<char> removed(up.cols(), 0);
+    for (const auto& ch : changes)
+      for (int p : ch.constrained_nodes())
+        for (int c = 0; c < d; ++c) removed[d * p + c] = 1;
+    up.prune([&](int, int col, double) { return !removed[col]; });
+    up.makeCompressed();
+    if (l > 0) {
+      solver::Matrix& down = ts.prolongations_[l - 1];  // level l - 1 -> l
+      for (const auto& ch : changes) down = ch.transform_prolongation(down);
+    }
+  }
+}
+
+}  // namespace cmg::contact

@@ -1,0 +1,147 @@
+// contact/contact_problem: the contact pipeline as a library object.
+//
+// Asserted: the energy of a solution is the physical energy in any frame
+// (a tilted plane rotates every contact node: the energy of the global
+// displacement on the unrotated system equals Solution::energy and
+// TransformedSystem::energy); every registered box solver reaches the same
+// solution through one interface (agreement to 1e-7 in the energy norm);
+// nested iteration through prolongate() starts closer and needs fewer
+// iterations; data errors name the pair; and the lending constructors
+// refuse temporaries at compile time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <type_traits>
+
+#include "contact/contact_problem.hh"
+#include "contact/postprocess.hh"
+#include "solver/loop_solver.hh"
+#include "solver/operator.hh"
+#include "test_contact_meshes.hh"
+
+namespace cmg::contact {
+namespace {
+
+using solver::Matrix;
+using solver::Vector;
+
+// Lending constructors take lvalues only: a temporary would dangle.
+static_assert(std::is_constructible_v<solver::BoxConstrainedProblem, const Matrix&, Vector, Vector, Vector, int>);
+static_assert(!std::is_constructible_v<solver::BoxConstrainedProblem, Matrix, Vector, Vector, Vector, int>);
+static_assert(!std::is_constructible_v<solver::BoxConstrainedProblem, Matrix&&, Vector, Vector, Vector>);
+static_assert(std::is_constructible_v<solver::EnergyNorm, const Matrix&>);
+static_assert(!std::is_constructible_v<solver::EnergyNorm, Matrix>);
+static_assert(!std::is_constructible_v<solver::MatrixOperator, Matrix>);
+static_assert(!std::is_constructible_v<solver::TruncatedOperator, Matrix, const solver::DofMask&>);
+static_assert(!std::is_constructible_v<solver::TruncatedOperator, const Matrix&, solver::DofMask>);
+static_assert(!std::is_constructible_v<solver::TNNMG, solver::BoxConstrainedProblem, std::vector<Matrix>>);
+static_assert(std::is_constructible_v<solver::TNNMG, const solver::BoxConstrainedProblem&, std::vector<Matrix>>);
+static_assert(!std::is_constructible_v<ContactProblem, grid::GridHierarchy, int, LinearSystem>);
+
+const std::map<int, LinearElasticMaterial> materials{{1, {1.0, 0.3}}};
+
+/// The unit square (tri3, 8×8 cells, refined `levels` times) pushed down by
+/// 0.05 at its top onto a plane through (0, −0.01) tilted by `slope`.
+struct TiltedPlane {
+  explicit TiltedPlane(int levels, double slope = 0.3)
+      : hierarchy(test::structured_mesh(grid::CellType::tri3, 8), levels),
+        obstacle(make_plane_obstacle({0.0, -0.01, 0.0}, {slope, 1.0, 0.0})) {
+    top.boundary = "top";
+    top.value = {Expression(0.0), Expression(-0.05), std::nullopt};
+  }
+  LinearSystem assemble(int level) const { return assemble_elasticity(hierarchy.level(level), materials, {}, {top}); }
+  std::unique_ptr<ContactProblem> problem(int level) const {
+    auto p = std::make_unique<ContactProblem>(hierarchy, level, assemble(level));
+    p->add_obstacle(obstacle, {{"bottom"}, {}});
+    return p;
+  }
+  grid::GridHierarchy hierarchy;
+  std::shared_ptr<const Obstacle> obstacle;
+  BoundaryCondition top;
+};
+
+ContactSolveOptions tight() {
+  ContactSolveOptions o;
+  o.tolerance = 1e-12;
+  o.max_iterations = 500;
+  return o;
+}
+
+TEST(ContactProblem, EnergyIsPhysicalInEveryFrame) {
+  const TiltedPlane tp(2);
+  auto p = tp.problem(2);
+  ASSERT_GT(p->system().obstacle_constraint()->n_rotated(), 0);
+  const Solution s = p->solve("tnnmg", {}, tight());
+  ASSERT_TRUE(s.result.converged) << s.result.reason;
+  ASSERT_GT(s.contact->n_active, 0);
+  const LinearSystem original = tp.assemble(2);
+  const double physical = potential_energy(original, s.u);
+  EXPECT_NEAR(s.energy, physical, 1e-12 * std::fabs(physical));
+  EXPECT_NEAR(p->system().energy_of_global(s.u), physical, 1e-12 * std::fabs(physical));
+  // The rotated system read with a global vector is the trap: not the energy.
+  const double mixed = p->system().problem().energy(s.u) + original.energy_offset;
+  EXPECT_GT(std::fabs(mixed - physical), 1e-6 * std::fabs(physical));
+}
+
+TEST(ContactProblem, EveryRegisteredSolverReachesTheSameSolution) {
+  const TiltedPlane tp(1);  // small enough for projected GS alone
+  auto p = tp.problem(1);
+  const Solution ref = p->solve("tnnmg", {}, tight());
+  ASSERT_TRUE(ref.result.converged);
+  const LinearSystem original = tp.assemble(1);
+  const solver::EnergyNorm norm(original.A);  // (tp.assemble(1).A would not compile: it would dangle)
+  for (const std::string& name : solver::box_solver_names()) {
+    ContactSolveOptions o = tight();
+    o.tolerance = name == "pgs" ? 1e-11 : 1e-10;
+    o.max_iterations = name == "pgs" ? 20000 : 500;
+    o.reference = ref.u;
+    const Solution s = p->solve(name, {}, o);
+    EXPECT_TRUE(s.result.converged) << name << ": " << s.result.reason;
+    EXPECT_LT(norm(s.u - ref.u), 1e-7 * norm(ref.u)) << name;
+    EXPECT_LT(s.reference_error, 1e-7) << name;
+    EXPECT_EQ(s.contact->n_active, ref.contact->n_active) << name;
+    EXPECT_GE(s.result.history.back().error, 0.0) << name;  // the reference monitor ran
+  }
+  EXPECT_THROW(p->make_solver("newton"), std::invalid_argument);
+}
+
+TEST(ContactProblem, NestedStartFromTheCoarserLevel) {
+  const TiltedPlane tp(3);
+  auto coarse = tp.problem(2);
+  auto fine = tp.problem(3);
+  const Solution sc = coarse->solve("tnnmg", {}, tight());
+  ContactSolveOptions nested = tight();
+  nested.initial = fine->prolongate(sc);
+  const Solution from_zero = fine->solve("tnnmg", {}, tight());
+  const Solution from_coarse = fine->solve("tnnmg", {}, nested);
+  ASSERT_TRUE(from_zero.result.converged && from_coarse.result.converged);
+  EXPECT_LT(from_coarse.result.iterations, from_zero.result.iterations);
+  EXPECT_NEAR(from_coarse.energy, from_zero.energy, 1e-10 * std::fabs(from_zero.energy));
+  // The start holds the Dirichlet data exactly.
+  const LinearSystem s = tp.assemble(3);
+  for (long i = 0; i < s.b.size(); ++i)
+    if (s.fixed[i]) EXPECT_EQ(nested.initial[i], s.dirichlet_values[i]);
+}
+
+TEST(ContactProblem, DataErrorsNameThePair) {
+  const TiltedPlane tp(1);
+  ContactProblem p(tp.hierarchy, 1, tp.assemble(1));
+  p.add_pair({"left", "right"});
+  p.add_pair({"bottom", "no_such_boundary"});
+  try {
+    p.system();
+    FAIL() << "no error";
+  } catch (const ProblemDataError& e) {
+    EXPECT_EQ(e.part(), ProblemPart::pair);
+    EXPECT_EQ(e.index(), 1);
+    EXPECT_NE(std::string(e.what()).find("pair 1 (bottom / no_such_boundary)"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("no_such_boundary"), std::string::npos) << e.message();
+  }
+  ContactProblem q(tp.hierarchy, 1, tp.assemble(1));
+  PairOptions standard{"left", "right"};
+  standard.mortar.basis = transfer::MultiplierBasis::standard;
+  EXPECT_THROW(q.add_pair(standard), ProblemDataError);
+}
+
+}  // namespace
+}  // namespace cmg::contact
