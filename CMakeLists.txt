@@ -19,6 +19,9 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(CONTACTMG_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(CONTACTMG_NATIVE "Compile with -march=native" OFF)
 option(CONTACTMG_BUILD_TESTS "Build the tests" ON)
+if(CONTACTMG_BUILD_TESTS)
+  enable_testing()  # before the subdirectories: apps/examples registers tests too
+endif()
 if(CONTACTMG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -78,6 +81,5 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ContactMGConfig.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ContactMG)
 
 if(CONTACTMG_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

@@ -1,11 +1,9 @@
 #include "apps/run_command.hh"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <set>
 
 #include <fmt/format.h>
 
@@ -14,123 +12,26 @@
 #include "apps/memory.hh"
 #include "apps/mesh_input.hh"
 #include "apps/parameters.hh"
+#include "apps/problem_data.hh"
 #include "apps/run_config.hh"
+#include "apps/run_output.hh"
 #include "apps/solution_file.hh"
 #include "apps/xdmf_writer.hh"
 #include "contact/assembly.hh"
-#include "contact/material.hh"
-#include "contact/error_norms.hh"
-#include "contact/postprocess.hh"
 #include "contact/rigid_modes.hh"
 #include "grid/bodies.hh"
 #include "grid/gmsh_reader.hh"
 #include "grid/grid_hierarchy.hh"
 #include "solver/block_structure.hh"
-#include "solver/cg.hh"
-#include "solver/direct_solver.hh"
-#include "solver/linear_multigrid.hh"
-#include "solver/loop_solver.hh"
+#include "solver/linear_solver.hh"
+#include "solver/timer.hh"
 #include "transfer/surface.hh"
 
 namespace cmg::apps {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-/// The mesh-independent part of the problem: materials and boundary data
-/// resolved against the mesh's physical names.
-struct ProblemData {
-  int block_size = 1;
-  std::map<int, contact::LinearElasticMaterial> elastic;
-  std::map<int, double> conductivity;
-  std::vector<contact::BoundaryCondition> conditions;
-  contact::VectorExpression body_force;
-  contact::Expression source{0.0};
-};
-
-/// forced: material id -> [materials.NAME] given by a [[body]]'s material key
-/// (takes precedence over the volume names).
-ProblemData resolve_problem(const RunConfig& c, const grid::Mesh& mesh, const std::map<int, std::string>& forced) {
-  ProblemData p;
-  const bool elastic = c.problem == "elasticity" || c.problem == "signorini";
-  p.block_size = elastic ? mesh.dim : 1;
-  // Materials by physical name; "default" covers every id not named.
-  std::set<int> ids(mesh.cell_material.begin(), mesh.cell_material.end());
-  const MaterialInput* fallback = nullptr;
-  std::map<int, const MaterialInput*> chosen;
-  for (const auto& m : c.materials) {
-    if (m.name == "default") {
-      fallback = &m;
-      continue;
-    }
-    bool for_body = false;
-    for (const auto& b : c.bodies) for_body = for_body || b.material == m.name;
-    auto it = mesh.material_names.find(m.name);
-    if (it == mesh.material_names.end() && for_body) continue;
-    if (it == mesh.material_names.end()) {
-      std::vector<std::string> names;
-      for (auto& [n, id] : mesh.material_names) names.push_back(n);
-      throw InputError(fmt::format("{}: [materials.{}]: the mesh '{}' has no volume named '{}' (it has: {})",
-                                   c.file, m.name, c.mesh_file, m.name,
-                                   names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
-    }
-    chosen[it->second] = &m;
-  }
-  for (const auto& [id, name] : forced)
-    for (const auto& m : c.materials)
-      if (m.name == name) chosen[id] = &m;
-  for (int id : ids) {
-    const MaterialInput* m = chosen.count(id) ? chosen[id] : fallback;
-    if (!m)
-      throw InputError(fmt::format("{}: [materials]: no material for the cells with material id {} of '{}' "
-                                   "(name them, or give [materials.default])",
-                                   c.file, id, c.mesh_file));
-    if (elastic) {
-      contact::LinearElasticMaterial mat{m->young, m->poisson};
-      mat.validate(m->name);
-      p.elastic[id] = mat;
-    } else {
-      p.conductivity[id] = m->conductivity;
-    }
-  }
-  for (const auto& b : c.boundaries) {
-    if (!mesh.boundary_names.count(b.name)) {
-      std::vector<std::string> names;
-      for (auto& [n, id] : mesh.boundary_names) names.push_back(n);
-      throw InputError(fmt::format("{}: [{}]: the mesh '{}' has no boundary named '{}' (it has: {})", c.file,
-                                   b.where, c.mesh_file, b.name,
-                                   names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
-    }
-    contact::BoundaryCondition bc;
-    bc.boundary = b.name;
-    bc.kind = b.type == "dirichlet" ? contact::BoundaryCondition::Kind::dirichlet
-                                    : contact::BoundaryCondition::Kind::neumann;
-    for (std::size_t k = 0; k < b.components.size() && k < 3; ++k) {
-      if (!b.components[k]) continue;
-      if (static_cast<int>(k) >= p.block_size && bc.kind == contact::BoundaryCondition::Kind::dirichlet) {
-        if (auto* d = std::get_if<double>(&*b.components[k]); d && *d == 0.0) continue;
-        throw InputError(fmt::format("{}: [{}]: component {} given for a {}D problem", c.file, b.where,
-                                     "xyz"[k], mesh.dim));
-      }
-      try {
-        bc.value[k] = to_expression(*b.components[k]);
-      } catch (const std::exception& e) {
-        throw InputError(fmt::format("{}: [{}]: {}", c.file, b.where, e.what()));
-      }
-    }
-    p.conditions.push_back(std::move(bc));
-  }
-  try {
-    for (std::size_t k = 0; k < c.body_force.size() && k < 3; ++k) p.body_force[k] = to_expression(c.body_force[k]);
-    p.source = to_expression(c.source);
-  } catch (const std::exception& e) {
-    throw InputError(fmt::format("{}: [load]: {}", c.file, e.what()));
-  }
-  return p;
-}
+using solver::Clock;
+using solver::seconds_since;
 
 /// Time of one product with A (best of a few, so that a noisy machine does
 /// not inflate it).
@@ -178,47 +79,27 @@ std::vector<std::pair<int, int>> glued_bodies(const RunConfig& cfg, const grid::
   return out;
 }
 
-}  // namespace
-
-int run_command(const RunOptions& options, Json* report_out) {
-  const auto t_start = Clock::now();
-  const RunConfig cfg = read_run_config(options.parameter_file, options.overrides);
-  const bool verbose = cfg.solver.verbose && !options.quiet;
-
-  grid::LoadedMesh loaded = load_run_mesh(cfg);
-  check_ambiguous_names(cfg, loaded.mesh);
-  const ProblemData data = resolve_problem(cfg, loaded.mesh, body_materials(cfg, loaded.mesh));
-  const int d = data.block_size;
-  const int dim = loaded.mesh.dim;
-  const bool elastic = cfg.problem == "elasticity" || cfg.problem == "signorini";
-  const auto obstacle = make_obstacle(cfg);
-  std::optional<ConstrainedLevel> last_constrained;
-
-  auto t0 = Clock::now();
-  const grid::GridHierarchy hierarchy(std::move(loaded.mesh), cfg.levels, loaded.projector.get(),
-                                      cfg.tet_refinement == "bey" ? grid::TetRefinement::bey
-                                                                  : grid::TetRefinement::shortest_diagonal);
-  const double t_refine = seconds_since(t0);
-  if (!options.quiet)
-    std::printf("contactmg: %s, %dD %s, %d levels, finest %d nodes (refinement %.2f s)\n", cfg.problem.c_str(), dim,
-                grid::name(hierarchy.finest().cell_type), hierarchy.n_levels(), hierarchy.finest().n_nodes(), t_refine);
-
-  std::vector<int> solve_levels;
+std::vector<int> levels_to_solve(const RunConfig& cfg, const grid::GridHierarchy& hierarchy) {
+  std::vector<int> levels;
   if (cfg.solver.levels == "all" && hierarchy.n_levels() > 1)
     for (int l = std::min(cfg.solver.first_level, hierarchy.n_levels() - 1); l < hierarchy.n_levels(); ++l)
-      solve_levels.push_back(l);
+      levels.push_back(l);
   else
-    solve_levels.push_back(hierarchy.n_levels() - 1);
+    levels.push_back(hierarchy.n_levels() - 1);
+  return levels;
+}
 
+/// The report's description of the problem (before the levels).
+Json report_header(const RunConfig& cfg, const grid::GridHierarchy& hierarchy, int finest_solved) {
   Json report = Json::object();
   report["parameters"] = cfg.file;
   report["problem"] = cfg.problem;
-  report["dimension"] = dim;
+  report["dimension"] = hierarchy.finest().dim;
   report["mesh"] = cfg.mesh_file;
   report["cell_type"] = grid::name(hierarchy.finest().cell_type);
   if (!hierarchy.finest().bodies.empty()) {
     // Sizes on the finest solved level, the one the results belong to.
-    const grid::Mesh& m = hierarchy.level(solve_levels.back());
+    const grid::Mesh& m = hierarchy.level(finest_solved);
     report["bodies"] = Json::array();
     for (int b = 0; b < m.n_bodies(); ++b) {
       const grid::BodyPart part = grid::body_part(m, b);
@@ -231,367 +112,279 @@ int run_command(const RunOptions& options, Json* report_out) {
     }
   }
   report["levels"] = Json::array();
+  return report;
+}
+
+/// What one solved level gives the rest of the run.
+struct LevelRun {
+  solver::SolveResult result;
+  solver::Vector x;  ///< global coordinates
+  double energy = 0.0, t_setup = 0.0, t_solve = 0.0;
+  long matrix_nonzeros = 0;  ///< of the matrix the solver saw
+};
+
+/// A run without constraints: mg, mg-cg or direct on the assembled system.
+LevelRun solve_linear_level(const RunConfig& cfg, const grid::GridHierarchy& hierarchy, int level,
+                            const contact::LinearSystem& sys, solver::Vector x, const LevelRun* previous,
+                            int previous_level, const std::function<void(const solver::IterationRecord&)>& printer) {
+  const int d = sys.block_size;
+  if (cfg.solver.nested && previous) {  // the prolongated coarser solution
+    solver::Vector v = previous->x;
+    for (int k = previous_level + 1; k <= level; ++k) {
+      solver::Vector w = solver::expand_blocks(hierarchy.prolongation(k), d) * v;
+      v.swap(w);
+    }
+    for (long i = 0; i < x.size(); ++i)
+      if (!sys.fixed[i]) x[i] = v[i];
+  }
+  solver::LinearSolveOptions lo;
+  lo.max_iterations = cfg.solver.max_iterations;
+  lo.tolerance = cfg.solver.tolerance;
+  lo.multigrid.pre_smoothing = cfg.solver.pre_smoothing;
+  lo.multigrid.post_smoothing = cfg.solver.post_smoothing;
+  lo.multigrid.cycle_gamma = cfg.solver.cycle == "W" ? 2 : 1;
+  lo.multigrid.smoother = cfg.solver.smoother == "forward"    ? solver::SweepDirection::forward
+                          : cfg.solver.smoother == "backward" ? solver::SweepDirection::backward
+                                                              : solver::SweepDirection::symmetric;
+  lo.on_iteration = printer;
+  std::vector<solver::Matrix> prolongations;
+  if (cfg.solver.type != "direct")
+    for (int k = 1; k <= level; ++k) prolongations.push_back(solver::expand_blocks(hierarchy.prolongation(k), d));
+  LevelRun run;
+  solver::LinearSolveOutcome out;
+  try {
+    out = solver::solve_linear(cfg.solver.type, sys.A, sys.b, sys.fixed, std::move(prolongations), d, x, lo);
+  } catch (const std::runtime_error& e) {
+    if (cfg.solver.type != "direct") throw;
+    throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
+  }
+  run.result = out.result;
+  run.t_setup = out.setup_seconds;
+  run.t_solve = out.solve_seconds;
+  run.energy = 0.5 * x.dot(sys.A * x) - sys.b.dot(x) + sys.energy_offset;
+  run.matrix_nonzeros = static_cast<long>(sys.A.nonZeros());
+  run.x = std::move(x);
+  return run;
+}
+
+/// The report entries of a constrained level (and its extra lines).
+void report_constrained(const RunConfig& cfg, const RunOptions& options, bool verbose, int level,
+                        const ConstrainedLevel& cl, Json& lj) {
+  const contact::Solution& sol = cl.solution;
+  lj["active_dofs"] = sol.n_active;
+  if (!cfg.contact.pairs.empty()) {
+    lj["time_mortar"] = cl.setup.mortar_seconds;
+    lj["time_mortar_coupling"] = cl.setup.coupling_seconds;
+    if (verbose)
+      for (const auto& m : cl.setup.mortar_summaries) std::printf("contactmg: %s\n", m.c_str());
+    lj["solver_nonzeros"] = cl.solver_nonzeros;  // Tᵀ A T, rotated: the mortar fill-in
+  }
+  lj["energy_increases"] = sol.result.energy_increases;
+  if (cl.linear_reference) {
+    const contact::LinearReference& in = *cl.linear_reference;
+    Json& lr = lj["linear_reference"];
+    lr["iterations"] = in.result.iterations;
+    lr["converged"] = in.result.converged;
+    lr["rate"] = in.result.rate;
+    lr["setup"] = in.setup_seconds;
+    lr["solve"] = in.solve_seconds;
+    lr["energy"] = in.energy;
+    if (!options.quiet)
+      std::printf("level %d: without contact, linear multigrid: %d iterations (rate %.3f), solve %.3f s\n", level,
+                  in.result.iterations, in.result.rate, in.solve_seconds);
+  }
+  if (!sol.phase_seconds.empty()) {
+    Json& ph = lj["tnnmg_phases"];
+    for (const auto& [phase, seconds] : sol.phase_seconds) ph[phase] = seconds;
+  }
+  if (sol.contact) {
+    lj["contact_nodes"] = sol.contact->n_contact_nodes;
+    lj["active_nodes"] = sol.contact->n_active;
+    lj["max_pressure"] = sol.contact->max_pressure;
+    lj["contact_radius"] = sol.contact->contact_radius;
+  }
+}
+
+/// Iterations, stop reason, rate and the histories of a level.
+void report_history(const solver::SolveResult& result, Json& lj) {
+  lj["iterations"] = result.iterations;
+  lj["converged"] = result.converged;
+  lj["reason"] = result.reason;
+  lj["rate"] = result.rate;
+  std::vector<double> hist, err_hist, active_hist, inner_hist;
+  for (const auto& r : result.history) {
+    hist.push_back(r.norm);
+    if (r.error >= 0) err_hist.push_back(r.error);
+    if (r.active >= 0) active_hist.push_back(static_cast<double>(r.active));
+    if (r.inner_iterations >= 0) inner_hist.push_back(static_cast<double>(r.inner_iterations));
+  }
+  lj["history"] = Json(hist);
+  if (!err_hist.empty()) lj["error_history"] = Json(err_hist);
+  if (!active_hist.empty()) lj["active_history"] = Json(active_hist);
+  if (!inner_hist.empty()) {
+    lj["inner_history"] = Json(inner_hist);
+    double total = 0;
+    for (double v : inner_hist) total += v;
+    lj["inner_iterations"] = total;
+  }
+}
+
+void write_report(const std::string& file, const Json& report) {
+  const auto dir = std::filesystem::path(file).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir);
+  std::ofstream out(file);
+  out << report.dump();
+  if (!out) throw std::runtime_error("cannot write the report '" + file + "'");
+}
+
+/// Everything a run carries from level to level.
+struct RunState {
+  const RunConfig& cfg;
+  const RunOptions& options;
+  const ProblemData& data;
+  const grid::GridHierarchy& hierarchy;
+  std::shared_ptr<const contact::Obstacle> obstacle;
+  bool verbose = true;
+  std::map<int, solver::Vector> references, solutions;
+  std::optional<LevelRun> last;
+  int last_level = -1;
+  std::optional<ConstrainedLevel> last_constrained;
+};
+
+contact::LinearSystem assemble_level(const RunState& st, const grid::Mesh& mesh) {
+  try {
+    contact::LinearSystem sys =
+        st.data.elastic
+            ? contact::assemble_elasticity(mesh, st.data.elastic_materials, st.data.body_force, st.data.conditions)
+            : contact::assemble_laplace(mesh, st.data.conductivity, st.data.source, st.data.conditions);
+    contact::check_rigid_modes_fixed(mesh, sys.fixed, st.data.block_size, glued_bodies(st.cfg, mesh));
+    return sys;
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: {}", st.cfg.file, e.what()));
+  }
+}
+
+/// Assembles and solves one level; returns its report entry.
+Json run_level(RunState& st, int level) {
+  const RunConfig& cfg = st.cfg;
+  const grid::Mesh& mesh = st.hierarchy.level(level);
+  Json lj = Json::object();
+  lj["level"] = level;
+  auto t0 = Clock::now();
+  contact::LinearSystem sys = assemble_level(st, mesh);
+  const double t_assembly = seconds_since(t0);
+  const long n = sys.A.rows();
+  lj["dofs"] = n;
+  lj["nonzeros"] = static_cast<long>(sys.A.nonZeros());
+  lj["solver"] = cfg.solver.type;
+  if (!st.options.quiet)
+    std::printf("level %d: %ld dofs, %ld nonzeros, assembly %.3f s\n", level, n, static_cast<long>(sys.A.nonZeros()),
+                t_assembly);
+  const double t_matvec = time_matvec(sys.A);
+  auto printer = [&](const solver::IterationRecord& r) {
+    if (st.verbose) print_row(r, cfg.solver.type == "mg-cg" ? "rel. residual" : "energy corr.", cfg.constrained());
+  };
+  const solver::Vector* ref = st.references.count(level) ? &st.references[level] : nullptr;
+  LevelRun run;
+  if (cfg.constrained()) {
+    const contact::Solution* start = cfg.solver.nested && st.last_constrained ? &st.last_constrained->solution : nullptr;
+    ConstrainedLevel cl = solve_constrained_level(cfg, st.hierarchy, level, std::move(sys), st.obstacle, start, ref,
+                                                  printer);
+    if (ref) lj["reference_error"] = cl.solution.reference_error;
+    report_constrained(cfg, st.options, st.verbose, level, cl, lj);
+    run.result = cl.solution.result;
+    run.t_setup = cl.t_setup;
+    run.t_solve = cl.solution.solve_seconds;
+    run.x = cl.solution.u;
+    run.energy = cl.solution.energy;
+    run.matrix_nonzeros = cl.solver_nonzeros;
+    st.last_constrained = std::move(cl);
+  } else {
+    run = solve_linear_level(cfg, st.hierarchy, level, sys, sys.dirichlet_values, st.last ? &*st.last : nullptr,
+                             st.last_level, printer);
+    if (ref && ref->size() == run.x.size()) {
+      const solver::Vector e = run.x - *ref;
+      const double rn = std::sqrt(std::max(ref->dot(sys.A * *ref), 0.0));
+      lj["reference_error"] = std::sqrt(std::max(e.dot(sys.A * e), 0.0)) / (rn > 0 ? rn : 1.0);
+    }
+  }
+  if (!st.options.solutions_out.empty()) st.solutions[level] = run.x;
+  if (!st.options.quiet)
+    std::printf("level %d: %s %s after %d iterations (rate %.3f), setup %.3f s, solve %.3f s, matvec %.4f s, "
+                "energy %.10e\n",
+                level, cfg.solver.type.c_str(), run.result.converged ? "converged" : "DID NOT CONVERGE",
+                run.result.iterations, run.result.rate, run.t_setup, run.t_solve, t_matvec, run.energy);
+  if (!run.result.converged) std::fprintf(stderr, "contactmg: level %d: %s\n", level, run.result.reason.c_str());
+  report_history(run.result, lj);
+  Json& tj = lj["time"];
+  tj["assembly"] = t_assembly;
+  tj["setup"] = run.t_setup;
+  tj["solve"] = run.t_solve;
+  tj["matvec"] = t_matvec;
+  lj["energy"] = run.energy;
+  lj["peak_memory_bytes"] = peak_memory_bytes();
+  lj["matrix_memory_bytes"] =
+      static_cast<long>(run.matrix_nonzeros * (sizeof(double) + sizeof(int)) + (n + 1) * sizeof(int));
+  st.last = std::move(run);
+  st.last_level = level;
+  return lj;
+}
+
+/// The output files and the result summary of the finest solved level.
+Json finish_run(RunState& st, int level) {
+  const RunConfig& cfg = st.cfg;
+  const grid::Mesh& mesh = st.hierarchy.level(level);
+  const solver::Vector& x = st.last->x;
+  Json result = result_summary(cfg, st.data, mesh, x, st.last->energy);
+  const ConstrainedLevel* constrained = st.last_constrained ? &*st.last_constrained : nullptr;
+  if (cfg.write_output) {
+    const std::vector<Field> fields = solution_fields(st.data, mesh, x, constrained, result);
+    const std::string name = cfg.output_per_level ? fmt::format("{}_level{}", cfg.output_name, level) : cfg.output_name;
+    write_xdmf(st.options.output_directory, name, mesh, fields);
+    if (!st.options.quiet) std::printf("output: %s/%s.xdmf\n", st.options.output_directory.c_str(), name.c_str());
+  }
+  if (constrained) add_contact_summary(*constrained, result);
+  return result;
+}
+
+}  // namespace
+
+int run_command(const RunOptions& options, Json* report_out) {
+  const auto t_start = Clock::now();
+  const RunConfig cfg = read_run_config(options.parameter_file, options.overrides);
+  grid::LoadedMesh loaded = load_run_mesh(cfg);
+  check_ambiguous_names(cfg, loaded.mesh);
+  const ProblemData data = resolve_problem(cfg, loaded.mesh, body_materials(cfg, loaded.mesh));
+  const auto obstacle = make_obstacle(cfg);
+
+  auto t0 = Clock::now();
+  const grid::GridHierarchy hierarchy(std::move(loaded.mesh), cfg.levels, loaded.projector.get(),
+                                      cfg.tet_refinement == "bey" ? grid::TetRefinement::bey
+                                                                  : grid::TetRefinement::shortest_diagonal);
+  if (!options.quiet)
+    std::printf("contactmg: %s, %dD %s, %d levels, finest %d nodes (refinement %.2f s)\n", cfg.problem.c_str(),
+                hierarchy.finest().dim, grid::name(hierarchy.finest().cell_type), hierarchy.n_levels(),
+                hierarchy.finest().n_nodes(), seconds_since(t0));
+  const std::vector<int> solve_levels = levels_to_solve(cfg, hierarchy);
+  Json report = report_header(cfg, hierarchy, solve_levels.back());
+  RunState st{cfg, options, data, hierarchy, obstacle};
+  st.verbose = cfg.solver.verbose && !options.quiet;
+  if (!options.reference_in.empty()) st.references = read_solutions(options.reference_in);
 
   bool all_converged = true;
-  std::map<int, solver::Vector> references, solutions;
-  if (!options.reference_in.empty()) references = read_solutions(options.reference_in);
-  solver::Vector previous;  // solution on the previous solved level (nested iteration)
-  int previous_level = -1;
-  solver::Vector x;
-  contact::LinearSystem sys;
-  double energy = 0.0;
-
   for (int level : solve_levels) {
-    const grid::Mesh& mesh = hierarchy.level(level);
-    Json lj = Json::object();
-    lj["level"] = level;
-
-    t0 = Clock::now();
-    try {
-      sys = elastic ? contact::assemble_elasticity(mesh, data.elastic, data.body_force, data.conditions)
-                : contact::assemble_laplace(mesh, data.conductivity, data.source, data.conditions);
-      contact::check_rigid_modes_fixed(mesh, sys.fixed, d, glued_bodies(cfg, mesh));
-    } catch (const std::exception& e) {
-      throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
-    }
-    const double t_assembly = seconds_since(t0);
-    const long n = sys.A.rows();
-    long matrix_nonzeros = static_cast<long>(sys.A.nonZeros());  // of the matrix solved with
-    lj["dofs"] = n;
-    lj["nonzeros"] = static_cast<long>(sys.A.nonZeros());
-    lj["solver"] = cfg.solver.type;
-    if (!options.quiet)
-      std::printf("level %d: %ld dofs, %ld nonzeros, assembly %.3f s\n", level, n, static_cast<long>(sys.A.nonZeros()),
-                  t_assembly);
-
-    // Initial guess: Dirichlet values, or the prolongated coarser solution.
-    x = sys.dirichlet_values;
-    if (cfg.solver.nested && previous_level >= 0 && !cfg.constrained()) {  // constrained: ContactProblem::prolongate
-      solver::Vector v = previous;
-      for (int k = previous_level + 1; k <= level; ++k) {
-        solver::Vector w = solver::expand_blocks(hierarchy.prolongation(k), d) * v;
-        v.swap(w);
-      }
-      for (long i = 0; i < n; ++i)
-        if (!sys.fixed[i]) x[i] = v[i];
-    }
-
-    const double t_matvec = time_matvec(sys.A);
-    solver::SolveResult result;
-    double t_setup = 0.0, t_solve = 0.0;
-    const int print_every = 1;
-    auto printer = [&](const solver::IterationRecord& r) {
-      if (verbose && r.iteration % print_every == 0)
-        print_row(r, cfg.solver.type == "mg-cg" ? "rel. residual" : "energy corr.", cfg.constrained());
-    };
-
-    if (cfg.constrained()) {
-      const contact::Solution* start =
-          cfg.solver.nested && last_constrained ? &last_constrained->solution : nullptr;
-      const solver::Vector* ref = references.count(level) ? &references[level] : nullptr;
-      ConstrainedLevel cl =
-          solve_constrained_level(cfg, hierarchy, level, std::move(sys), obstacle, start, ref, printer);
-      const contact::Solution& sol = cl.solution;
-      if (ref) lj["reference_error"] = sol.reference_error;
-      result = sol.result;
-      t_setup = cl.t_setup;
-      t_solve = sol.solve_seconds;
-      x = sol.u;
-      lj["active_dofs"] = sol.n_active;
-      if (!cfg.contact.pairs.empty()) {
-        lj["time_mortar"] = cl.setup.mortar_seconds;
-        lj["time_mortar_coupling"] = cl.setup.coupling_seconds;
-        if (verbose)
-          for (const auto& m : cl.setup.mortar_summaries) std::printf("contactmg: %s\n", m.c_str());
-        // The matrix the solver saw (Tᵀ A T, rotated): the mortar fill-in.
-        lj["solver_nonzeros"] = cl.solver_nonzeros;
-      }
-      lj["energy_increases"] = sol.result.energy_increases;
-      if (cl.linear_reference) {
-        const contact::LinearReference& lr_in = *cl.linear_reference;
-        Json& lr = lj["linear_reference"];
-        lr["iterations"] = lr_in.result.iterations;
-        lr["converged"] = lr_in.result.converged;
-        lr["rate"] = lr_in.result.rate;
-        lr["setup"] = lr_in.setup_seconds;
-        lr["solve"] = lr_in.solve_seconds;
-        lr["energy"] = lr_in.energy;
-        if (!options.quiet)
-          std::printf("level %d: without contact, linear multigrid: %d iterations (rate %.3f), solve %.3f s\n", level,
-                      lr_in.result.iterations, lr_in.result.rate, lr_in.solve_seconds);
-      }
-      if (!sol.phase_seconds.empty()) {
-        Json& ph = lj["tnnmg_phases"];
-        for (const auto& [phase, seconds] : sol.phase_seconds) ph[phase] = seconds;
-      }
-      if (sol.contact) {
-        lj["contact_nodes"] = sol.contact->n_contact_nodes;
-        lj["active_nodes"] = sol.contact->n_active;
-        lj["max_pressure"] = sol.contact->max_pressure;
-        lj["contact_radius"] = sol.contact->contact_radius;
-      }
-      matrix_nonzeros = cl.solver_nonzeros;
-      last_constrained = std::move(cl);
-    } else if (cfg.solver.type == "direct") {
-      t0 = Clock::now();
-      solver::DirectSolver direct;
-      if (!direct.compute(sys.A))
-        throw InputError(fmt::format("{}: the direct solver failed: {}", cfg.file, direct.error()));
-      t_setup = seconds_since(t0);
-      t0 = Clock::now();
-      direct.solve(sys.b, x);
-      t_solve = seconds_since(t0);
-      result.converged = true;
-      result.iterations = 1;
-      result.reason = "direct solve";
-    } else {
-      solver::MultigridOptions mo;
-      mo.pre_smoothing = cfg.solver.pre_smoothing;
-      mo.post_smoothing = cfg.solver.post_smoothing;
-      mo.cycle_gamma = cfg.solver.cycle == "W" ? 2 : 1;
-      mo.smoother = cfg.solver.smoother == "forward"    ? solver::SweepDirection::forward
-                    : cfg.solver.smoother == "backward" ? solver::SweepDirection::backward
-                                                        : solver::SweepDirection::symmetric;
-      mo.block_size = d;
-      std::vector<solver::Matrix> prolongations;
-      for (int k = 1; k <= level; ++k) prolongations.push_back(solver::expand_blocks(hierarchy.prolongation(k), d));
-      t0 = Clock::now();
-      solver::LinearMultigrid mg(sys.A, sys.fixed, std::move(prolongations), mo);
-      t_setup = seconds_since(t0);
-      t0 = Clock::now();
-      if (cfg.solver.type == "mg") {
-        solver::LinearMultigridStep step(mg, sys.b);
-        solver::EnergyNorm norm(sys.A);
-        solver::LoopOptions lo;
-        lo.max_iterations = cfg.solver.max_iterations;
-        lo.tolerance = cfg.solver.tolerance;
-        lo.on_iteration = printer;
-        result = solver::solve_loop(step, x, norm, lo);
-      } else {
-        solver::MatrixOperator op(sys.A);
-        solver::CgOptions co;
-        co.max_iterations = cfg.solver.max_iterations;
-        co.tolerance = cfg.solver.tolerance;
-        co.on_iteration = printer;
-        result = solver::pcg(op, sys.b, x, &mg, co);
-      }
-      t_solve = seconds_since(t0);
-    }
-    if (!cfg.constrained() && references.count(level)) {
-      const solver::Vector& ref = references[level];
-      if (ref.size() == x.size()) {
-        const solver::Vector e = x - ref;
-        const double rn = std::sqrt(std::max(ref.dot(sys.A * ref), 0.0));
-        lj["reference_error"] = std::sqrt(std::max(e.dot(sys.A * e), 0.0)) / (rn > 0 ? rn : 1.0);
-      }
-    }
-    if (!options.solutions_out.empty()) solutions[level] = x;
-    energy = cfg.constrained() ? last_constrained->solution.energy : 0.5 * x.dot(sys.A * x) - sys.b.dot(x) + sys.energy_offset;
-    all_converged = all_converged && result.converged;
-    if (!options.quiet)
-      std::printf("level %d: %s %s after %d iterations (rate %.3f), setup %.3f s, solve %.3f s, matvec %.4f s, "
-                  "energy %.10e\n",
-                  level, cfg.solver.type.c_str(), result.converged ? "converged" : "DID NOT CONVERGE",
-                  result.iterations, result.rate, t_setup, t_solve, t_matvec, energy);
-    if (!result.converged) std::fprintf(stderr, "contactmg: level %d: %s\n", level, result.reason.c_str());
-
-    lj["iterations"] = result.iterations;
-    lj["converged"] = result.converged;
-    lj["reason"] = result.reason;
-    lj["rate"] = result.rate;
-    std::vector<double> hist;
-    for (const auto& r : result.history) hist.push_back(r.norm);
-    lj["history"] = Json(hist);
-    std::vector<double> err_hist, active_hist, inner_hist;
-    for (const auto& r : result.history) {
-      if (r.error >= 0) err_hist.push_back(r.error);
-      if (r.active >= 0) active_hist.push_back(static_cast<double>(r.active));
-      if (r.inner_iterations >= 0) inner_hist.push_back(static_cast<double>(r.inner_iterations));
-    }
-    if (!err_hist.empty()) lj["error_history"] = Json(err_hist);
-    if (!active_hist.empty()) lj["active_history"] = Json(active_hist);
-    if (!inner_hist.empty()) {
-      lj["inner_history"] = Json(inner_hist);
-      double total = 0;
-      for (double v : inner_hist) total += v;
-      lj["inner_iterations"] = total;
-    }
-    Json& tj = lj["time"];
-    tj["assembly"] = t_assembly;
-    tj["setup"] = t_setup;
-    tj["solve"] = t_solve;
-    tj["matvec"] = t_matvec;
-    lj["energy"] = energy;
-    lj["peak_memory_bytes"] = peak_memory_bytes();
-    lj["matrix_memory_bytes"] =
-        static_cast<long>(matrix_nonzeros * (sizeof(double) + sizeof(int)) + (n + 1) * sizeof(int));
-    report["levels"].push_back(std::move(lj));
-
-    if (cfg.write_output && cfg.output_per_level && level != solve_levels.back()) {
-      // Written below for the finest level.
-      std::vector<Field> fields;
-      Field u{Field::Center::node, elastic ? "displacement" : "solution", elastic ? 3 : 1, {}};
-      u.values.assign(static_cast<std::size_t>(mesh.n_nodes()) * u.components, 0.0);
-      for (int i = 0; i < mesh.n_nodes(); ++i)
-        for (int k = 0; k < d; ++k) u.values[i * u.components + k] = x[i * d + k];
-      fields.push_back(std::move(u));
-      write_xdmf(options.output_directory, fmt::format("{}_level{}", cfg.output_name, level), mesh, fields);
-    }
-    previous = x;
-    previous_level = level;
+    report["levels"].push_back(run_level(st, level));
+    all_converged = all_converged && st.last->result.converged;
+    if (cfg.write_output && cfg.output_per_level && level != solve_levels.back())  // the finest: below
+      write_xdmf(options.output_directory, fmt::format("{}_level{}", cfg.output_name, level),
+                 hierarchy.level(level), displacement_field(data, hierarchy.level(level), st.last->x));
   }
-
-  // Output of the finest solved level.
-  const grid::Mesh& mesh = hierarchy.level(solve_levels.back());
-  Json result = Json::object();
-  result["energy"] = energy;
-  if (elastic) {
-    double umax = 0;
-    for (int i = 0; i < mesh.n_nodes(); ++i) {
-      double s = 0;
-      for (int k = 0; k < d; ++k) s += x[i * d + k] * x[i * d + k];
-      umax = std::max(umax, std::sqrt(s));
-    }
-    result["max_displacement"] = umax;
-  } else {
-    result["max_solution"] = x.maxCoeff();
-    result["min_solution"] = x.minCoeff();
-  }
-  if (!cfg.exact_solution.empty()) {
-    // Verification against an exact solution: max nodal error relative to
-    // the max exact value; for elasticity also the spread of the cell
-    // stresses (0 for a constant stress state: the patch test).
-    std::vector<contact::Expression> ex;
-    try {
-      for (const auto& e : cfg.exact_solution) ex.push_back(to_expression(e));
-    } catch (const std::exception& e) {
-      throw InputError(fmt::format("{}: [verification]: {}", cfg.file, e.what()));
-    }
-    double err = 0, ref = 0;
-    for (int i = 0; i < mesh.n_nodes(); ++i)
-      for (int k = 0; k < d && k < static_cast<int>(ex.size()); ++k) {
-        const auto& p = mesh.nodes[i];
-        const double v = ex[k](p[0], p[1], p[2]);
-        err = std::max(err, std::fabs(x[i * d + k] - v));
-        ref = std::max(ref, std::fabs(v));
-      }
-    Json& vj = result["verification"];
-    auto exact_value = [&](const grid::Point& p) {
-      std::array<double, 3> v{0, 0, 0};
-      for (std::size_t k = 0; k < ex.size() && k < 3; ++k) v[k] = ex[k](p[0], p[1], p[2]);
-      return v;
-    };
-    vj["l2_error"] = contact::l2_error(mesh, x, d, exact_value);
-    if (!cfg.exact_gradient.empty()) {
-      std::vector<contact::Expression> gx;
-      try {
-        for (const auto& e : cfg.exact_gradient) gx.push_back(to_expression(e));
-      } catch (const std::exception& e) {
-        throw InputError(fmt::format("{}: [verification]: {}", cfg.file, e.what()));
-      }
-      if (static_cast<int>(gx.size()) != d * dim)
-        throw InputError(fmt::format("{}: [verification]: gradient needs {} entries (row-major du_i/dx_j), got {}",
-                                     cfg.file, d * dim, gx.size()));
-      auto exact_grad = [&](const grid::Point& p) {
-        std::array<double, 9> g{};
-        for (int i = 0; i < d; ++i)
-          for (int j = 0; j < dim; ++j) g[3 * i + j] = gx[i * dim + j](p[0], p[1], p[2]);
-        return g;
-      };
-      vj["energy_error"] = elastic ? contact::energy_error(mesh, data.elastic, x, exact_grad)
-                                   : contact::h1_seminorm_error(mesh, x, d, exact_grad);
-    }
-    vj["max_nodal_error"] = err;
-    vj["relative_nodal_error"] = ref > 0 ? err / ref : err;
-    if (elastic) {
-      const auto stress = contact::cell_stress(mesh, data.elastic, x);
-      double spread = 0, scale = 0;
-      for (int k = 0; k < 6; ++k) scale = std::max(scale, std::fabs(stress[0][k]));
-      for (int c = 0; c < mesh.n_cells(); ++c)
-        for (int k = 0; k < 6; ++k) spread = std::max(spread, std::fabs(stress[c][k] - stress[0][k]));
-      vj["relative_stress_spread"] = scale > 0 ? spread / scale : spread;
-    }
-  }
-  if (cfg.write_output) {
-    std::vector<Field> fields;
-    if (elastic) {
-      Field u{Field::Center::node, "displacement", 3, {}};
-      u.values.assign(static_cast<std::size_t>(mesh.n_nodes()) * 3, 0.0);
-      for (int i = 0; i < mesh.n_nodes(); ++i)
-        for (int k = 0; k < d; ++k) u.values[i * 3 + k] = x[i * d + k];
-      fields.push_back(std::move(u));
-      const auto stress = contact::cell_stress(mesh, data.elastic, x);
-      Field s{Field::Center::cell, "stress", 6, {}};
-      s.values.resize(static_cast<std::size_t>(mesh.n_cells()) * 6);
-      Field vm{Field::Center::cell, "von_mises", 1, {}};
-      vm.values.resize(mesh.n_cells());
-      double vm_max = 0;
-      for (int c = 0; c < mesh.n_cells(); ++c) {
-        for (int k = 0; k < 6; ++k) s.values[c * 6 + k] = stress[c][k];
-        vm.values[c] = contact::von_mises(stress[c]);
-        vm_max = std::max(vm_max, vm.values[c]);
-      }
-      result["max_von_mises"] = vm_max;
-      fields.push_back(std::move(s));
-      fields.push_back(std::move(vm));
-    } else {
-      Field u{Field::Center::node, "solution", 1, {}};
-      u.values.assign(x.data(), x.data() + x.size());
-      fields.push_back(std::move(u));
-    }
-    if (last_constrained && last_constrained->solution.contact) {
-      const auto& cs = *last_constrained->solution.contact;
-      Field pr{Field::Center::node, "contact_pressure", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
-      Field gap{Field::Center::node, "contact_gap", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
-      Field act{Field::Center::node, "contact_active", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
-      for (std::size_t i = 0; i < last_constrained->solution.contact_nodes.size(); ++i) {
-        const int p = last_constrained->solution.contact_nodes[i];
-        pr.values[p] = cs.pressure[i];
-        gap.values[p] = cs.gap[i];
-        act.values[p] = cs.active[i];
-      }
-      fields.push_back(std::move(pr));
-      fields.push_back(std::move(gap));
-      fields.push_back(std::move(act));
-    } else if (last_constrained) {
-      Field act{Field::Center::node, "active", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
-      for (int i = 0; i < mesh.n_nodes(); ++i) act.values[i] = last_constrained->solution.active[i];
-      fields.push_back(std::move(act));
-    }
-    Field mat{Field::Center::cell, "material_id", 1, {}};
-    mat.values.assign(mesh.cell_material.begin(), mesh.cell_material.end());
-    fields.push_back(std::move(mat));
-    const std::string name =
-        cfg.output_per_level ? fmt::format("{}_level{}", cfg.output_name, solve_levels.back()) : cfg.output_name;
-    write_xdmf(options.output_directory, name, mesh, fields);
-    if (!options.quiet)
-      std::printf("output: %s/%s.xdmf\n", options.output_directory.c_str(), name.c_str());
-  }
-  if (last_constrained) {
-    result["active_dofs"] = last_constrained->solution.n_active;
-    if (last_constrained->solution.contact) {
-      const auto& cs = *last_constrained->solution.contact;
-      Json& cj = result["contact"];
-      cj["contact_nodes"] = cs.n_contact_nodes;
-      cj["active_nodes"] = cs.n_active;
-      cj["max_pressure"] = cs.max_pressure;
-      cj["contact_radius"] = cs.contact_radius;
-      cj["contact_area"] = cs.contact_area;
-      cj["total_force"] = Json(std::vector<double>{cs.total_force[0], cs.total_force[1], cs.total_force[2]});
-    }
-  }
-  report["result"] = std::move(result);
+  report["result"] = finish_run(st, solve_levels.back());
   report["converged"] = all_converged;
   report["peak_memory_bytes"] = peak_memory_bytes();
   report["time_total"] = seconds_since(t_start);
-  if (!options.json_report.empty()) {
-    const auto dir = std::filesystem::path(options.json_report).parent_path();
-    if (!dir.empty()) std::filesystem::create_directories(dir);
-    std::ofstream out(options.json_report);
-    out << report.dump();
-    if (!out) throw std::runtime_error("cannot write the report '" + options.json_report + "'");
-  }
-  if (!options.solutions_out.empty()) write_solutions(options.solutions_out, solutions);
+  if (!options.json_report.empty()) write_report(options.json_report, report);
+  if (!options.solutions_out.empty()) write_solutions(options.solutions_out, st.solutions);
   if (report_out) *report_out = std::move(report);
   return all_converged ? 0 : 1;
 }

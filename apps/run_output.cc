@@ -1,0 +1,168 @@
+#include "apps/run_output.hh"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "apps/parameters.hh"
+#include "contact/error_norms.hh"
+#include "contact/postprocess.hh"
+
+namespace cmg::apps {
+namespace {
+
+std::vector<contact::Expression> expressions(const RunConfig& cfg, const std::vector<ScalarInput>& in) {
+  std::vector<contact::Expression> out;
+  try {
+    for (const auto& e : in) out.push_back(to_expression(e));
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: [verification]: {}", cfg.file, e.what()));
+  }
+  return out;
+}
+
+/// Verification against an exact solution: max nodal error relative to the
+/// max exact value, L2 and energy errors; for elasticity also the spread of
+/// the cell stresses (0 for a constant stress state: the patch test).
+Json verification(const RunConfig& cfg, const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x) {
+  const int d = data.block_size, dim = mesh.dim;
+  const std::vector<contact::Expression> ex = expressions(cfg, cfg.exact_solution);
+  double err = 0, ref = 0;
+  for (int i = 0; i < mesh.n_nodes(); ++i)
+    for (int k = 0; k < d && k < static_cast<int>(ex.size()); ++k) {
+      const auto& p = mesh.nodes[i];
+      const double v = ex[k](p[0], p[1], p[2]);
+      err = std::max(err, std::fabs(x[i * d + k] - v));
+      ref = std::max(ref, std::fabs(v));
+    }
+  Json vj = Json::object();
+  auto exact_value = [&](const grid::Point& p) {
+    std::array<double, 3> v{0, 0, 0};
+    for (std::size_t k = 0; k < ex.size() && k < 3; ++k) v[k] = ex[k](p[0], p[1], p[2]);
+    return v;
+  };
+  vj["l2_error"] = contact::l2_error(mesh, x, d, exact_value);
+  if (!cfg.exact_gradient.empty()) {
+    const std::vector<contact::Expression> gx = expressions(cfg, cfg.exact_gradient);
+    if (static_cast<int>(gx.size()) != d * dim)
+      throw InputError(fmt::format("{}: [verification]: gradient needs {} entries (row-major du_i/dx_j), got {}",
+                                   cfg.file, d * dim, gx.size()));
+    auto exact_grad = [&](const grid::Point& p) {
+      std::array<double, 9> g{};
+      for (int i = 0; i < d; ++i)
+        for (int j = 0; j < dim; ++j) g[3 * i + j] = gx[i * dim + j](p[0], p[1], p[2]);
+      return g;
+    };
+    vj["energy_error"] = data.elastic ? contact::energy_error(mesh, data.elastic_materials, x, exact_grad)
+                                      : contact::h1_seminorm_error(mesh, x, d, exact_grad);
+  }
+  vj["max_nodal_error"] = err;
+  vj["relative_nodal_error"] = ref > 0 ? err / ref : err;
+  if (data.elastic) {
+    const auto stress = contact::cell_stress(mesh, data.elastic_materials, x);
+    double spread = 0, scale = 0;
+    for (int k = 0; k < 6; ++k) scale = std::max(scale, std::fabs(stress[0][k]));
+    for (int c = 0; c < mesh.n_cells(); ++c)
+      for (int k = 0; k < 6; ++k) spread = std::max(spread, std::fabs(stress[c][k] - stress[0][k]));
+    vj["relative_stress_spread"] = scale > 0 ? spread / scale : spread;
+  }
+  return vj;
+}
+
+void add_stress_fields(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
+                       std::vector<Field>& fields, Json& result) {
+  const auto stress = contact::cell_stress(mesh, data.elastic_materials, x);
+  Field s{Field::Center::cell, "stress", 6, {}};
+  s.values.resize(static_cast<std::size_t>(mesh.n_cells()) * 6);
+  Field vm{Field::Center::cell, "von_mises", 1, {}};
+  vm.values.resize(mesh.n_cells());
+  double vm_max = 0;
+  for (int c = 0; c < mesh.n_cells(); ++c) {
+    for (int k = 0; k < 6; ++k) s.values[c * 6 + k] = stress[c][k];
+    vm.values[c] = contact::von_mises(stress[c]);
+    vm_max = std::max(vm_max, vm.values[c]);
+  }
+  result["max_von_mises"] = vm_max;
+  fields.push_back(std::move(s));
+  fields.push_back(std::move(vm));
+}
+
+void add_constraint_fields(const grid::Mesh& mesh, const contact::Solution& sol, std::vector<Field>& fields) {
+  if (!sol.contact) {
+    Field act{Field::Center::node, "active", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
+    for (int i = 0; i < mesh.n_nodes(); ++i) act.values[i] = sol.active[i];
+    fields.push_back(std::move(act));
+    return;
+  }
+  const auto& cs = *sol.contact;
+  Field pr{Field::Center::node, "contact_pressure", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
+  Field gap{Field::Center::node, "contact_gap", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
+  Field act{Field::Center::node, "contact_active", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
+  for (std::size_t i = 0; i < sol.contact_nodes.size(); ++i) {
+    const int p = sol.contact_nodes[i];
+    pr.values[p] = cs.pressure[i];
+    gap.values[p] = cs.gap[i];
+    act.values[p] = cs.active[i];
+  }
+  fields.push_back(std::move(pr));
+  fields.push_back(std::move(gap));
+  fields.push_back(std::move(act));
+}
+
+}  // namespace
+
+Json result_summary(const RunConfig& cfg, const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
+                    double energy) {
+  const int d = data.block_size;
+  Json result = Json::object();
+  result["energy"] = energy;
+  if (data.elastic) {
+    double umax = 0;
+    for (int i = 0; i < mesh.n_nodes(); ++i) {
+      double s = 0;
+      for (int k = 0; k < d; ++k) s += x[i * d + k] * x[i * d + k];
+      umax = std::max(umax, std::sqrt(s));
+    }
+    result["max_displacement"] = umax;
+  } else {
+    result["max_solution"] = x.maxCoeff();
+    result["min_solution"] = x.minCoeff();
+  }
+  if (!cfg.exact_solution.empty()) result["verification"] = verification(cfg, data, mesh, x);
+  return result;
+}
+
+void add_contact_summary(const ConstrainedLevel& c, Json& result) {
+  result["active_dofs"] = c.solution.n_active;
+  if (!c.solution.contact) return;
+  const auto& cs = *c.solution.contact;
+  Json& cj = result["contact"];
+  cj["contact_nodes"] = cs.n_contact_nodes;
+  cj["active_nodes"] = cs.n_active;
+  cj["max_pressure"] = cs.max_pressure;
+  cj["contact_radius"] = cs.contact_radius;
+  cj["contact_area"] = cs.contact_area;
+  cj["total_force"] = Json(std::vector<double>{cs.total_force[0], cs.total_force[1], cs.total_force[2]});
+}
+
+std::vector<Field> displacement_field(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x) {
+  const int d = data.block_size;
+  Field u{Field::Center::node, data.elastic ? "displacement" : "solution", data.elastic ? 3 : 1, {}};
+  u.values.assign(static_cast<std::size_t>(mesh.n_nodes()) * u.components, 0.0);
+  for (int i = 0; i < mesh.n_nodes(); ++i)
+    for (int k = 0; k < d; ++k) u.values[i * u.components + k] = x[i * d + k];
+  return {std::move(u)};
+}
+
+std::vector<Field> solution_fields(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
+                                   const ConstrainedLevel* constrained, Json& result) {
+  std::vector<Field> fields = displacement_field(data, mesh, x);
+  if (data.elastic) add_stress_fields(data, mesh, x, fields, result);
+  if (constrained) add_constraint_fields(mesh, constrained->solution, fields);
+  Field mat{Field::Center::cell, "material_id", 1, {}};
+  mat.values.assign(mesh.cell_material.begin(), mesh.cell_material.end());
+  fields.push_back(std::move(mat));
+  return fields;
+}
+
+}  // namespace cmg::apps

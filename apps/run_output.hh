@@ -1,0 +1,30 @@
+// The results of a `contactmg run` on its finest solved level: the summary
+// of the JSON report (extrema, verification against an exact solution,
+// contact figures) and the fields of the XDMF output.
+#pragma once
+
+#include <vector>
+
+#include "apps/constrained_solve.hh"
+#include "apps/json.hh"
+#include "apps/problem_data.hh"
+#include "apps/run_config.hh"
+#include "apps/xdmf_writer.hh"
+#include "grid/mesh.hh"
+
+namespace cmg::apps {
+
+/// The "result" object of the report (without the contact figures).
+Json result_summary(const RunConfig& cfg, const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
+                    double energy);
+/// result.contact and result.active_dofs of a constrained run.
+void add_contact_summary(const ConstrainedLevel& c, Json& result);
+/// Displacement (or solution), stress and von Mises (elastic), contact
+/// pressure, gap and active set or the active set, material ids. Sets
+/// result.max_von_mises for elastic problems.
+std::vector<Field> solution_fields(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
+                                   const ConstrainedLevel* constrained, Json& result);
+/// Only the displacement (or solution): the per-level output.
+std::vector<Field> displacement_field(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x);
+
+}  // namespace cmg::apps
