@@ -12,185 +12,291 @@ contact::Expression to_expression(const ScalarInput& in) {
   return contact::Expression(std::get<std::string>(in));
 }
 
-RunConfig read_run_config(const std::string& file, const std::vector<std::string>& overrides) {
-  namespace fs = std::filesystem;
-  const toml::value root = parse_parameter_file(file, overrides);
-  ParameterSection top(root, "", file);
-  RunConfig c;
-  c.file = file;
+namespace {
 
-  {
-    auto s = top.section("problem");
-    c.problem = s.string("type", "elasticity", {"elasticity", "laplace", "signorini", "obstacle"});
-    s.check_all_used();
+namespace fs = std::filesystem;
+
+// Each section's keys are declared in a table just above the function that
+// reads the section; ParameterSection takes defaults, ranges and choices from
+// there, so what `contactmg help` shows is what the reader uses.
+
+std::vector<KeyDecl> problem_keys() {
+  return {string_key("problem.type", "elasticity",
+                     "linear elasticity, scalar Laplace, elastic bodies in contact (a rigid [obstacle] and/or "
+                     "[[contact.pair]]) or the scalar obstacle problem",
+                     {"elasticity", "laplace", "signorini", "obstacle"})};
+}
+
+void read_problem(ParameterSection& top, RunConfig& c) {
+  auto s = top.section("problem");
+  c.problem = s.string("type");
+  s.check_all_used();
+}
+
+std::vector<KeyDecl> mesh_keys() {
+  return {
+      file_key("mesh.file", "the gmsh mesh (.geo, meshed by gmsh, or .msh), relative to the parameter file; "
+                            "not with [[body]] entries"),
+      number_key("mesh.size", 0.0, "gmsh's characteristic mesh length (0: as in the .geo file)", at_least(0)),
+      integer_key("mesh.levels", 0, "uniform refinements of the gmsh mesh (the hierarchy has levels + 1 levels)",
+                  closed_interval(0, 12)),
+      string_key("mesh.tet_refinement", "shortest-diagonal", "how a tetrahedron is split into 8 (grid/refinement.hh)",
+                 {"bey", "shortest-diagonal"}),
+      number_key("mesh.parameters.NAME", std::nullopt, "the value of the .geo file's DefineConstant NAME"),
+      string_key("body.N.name", std::nullopt, "the body's name: its physical names become \"name/physical\""),
+      file_key("body.N.file", "the body's gmsh mesh (.geo or .msh), relative to the parameter file"),
+      number_key("body.N.size", std::nullopt, "gmsh's characteristic length of this body (0: as in its .geo file)",
+                 at_least(0))
+          .note("default: [mesh] size"),
+      number_key("body.N.parameters.NAME", std::nullopt, "the value of this body's .geo DefineConstant NAME"),
+      string_key("body.N.material", "", "a [materials.NAME] for all cells of this body (empty: by the volumes' "
+                                        "physical names)"),
+  };
+}
+
+std::map<std::string, double> read_geo_parameters(ParameterSection& s) {
+  std::map<std::string, double> out;
+  if (auto g = s.optional_section("parameters")) {
+    for (const std::string& k : g->keys()) out[k] = g->number(k);
+    g->check_all_used();
   }
-  {
-    auto resolve = [&](const std::string& mesh) {
-      fs::path p(mesh);
-      if (p.is_relative()) p = fs::path(file).parent_path() / p;
-      return p.lexically_normal().string();
-    };
-    auto bodies = top.table_array("body");
-    auto section = top.optional_section("mesh");
-    if (!section && bodies.empty())
-      top.fail("mesh", "give [mesh] file = \"...\" or one [[body]] entry per body");
-    if (section) {
-      auto& s = *section;
-      if (bodies.empty()) {
-        c.mesh_file = resolve(s.string("file"));
-      } else if (s.has("file") || s.has("parameters")) {
-        s.fail(s.has("file") ? "file" : "parameters",
-               "with [[body]] entries, each body gives its own file and parameters");
-      }
-      c.mesh_size = s.number("size", 0.0);
-      if (c.mesh_size < 0) s.fail("size", "must be >= 0 (0: as in the .geo file)");
-      c.levels = static_cast<int>(s.integer("levels", 0));
-      if (c.levels < 0 || c.levels > 12) s.fail("levels", "must be between 0 and 12");
-      c.tet_refinement = s.string("tet_refinement", c.tet_refinement, {"bey", "shortest-diagonal"});
-      if (auto g = s.optional_section("parameters")) {
-        for (const std::string& k : g->keys()) c.geo_parameters[k] = g->number(k);
-        g->check_all_used();
-      }
-      s.check_all_used();
-    }
-    std::set<std::string> names;
-    for (auto& b : bodies) {
-      BodyInput in;
-      in.name = b.string("name");
-      if (in.name.empty() || in.name.find('/') != std::string::npos)
-        b.fail("name", "must be non-empty and without '/' (it separates body and physical names)");
-      if (!names.insert(in.name).second) b.fail("name", fmt::format("a second body named '{}'", in.name));
-      in.file = resolve(b.string("file"));
-      in.mesh_size = b.number("size", c.mesh_size);
-      if (in.mesh_size < 0) b.fail("size", "must be >= 0 (0: as in the .geo file)");
-      if (auto g = b.optional_section("parameters")) {
-        for (const std::string& k : g->keys()) in.parameters[k] = g->number(k);
-        g->check_all_used();
-      }
-      in.material = b.string("material", "");
-      in.where = b.path();
-      b.check_all_used();
-      c.mesh_file += (c.bodies.empty() ? "" : " + ") + in.file;
-      c.bodies.push_back(std::move(in));
-    }
+  return out;
+}
+
+void read_mesh(ParameterSection& top, RunConfig& c) {
+  auto bodies = top.table_array("body");
+  if (!top.has("mesh") && bodies.empty())
+    top.fail("mesh", "give [mesh] file = \"...\" or one [[body]] entry per body");
+  // With [[body]] entries [mesh] is optional, its sizes and levels still apply.
+  auto s = top.section_or_empty("mesh");
+  if (bodies.empty()) {
+    c.mesh_file = s.file_path("file");
+  } else if (s.has("file") || s.has("parameters")) {
+    s.fail(s.has("file") ? "file" : "parameters", "with [[body]] entries, each body gives its own file and parameters");
   }
-  {
-    auto mats = top.section("materials");
-    for (const std::string& name : mats.keys()) {
-      auto m = mats.section(name);
-      MaterialInput in;
-      in.name = name;
-      if (c.problem == "elasticity" || c.problem == "signorini") {
-        in.young = m.number("young");
-        in.poisson = m.number("poisson");
-        if (!(in.young > 0)) m.fail("young", fmt::format("Young's modulus must be positive, got {}", in.young));
-        if (!(in.poisson > -1 && in.poisson < 0.5))
-          m.fail("poisson", fmt::format("Poisson ratio must lie in (-1, 0.5), got {}", in.poisson));
-      } else {
-        in.conductivity = m.number("conductivity", 1.0);
-        if (!(in.conductivity > 0)) m.fail("conductivity", "must be positive");
-      }
-      m.check_all_used();
-      c.materials.push_back(in);
-    }
-    mats.check_all_used();
-    if (c.materials.empty()) mats.fail("materials", "no material given");
-    for (const BodyInput& b : c.bodies) {
-      if (b.material.empty()) continue;
-      bool found = false;
-      for (const auto& m : c.materials) found = found || m.name == b.material;
-      if (!found)
-        throw InputError(fmt::format("{}: [{}]: material '{}' of body '{}' has no [materials.{}]", file, b.where,
-                                     b.material, b.name, b.material));
-    }
+  c.mesh_size = s.number("size");
+  c.levels = static_cast<int>(s.integer("levels"));
+  c.tet_refinement = s.string("tet_refinement");
+  c.geo_parameters = read_geo_parameters(s);
+  s.check_all_used();
+  std::set<std::string> names;
+  for (auto& b : bodies) {
+    BodyInput in;
+    in.name = b.string("name");
+    if (in.name.empty() || in.name.find('/') != std::string::npos)
+      b.fail("name", "must be non-empty and without '/' (it separates body and physical names)");
+    if (!names.insert(in.name).second) b.fail("name", fmt::format("a second body named '{}'", in.name));
+    in.file = b.file_path("file");
+    in.mesh_size = b.number("size", c.mesh_size);
+    in.parameters = read_geo_parameters(b);
+    in.material = b.string("material");
+    in.where = b.path();
+    b.check_all_used();
+    c.mesh_file += (c.bodies.empty() ? "" : " + ") + in.file;
+    c.bodies.push_back(std::move(in));
   }
+}
+
+std::vector<KeyDecl> material_keys() {
+  return {
+      number_key("materials.NAME.young", std::nullopt,
+                 "Young's modulus of the volumes named NAME (\"default\": all others); elasticity, signorini",
+                 above(0)),
+      number_key("materials.NAME.poisson", std::nullopt, "Poisson's ratio; elasticity, signorini",
+                 open_interval(-1, 0.5)),
+      number_key("materials.NAME.conductivity", 1.0, "the conductivity; laplace, obstacle", above(0)),
+  };
+}
+
+void read_materials(ParameterSection& top, RunConfig& c) {
+  auto mats = top.section("materials");
+  const bool elastic = c.problem == "elasticity" || c.problem == "signorini";
+  for (const std::string& name : mats.keys()) {
+    auto m = mats.section(name);
+    MaterialInput in;
+    in.name = name;
+    if (elastic) {
+      in.young = m.number("young");
+      in.poisson = m.number("poisson");
+    } else {
+      in.conductivity = m.number("conductivity");
+    }
+    m.check_all_used();
+    c.materials.push_back(in);
+  }
+  mats.check_all_used();
+  if (c.materials.empty()) mats.fail("materials", "no material given");
+  for (const BodyInput& b : c.bodies) {
+    if (b.material.empty()) continue;
+    bool found = false;
+    for (const auto& m : c.materials) found = found || m.name == b.material;
+    if (!found)
+      throw InputError(fmt::format("{}: [{}]: material '{}' of body '{}' has no [materials.{}]", c.file, b.where,
+                                   b.material, b.name, b.material));
+  }
+}
+
+std::vector<KeyDecl> boundary_keys() {
+  std::vector<KeyDecl> keys{
+      string_key("boundary.N.name", std::nullopt,
+                 "a physical name of the mesh's boundary (\"body/name\" with [[body]])"),
+      string_key("boundary.N.type", std::nullopt, "the kind of boundary condition", {"dirichlet", "neumann"}),
+  };
+  for (const char* k : {"x", "y", "z"})
+    keys.push_back(scalar_key(fmt::format("boundary.N.{}", k), std::nullopt,
+                              fmt::format("dirichlet: the {} displacement (a number or an expression in x, y, z); "
+                                          "elasticity, signorini (at least one of x, y, z)", k))
+                       .note("absent: free"));
+  keys.push_back(scalar_key("boundary.N.value", 0.0, "dirichlet: the prescribed value; laplace, obstacle"));
+  keys.push_back(array_key("boundary.N.traction", 3, std::nullopt,
+                           "neumann: the surface traction vector (numbers or expressions); elasticity, signorini"));
+  keys.push_back(scalar_key("boundary.N.flux", std::nullopt, "neumann: the prescribed flux; laplace, obstacle"));
+  return keys;
+}
+
+void read_boundaries(ParameterSection& top, RunConfig& c) {
+  const bool scalar = c.problem == "laplace" || c.problem == "obstacle";
   for (auto& b : top.table_array("boundary")) {
     BoundaryInput in;
     in.name = b.string("name");
-    in.type = b.string("type", std::nullopt, {"dirichlet", "neumann"});
+    in.type = b.string("type");
     in.where = b.path();
-    if (in.type == "dirichlet") {
-      if (c.problem == "laplace" || c.problem == "obstacle") {
-        in.components.push_back(b.scalar("value", 0.0));
-      } else {
-        for (const char* k : {"x", "y", "z"})
-          in.components.push_back(b.has(k) ? std::optional<ScalarInput>(b.scalar(k)) : std::nullopt);
-        bool any = false;
-        for (auto& comp : in.components) any = any || comp.has_value();
-        if (!any) b.fail("x", "a dirichlet boundary needs at least one of x, y, z");
-      }
+    if (in.type == "dirichlet" && scalar) {
+      in.components.push_back(b.scalar("value"));
+    } else if (in.type == "dirichlet") {
+      for (const char* k : {"x", "y", "z"})
+        in.components.push_back(b.has(k) ? std::optional<ScalarInput>(b.scalar(k)) : std::nullopt);
+      bool any = false;
+      for (auto& comp : in.components) any = any || comp.has_value();
+      if (!any) b.fail("x", "a dirichlet boundary needs at least one of x, y, z");
+    } else if (scalar) {
+      in.components.push_back(b.scalar("flux"));
     } else {
-      if (c.problem == "laplace" || c.problem == "obstacle") {
-        in.components.push_back(b.scalar("flux"));
-      } else {
-        for (auto& v : b.scalar_array("traction", 3)) in.components.push_back(v);
-      }
+      for (auto& v : b.scalar_array("traction")) in.components.push_back(v);
     }
     b.check_all_used();
     c.boundaries.push_back(in);
   }
-  if (auto s = top.optional_section("load")) {
-    if (c.problem == "elasticity" || c.problem == "signorini")
-      c.body_force = s->scalar_array("body_force", 3, std::vector<ScalarInput>{0.0});
-    else
-      c.source = s->scalar("source", 0.0);
-    s->check_all_used();
+}
+
+std::vector<KeyDecl> load_keys() {
+  return {
+      array_key("load.body_force", 3, std::vector<ScalarInput>{0.0},
+                "the body force per volume (numbers or expressions; missing components: 0); elasticity, signorini"),
+      scalar_key("load.source", 0.0, "the source f of -div(k grad u) = f; laplace, obstacle"),
+  };
+}
+
+void read_load(ParameterSection& top, RunConfig& c) {
+  auto s = top.section_or_empty("load");
+  if (c.problem == "elasticity" || c.problem == "signorini")
+    c.body_force = s.scalar_array("body_force");
+  else
+    c.source = s.scalar("source");
+  s.check_all_used();
+}
+
+std::vector<KeyDecl> contact_keys() {
+  return {
+      array_key("contact.boundaries", 64, std::nullopt, "the boundaries that may touch the rigid [obstacle] (names)"),
+      number_key("contact.search_distance", 1e300,
+                 "only nodes of those boundaries within this distance of the obstacle are constrained"),
+      string_key("contact.pair.N.slave", std::nullopt,
+                 "the slave boundary of two bodies in contact (the finer side: it carries the constraints)"),
+      string_key("contact.pair.N.master", std::nullopt, "the master boundary"),
+      string_key("contact.pair.N.type", "contact", "non-penetration, or tied (glued)", {"contact", "glued"}),
+      string_key("contact.pair.N.basis", "dual",
+                 "the mortar multiplier basis; standard (Lagrange) for glued only: D_SS^-1 couples the whole "
+                 "interface densely",
+                 {"dual", "standard"}),
+      string_key("contact.pair.N.crosspoints", "keep",
+                 "remove: Wohlmuth's modification of the multipliers at the ends of the slave surface",
+                 {"keep", "remove"}),
+      number_key("contact.pair.N.search_distance", 0.0,
+                 "how far along the slave normals the contact search looks (0: the largest slave face diameter)"),
+  };
+}
+
+std::vector<KeyDecl> obstacle_keys() {
+  return {
+      string_key("obstacle.type", std::nullopt, "signorini: the rigid obstacle",
+                 {"plane", "sphere", "cylinder", "distance"}),
+      array_key("obstacle.point", 3, std::nullopt, "plane: a point of it; cylinder: a point of its axis (numbers)"),
+      array_key("obstacle.normal", 3, std::nullopt, "plane: its normal, pointing to the body's side (numbers)"),
+      array_key("obstacle.centre", 3, std::nullopt, "sphere: its centre (numbers)"),
+      array_key("obstacle.axis", 3, std::nullopt, "cylinder: the direction of its axis (numbers)"),
+      number_key("obstacle.radius", std::nullopt, "sphere, cylinder: the radius", above(0)),
+      string_key("obstacle.distance", std::nullopt,
+                 "distance: the signed distance d(x, y, z) to the obstacle, positive outside (an expression)"),
+      boolean_key("obstacle.allow_initial_penetration", false,
+                  "accept nodes that start inside the obstacle (the constraint pushes them out) instead of an error"),
+      scalar_key("obstacle.upper", std::nullopt, "obstacle problem: u <= upper (a number or an expression)")
+          .note("absent: none"),
+      scalar_key("obstacle.lower", std::nullopt, "obstacle problem: u >= lower (a number or an expression)")
+          .note("absent: none"),
+  };
+}
+
+void read_pairs(ParameterSection& k, RunConfig& c) {
+  for (auto& p : k.table_array("pair")) {
+    PairInput in;
+    in.slave = p.string("slave");
+    in.master = p.string("master");
+    in.type = p.string("type");
+    in.basis = p.string("basis");
+    if (in.basis == "standard" && in.type == "contact")
+      p.fail("basis", "the standard multiplier basis is for type = \"glued\" only: with it the weak "
+                      "non-penetration condition does not decouple into one box per slave node; use "
+                      "basis = \"dual\" for contact");
+    in.crosspoints = p.string("crosspoints");
+    in.search_distance = p.number("search_distance");
+    in.where = p.path();
+    p.check_all_used();
+    c.contact.pairs.push_back(in);
   }
-  c.solver.type = c.constrained() ? "tnnmg" : "mg-cg";
+}
+
+void read_rigid_obstacle(ParameterSection& top, ParameterSection& k, RunConfig& c) {
+  auto s = top.section("obstacle");
+  auto& o = c.obstacle;
+  o.type = s.string("type");
+  auto vec3 = [&](const char* key) {
+    std::vector<double> v;
+    for (auto& e : s.scalar_array(key)) {
+      if (!std::holds_alternative<double>(e)) s.fail(key, "expected numbers");
+      v.push_back(std::get<double>(e));
+    }
+    while (v.size() < 3) v.push_back(0.0);
+    return v;
+  };
+  if (o.type == "plane") {
+    o.point = vec3("point");
+    o.normal = vec3("normal");
+  } else if (o.type == "sphere") {
+    o.centre = vec3("centre");
+    o.radius = s.number("radius");
+  } else if (o.type == "cylinder") {
+    o.point = vec3("point");
+    o.axis = vec3("axis");
+    o.radius = s.number("radius");
+  } else {
+    o.distance = s.string("distance");
+  }
+  o.allow_initial_penetration = s.boolean("allow_initial_penetration");
+  s.check_all_used();
+  if (!k.has("boundaries")) k.fail("boundaries", "missing required list of contact boundary names");
+  for (auto& e : k.scalar_array("boundaries")) {
+    if (!std::holds_alternative<std::string>(e)) k.fail("boundaries", "expected boundary names (strings)");
+    c.contact.boundaries.push_back(std::get<std::string>(e));
+  }
+  c.contact.search_distance = k.number("search_distance");
+}
+
+void read_constraints(ParameterSection& top, RunConfig& c) {
   if (c.problem == "signorini") {
     auto k = top.section("contact");
-    for (auto& p : k.table_array("pair")) {
-      PairInput in;
-      in.slave = p.string("slave");
-      in.master = p.string("master");
-      in.type = p.string("type", in.type, {"contact", "glued"});
-      in.basis = p.string("basis", in.basis, {"dual", "standard"});
-      if (in.basis == "standard" && in.type == "contact")
-        p.fail("basis", "the standard multiplier basis is for type = \"glued\" only: with it the weak "
-                        "non-penetration condition does not decouple into one box per slave node; use "
-                        "basis = \"dual\" for contact");
-      in.crosspoints = p.string("crosspoints", in.crosspoints, {"keep", "remove"});
-      in.search_distance = p.number("search_distance", in.search_distance);
-      in.where = p.path();
-      p.check_all_used();
-      c.contact.pairs.push_back(in);
-    }
-    if (top.has("obstacle") || c.contact.pairs.empty()) {
-      auto s = top.section("obstacle");
-      auto& o = c.obstacle;
-      o.type = s.string("type", std::nullopt, {"plane", "sphere", "cylinder", "distance"});
-      auto vec3 = [&](const char* key) {
-        std::vector<double> v;
-        for (auto& e : s.scalar_array(key, 3)) {
-          if (!std::holds_alternative<double>(e)) s.fail(key, "expected numbers");
-          v.push_back(std::get<double>(e));
-        }
-        while (v.size() < 3) v.push_back(0.0);
-        return v;
-      };
-      if (o.type == "plane") {
-        o.point = vec3("point");
-        o.normal = vec3("normal");
-      } else if (o.type == "sphere") {
-        o.centre = vec3("centre");
-        o.radius = s.number("radius");
-      } else if (o.type == "cylinder") {
-        o.point = vec3("point");
-        o.axis = vec3("axis");
-        o.radius = s.number("radius");
-      } else {
-        o.distance = s.string("distance");
-      }
-      if ((o.type == "sphere" || o.type == "cylinder") && !(o.radius > 0)) s.fail("radius", "must be positive");
-      o.allow_initial_penetration = s.boolean("allow_initial_penetration", false);
-      s.check_all_used();
-      if (!k.has("boundaries")) k.fail("boundaries", "missing required list of contact boundary names");
-      for (auto& e : k.scalar_array("boundaries", 64)) {
-        if (!std::holds_alternative<std::string>(e)) k.fail("boundaries", "expected boundary names (strings)");
-        c.contact.boundaries.push_back(std::get<std::string>(e));
-      }
-      c.contact.search_distance = k.number("search_distance", c.contact.search_distance);
-    }
+    read_pairs(k, c);
+    if (top.has("obstacle") || c.contact.pairs.empty()) read_rigid_obstacle(top, k, c);
     k.check_all_used();
   } else if (c.problem == "obstacle") {
     auto s = top.section("obstacle");
@@ -199,64 +305,157 @@ RunConfig read_run_config(const std::string& file, const std::vector<std::string
     if (!c.obstacle.upper && !c.obstacle.lower) s.fail("upper", "give upper and/or lower obstacle functions");
     s.check_all_used();
   }
-  if (auto s = top.optional_section("solver")) {
-    auto& v = c.solver;
-    if (c.constrained())
-      v.type = s->string("type", v.type, {"tnnmg", "mmg", "pgs", "pdas-cholmod", "pdas-mg"});
-    else
-      v.type = s->string("type", v.type, {"mg", "mg-cg", "direct"});
-    v.tolerance = s->number("tolerance", v.tolerance);
-    if (!(v.tolerance > 0 && v.tolerance < 1)) s->fail("tolerance", "must lie in (0, 1)");
-    v.max_iterations = static_cast<int>(s->integer("max_iterations", v.max_iterations));
-    if (v.max_iterations < 1) s->fail("max_iterations", "must be at least 1");
-    v.pre_smoothing = static_cast<int>(s->integer("pre_smoothing", v.pre_smoothing));
-    v.post_smoothing = static_cast<int>(s->integer("post_smoothing", v.post_smoothing));
-    if (v.pre_smoothing < 0 || v.post_smoothing < 0 || v.pre_smoothing + v.post_smoothing == 0)
-      s->fail("pre_smoothing", "need pre_smoothing, post_smoothing >= 0 and not both 0");
-    v.cycle = s->string("cycle", v.cycle, {"V", "W"});
-    v.smoother = s->string("smoother", v.smoother, {"symmetric", "forward", "backward"});
-    v.levels = s->string("levels", v.levels, {"finest", "all"});
-    v.first_level = static_cast<int>(s->integer("first_level", v.first_level));
-    if (v.first_level < 0) s->fail("first_level", "must be >= 0");
-    v.nested = s->boolean("nested", v.nested);
-    v.verbose = s->boolean("verbose", v.verbose);
-    if (c.constrained()) v.compare_linear = s->boolean("compare_linear", false);
-    if (v.type.rfind("pdas", 0) == 0) {
-      v.pdas_c = s->number("pdas_c", v.pdas_c);
-      if (!(v.pdas_c > 0)) s->fail("pdas_c", "must be positive");
-    }
-    // TNNMG's own keys are read for every constrained solver, so that one
-    // file serves `contactmg compare` (which switches solver.type); the
-    // other solvers do not use them.
-    if (c.constrained()) {
-      v.nonlinear_pre_smoothing = static_cast<int>(s->integer("nonlinear_pre_smoothing", v.nonlinear_pre_smoothing));
-      v.nonlinear_post_smoothing =
-          static_cast<int>(s->integer("nonlinear_post_smoothing", v.nonlinear_post_smoothing));
-      if (v.nonlinear_pre_smoothing < 0 || v.nonlinear_post_smoothing < 0)
-        s->fail("nonlinear_pre_smoothing", "must be >= 0");
-      v.linear_correction = s->string("linear_correction", v.linear_correction, {"cycle", "pcg"});
-      v.linear_steps = static_cast<int>(s->integer("linear_steps", v.linear_steps));
-      if (v.linear_steps < 1) s->fail("linear_steps", "must be at least 1");
-      if (v.linear_correction == "pcg" && (v.smoother != "symmetric" || v.pre_smoothing != v.post_smoothing))
-        s->fail("linear_correction", "pcg needs a symmetric cycle: smoother = \"symmetric\" and pre_smoothing = "
-                                     "post_smoothing");
-    }
-    s->check_all_used();
-  }
+}
+
+const std::vector<std::string> kLinearSolvers{"mg", "mg-cg", "direct"};
+const std::vector<std::string> kConstrainedSolvers{"tnnmg", "mmg", "pgs", "pdas-cholmod", "pdas-mg"};
+
+std::vector<KeyDecl> solver_keys() {
+  std::vector<std::string> all = kLinearSolvers;
+  all.insert(all.end(), kConstrainedSolvers.begin(), kConstrainedSolvers.end());
+  return {
+      string_key("solver.type", std::nullopt,
+                 "linear problems: mg, mg-cg, direct; signorini, obstacle: tnnmg, mmg, pgs, pdas-cholmod, pdas-mg",
+                 all)
+          .note("default: \"tnnmg\" for signorini and obstacle, \"mg-cg\" otherwise"),
+      number_key("solver.tolerance", 1e-8,
+                 "stop on this energy-norm correction, relative to the first one (mg) or to the iterate (tnnmg, mmg, "
+                 "pgs); mg-cg: relative residual; pdas: |F(x)| relative to the load",
+                 open_interval(0, 1)),
+      integer_key("solver.max_iterations", 100, "the most iterations (pdas: active-set steps)", at_least(1)),
+      integer_key("solver.pre_smoothing", 2,
+                  "Gauss-Seidel sweeps before the coarse correction, every level (the linear cycle, also inside "
+                  "tnnmg and pdas-mg; mmg: projected sweeps); not both 0",
+                  at_least(0)),
+      integer_key("solver.post_smoothing", 2, "sweeps after the coarse correction (as pre_smoothing)", at_least(0)),
+      string_key("solver.cycle", "V", "the linear cycle (mg, mg-cg, inside tnnmg and pdas-mg)", {"V", "W"}),
+      string_key("solver.smoother", "symmetric",
+                 "the sweep direction of the linear cycle of mg and mg-cg (constrained solvers: only checked for "
+                 "linear_correction = \"pcg\")",
+                 {"symmetric", "forward", "backward"}),
+      string_key("solver.levels", "finest", "solve on the finest level only, or on every level from first_level",
+                 {"finest", "all"}),
+      integer_key("solver.first_level", 1, "with levels = \"all\": the first level solved", at_least(0)),
+      boolean_key("solver.nested", false, "start each solved level from the previous level's solution, prolongated"),
+      boolean_key("solver.verbose", true, "print the iteration tables (--quiet also turns them off)"),
+      boolean_key("solver.compare_linear", false,
+                  "signorini, obstacle: also solve without the constraints by linear multigrid, report both times"),
+      number_key("solver.pdas_c", 1.0, "pdas: the complementarity parameter, relative to diag A", above(0)),
+      integer_key("solver.nonlinear_pre_smoothing", 1,
+                  "tnnmg: projected Gauss-Seidel sweeps before the truncated linear correction (read for every "
+                  "constrained solver, so that one file serves `contactmg compare`)",
+                  at_least(0)),
+      integer_key("solver.nonlinear_post_smoothing", 0, "tnnmg: projected sweeps after the line search", at_least(0)),
+      string_key("solver.linear_correction", "cycle",
+                 "tnnmg: the truncated linear problem by linear_steps cycles, or by as many CG iterations "
+                 "preconditioned by one cycle each (pcg: needs smoother = \"symmetric\", pre = post smoothing)",
+                 {"cycle", "pcg"}),
+      integer_key("solver.linear_steps", 1, "tnnmg: cycles (or CG iterations) per iteration", at_least(1)),
+  };
+}
+
+void read_tnnmg_keys(ParameterSection& s, SolverInput& v) {
+  v.nonlinear_pre_smoothing = static_cast<int>(s.integer("nonlinear_pre_smoothing"));
+  v.nonlinear_post_smoothing = static_cast<int>(s.integer("nonlinear_post_smoothing"));
+  v.linear_correction = s.string("linear_correction");
+  v.linear_steps = static_cast<int>(s.integer("linear_steps"));
+  if (v.linear_correction == "pcg" && (v.smoother != "symmetric" || v.pre_smoothing != v.post_smoothing))
+    s.fail("linear_correction", "pcg needs a symmetric cycle: smoother = \"symmetric\" and pre_smoothing = "
+                                "post_smoothing");
+}
+
+void read_solver(ParameterSection& top, RunConfig& c) {
+  auto s = top.section_or_empty("solver");
+  auto& v = c.solver;
+  v.type = c.constrained() ? s.string("type", "tnnmg", kConstrainedSolvers) : s.string("type", "mg-cg", kLinearSolvers);
+  v.tolerance = s.number("tolerance");
+  v.max_iterations = static_cast<int>(s.integer("max_iterations"));
+  v.pre_smoothing = static_cast<int>(s.integer("pre_smoothing"));
+  v.post_smoothing = static_cast<int>(s.integer("post_smoothing"));
+  if (v.pre_smoothing + v.post_smoothing == 0)
+    s.fail("pre_smoothing", "need pre_smoothing, post_smoothing >= 0 and not both 0");
+  v.cycle = s.string("cycle");
+  v.smoother = s.string("smoother");
+  v.levels = s.string("levels");
+  v.first_level = static_cast<int>(s.integer("first_level"));
+  v.nested = s.boolean("nested");
+  v.verbose = s.boolean("verbose");
+  if (c.constrained()) v.compare_linear = s.boolean("compare_linear");
+  if (v.type.rfind("pdas", 0) == 0) v.pdas_c = s.number("pdas_c");
+  // TNNMG's own keys are read for every constrained solver, so that one
+  // file serves `contactmg compare` (which switches solver.type); the
+  // other solvers do not use them.
+  if (c.constrained()) read_tnnmg_keys(s, v);
+  s.check_all_used();
+}
+
+std::vector<KeyDecl> output_keys() {
+  return {
+      array_key("verification.exact", 3, std::nullopt,
+                "an exact solution (expressions) to report the nodal error against, and the spread of the cell "
+                "stresses (a patch test)"),
+      array_key("verification.gradient", 9, std::vector<ScalarInput>{},
+                "the exact du_i/dx_j, row-major d x d (expressions): adds the L2 and energy errors"),
+      string_key("output.name", std::nullopt, "the base name of the XDMF/HDF5 files")
+          .note("default: the parameter file's stem"),
+      boolean_key("output.write", true, "write the solution as XDMF/HDF5"),
+      boolean_key("output.per_level", false, "with solver.levels = \"all\": one file per solved level"),
+  };
+}
+
+void read_output(ParameterSection& top, RunConfig& c) {
   if (auto s = top.optional_section("verification")) {
-    c.exact_solution = s->scalar_array("exact", 3);
-    c.exact_gradient = s->scalar_array("gradient", 9, std::vector<ScalarInput>{});
+    c.exact_solution = s->scalar_array("exact");
+    c.exact_gradient = s->scalar_array("gradient");
     s->check_all_used();
   }
-  if (auto s = top.optional_section("output")) {
-    c.output_name = s->string("name", "");
-    c.write_output = s->boolean("write", true);
-    c.output_per_level = s->boolean("per_level", false);
-    s->check_all_used();
-  }
-  if (c.output_name.empty()) c.output_name = fs::path(file).stem().string();
+  auto s = top.section_or_empty("output");
+  const std::string stem = fs::path(c.file).stem().string();
+  c.output_name = s.string("name", stem);
+  c.write_output = s.boolean("write");
+  c.output_per_level = s.boolean("per_level");
+  s.check_all_used();
+  if (c.output_name.empty()) c.output_name = stem;
+}
+
+}  // namespace
+
+const std::vector<KeyDecl>& run_config_keys() {
+  static const std::vector<KeyDecl> keys = [] {
+    std::vector<KeyDecl> all;
+    for (auto part : {problem_keys(), mesh_keys(), material_keys(), boundary_keys(), load_keys(), contact_keys(),
+                      obstacle_keys(), solver_keys(), output_keys()})
+      all.insert(all.end(), part.begin(), part.end());
+    return all;
+  }();
+  return keys;
+}
+
+RunConfig read_run_config(const std::string& file, const std::vector<std::string>& overrides) {
+  const ParameterFile parsed = parse_parameter_file(file, overrides);
+  ParameterSection top(parsed, run_config_keys());
+  RunConfig c;
+  c.file = file;
+  read_problem(top, c);
+  read_mesh(top, c);
+  read_materials(top, c);
+  read_boundaries(top, c);
+  read_load(top, c);
+  read_constraints(top, c);
+  read_solver(top, c);
+  read_output(top, c);
   top.check_all_used();
+  c.effective = top.record();
   return c;
+}
+
+std::string config_file_text(const RunConfig& c) {
+  std::vector<std::string> sets;
+  for (const auto& path : c.effective.overridden) sets.push_back(fmt::format("{}", fmt::join(path, ".")));
+  std::string header = fmt::format("The effective configuration of {} (contactmg run --print-config).\n", c.file);
+  if (!sets.empty()) header += fmt::format("Overridden on the command line: {}.\n", fmt::join(sets, ", "));
+  header += "Each key's source follows it: default, file:LINE (of that file) or --set. Mesh files are absolute.\n";
+  return config_as_toml(c.effective, header);
 }
 
 }  // namespace cmg::apps

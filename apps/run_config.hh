@@ -1,4 +1,7 @@
 // The contents of a `contactmg run` parameter file, read and checked once.
+// Every key is declared once in run_config.cc (type, default, range, help:
+// `contactmg help [KEY]` prints them); the effective configuration, each key
+// with its source, is kept in RunConfig::effective (`--print-config`).
 //
 // Layout of the file (every key is checked; unknown keys are errors):
 //
@@ -146,6 +149,8 @@ struct RunConfig {
   std::string output_name;
   bool write_output = true;
   bool output_per_level = false;
+  /// Every key read, with the value used and its source (default, file line, --set).
+  ConfigRecord effective;
 };
 
 /// A number or an expression string of a parameter file as an Expression
@@ -153,5 +158,12 @@ struct RunConfig {
 contact::Expression to_expression(const ScalarInput& in);
 
 RunConfig read_run_config(const std::string& file, const std::vector<std::string>& overrides);
+
+/// The declarations of all keys of a `contactmg run` parameter file (for `contactmg help`).
+const std::vector<KeyDecl>& run_config_keys();
+
+/// `--print-config`: the effective configuration as a parameter file that,
+/// saved anywhere and run, gives the same result (mesh files absolute).
+std::string config_file_text(const RunConfig& config);
 
 }  // namespace cmg::apps
