@@ -1,6 +1,8 @@
 // contactmg: the command line of ContactMG.
 //
 //   contactmg run PARAMS.toml [--set section.key=value ...] [--json REPORT.json] [--output DIR]
+//   contactmg run PARAMS.toml [--set ...] --print-config   (the effective configuration, as a parameter file)
+//   contactmg help [KEY]   (the parameter file's keys: type, default, range, help; KEY may be a prefix)
 //   contactmg compare PARAMS.toml --solvers tnnmg,mmg,pdas-cholmod,pdas-mg --levels 2:6 [--output DIR]
 //   contactmg bench [--quick] [--output bench.json]
 //
@@ -14,6 +16,7 @@
 #include "apps/parameters.hh"
 #include "apps/compare_command.hh"
 #include "apps/run_command.hh"
+#include "apps/run_config.hh"
 
 int main(int argc, char** argv) {
   CLI::App app{"ContactMG: monotone multigrid for contact problems of elastic bodies"};
@@ -30,6 +33,8 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--quiet,-q", run.quiet, "no iteration tables");
   run_cmd->add_option("--reference", run.reference_in, "solutions per level to measure the error against");
   run_cmd->add_option("--solutions-out", run.solutions_out, "write the solutions per level (binary)");
+  run_cmd->add_flag("--print-config", run.print_config,
+                    "print the effective configuration (every key, its value and source) as TOML and exit");
 
   cmg::apps::CompareOptions compare;
   auto* compare_cmd = app.add_subcommand("compare", "run several solvers on every level of one problem");
@@ -47,9 +52,17 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--output", bench.output_file, "the JSON file");
   bench_cmd->add_option("--data", bench.data_directory, "the directory of the shipped examples");
 
+  std::string help_key;
+  auto* help_cmd = app.add_subcommand("help", "list the parameter file's keys with type, default and help");
+  help_cmd->add_option("key", help_key, "a key (solver.tolerance) or a prefix (solver); none: all keys");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return cmg::apps::run_command(run);
+    if (*help_cmd) {
+      std::fputs(cmg::apps::describe_keys(cmg::apps::run_config_keys(), help_key).c_str(), stdout);
+      return 0;
+    }
     if (*compare_cmd) return cmg::apps::compare_command(compare, argv[0]);
     if (*bench_cmd) return cmg::apps::bench_command(bench, argv[0]);
   } catch (const cmg::apps::InputError& e) {

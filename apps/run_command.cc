@@ -181,6 +181,10 @@ std::vector<std::pair<int, int>> glued_bodies(const RunConfig& cfg, const grid::
 }  // namespace
 
 int run_command(const RunOptions& options, Json* report_out) {
+  if (options.print_config) {
+    std::fputs(config_file_text(read_run_config(options.parameter_file, options.overrides)).c_str(), stdout);
+    return 0;
+  }
   const auto t_start = Clock::now();
   const RunConfig cfg = read_run_config(options.parameter_file, options.overrides);
   const bool verbose = cfg.solver.verbose && !options.quiet;

@@ -18,11 +18,13 @@ struct RunOptions {
   bool quiet = false;
   std::string reference_in;   ///< solutions per level to measure against (solution_file.hh)
   std::string solutions_out;  ///< write the solutions per level here
+  bool print_config = false;  ///< --print-config: print the effective configuration to stdout, do not solve
 };
 
 class Json;
 
 /// Runs the problem; if `report` is given, the JSON report is also returned there.
+/// With print_config, only prints the configuration (run_config.hh) and returns 0.
 int run_command(const RunOptions& options, Json* report = nullptr);
 
 }  // namespace cmg::apps
