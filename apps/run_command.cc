@@ -350,6 +350,10 @@ Json finish_run(RunState& st, int level) {
 }  // namespace
 
 int run_command(const RunOptions& options, Json* report_out) {
+  if (options.print_config) {
+    std::fputs(config_file_text(read_run_config(options.parameter_file, options.overrides)).c_str(), stdout);
+    return 0;
+  }
   const auto t_start = Clock::now();
   const RunConfig cfg = read_run_config(options.parameter_file, options.overrides);
   grid::LoadedMesh loaded = load_run_mesh(cfg);
