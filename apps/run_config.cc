@@ -5,6 +5,10 @@
 
 #include <fmt/format.h>
 
+#include "contact/contact_problem.hh"
+#include "grid/refinement.hh"
+#include "solver/box_solver.hh"
+
 namespace cmg::apps {
 
 contact::Expression to_expression(const ScalarInput& in) {
@@ -40,7 +44,7 @@ std::vector<KeyDecl> mesh_keys() {
       number_key("mesh.size", 0.0, "gmsh's characteristic mesh length (0: as in the .geo file)", at_least(0)),
       integer_key("mesh.levels", 0, "uniform refinements of the gmsh mesh (the hierarchy has levels + 1 levels)",
                   closed_interval(0, 12)),
-      string_key("mesh.tet_refinement", "shortest-diagonal", "how a tetrahedron is split into 8 (grid/refinement.hh)",
+      string_key("mesh.tet_refinement", grid::name(grid::TetRefinement{}), "how a tetrahedron is split into 8 (grid/refinement.hh)",
                  {"bey", "shortest-diagonal"}),
       number_key("mesh.parameters.NAME", std::nullopt, "the value of the .geo file's DefineConstant NAME"),
       string_key("body.N.name", std::nullopt, "the body's name: its physical names become \"name/physical\""),
@@ -318,16 +322,16 @@ std::vector<KeyDecl> solver_keys() {
                  "linear problems: mg, mg-cg, direct; signorini, obstacle: tnnmg, mmg, pgs, pdas-cholmod, pdas-mg",
                  all)
           .note("default: \"tnnmg\" for signorini and obstacle, \"mg-cg\" otherwise"),
-      number_key("solver.tolerance", 1e-8,
+      number_key("solver.tolerance", contact::ContactSolveOptions{}.tolerance,
                  "stop on this energy-norm correction, relative to the first one (mg) or to the iterate (tnnmg, mmg, "
                  "pgs); mg-cg: relative residual; pdas: |F(x)| relative to the load",
                  open_interval(0, 1)),
-      integer_key("solver.max_iterations", 100, "the most iterations (pdas: active-set steps)", at_least(1)),
-      integer_key("solver.pre_smoothing", 2,
+      integer_key("solver.max_iterations", contact::ContactSolveOptions{}.max_iterations, "the most iterations (pdas: active-set steps)", at_least(1)),
+      integer_key("solver.pre_smoothing", solver::MultigridOptions{}.pre_smoothing,
                   "Gauss-Seidel sweeps before the coarse correction, every level (the linear cycle, also inside "
                   "tnnmg and pdas-mg; mmg: projected sweeps); not both 0",
                   at_least(0)),
-      integer_key("solver.post_smoothing", 2, "sweeps after the coarse correction (as pre_smoothing)", at_least(0)),
+      integer_key("solver.post_smoothing", solver::MultigridOptions{}.post_smoothing, "sweeps after the coarse correction (as pre_smoothing)", at_least(0)),
       string_key("solver.cycle", "V", "the linear cycle (mg, mg-cg, inside tnnmg and pdas-mg)", {"V", "W"}),
       string_key("solver.smoother", "symmetric",
                  "the sweep direction of the linear cycle of mg and mg-cg (constrained solvers: only checked for "
@@ -340,17 +344,17 @@ std::vector<KeyDecl> solver_keys() {
       boolean_key("solver.verbose", true, "print the iteration tables (--quiet also turns them off)"),
       boolean_key("solver.compare_linear", false,
                   "signorini, obstacle: also solve without the constraints by linear multigrid, report both times"),
-      number_key("solver.pdas_c", 1.0, "pdas: the complementarity parameter, relative to diag A", above(0)),
-      integer_key("solver.nonlinear_pre_smoothing", 1,
+      number_key("solver.pdas_c", solver::PdasOptions{}.c, "pdas: the complementarity parameter, relative to diag A", above(0)),
+      integer_key("solver.nonlinear_pre_smoothing", solver::TnnmgOptions{}.pre_smoothing,
                   "tnnmg: projected Gauss-Seidel sweeps before the truncated linear correction (read for every "
                   "constrained solver, so that one file serves `contactmg compare`)",
                   at_least(0)),
-      integer_key("solver.nonlinear_post_smoothing", 0, "tnnmg: projected sweeps after the line search", at_least(0)),
+      integer_key("solver.nonlinear_post_smoothing", solver::TnnmgOptions{}.post_smoothing, "tnnmg: projected sweeps after the line search", at_least(0)),
       string_key("solver.linear_correction", "cycle",
                  "tnnmg: the truncated linear problem by linear_steps cycles, or by as many CG iterations "
                  "preconditioned by one cycle each (pcg: needs smoother = \"symmetric\", pre = post smoothing)",
                  {"cycle", "pcg"}),
-      integer_key("solver.linear_steps", 1, "tnnmg: cycles (or CG iterations) per iteration", at_least(1)),
+      integer_key("solver.linear_steps", solver::TnnmgOptions{}.linear_cycles, "tnnmg: cycles (or CG iterations) per iteration", at_least(1)),
   };
 }
 

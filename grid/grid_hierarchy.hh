@@ -22,7 +22,7 @@ class GridHierarchy {
  public:
   /// n_refinements >= 0 (std::invalid_argument otherwise).
   GridHierarchy(Mesh coarse, int n_refinements, const BoundaryProjector* projector = nullptr,
-                TetRefinement tet_rule = TetRefinement::bey);
+                TetRefinement tet_rule = TetRefinement::shortest_diagonal);
 
   int n_levels() const { return static_cast<int>(levels_.size()); }  ///< n_refinements + 1
   const Mesh& level(int l) const;                                    ///< 0 = coarse

@@ -57,13 +57,13 @@ struct RefinedMesh {
 ///       better multigrid rates on deep hierarchies: Laplace two-grid rate
 ///       0.22 (saturated) against 0.38 (still growing) at level 5 of the
 ///       unit cube.
-enum class TetRefinement { bey, shortest_diagonal };
+enum class TetRefinement { shortest_diagonal, bey };  // the first is the default
 const char* name(TetRefinement r);
 
 /// The projector is lent, may be null (then nothing is projected), and is
 /// used only during the call. Throws std::runtime_error if a facet is not an
 /// edge/face of the mesh.
 RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projector = nullptr,
-                             TetRefinement tet_rule = TetRefinement::bey);
+                             TetRefinement tet_rule = TetRefinement::shortest_diagonal);
 
 }  // namespace cmg::grid

@@ -196,7 +196,7 @@ TEST(Refinement, BeyKeepsShapeClassesOverFiveLevels) {
   double angle1 = 0, aspect1 = 0;
   std::set<std::array<long, 6>> classes1;
   for (int level = 1; level <= 5; ++level) {
-    m = refine_uniformly(m).mesh;
+    m = refine_uniformly(m, nullptr, TetRefinement::bey).mesh;
     double min_angle = M_PI, max_aspect = 0.0;
     std::set<std::array<long, 6>> classes;
     for (int c = 0; c < m.n_cells(); ++c) {
