@@ -14,6 +14,8 @@
 #include "apps/json.hh"
 #include "apps/parameters.hh"
 #include "apps/run_config.hh"
+#include "solver/box_solver.hh"
+#include "solver/linear_solver.hh"
 
 namespace cmg::apps {
 namespace {
@@ -82,10 +84,20 @@ int compare_command(const CompareOptions& options, const char* self) {
     }
     if (first < 0 || last < first || last > 12) throw InputError("--levels '" + options.levels + "': bad range");
   }
+  // The solvers of the libraries' registries (projected GS alone is too slow
+  // for a default study: asked for by name only).
   std::vector<std::string> solvers = options.solvers;
   if (solvers.empty())
-    solvers = cfg.constrained() ? std::vector<std::string>{"tnnmg", "mmg", "pdas-cholmod", "pdas-mg"}
-                                : std::vector<std::string>{"mg", "mg-cg", "direct"};
+    for (const auto& name : cfg.constrained() ? solver::box_solver_names() : solver::linear_solver_names())
+      if (name != "pgs") solvers.push_back(name);
+  for (const auto& name : solvers) {
+    const bool known = cfg.constrained() ? solver::is_box_solver(name) : solver::is_linear_solver(name);
+    if (!known) {
+      const auto& names = cfg.constrained() ? solver::box_solver_names() : solver::linear_solver_names();
+      throw InputError(fmt::format("--solvers: '{}' is not a solver for a {} problem (known: {})", name, cfg.problem,
+                                   fmt::join(names, ", ")));
+    }
+  }
   const fs::path dir = options.output_directory;
   fs::create_directories(dir);
 

@@ -154,7 +154,7 @@ SignoriniContact::SignoriniContact(int n_nodes_total, const std::vector<int>& no
     if (glued_ && n_fixed > 0)
       throw std::runtime_error(fmt::format(
           "glued interface node {} has Dirichlet components: use the crosspoint modification "
-          "(contact.pair.crosspoints = \"remove\") or move the Dirichlet boundary",
+          "(no multipliers on the slave surface's rim) or move the Dirichlet boundary",
           c.node));
     if (!glued_) choose_frame(c, fixed, d_, Point{0, 0, 0});
     if (!glued_ && -c.gap > max_penetration_) {
