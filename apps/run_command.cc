@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "apps/constrained_solve.hh"
+#include "apps/hertz_report.hh"
 #include "apps/json.hh"
 #include "apps/memory.hh"
 #include "apps/mesh_input.hh"
@@ -576,6 +577,12 @@ int run_command(const RunOptions& options, Json* report_out) {
       cj["contact_area"] = cs.contact_area;
       cj["total_force"] = Json(std::vector<double>{cs.total_force[0], cs.total_force[1], cs.total_force[2]});
     }
+  }
+  if (cfg.hertz && last_constrained && last_constrained->contact) {
+    result["contact"]["hertz"] = hertz_report(*cfg.hertz, mesh, *last_constrained, options.quiet);
+    const std::string stem =
+        cfg.output_per_level ? fmt::format("{}_level{}", cfg.output_name, solve_levels.back()) : cfg.output_name;
+    if (cfg.write_output && !options.quiet) print_paraview_hint(options.output_directory, stem);
   }
   report["result"] = std::move(result);
   report["converged"] = all_converged;

@@ -12,6 +12,40 @@ contact::Expression to_expression(const ScalarInput& in) {
   return contact::Expression(std::get<std::string>(in));
 }
 
+namespace {
+
+// E* needs the materials of the bodies in contact; with several different
+// materials the file would also have to say which body is which, so only a
+// single material (or several equal ones) is accepted.
+HertzInput read_hertz(ParameterSection& s, const RunConfig& c) {
+  if (c.problem != "signorini") s.fail("radius", "a Hertz comparison needs problem.type = \"signorini\"");
+  HertzInput h;
+  h.radius = s.number("radius");
+  if (!(h.radius > 0)) s.fail("radius", "must be positive");
+  h.counter_radius = s.number("counter_radius", h.counter_radius);
+  if (!(h.counter_radius > 0)) s.fail("counter_radius", "must be positive (omit it, or inf, for a flat counter-body)");
+  s.check_all_used();
+  int contacts = c.has_obstacle() ? 1 : 0;
+  for (const auto& p : c.contact.pairs) contacts += p.type == "contact" ? 1 : 0;
+  if (contacts != 1)
+    throw InputError(fmt::format("{}: [verification.hertz]: Hertz's formulas describe one contact (the obstacle or "
+                                 "one [[contact.pair]] of type \"contact\"), this problem has {}",
+                                 c.file, contacts));
+  h.deformable_bodies = c.has_obstacle() ? 1 : 2;
+  const MaterialInput& first = c.materials.front();
+  for (const MaterialInput& m : c.materials)
+    if (m.young != first.young || m.poisson != first.poisson)
+      throw InputError(fmt::format("{}: [verification.hertz]: E and nu are taken from the material of the contact "
+                                   "bodies, but [materials.{}] (young = {}, poisson = {}) and [materials.{}] (young = "
+                                   "{}, poisson = {}) differ; give the bodies one material",
+                                   c.file, first.name, first.young, first.poisson, m.name, m.young, m.poisson));
+  h.young = first.young;
+  h.poisson = first.poisson;
+  return h;
+}
+
+}  // namespace
+
 RunConfig read_run_config(const std::string& file, const std::vector<std::string>& overrides) {
   namespace fs = std::filesystem;
   const toml::value root = parse_parameter_file(file, overrides);
@@ -244,7 +278,8 @@ RunConfig read_run_config(const std::string& file, const std::vector<std::string
     s->check_all_used();
   }
   if (auto s = top.optional_section("verification")) {
-    c.exact_solution = s->scalar_array("exact", 3);
+    if (auto h = s->optional_section("hertz")) c.hertz = read_hertz(*h, c);
+    if (!c.hertz || s->has("exact")) c.exact_solution = s->scalar_array("exact", 3);
     c.exact_gradient = s->scalar_array("gradient", 9, std::vector<ScalarInput>{});
     s->check_all_used();
   }

@@ -33,9 +33,13 @@
 //               post_smoothing, cycle, smoother, levels, nested, verbose;
 //               tnnmg: nonlinear_pre/post_smoothing, linear_correction =
 //               "cycle" | "pcg", linear_steps
+//   [verification]  exact = [...], gradient = [...] (exact solution);
+//               [verification.hertz] radius, counter_radius (signorini:
+//               the Hertz comparison of the one contact)
 //   [output]    name, write, per_level
 #pragma once
 
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -121,6 +125,15 @@ struct SolverInput {
   double pdas_c = 1.0;  ///< pdas: the complementarity parameter (relative to diag A)
 };
 
+/// [verification.hertz]: compare the finest level's contact with Hertz's
+/// formulas (contact/hertz.hh). E and ν are those of the bodies' one material.
+struct HertzInput {
+  double radius = 0.0;  ///< radius of curvature of the body at the first point of contact
+  double counter_radius = std::numeric_limits<double>::infinity();  ///< of the obstacle / other body; inf: flat
+  double young = 0.0, poisson = 0.0;
+  int deformable_bodies = 1;  ///< 1: against the rigid obstacle; 2: a [[contact.pair]], both of that material
+};
+
 struct RunConfig {
   std::string file;           ///< the parameter file
   std::string problem = "elasticity";
@@ -143,6 +156,7 @@ struct RunConfig {
   /// the nodal error against, and the spread of the cell stresses (a patch test).
   std::vector<ScalarInput> exact_solution;
   std::vector<ScalarInput> exact_gradient;  ///< du_i/dx_j, row-major d x d: adds L2 and energy errors
+  std::optional<HertzInput> hertz;
   std::string output_name;
   bool write_output = true;
   bool output_per_level = false;

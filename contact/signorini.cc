@@ -331,6 +331,7 @@ ContactSummary summarize_contact(const SignoriniContact& contact, const grid::Me
     // then the radius is measured in space.
     const double l = std::sqrt(dot3(mean_normal, mean_normal));
     for (double& v : mean_normal) v = l > 1e-12 ? v / l : 0.0;
+    s.mean_normal = mean_normal;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       if (!s.active[i]) continue;
       Point r;

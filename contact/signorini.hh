@@ -121,6 +121,10 @@ struct ContactSummary {
   /// plane normal to their mean constraint normal (in space if those cancel).
   /// An active-set measure: within about one mesh size of the true radius.
   double contact_radius = 0.0;
+  /// Unit mean constraint normal of the active nodes (pointing into the
+  /// obstacle or master body; 0 if there are none or they cancel): the
+  /// direction whose force component Hertz compares (contact/hertz.hh).
+  grid::Point mean_normal{0, 0, 0};
 };
 
 /// `x_local`, `residual_local` in local coordinates; `mesh` for positions.

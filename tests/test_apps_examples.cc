@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "apps/hertz_report.hh"
 #include "apps/json.hh"
 #include "apps/parameters.hh"
 #include "apps/run_command.hh"
@@ -145,6 +146,61 @@ TEST(Examples, SphereUnderPressureMatchesAnalyticDisplacement) {
   Json r = run("quarter_sphere.toml", {"mesh.levels=2"}, "sphere");
   const double exact = 1.0 * (1 - 2 * 0.3) / 100.0;
   EXPECT_NEAR(r.at("result").at("max_displacement").number(), exact, 0.02 * exact);
+}
+
+// The README's first command (scripts/run_example.sh) runs the 3D Hertz
+// example as shipped; its [verification.hertz] block must agree with Hertz:
+// p_max/p0 within 5 % of 1, the contact radius within one contact-zone mesh
+// size of a. The XDMF file has the fields the ParaView hint names.
+TEST(Examples, DefaultExampleMatchesHertz) {
+  std::ifstream script(kData + "/../scripts/run_example.sh");
+  const std::string text((std::istreambuf_iterator<char>(script)), {});
+  ASSERT_NE(text.find("data/hertz_sphere.toml"), std::string::npos) << "the default example moved";
+  Json r = run("hertz_sphere.toml", {}, "hertz_default");
+  ASSERT_TRUE(r.at("converged").boolean());
+  const Json& h = r.at("result").at("contact").at("hertz");
+  const double a = h.at("a").number(), radius = h.at("contact_radius").number(), mesh_size = h.at("mesh_size").number();
+  std::printf("hertz_sphere: F = %.6e, a = %.5f, p0 = %.5f, p_max/p0 = %.4f, radius/a = %.4f, mesh size %.4f\n",
+              h.at("force").number(), a, h.at("p0").number(), h.at("pressure_ratio").number(),
+              h.at("radius_ratio").number(), mesh_size);
+  EXPECT_NEAR(h.at("pressure_ratio").number(), 1.0, 0.05);
+  EXPECT_NEAR(radius, a, mesh_size);
+  EXPECT_GT(mesh_size, 0.0);
+  EXPECT_LT(mesh_size, 0.5 * a) << "the contact zone must be resolved";
+  EXPECT_NEAR(h.at("e_star").number(), 1.0 / (1.0 - 0.09), 1e-12);
+
+  std::ifstream xdmf(fs::temp_directory_path() / "contactmg_test_examples" / "hertz_default" / "hertz_sphere.xdmf");
+  const std::string xml((std::istreambuf_iterator<char>(xdmf)), {});
+  for (const std::string& f : contact_output_fields())
+    EXPECT_NE(xml.find("\"" + f + "\""), std::string::npos) << "the ParaView hint names " << f;
+}
+
+// Two deformable cylinders (R1 = R2 = 1, one material): the comparison with
+// 1/R = 1/R1 + 1/R2 and E* = E/(2(1-nu^2)) set on the command line, at the
+// file's level (its header: p_max within 3 % of p0).
+TEST(Examples, TwoCylindersHertzBlock) {
+  Json r = test::run_parameters("hertz_two_cylinders.toml",
+                                {"verification.hertz.radius=1.0", "verification.hertz.counter_radius=1.0"});
+  const Json& h = r.at("result").at("contact").at("hertz");
+  std::printf("hertz_two_cylinders: F = %.6e, a = %.5f, p_max/p0 = %.4f, width/a = %.4f, mesh size %.4f\n",
+              h.at("force").number(), h.at("a").number(), h.at("pressure_ratio").number(),
+              h.at("radius_ratio").number(), h.at("mesh_size").number());
+  EXPECT_DOUBLE_EQ(h.at("radius").number(), 0.5);
+  EXPECT_NEAR(h.at("e_star").number(), 1.0 / (2.0 * (1.0 - 0.09)), 1e-12);
+  EXPECT_NEAR(h.at("pressure_ratio").number(), 1.0, 0.03);
+  EXPECT_NEAR(h.at("contact_radius").number(), h.at("a").number(), h.at("mesh_size").number());
+}
+
+TEST(BadInput, HertzNeedsOneMaterial) {
+  const std::vector<std::string> second_material{"materials.default.young=2.0", "materials.default.poisson=0.3"};
+  const std::string e = input_error("hertz_sphere.toml", second_material, "hertz_materials");
+  EXPECT_NE(e.find("[verification.hertz]"), std::string::npos) << e;
+  EXPECT_NE(e.find("differ"), std::string::npos) << e;
+}
+
+TEST(BadInput, HertzNeedsContact) {
+  const std::string e = input_error("cube.toml", {"verification.hertz.radius=1.0"}, "hertz_linear");
+  EXPECT_NE(e.find("signorini"), std::string::npos) << e;
 }
 
 TEST(BadInput, MissingMeshFile) {
