@@ -42,7 +42,9 @@ include(GNUInstallDirs)
 set(CONTACTMG_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/contactmg)
 
 # Headers are included as "solver/x.hh", "grid/x.hh", ... from the source
-# root, and from include/contactmg after installation.
+# root, and from include/contactmg after installation. HEADERS are the
+# installed ones; a library's detail/ headers (included by its own sources
+# and tests only) are not installed.
 function(contactmg_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;HEADERS;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(contactmg_${name} ${ARG_SOURCES})
@@ -53,9 +55,13 @@ function(contactmg_library name)
     $<INSTALL_INTERFACE:${CONTACTMG_INSTALL_INCLUDEDIR}>)
   target_link_libraries(contactmg_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_features(contactmg_${name} PUBLIC cxx_std_20)
-  install(TARGETS contactmg_${name} EXPORT ContactMGTargets
+  # One export set per library, so that find_package(ContactMG COMPONENTS
+  # solver) loads (and needs the dependencies of) that library alone.
+  install(TARGETS contactmg_${name} EXPORT ContactMG-${name}
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT ContactMG-${name} FILE ContactMG-${name}-targets.cmake NAMESPACE contactmg::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ContactMG)
   install(FILES ${ARG_HEADERS} DESTINATION ${CONTACTMG_INSTALL_INCLUDEDIR}/${name})
 endfunction()
 
@@ -66,7 +72,6 @@ add_subdirectory(contact)
 add_subdirectory(apps)
 
 include(CMakePackageConfigHelpers)
-install(EXPORT ContactMGTargets NAMESPACE contactmg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ContactMG)
 configure_package_config_file(cmake/ContactMGConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ContactMGConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ContactMG)

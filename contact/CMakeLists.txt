@@ -1,5 +1,7 @@
 # contactmg::contact -- mechanics: materials, assembly, boundary data, problems.
-file(GLOB CONTACT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+# detail/ holds what only this library's sources (and its tests) include:
+# compiled, but its headers are not installed.
+file(GLOB CONTACT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/detail/*.cc)
 file(GLOB CONTACT_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hh)
 if(NOT CONTACT_SOURCES)
   return()

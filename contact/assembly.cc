@@ -3,7 +3,7 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "contact/fe_values.hh"
+#include "contact/detail/fe_values.hh"
 #include "contact/sparsity.hh"
 #include "contact/stiffness.hh"
 

@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
-#include "contact/dof_map.hh"
-#include "contact/fe_values.hh"
+#include "contact/detail/dof_map.hh"
+#include "contact/detail/fe_values.hh"
 #include "contact/sparsity.hh"
 
 namespace cmg::contact {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "contact/dof_map.hh"
-#include "contact/fe_values.hh"
+#include "contact/detail/dof_map.hh"
+#include "contact/detail/fe_values.hh"
 #include "contact/stiffness.hh"
 
 namespace cmg::contact {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "contact/dof_map.hh"
+#include "contact/detail/dof_map.hh"
 
 namespace cmg::contact {
 

@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "contact/dof_map.hh"
-#include "contact/fe_values.hh"
+#include "contact/detail/dof_map.hh"
+#include "contact/detail/fe_values.hh"
 #include "contact/sparsity.hh"
 #include "grid/reference_element.hh"
 

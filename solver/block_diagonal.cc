@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "solver/small_dense.hh"
+#include "solver/detail/small_dense.hh"
 
 namespace cmg::solver {
 

@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "solver/small_dense.hh"
-#include "solver/sweep_kernel.hh"
+#include "solver/detail/small_dense.hh"
+#include "solver/detail/sweep_kernel.hh"
 
 namespace cmg::solver {
 

@@ -21,7 +21,10 @@ endforeach()
 find_package(CGAL REQUIRED)
 target_link_libraries(test_transfer_geometry PRIVATE CGAL::CGAL)
 
-# find_package(ContactMG) from an install prefix, with a consumer program.
-add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBIN=${PROJECT_BINARY_DIR}
+# find_package(ContactMG) from an install prefix, with consumer programs:
+# all components, and the solver component alone (Eigen + SuiteSparse only).
+add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBIN=${PROJECT_BINARY_DIR} -DVARIANT=full
   -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME install_consumer_solver COMMAND ${CMAKE_COMMAND} -DBIN=${PROJECT_BINARY_DIR} -DVARIANT=solver
+  -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install_consumer install_consumer_solver PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -18,8 +18,8 @@
 #include "grid/gmsh_reader.hh"
 #include "grid/grid_hierarchy.hh"
 #include "test_transfer_meshes.hh"
-#include "transfer/face_geometry.hh"
-#include "transfer/contact_search.hh"
+#include "transfer/detail/face_geometry.hh"
+#include "transfer/detail/contact_search.hh"
 #include "transfer/mortar_coupling.hh"
 
 using namespace cmg;

@@ -9,10 +9,10 @@
 #include <string>
 
 #include "grid/reference_element.hh"
-#include "transfer/contact_search.hh"
-#include "transfer/dual_basis.hh"
-#include "transfer/face_geometry.hh"
-#include "transfer/polygon_clipping.hh"
+#include "transfer/detail/contact_search.hh"
+#include "transfer/detail/dual_basis.hh"
+#include "transfer/detail/face_geometry.hh"
+#include "transfer/detail/polygon_clipping.hh"
 
 namespace cmg::transfer {
 

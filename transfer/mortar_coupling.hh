@@ -7,7 +7,7 @@
 //   g̃_p = n_p · ∫ φ_p (Φ(x) − x) dΓ,
 //
 // on the slave surface, with φ_p the multiplier basis (standard or dual,
-// transfer/dual_basis.hh), N_q / N_k the slave / master shape functions and
+// transfer/detail/dual_basis.hh), N_q / N_k the slave / master shape functions and
 // Φ the projection of a slave point x onto the master surface along the
 // continuous slave normal field n_h = Σ N_j n_j. The non-penetration
 // condition at a slave node p is then n_p·(Σ_q D_pq u_q − Σ_k M_pk u_k) ≤ g̃_p,

@@ -9,7 +9,7 @@
 
 #include "grid/reference_element.hh"
 #include "grid/topology.hh"
-#include "transfer/face_geometry.hh"
+#include "transfer/detail/face_geometry.hh"
 
 namespace cmg::transfer {
 

@@ -1,4 +1,4 @@
-#include "contact/fe_values.hh"
+#include "contact/detail/fe_values.hh"
 
 #include <cmath>
 #include <stdexcept>

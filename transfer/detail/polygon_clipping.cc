@@ -1,4 +1,4 @@
-#include "transfer/polygon_clipping.hh"
+#include "transfer/detail/polygon_clipping.hh"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "transfer/face_geometry.hh"
+#include "transfer/detail/face_geometry.hh"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include "transfer/dual_basis.hh"
+#include "transfer/detail/dual_basis.hh"
 
 #include <Eigen/Cholesky>
 #include <stdexcept>

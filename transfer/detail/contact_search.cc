@@ -1,4 +1,4 @@
-#include "transfer/contact_search.hh"
+#include "transfer/detail/contact_search.hh"
 
 #include <CGAL/box_intersection_d.h>
 
