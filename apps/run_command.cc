@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "apps/constrained_solve.hh"
+#include "apps/hertz_report.hh"
 #include "apps/json.hh"
 #include "apps/memory.hh"
 #include "apps/mesh_input.hh"
@@ -47,15 +48,16 @@ double time_matvec(const solver::Matrix& A) {
   return best;
 }
 
-void print_row(const solver::IterationRecord& r, const char* what, bool constrained) {
+/// One line of the iteration table (with its header before the first).
+void print_row(const solver::IterationRecord& r, const char* what, bool constrained, bool header) {
   if (constrained) {
-    if (r.iteration == 0)
+    if (header)
       std::printf("   iter   %-14s rate    %-20s active  changes\n   ----   ------------   -----   %-20s ------  -------\n",
                   what, "energy", "--------------------");
     std::printf("   %4d   %12.6e   %5.3f   %20.12e %6ld  %7ld\n", r.iteration, r.norm, r.rate, r.energy, r.active,
                 r.active_changes);
   } else {
-    if (r.iteration == 0) std::printf("   iter   %-14s rate\n   ----   %-14s -----\n", what, "------------");
+    if (header) std::printf("   iter   %-14s rate\n   ----   %-14s -----\n", what, "------------");
     std::printf("   %4d   %12.6e   %5.3f\n", r.iteration, r.norm, r.rate);
   }
   std::fflush(stdout);
@@ -281,8 +283,12 @@ Json run_level(RunState& st, int level) {
     std::printf("level %d: %ld dofs, %ld nonzeros, assembly %.3f s\n", level, n, static_cast<long>(sys.A.nonZeros()),
                 t_assembly);
   const double t_matvec = time_matvec(sys.A);
+  bool first_row = true;
   auto printer = [&](const solver::IterationRecord& r) {
-    if (st.verbose) print_row(r, cfg.solver.type == "mg-cg" ? "rel. residual" : "energy corr.", cfg.constrained());
+    if (!st.verbose) return;
+    const char* what = cfg.solver.type == "mg-cg" ? "rel. residual" : cfg.solver.type.rfind("pdas", 0) == 0 ? "KKT residual" : "energy corr.";
+    print_row(r, what, cfg.constrained(), first_row);
+    first_row = false;
   };
   const solver::Vector* ref = st.references.count(level) ? &st.references[level] : nullptr;
   LevelRun run;
@@ -344,6 +350,11 @@ Json finish_run(RunState& st, int level) {
     if (!st.options.quiet) std::printf("output: %s/%s.xdmf\n", st.options.output_directory.c_str(), name.c_str());
   }
   if (constrained) add_contact_summary(*constrained, result);
+  if (cfg.hertz && constrained && constrained->solution.contact) {
+    result["contact"]["hertz"] = hertz_report(*cfg.hertz, mesh, *constrained, st.options.quiet);
+    const std::string stem = cfg.output_per_level ? fmt::format("{}_level{}", cfg.output_name, level) : cfg.output_name;
+    if (cfg.write_output && !st.options.quiet) print_paraview_hint(st.options.output_directory, stem);
+  }
   return result;
 }
 

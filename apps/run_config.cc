@@ -1,6 +1,7 @@
 #include "apps/run_config.hh"
 
 #include <filesystem>
+#include <limits>
 #include <set>
 
 #include <fmt/format.h>
@@ -400,6 +401,11 @@ std::vector<KeyDecl> output_keys() {
                 "stresses (a patch test)"),
       array_key("verification.gradient", 9, std::vector<ScalarInput>{},
                 "the exact du_i/dx_j, row-major d x d (expressions): adds the L2 and energy errors"),
+      number_key("verification.hertz.radius", std::nullopt,
+                 "compare with Hertz: the body's radius of curvature at the first point of contact", above(0)),
+      number_key("verification.hertz.counter_radius", std::numeric_limits<double>::infinity(),
+                 "Hertz: the radius of the obstacle or the other body (1/R = 1/radius + 1/counter_radius; inf: flat)",
+                 above(0)),
       string_key("output.name", std::nullopt, "the base name of the XDMF/HDF5 files")
           .note("default: the parameter file's stem"),
       boolean_key("output.write", true, "write the solution as XDMF/HDF5"),
@@ -407,9 +413,38 @@ std::vector<KeyDecl> output_keys() {
   };
 }
 
+// E* needs the materials of the bodies in contact; with several different
+// materials the file would also have to say which body is which, so only a
+// single material (or several equal ones) is accepted.
+HertzInput read_hertz(ParameterSection& s, const RunConfig& c) {
+  if (c.problem != "signorini") s.fail("radius", "a Hertz comparison needs problem.type = \"signorini\"");
+  HertzInput h;
+  h.radius = s.number("radius");
+  h.counter_radius = s.number("counter_radius");
+  s.check_all_used();
+  int contacts = c.has_obstacle() ? 1 : 0;
+  for (const auto& p : c.contact.pairs) contacts += p.type == "contact" ? 1 : 0;
+  if (contacts != 1)
+    throw InputError(fmt::format("{}: [verification.hertz]: Hertz's formulas describe one contact (the obstacle or "
+                                 "one [[contact.pair]] of type \"contact\"), this problem has {}",
+                                 c.file, contacts));
+  h.deformable_bodies = c.has_obstacle() ? 1 : 2;
+  const MaterialInput& first = c.materials.front();
+  for (const MaterialInput& m : c.materials)
+    if (m.young != first.young || m.poisson != first.poisson)
+      throw InputError(fmt::format("{}: [verification.hertz]: E and nu are taken from the material of the contact "
+                                   "bodies, but [materials.{}] (young = {}, poisson = {}) and [materials.{}] (young = "
+                                   "{}, poisson = {}) differ; give the bodies one material",
+                                   c.file, first.name, first.young, first.poisson, m.name, m.young, m.poisson));
+  h.young = first.young;
+  h.poisson = first.poisson;
+  return h;
+}
+
 void read_output(ParameterSection& top, RunConfig& c) {
   if (auto s = top.optional_section("verification")) {
-    c.exact_solution = s->scalar_array("exact");
+    if (auto h = s->optional_section("hertz")) c.hertz = read_hertz(*h, c);
+    if (!c.hertz || s->has("exact")) c.exact_solution = s->scalar_array("exact");
     c.exact_gradient = s->scalar_array("gradient");
     s->check_all_used();
   }
