@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -70,34 +71,105 @@ std::string scripts_directory() {
 
 }  // namespace
 
+namespace {
+
+/// --levels first:last (default 1..the file's mesh.levels).
+std::pair<int, int> level_range(const CompareOptions& options, const RunConfig& cfg) {
+  int first = 1, last = cfg.levels;
+  if (options.levels.empty()) return {first, last};
+  const auto colon = options.levels.find(':');
+  try {
+    first = std::stoi(options.levels.substr(0, colon));
+    last = colon == std::string::npos ? first : std::stoi(options.levels.substr(colon + 1));
+  } catch (const std::exception&) {
+    throw InputError("--levels '" + options.levels + "': expected first:last");
+  }
+  if (first < 0 || last < first || last > 12) throw InputError("--levels '" + options.levels + "': bad range");
+  return {first, last};
+}
+
+/// The solvers of the libraries' registries (projected GS alone is too slow
+/// for a default study: asked for by name only); unknown names are refused.
+std::vector<std::string> solvers_to_compare(const CompareOptions& options, const RunConfig& cfg) {
+  const auto& names = cfg.constrained() ? solver::box_solver_names() : solver::linear_solver_names();
+  std::vector<std::string> solvers = options.solvers;
+  if (solvers.empty())
+    for (const auto& name : names)
+      if (name != "pgs") solvers.push_back(name);
+  for (const auto& name : solvers)
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw InputError(fmt::format("--solvers: '{}' is not a solver for a {} problem (known: {})", name, cfg.problem,
+                                   fmt::join(names, ", ")));
+  return solvers;
+}
+
+/// The reference: TNNMG to round-off (constrained) or CHOLMOD (linear).
+/// Returns the exit status for compare to give up with, or 0.
+int run_reference(const std::string& exe, const CompareOptions& options, const RunConfig& cfg,
+                  std::vector<std::string> sets, const fs::path& dir, int first, int last) {
+  std::printf("compare: reference solution (%s) on levels %d..%d\n", cfg.constrained() ? "tnnmg, 1e-13" : "direct",
+              first, last);
+  if (cfg.constrained()) {
+    sets.push_back("solver.type=tnnmg");
+    sets.push_back("solver.tolerance=1e-13");
+    sets.push_back("solver.max_iterations=300");
+  } else {
+    sets.push_back("solver.type=direct");
+  }
+  const std::string ref_bin = (dir / "reference.bin").string();
+  const int status = run_child(exe, options.parameter_file, sets, (dir / "reference.json").string(),
+                               "--solutions-out " + quote(ref_bin), (dir / "reference.log").string());
+  if (status == 1)
+    std::fprintf(stderr, "compare: warning: the reference run stopped before 1e-13 (round-off?), see %s\n",
+                 (dir / "reference.log").c_str());
+  if (status != 0 && status != 1) {
+    std::fprintf(stderr, "compare: the reference run failed (status %d), see %s\n", status,
+                 (dir / "reference.log").c_str());
+    return status == 2 ? 2 : 1;
+  }
+  return 0;
+}
+
+/// One row of the table per level of a solver's report (printed, and
+/// appended to the CSV).
+Json level_row(const Json& report, const Json& l, const std::string& s, std::string& csv) {
+  Json row = Json::object();
+  row["level"] = l.at("level").number();
+  row["dofs"] = l.at("dofs").number();
+  row["solver"] = s;
+  row["converged"] = l.at("converged").boolean();
+  row["iterations"] = l.at("iterations").number();
+  row["inner_iterations"] = number_or(l, "inner_iterations", 0);
+  row["rate"] = l.at("rate").number();
+  row["time_setup"] = l.at("time").at("setup").number();
+  row["time_solve"] = l.at("time").at("solve").number();
+  row["peak_memory_bytes"] = number_or(report, "peak_memory_bytes", 0);
+  row["active_dofs"] = number_or(l, "active_dofs", 0);
+  row["energy_norm_difference"] = number_or(l, "reference_error", -1);
+  row["history"] = l.at("history");
+  if (l.has("error_history")) row["error_history"] = l.at("error_history");
+  if (l.has("reason")) row["reason"] = l.at("reason");
+  std::printf("%5.0f %10.0f %-13s %5s %6.0f %6.0f %7.3f %9.3f %9.3f %10.1f %8.0f %10.2e\n", row.at("level").number(),
+              row.at("dofs").number(), s.c_str(), row.at("converged").boolean() ? "yes" : "NO",
+              row.at("iterations").number(), row.at("inner_iterations").number(), row.at("rate").number(),
+              row.at("time_setup").number(), row.at("time_solve").number(),
+              row.at("peak_memory_bytes").number() / 1e6, row.at("active_dofs").number(),
+              row.at("energy_norm_difference").number());
+  csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", row.at("level").number(), row.at("dofs").number(), s,
+                     row.at("converged").boolean() ? 1 : 0, row.at("iterations").number(),
+                     row.at("inner_iterations").number(), row.at("rate").number(), row.at("time_setup").number(),
+                     row.at("time_solve").number(), row.at("peak_memory_bytes").number(),
+                     row.at("active_dofs").number(), row.at("energy_norm_difference").number());
+  return row;
+}
+
+}  // namespace
+
 int compare_command(const CompareOptions& options, const char* self) {
   const std::string exe = options.executable.empty() ? self_executable(self) : options.executable;
   const RunConfig cfg = read_run_config(options.parameter_file, options.overrides);
-  int first = 1, last = cfg.levels;
-  if (!options.levels.empty()) {
-    const auto colon = options.levels.find(':');
-    try {
-      first = std::stoi(options.levels.substr(0, colon));
-      last = colon == std::string::npos ? first : std::stoi(options.levels.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw InputError("--levels '" + options.levels + "': expected first:last");
-    }
-    if (first < 0 || last < first || last > 12) throw InputError("--levels '" + options.levels + "': bad range");
-  }
-  // The solvers of the libraries' registries (projected GS alone is too slow
-  // for a default study: asked for by name only).
-  std::vector<std::string> solvers = options.solvers;
-  if (solvers.empty())
-    for (const auto& name : cfg.constrained() ? solver::box_solver_names() : solver::linear_solver_names())
-      if (name != "pgs") solvers.push_back(name);
-  for (const auto& name : solvers) {
-    const bool known = cfg.constrained() ? solver::is_box_solver(name) : solver::is_linear_solver(name);
-    if (!known) {
-      const auto& names = cfg.constrained() ? solver::box_solver_names() : solver::linear_solver_names();
-      throw InputError(fmt::format("--solvers: '{}' is not a solver for a {} problem (known: {})", name, cfg.problem,
-                                   fmt::join(names, ", ")));
-    }
-  }
+  const auto [first, last] = level_range(options, cfg);
+  const std::vector<std::string> solvers = solvers_to_compare(options, cfg);
   const fs::path dir = options.output_directory;
   fs::create_directories(dir);
 
@@ -106,29 +178,8 @@ int compare_command(const CompareOptions& options, const char* self) {
   base.push_back("solver.levels=all");
   base.push_back(fmt::format("solver.first_level={}", first));
   base.push_back("output.write=false");
-
-  // The reference: TNNMG to round-off (constrained) or CHOLMOD (linear).
-  std::printf("compare: reference solution (%s) on levels %d..%d\n", cfg.constrained() ? "tnnmg, 1e-13" : "direct",
-              first, last);
-  std::vector<std::string> ref_sets = base;
-  if (cfg.constrained()) {
-    ref_sets.push_back("solver.type=tnnmg");
-    ref_sets.push_back("solver.tolerance=1e-13");
-    ref_sets.push_back("solver.max_iterations=300");
-  } else {
-    ref_sets.push_back("solver.type=direct");
-  }
+  if (const int status = run_reference(exe, options, cfg, base, dir, first, last)) return status;
   const std::string ref_bin = (dir / "reference.bin").string();
-  const int ref_status = run_child(exe, options.parameter_file, ref_sets, (dir / "reference.json").string(),
-                                   "--solutions-out " + quote(ref_bin), (dir / "reference.log").string());
-  if (ref_status == 1)
-    std::fprintf(stderr, "compare: warning: the reference run stopped before 1e-13 (round-off?), see %s\n",
-                 (dir / "reference.log").c_str());
-  if (ref_status != 0 && ref_status != 1) {
-    std::fprintf(stderr, "compare: the reference run failed (status %d), see %s\n", ref_status,
-                 (dir / "reference.log").c_str());
-    return ref_status == 2 ? 2 : 1;
-  }
 
   Json out = Json::object();
   out["parameters"] = options.parameter_file;
@@ -158,37 +209,7 @@ int compare_command(const CompareOptions& options, const char* self) {
     }
     if (status != 0) all_ok = false;
     const Json& levels = report.at("levels");
-    for (std::size_t i = 0; i < levels.size(); ++i) {
-      const Json& l = levels.at(i);
-      Json row = Json::object();
-      row["level"] = l.at("level").number();
-      row["dofs"] = l.at("dofs").number();
-      row["solver"] = s;
-      row["converged"] = l.at("converged").boolean();
-      row["iterations"] = l.at("iterations").number();
-      row["inner_iterations"] = number_or(l, "inner_iterations", 0);
-      row["rate"] = l.at("rate").number();
-      row["time_setup"] = l.at("time").at("setup").number();
-      row["time_solve"] = l.at("time").at("solve").number();
-      row["peak_memory_bytes"] = number_or(report, "peak_memory_bytes", 0);
-      row["active_dofs"] = number_or(l, "active_dofs", 0);
-      row["energy_norm_difference"] = number_or(l, "reference_error", -1);
-      row["history"] = l.at("history");
-      if (l.has("error_history")) row["error_history"] = l.at("error_history");
-      if (l.has("reason")) row["reason"] = l.at("reason");
-      std::printf("%5.0f %10.0f %-13s %5s %6.0f %6.0f %7.3f %9.3f %9.3f %10.1f %8.0f %10.2e\n",
-                  row.at("level").number(), row.at("dofs").number(), s.c_str(),
-                  row.at("converged").boolean() ? "yes" : "NO", row.at("iterations").number(),
-                  row.at("inner_iterations").number(), row.at("rate").number(), row.at("time_setup").number(),
-                  row.at("time_solve").number(), row.at("peak_memory_bytes").number() / 1e6,
-                  row.at("active_dofs").number(), row.at("energy_norm_difference").number());
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", row.at("level").number(), row.at("dofs").number(), s,
-                         row.at("converged").boolean() ? 1 : 0, row.at("iterations").number(),
-                         row.at("inner_iterations").number(), row.at("rate").number(), row.at("time_setup").number(),
-                         row.at("time_solve").number(), row.at("peak_memory_bytes").number(),
-                         row.at("active_dofs").number(), row.at("energy_norm_difference").number());
-      rows.push_back(std::move(row));
-    }
+    for (std::size_t i = 0; i < levels.size(); ++i) rows.push_back(level_row(report, levels.at(i), s, csv));
     std::printf("      (%s: %.1f s wall for all levels, exit status %d)\n", s.c_str(), wall, status);
   }
   out["rows"] = std::move(rows);
