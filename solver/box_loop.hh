@@ -1,11 +1,17 @@
-// The solver loop for box-constrained problems: iterates a monotone method
-// (projected GS, TNNMG, monotone multigrid, ...) and records per iteration the
-// energy J, the energy norm of the correction, its rate, the active set and
-// its changes, and optionally the energy-norm error to a reference solution
-// (DESIGN.md "Rates honestly").
+// The solver loop for box-constrained problems: the one LoopSolver
+// (loop_solver.hh) iterating a monotone method (projected GS, TNNMG,
+// monotone multigrid, ...) with the energy norm that keeps A x (one product
+// per iteration for the correction, the energy and the error) and the
+// monitors of loop_monitors.hh: per iteration the energy J, the energy norm
+// of the correction, its rate, the active set and its changes, and
+// optionally the energy-norm error to a reference solution (DESIGN.md
+// "Rates honestly"), plus any monitors of the caller.
 #pragma once
 
+#include <vector>
+
 #include "solver/box_problem.hh"
+#include "solver/loop_monitors.hh"
 #include "solver/loop_solver.hh"
 
 namespace cmg::solver {
@@ -30,8 +36,15 @@ struct BoxSolveResult : SolveResult {
 /// ‖x_k − x_{k−1}‖_A, rate = norm ratio, active = number of non-fixed dofs at a
 /// bound, active_changes = dofs that entered or left that set, error (with a
 /// reference). Stops on correction norm ≤ tolerance · first correction norm,
-/// max_iterations, or a NaN/inf (not converged; the reason says so).
+/// max_iterations, or a NaN/inf (not converged; the reason names the first
+/// non-finite dof and its node).
 BoxSolveResult solve_box_loop(IterationStep& step, const BoxConstrainedProblem& problem, Vector& x,
                               const BoxLoopOptions& options);
+
+/// The same with the caller's monitors (lent), called after the built-in
+/// ones, so that they see the energy, active-set and error columns filled.
+BoxSolveResult solve_box_loop(IterationStep& step, const BoxConstrainedProblem& problem, Vector& x,
+                              const BoxLoopOptions& options,
+                              const std::vector<LoopMonitor*>& monitors);
 
 }  // namespace cmg::solver

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "solver/linear_multigrid.hh"
+#include "solver/operator.hh"
 
 namespace cmg::solver {
 
@@ -27,6 +28,24 @@ double EnergyNorm::operator()(const Vector& v) const {
   if (std::isnan(s)) return s;
   return std::sqrt(std::max(s, 0.0));  // tiny negative values are round-off
 }
+
+double EnergyLoopNorm::diff(const Vector& x_old, const Vector& x) {
+  d_ = x - x_old;
+  return norm_(d_);
+}
+
+void IncrementalEnergyNorm::start(const Vector& x0) { multiply(A_, x0, Ax_); }
+
+double IncrementalEnergyNorm::diff(const Vector& x_old, const Vector& x) {
+  Ax_old_.swap(Ax_);
+  multiply(A_, x, Ax_);
+  // ‖x − x_old‖²_A = (x − x_old)ᵀ(Ax − Ax_old): no extra matrix-vector product.
+  const double c2 = (x - x_old).dot(Ax_ - Ax_old_);
+  if (std::isnan(c2)) return c2;
+  return std::sqrt(std::max(c2, 0.0));
+}
+
+double IncrementalEnergyNorm::norm(const Vector& x) { return std::sqrt(std::max(x.dot(Ax_), 0.0)); }
 
 void LinearMultigridStep::iterate(Vector& x) { mg_.cycle(b_, x); }
 
@@ -60,53 +79,90 @@ std::string describe_stop(int iterations, int max_iterations) {
 
 }  // namespace detail
 
-SolveResult solve_loop(IterationStep& step, Vector& x, const EnergyNorm& norm,
-                       const LoopOptions& options) {
+namespace {
+
+std::string default_breakdown_reason(const IterationRecord& rec, const Vector&) {
+  const bool in_norm = !std::isfinite(rec.norm);
+  const double v = in_norm ? rec.norm : rec.energy;
+  return std::string(in_norm ? "correction norm" : "energy") + " is " +
+         (std::isnan(v) ? "NaN" : "infinite") + " at iteration " + std::to_string(rec.iteration);
+}
+
+}  // namespace
+
+LoopSolver::LoopSolver(IterationStep& step, LoopNorm& norm, LoopOptions options)
+    : step_(step),
+      norm_(norm),
+      options_(std::move(options)),
+      breakdown_reason_(default_breakdown_reason) {}
+
+void LoopSolver::add_monitor(LoopMonitor& monitor) { monitors_.push_back(&monitor); }
+
+IterationRecord LoopSolver::measure(int k, const Vector& x_old, const Vector& x,
+                                    const SolveResult& result) {
+  IterationRecord rec;
+  rec.iteration = k;
+  rec.norm = norm_.diff(x_old, x);
+  rec.rate = result.history.empty() || result.history.back().norm == 0.0
+                 ? 0.0
+                 : rec.norm / result.history.back().norm;
+  const LoopState state{k, x, &x_old, norm_.product()};
+  for (LoopMonitor* m : monitors_) m->observe(state, rec);
+  return rec;
+}
+
+// The stop tests after a stored row, in the order NaN/inf, exact zero,
+// tolerance; true (and the reason set) when the loop ends here.
+bool LoopSolver::stop(const IterationRecord& rec, const Vector& x, SolveResult& result) {
+  const int k = rec.iteration;
+  if (!std::isfinite(rec.norm) || !std::isfinite(rec.energy)) {
+    broke_down_ = true;
+    result.reason = breakdown_reason_(rec, x);
+    return true;
+  }
+  if (rec.norm == 0.0) {
+    result.converged = true;
+    result.reason = "correction is exactly zero at iteration " + std::to_string(k);
+    return true;
+  }
+  const double iterate_norm = options_.relative_to_iterate ? norm_.norm(x) : 0.0;
+  result.converged = detail::correction_converged(options_, k, rec.norm, result.initial_norm,
+                                                  iterate_norm, result.reason);
+  return result.converged;
+}
+
+SolveResult LoopSolver::solve(Vector& x) {
+  broke_down_ = false;
   SolveResult result;
+  norm_.start(x);
+  const LoopState initial{0, x, nullptr, norm_.product()};
+  for (LoopMonitor* m : monitors_) m->start(initial);
   Vector x_old;
-  for (int k = 1; k <= options.max_iterations; ++k) {
+  for (int k = 1; k <= options_.max_iterations; ++k) {
     x_old = x;
-    step.iterate(x);
-    x_old = x - x_old;
-    IterationRecord rec;
-    rec.iteration = k;
-    rec.norm = norm(x_old);
-    rec.rate = result.history.empty() || result.history.back().norm == 0.0
-                   ? 0.0
-                   : rec.norm / result.history.back().norm;
+    step_.iterate(x);
+    const IterationRecord rec = measure(k, x_old, x, result);
     result.history.push_back(rec);
     result.iterations = k;
-    if (options.on_iteration) {
-      options.on_iteration(rec);
-    } else if (options.verbose) {
+    if (options_.on_iteration)
+      options_.on_iteration(rec);
+    else if (options_.verbose)
       detail::print_record(rec, k == 1);
-    }
     if (k == 1) result.initial_norm = rec.norm;
     result.final_norm = rec.norm;
-    if (!std::isfinite(rec.norm)) {
-      result.reason = "correction norm is " +
-                      std::string(std::isnan(rec.norm) ? "NaN" : "infinite") + " at iteration " +
-                      std::to_string(k);
-      result.converged = false;
-      result.rate = asymptotic_rate(result.history);
-      return result;
-    }
-    if (rec.norm == 0.0) {
-      result.converged = true;
-      result.reason = "correction is exactly zero at iteration " + std::to_string(k);
-      break;
-    }
-    const double iterate_norm = options.relative_to_iterate ? norm(x) : 0.0;
-    if (detail::correction_converged(options, k, rec.norm, result.initial_norm, iterate_norm,
-                                     result.reason)) {
-      result.converged = true;
-      break;
-    }
+    if (stop(rec, x, result)) break;
   }
-  if (!result.converged)
-    result.reason = detail::describe_stop(result.iterations, options.max_iterations);
+  if (!result.converged && !broke_down_)
+    result.reason = detail::describe_stop(result.iterations, options_.max_iterations);
   result.rate = asymptotic_rate(result.history);
   return result;
+}
+
+SolveResult solve_loop(IterationStep& step, Vector& x, const EnergyNorm& norm,
+                       const LoopOptions& options) {
+  EnergyLoopNorm loop_norm(norm);
+  LoopSolver loop(step, loop_norm, options);
+  return loop.solve(x);
 }
 
 }  // namespace cmg::solver

@@ -65,6 +65,16 @@ TruncatedMonotoneMultigrid::TruncatedMonotoneMultigrid(const BoxConstrainedProbl
   frozen_.assign(problem.size(), 0);
 }
 
+void TruncatedMonotoneMultigrid::set_diagonal(BlockDiagonal D) {
+  if (D.block_size() != problem_.block_size() || D.size() != problem_.size())
+    throw std::invalid_argument(
+        "TruncatedMonotoneMultigrid::set_diagonal: " + std::to_string(D.n_blocks()) +
+        " blocks of size " + std::to_string(D.block_size()) + " for a problem of " +
+        std::to_string(problem_.size()) + " dofs in blocks of " +
+        std::to_string(problem_.block_size()));
+  D_ = std::move(D);
+}
+
 void TruncatedMonotoneMultigrid::smooth(int l, const Vector& f, Vector& w, const Vector& lo,
                                         const Vector& hi, int sweeps) {
   for (int s = 0; s < sweeps; ++s)

@@ -58,8 +58,8 @@ struct MonotoneMultigridOptions {
 };
 
 /// Ownership: the problem is lent (its matrix must outlive the solver), the
-/// prolongations are owned. Requires a feasible x. With no prolongations it
-/// reduces to projected GS.
+/// prolongations and the diagonal blocks are owned. Requires a feasible x.
+/// With no prolongations it reduces to projected GS.
 class TruncatedMonotoneMultigrid : public IterationStep {
  public:
   TruncatedMonotoneMultigrid(const BoxConstrainedProblem& problem,
@@ -69,6 +69,17 @@ class TruncatedMonotoneMultigrid : public IterationStep {
                              MonotoneMultigridOptions = {}) = delete;  // would dangle
   void iterate(Vector& x) override;
   std::string name() const override { return "truncated monotone multigrid"; }
+
+  /// Replaces the diagonal blocks of the finest-level projected smoother
+  /// (e.g. the ℓ1-modified diagonal of a processor-block smoother, DESIGN.md
+  /// "Room for what comes next"); the coarse levels keep the diagonals of
+  /// the truncated hierarchy. Every block step still decreases J when each
+  /// block D_i dominates A's (D_i − A_ii positive semidefinite). Unrestricted
+  /// blocks, as BlockDiagonal(A, block_size) reads them. Throws
+  /// std::invalid_argument if the block size or the size differs from the
+  /// problem's.
+  void set_diagonal(BlockDiagonal D);
+  const BlockDiagonal& diagonal() const { return D_; }
 
   const GalerkinHierarchy& hierarchy() const { return h_; }
   /// Whether level l−1 gets its obstacles by the monotone rule (else conservative).

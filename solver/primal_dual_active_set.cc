@@ -288,19 +288,29 @@ void PrimalDualActiveSet::set_stop_criterion(int max_steps, double tolerance) {
   options_.tolerance = tolerance;
 }
 
-PdasResult PrimalDualActiveSet::solve(Vector& x, const Monitor& monitor) {
-  const auto t_start = Clock::now();
+// The state of one solve() that its steps share.
+struct PrimalDualActiveSet::SolveState {
+  SolveState(PdasResult& r, const Monitor& m) : res(r), monitor(m) {}
+  PdasResult& res;
+  const Monitor& monitor;
+  Vector lambda;             // b − A x of the current iterate
+  double s = 0.0;            // the scale of the tolerance (PdasOptions::tolerance)
+  double f = 0.0, f0 = 0.0;  // ‖F(x_k)‖ and ‖F(x_0)‖
+  double f_prev = 0.0, eta_prev = 0.0;
+  // Active sets seen so far: hash → (first step, revisits). A 64-bit
+  // collision would be needed to report a cycle that is not one.
+  std::unordered_map<std::uint64_t, std::pair<int, int>> seen;
+  std::vector<signed char> next;           // the predicted sides
+  long changes = 0, lower = 0, upper = 0;  // of `next`: dofs changing side, |A_lo|, |A_hi|
+};
+
+// Fixed dofs to their values, the scale s, the KKT residual of the initial
+// guess and history row 0.
+void PrimalDualActiveSet::begin_solve(Vector& x, SolveState& st) {
   const int n = problem_.size();
-  if (x.size() != n)
-    throw std::invalid_argument("PrimalDualActiveSet::solve: x has " + std::to_string(x.size()) +
-                                " entries, the problem " + std::to_string(n));
-  const bool exact = options_.inner == PdasOptions::Inner::cholmod;
   const DofMask& fixed = problem_.fixed();
-  const Vector& b = problem_.rhs();
   for (int i = 0; i < n; ++i)
     if (fixed[i]) x[i] = problem_.lower()[i];
-
-  PdasResult res;
   side_.assign(n, 0);
   masked_ = fixed;
   // s = ‖(b − A x_D)_free‖: the load seen by the free dofs.
@@ -311,126 +321,154 @@ PdasResult PrimalDualActiveSet::solve(Vector& x, const Monitor& monitor) {
     if (!fixed[i]) s += rhs_[i] * rhs_[i];
   s = std::sqrt(s);
 
-  Vector lambda;
-  problem_.residual(x, lambda);
-  double f = kkt_norm(x, lambda);
-  const double f0 = f;
-  if (!(s > 0.0)) s = f > 0.0 ? f : 1.0;
-  res.scale = s;
-  auto record = [&](int k, long active, long changes, long inner) {
-    IterationRecord rec;
-    rec.iteration = k;
-    rec.norm = f / s;
-    rec.rate = res.history.empty() || res.history.back().norm == 0.0
-                   ? 0.0
-                   : rec.norm / res.history.back().norm;
-    rec.energy = -0.5 * x.dot(b + lambda);  // J = ½xᵀAx − bᵀx with Ax = b − λ
-    rec.active = active;
-    rec.active_changes = changes;
-    rec.inner_iterations = inner;
-    if (monitor) monitor(rec, x);
-    res.history.push_back(rec);
-  };
-  record(0, -1, -1, -1);
-  if (!std::isfinite(f)) {
-    res.stop = PdasStop::diverged;
-    res.reason = "KKT residual of the initial guess is not finite (NaN or inf in b, A or x)";
+  problem_.residual(x, st.lambda);
+  st.f = kkt_norm(x, st.lambda);
+  st.f0 = st.f;
+  if (!(s > 0.0)) s = st.f > 0.0 ? st.f : 1.0;
+  st.s = s;
+  st.res.scale = s;
+  st.eta_prev = options_.forcing_max;
+  record_row(0, x, -1, -1, -1, st);
+  if (!std::isfinite(st.f)) {
+    st.res.stop = PdasStop::diverged;
+    st.res.reason = "KKT residual of the initial guess is not finite (NaN or inf in b, A or x)";
   }
+}
 
-  // Active sets seen so far: hash → (first step, revisits). A 64-bit
-  // collision would be needed to report a cycle that is not one.
-  std::unordered_map<std::uint64_t, std::pair<int, int>> seen;
-  std::vector<signed char> next;
-  double f_prev = 0.0, eta_prev = options_.forcing_max;
+void PrimalDualActiveSet::record_row(int k, const Vector& x, long active, long changes, long inner,
+                                     SolveState& st) const {
+  const std::vector<IterationRecord>& history = st.res.history;
+  IterationRecord rec;
+  rec.iteration = k;
+  rec.norm = st.f / st.s;
+  rec.rate = history.empty() || history.back().norm == 0.0 ? 0.0 : rec.norm / history.back().norm;
+  rec.energy = -0.5 * x.dot(problem_.rhs() + st.lambda);  // J = ½xᵀAx − bᵀx with Ax = b − λ
+  rec.active = active;
+  rec.active_changes = changes;
+  rec.inner_iterations = inner;
+  if (st.monitor) st.monitor(rec, x);
+  st.res.history.push_back(rec);
+}
+
+// The stop tests before step k on the predicted set: convergence,
+// stagnation, the step limit, cycling. True (stop and reason set) to stop.
+bool PrimalDualActiveSet::stop_before_step(int k, SolveState& st) const {
+  PdasResult& res = st.res;
+  const bool exact = options_.inner == PdasOptions::Inner::cholmod;
+  const double rel = st.f / st.s;
+  const std::string state =
+      "‖F‖/s = " + sci(rel) + ", " + std::to_string(st.changes) + " dofs would change side";
+  if (k > 1 && st.changes == 0 && rel <= options_.tolerance) {
+    res.stop = PdasStop::converged;
+    res.reason = "active set unchanged and KKT residual ‖F‖/s = " + sci(rel) + " <= tolerance " +
+                 sci(options_.tolerance);
+    return true;
+  }
+  if (k > 1 && st.changes == 0 && exact) {
+    // The next exact solve would reproduce x: no progress possible.
+    res.stop = PdasStop::stagnated;
+    res.reason = "active set unchanged but KKT residual ‖F‖/s = " + sci(rel) +
+                 " above tolerance (reduced system solved too inaccurately)";
+    return true;
+  }
+  if (k > options_.max_steps) {
+    res.stop = PdasStop::max_steps;
+    res.reason =
+        "maximum number of steps (" + std::to_string(options_.max_steps) + ") reached, " + state;
+    return true;
+  }
+  // An unchanged set (inexact solves) continues the same Newton step; any
+  // other set that was seen before means the iteration goes round.
+  if (st.changes == 0 && k != 1) return false;
+  auto [it, inserted] = st.seen.try_emplace(hash(st.next), k, 0);
+  if (inserted || !(exact || ++it->second.second >= options_.inexact_revisits)) return false;
+  res.stop = PdasStop::cycling;
+  res.cycle_first_step = it->second.first;
+  res.reason = "cycling: the active set of step " + std::to_string(k) + " equals that of step " +
+               std::to_string(it->second.first) + " (" + state + ")";
+  return true;
+}
+
+// η_k of the inexact inner solve of step k (PdasOptions::forcing_max).
+double PrimalDualActiveSet::forcing_term(int k, SolveState& st) const {
+  double eta = options_.forcing_max;
+  if (k > 1 && st.f_prev > 0.0) {
+    eta = options_.forcing_gamma * std::pow(st.f / st.f_prev, options_.forcing_exponent);
+    const double safeguard =
+        options_.forcing_gamma * std::pow(st.eta_prev, options_.forcing_exponent);
+    if (safeguard > 0.1) eta = std::max(eta, safeguard);
+    eta = std::min(eta, options_.forcing_max);
+  }
+  // An unchanged active set makes the Newton system the linear problem
+  // whose solution is the answer (if the set is right): solve it to the
+  // final tolerance instead of creeping towards it by forcing terms.
+  if (k > 1 && st.changes == 0) eta = 0.0;
+  st.eta_prev = eta;
+  return eta;
+}
+
+// Step k on the predicted set: the reduced solve, the new multiplier and
+// KKT residual, history row k. False (stop and reason set) on an inner
+// failure or divergence.
+bool PrimalDualActiveSet::take_step(int k, Vector& x, SolveState& st) {
+  PdasResult& res = st.res;
+  const int n = problem_.size();
+  const bool exact = options_.inner == PdasOptions::Inner::cholmod;
+  side_.swap(st.next);
+  for (int i = 0; i < n; ++i) masked_[i] = problem_.fixed()[i] || side_[i] != 0;
+
+  PdasStepInfo info;
+  info.lower = st.lower;
+  info.upper = st.upper;
+  StepOutcome out;
+  if (exact) {
+    out = solve_exact(x, info, res.timings);
+  } else {
+    const double eta = forcing_term(k, st);
+    info.forcing = eta;
+    const double target = std::max(eta * st.f, 0.1 * options_.tolerance * st.s);
+    out = solve_inexact(x, target, info, res.timings);
+    res.inner_iterations += out.inner_iterations;
+    res.inner_not_converged += !out.inner_converged;
+  }
+  if (!out.ok) {
+    res.stop = PdasStop::inner_failure;
+    res.reason = "step " + std::to_string(k) + ": " + out.error;
+    return false;
+  }
+  problem_.residual(x, st.lambda);
+  st.f_prev = st.f;
+  st.f = kkt_norm(x, st.lambda);
+  res.iterations = k;
+  info.infeasibility = problem_.infeasibility(x);
+  record_row(k, x, st.lower + st.upper, st.changes, exact ? -1 : out.inner_iterations, st);
+  res.steps.push_back(info);
+  if (!std::isfinite(st.f) || st.f > options_.divergence_factor * std::max(st.s, st.f0)) {
+    res.stop = PdasStop::diverged;
+    res.reason = "diverged at step " + std::to_string(k) + ": ‖F‖/s = " + sci(st.f / st.s);
+    return false;
+  }
+  return true;
+}
+
+PdasResult PrimalDualActiveSet::solve(Vector& x, const Monitor& monitor) {
+  const auto t_start = Clock::now();
+  const int n = problem_.size();
+  if (x.size() != n)
+    throw std::invalid_argument("PrimalDualActiveSet::solve: x has " + std::to_string(x.size()) +
+                                " entries, the problem " + std::to_string(n));
+  PdasResult res;
+  SolveState st(res, monitor);
+  begin_solve(x, st);
   for (int k = 1; res.reason.empty(); ++k) {
-    predict(x, lambda, k > 1, next);
-    long changes = 0, lower = 0, upper = 0;
+    predict(x, st.lambda, k > 1, st.next);
+    st.changes = st.lower = st.upper = 0;
     for (int i = 0; i < n; ++i) {
-      changes += next[i] != side_[i];
-      lower += next[i] < 0;
-      upper += next[i] > 0;
+      st.changes += st.next[i] != side_[i];
+      st.lower += st.next[i] < 0;
+      st.upper += st.next[i] > 0;
     }
-    const double rel = f / s;
-    const std::string state =
-        "‖F‖/s = " + sci(rel) + ", " + std::to_string(changes) + " dofs would change side";
-    if (k > 1 && changes == 0 && rel <= options_.tolerance) {
-      res.stop = PdasStop::converged;
-      res.reason = "active set unchanged and KKT residual ‖F‖/s = " + sci(rel) + " <= tolerance " +
-                   sci(options_.tolerance);
-      break;
-    }
-    if (k > 1 && changes == 0 && exact) {
-      // The next exact solve would reproduce x: no progress possible.
-      res.stop = PdasStop::stagnated;
-      res.reason = "active set unchanged but KKT residual ‖F‖/s = " + sci(rel) +
-                   " above tolerance (reduced system solved too inaccurately)";
-      break;
-    }
-    if (k > options_.max_steps) {
-      res.stop = PdasStop::max_steps;
-      res.reason =
-          "maximum number of steps (" + std::to_string(options_.max_steps) + ") reached, " + state;
-      break;
-    }
-    // An unchanged set (inexact solves) continues the same Newton step; any
-    // other set that was seen before means the iteration goes round.
-    if (changes != 0 || k == 1) {
-      auto [it, inserted] = seen.try_emplace(hash(next), k, 0);
-      if (!inserted && (exact || ++it->second.second >= options_.inexact_revisits)) {
-        res.stop = PdasStop::cycling;
-        res.cycle_first_step = it->second.first;
-        res.reason = "cycling: the active set of step " + std::to_string(k) +
-                     " equals that of step " + std::to_string(it->second.first) + " (" + state +
-                     ")";
-        break;
-      }
-    }
-    side_.swap(next);
-    for (int i = 0; i < n; ++i) masked_[i] = fixed[i] || side_[i] != 0;
-
-    PdasStepInfo info;
-    info.lower = lower;
-    info.upper = upper;
-    StepOutcome out;
-    if (exact) {
-      out = solve_exact(x, info, res.timings);
-    } else {
-      double eta = options_.forcing_max;
-      if (k > 1 && f_prev > 0.0) {
-        eta = options_.forcing_gamma * std::pow(f / f_prev, options_.forcing_exponent);
-        const double safeguard =
-            options_.forcing_gamma * std::pow(eta_prev, options_.forcing_exponent);
-        if (safeguard > 0.1) eta = std::max(eta, safeguard);
-        eta = std::min(eta, options_.forcing_max);
-      }
-      // An unchanged active set makes the Newton system the linear problem
-      // whose solution is the answer (if the set is right): solve it to the
-      // final tolerance instead of creeping towards it by forcing terms.
-      if (k > 1 && changes == 0) eta = 0.0;
-      eta_prev = eta;
-      info.forcing = eta;
-      const double target = std::max(eta * f, 0.1 * options_.tolerance * s);
-      out = solve_inexact(x, target, info, res.timings);
-      res.inner_iterations += out.inner_iterations;
-      res.inner_not_converged += !out.inner_converged;
-    }
-    if (!out.ok) {
-      res.stop = PdasStop::inner_failure;
-      res.reason = "step " + std::to_string(k) + ": " + out.error;
-      break;
-    }
-    problem_.residual(x, lambda);
-    f_prev = f;
-    f = kkt_norm(x, lambda);
-    res.iterations = k;
-    info.infeasibility = problem_.infeasibility(x);
-    record(k, lower + upper, changes, exact ? -1 : out.inner_iterations);
-    res.steps.push_back(info);
-    if (!std::isfinite(f) || f > options_.divergence_factor * std::max(s, f0)) {
-      res.stop = PdasStop::diverged;
-      res.reason = "diverged at step " + std::to_string(k) + ": ‖F‖/s = " + sci(f / s);
-      break;
-    }
+    if (stop_before_step(k, st) || !take_step(k, x, st)) break;
   }
   res.converged = res.stop == PdasStop::converged;
   res.initial_norm = res.history.front().norm;

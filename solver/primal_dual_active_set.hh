@@ -202,6 +202,13 @@ class PrimalDualActiveSet {
   double kkt_norm(const Vector& x, const Vector& lambda) const;
   std::uint64_t hash(const std::vector<signed char>& side) const;
   void bound_values(Vector& w) const;  // bounds at fixed/active dofs, 0 elsewhere
+  struct SolveState;                   // the loop state of one solve (primal_dual_active_set.cc)
+  void begin_solve(Vector& x, SolveState& st);
+  void record_row(int k, const Vector& x, long active, long changes, long inner,
+                  SolveState& st) const;
+  bool stop_before_step(int k, SolveState& st) const;
+  double forcing_term(int k, SolveState& st) const;
+  bool take_step(int k, Vector& x, SolveState& st);
   StepOutcome solve_exact(Vector& x, PdasStepInfo& info, PdasTimings& t);
   StepOutcome solve_inexact(Vector& x, double target, PdasStepInfo& info, PdasTimings& t);
 

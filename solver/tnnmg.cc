@@ -1,4 +1,3 @@
-#include "solver/timer.hh"
 #include "solver/tnnmg.hh"
 
 #include <algorithm>
@@ -7,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "solver/cg.hh"
+#include "solver/timer.hh"
 
 namespace cmg::solver {
 
@@ -19,6 +18,11 @@ MultigridOptions inner_options(const TnnmgOptions& o, int block_size) {
   return m;
 }
 
+std::unique_ptr<LinearCorrection> builtin_correction(const TnnmgOptions& o) {
+  if (o.linear_correction == TnnmgOptions::LinearCorrection::pcg)
+    return std::make_unique<PcgCorrection>(o.linear_cycles);
+  return std::make_unique<MultigridCycleCorrection>(o.linear_cycles);
+}
 
 }  // namespace
 
@@ -37,6 +41,21 @@ TNNMG::TNNMG(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongat
        options_.linear.pre_smoothing != options_.linear.post_smoothing))
     throw std::invalid_argument(
         "TNNMG: the pcg linear correction needs a symmetric cycle (symmetric smoother, pre = post smoothing)");
+  correction_ = builtin_correction(options_);
+}
+
+void TNNMG::set_diagonal(BlockDiagonal D) {
+  if (D.block_size() != problem_.block_size() || D.size() != problem_.size())
+    throw std::invalid_argument("TNNMG::set_diagonal: " + std::to_string(D.n_blocks()) +
+                                " blocks of size " + std::to_string(D.block_size()) +
+                                " for a problem of " + std::to_string(problem_.size()) +
+                                " dofs in blocks of " + std::to_string(problem_.block_size()));
+  D_ = std::move(D);
+}
+
+void TNNMG::set_linear_correction(std::unique_ptr<LinearCorrection> correction) {
+  if (!correction) throw std::invalid_argument("TNNMG::set_linear_correction: null correction");
+  correction_ = std::move(correction);
 }
 
 void TNNMG::smooth(Vector& x, int sweeps) {
@@ -45,41 +64,32 @@ void TNNMG::smooth(Vector& x, int sweeps) {
                                        D_, problem_.lower(), problem_.upper(), options_.smoother);
 }
 
-void TNNMG::iterate(Vector& x) {
-  const Vector& lo = problem_.lower();
-  const Vector& hi = problem_.upper();
-  const long n = problem_.size();
-  auto t0 = std::chrono::steady_clock::now();
-  smooth(x, options_.pre_smoothing);
-  info_.smoothing_seconds = seconds_since(t0);
-
-  // Truncation: GS puts constrained dofs exactly on their bounds.
-  t0 = std::chrono::steady_clock::now();
+// Truncation: GS puts constrained dofs exactly on their bounds.
+void TNNMG::truncate(const Vector& x) {
   problem_.active_set(x, frozen_);
   info_.frozen = std::count(frozen_.begin(), frozen_.end(), 1);
   mg_.set_truncation(frozen_, options_.truncation_update);
-  info_.truncation_seconds = seconds_since(t0);
+}
 
-  // Linear correction for the truncated problem Â c = r̂ (r̂ = 0 on frozen and
-  // fixed dofs; the cycle never changes c there).
-  t0 = std::chrono::steady_clock::now();
+// The linear correction c for the truncated problem Â c = r̂ (r̂ = 0 on
+// frozen and fixed dofs; the correction never changes c there).
+void TNNMG::correct(const Vector& x) {
+  const long n = problem_.size();
   problem_.residual(x, r_);
   const DofMask& mask = mg_.hierarchy().mask(mg_.hierarchy().finest());
   for (long i = 0; i < n; ++i)
     if (mask[i]) r_[i] = 0.0;
   c_.setZero(n);
-  if (options_.linear_correction == TnnmgOptions::LinearCorrection::pcg) {
-    CgOptions cg;
-    cg.max_iterations = options_.linear_cycles;
-    cg.tolerance = 0.0;  // a fixed number of steps: the line search does the rest
-    pcg(truncated_, r_, c_, &mg_, cg);
-  } else {
-    for (int k = 0; k < options_.linear_cycles; ++k) mg_.cycle(r_, c_);
-  }
-  info_.linear_seconds = seconds_since(t0);
+  const TruncatedLinearSystem system{truncated_, mask, mg_};
+  correction_->compute(system, r_, c_);
+}
 
-  // Projection onto the defect box and the largest feasible step.
-  t0 = std::chrono::steady_clock::now();
+// Projection onto the defect box, the largest feasible step and the exact
+// line search: J(x + αc) = J(x) − α rᵀc + ½ α² cᵀAc.
+void TNNMG::line_search(Vector& x) {
+  const Vector& lo = problem_.lower();
+  const Vector& hi = problem_.upper();
+  const long n = problem_.size();
   double alpha_max = std::numeric_limits<double>::infinity();
   for (long i = 0; i < n; ++i) {
     c_[i] = std::clamp(c_[i], lo[i] - x[i], hi[i] - x[i]);
@@ -88,7 +98,6 @@ void TNNMG::iterate(Vector& x) {
     else if (c_[i] < 0.0)
       alpha_max = std::min(alpha_max, (lo[i] - x[i]) / c_[i]);
   }
-  // Exact line search: J(x + αc) = J(x) − α rᵀc + ½ α² cᵀAc.
   multiply(problem_.matrix(), c_, Ac_);
   const double curvature = c_.dot(Ac_), slope = r_.dot(c_);
   double alpha = 0.0;
@@ -99,8 +108,22 @@ void TNNMG::iterate(Vector& x) {
     x += alpha * c_;
     problem_.project(x);  // round-off only: the step is feasible
   }
+}
+
+void TNNMG::iterate(Vector& x) {
+  auto t0 = Clock::now();
+  smooth(x, options_.pre_smoothing);
+  info_.smoothing_seconds = seconds_since(t0);
+  t0 = Clock::now();
+  truncate(x);
+  info_.truncation_seconds = seconds_since(t0);
+  t0 = Clock::now();
+  correct(x);
+  info_.linear_seconds = seconds_since(t0);
+  t0 = Clock::now();
+  line_search(x);
   info_.line_search_seconds = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  t0 = Clock::now();
   smooth(x, options_.post_smoothing);
   info_.smoothing_seconds += seconds_since(t0);
   totals_.smoothing += info_.smoothing_seconds;

@@ -7,22 +7,30 @@
 //  1. ν₁ projected block GS sweeps;
 //  2. truncation: the non-fixed dofs sitting on a bound are frozen (rows and
 //     columns of A, rows of the finest prolongation cut);
-//  3. one linear multigrid V-cycle on the truncated linear problem for the
-//     residual, giving a correction c (coarse matrices kept up to date by
-//     recomputing only the dirty rows) — or, the inexact solve being free
-//     (Gräser & Kornhuber 2009, Sec. 4: any correction that the line search
-//     makes descending), a few CG steps preconditioned by that cycle;
+//  3. the linear correction (a replaceable part, linear_correction.hh): by
+//     default one linear multigrid V-cycle on the truncated linear problem
+//     for the residual (coarse matrices kept up to date by recomputing only
+//     the dirty rows) — or, the inexact solve being free (Gräser & Kornhuber
+//     2009, Sec. 4: any correction that the line search makes descending),
+//     a few CG steps preconditioned by that cycle;
 //  4. projection of c onto the defect box [lo − x, hi − x];
 //  5. exact line search on J along the projected correction, step in
 //     [0, α_max] (α_max ≥ 1 the largest feasible step);
 //  6. ν₂ projected GS sweeps.
 // J never increases, so the method converges globally; once the active set
 // is fixed it is a linear multigrid method with its level-independent rate.
+//
+// Parts: the diagonal blocks of the projected smoother (set_diagonal, e.g.
+// the ℓ1-modified diagonal of a processor-block smoother, DESIGN.md "Room
+// for what comes next") and the linear correction (set_linear_correction)
+// can be replaced; the options choose the built-in ones.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "solver/box_problem.hh"
+#include "solver/linear_correction.hh"
 #include "solver/linear_multigrid.hh"
 #include "solver/loop_solver.hh"
 #include "solver/operator.hh"
@@ -39,12 +47,13 @@ struct TnnmgOptions {
   SweepDirection smoother = SweepDirection::symmetric;
   /// The inner linear cycle (block_size is taken from the problem).
   MultigridOptions linear;
-  /// How the truncated linear problem is solved inexactly: `cycles` linear
-  /// cycles one after the other, or as many CG iterations on the truncated
-  /// matrix, each preconditioned by one cycle (needs a symmetric cycle:
-  /// symmetric smoother, pre = post). CG pays where the cycle's rate is
-  /// poor on a few modes (P1 elasticity: V-cycle rates 0.4–0.7 in 3D, with
-  /// CG about 0.3 per cycle).
+  /// The built-in linear correction (linear_correction.hh; another one is
+  /// given by TNNMG::set_linear_correction): `cycles` linear cycles one after
+  /// the other (MultigridCycleCorrection), or as many CG iterations on the
+  /// truncated matrix, each preconditioned by one cycle (PcgCorrection;
+  /// needs a symmetric cycle: symmetric smoother, pre = post). CG pays where
+  /// the cycle's rate is poor on a few modes (P1 elasticity: V-cycle rates
+  /// 0.4–0.7 in 3D, with CG about 0.3 per cycle).
   enum class LinearCorrection { cycles, pcg };
   LinearCorrection linear_correction = LinearCorrection::cycles;
   int linear_cycles = 1;  ///< cycles (or preconditioned CG iterations) per iteration
@@ -69,10 +78,12 @@ struct TnnmgPhaseTotals {
 };
 
 /// Ownership: the problem is lent (its matrix must outlive the solver), the
-/// prolongations P_1..P_L (dof level, blocks expanded) are owned. Requires a
-/// feasible x (solve_box_loop projects the initial guess). Throws
-/// std::runtime_error at construction if the coarse matrix is not positive
-/// definite.
+/// prolongations P_1..P_L (dof level, blocks expanded), the diagonal blocks
+/// and the linear correction are owned. Requires a feasible x
+/// (solve_box_loop projects the initial guess). Throws std::runtime_error at
+/// construction if the coarse matrix is not positive definite,
+/// std::invalid_argument for linear_cycles < 1 or pcg with an unsymmetric
+/// cycle.
 class TNNMG : public IterationStep {
  public:
   TNNMG(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations,
@@ -81,6 +92,18 @@ class TNNMG : public IterationStep {
   void iterate(Vector& x) override;
   std::string name() const override { return "TNNMG"; }
 
+  /// Replaces the diagonal blocks of the projected smoother (the linear cycle
+  /// keeps those of its hierarchy). Every block step still decreases J when
+  /// each block D_i dominates A's, i.e. D_i − A_ii is positive semidefinite
+  /// (the ℓ1 variant: D_ii + Σ_{j off-process} |A_ij|). Unrestricted blocks,
+  /// as BlockDiagonal(A, block_size) reads them. Throws std::invalid_argument
+  /// if the block size or the size differs from the problem's.
+  void set_diagonal(BlockDiagonal D);
+  const BlockDiagonal& diagonal() const { return D_; }
+  /// Replaces the linear correction (not null; throws std::invalid_argument).
+  void set_linear_correction(std::unique_ptr<LinearCorrection> correction);
+  const LinearCorrection& linear_correction() const { return *correction_; }
+
   const TnnmgStepInfo& last_step() const { return info_; }
   const TnnmgPhaseTotals& phase_totals() const { return totals_; }
   const LinearMultigrid& multigrid() const { return mg_; }
@@ -88,12 +111,16 @@ class TNNMG : public IterationStep {
 
  private:
   void smooth(Vector& x, int sweeps);
+  void truncate(const Vector& x);
+  void correct(const Vector& x);
+  void line_search(Vector& x);
 
   const BoxConstrainedProblem& problem_;
   TnnmgOptions options_;
   LinearMultigrid mg_;
   BlockDiagonal D_;  // unrestricted diagonal blocks for the projected smoother
-  TruncatedOperator truncated_;  // the truncated matrix, for the pcg correction
+  TruncatedOperator truncated_;  // the truncated matrix, for the linear correction
+  std::unique_ptr<LinearCorrection> correction_;
   DofMask frozen_;
   Vector r_, c_, Ac_;
   TnnmgStepInfo info_;

@@ -1,6 +1,7 @@
 // Kornhuber's truncated monotone multigrid: monotone energy, feasibility,
 // obstacle restriction rules, and agreement of the three monotone methods
-// (projected GS, TNNMG, MMG) on the same discrete problems.
+// (projected GS, TNNMG, MMG) on the same discrete problems, and an ℓ1-style
+// dominating smoother diagonal.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -147,6 +148,27 @@ TEST(MonotoneMultigrid, ConservativeRestrictionStaysMonotone) {
   const BoxSolveResult ra = run(autom, p, xa, 50, 1e-10);
   EXPECT_EQ(ra.energy_increases, 0);
   EXPECT_EQ(p.infeasibility(xa), 0.0);
+}
+
+TEST(MonotoneMultigrid, DominatingL1DiagonalStaysMonotone) {
+  // The finest-level smoother with the ℓ1 variant of a processor-block
+  // diagonal (three "processes" in slabs): still monotone, same solution.
+  const auto t = obstacle_problem(3, 5, -10.0, true);
+  const BoxConstrainedProblem p = t.problem();
+  TruncatedMonotoneMultigrid exact(p, t.P), l1(p, t.P);
+  l1.set_diagonal(l1_diagonal(p.matrix(), p.block_size(), slab_owners(p.size(), t.n, 3)));
+  Vector x_exact = Vector::Zero(p.size()), x = x_exact;
+  const BoxSolveResult re = run(exact, p, x_exact, 200, 1e-12);
+  const BoxSolveResult r = run(l1, p, x, 200, 1e-12);
+  std::printf("MMG 65x65 two-sided: exact diagonal %d iterations, l1 diagonal %d\n", re.iterations,
+              r.iterations);
+  EXPECT_TRUE(r.converged) << r.reason;
+  EXPECT_EQ(r.energy_increases, 0);
+  EXPECT_EQ(p.infeasibility(x), 0.0);
+  EXPECT_LE(energy_distance(t.A, x, x_exact),
+            1e-8 * energy_distance(t.A, x_exact, Vector::Zero(p.size())));
+  EXPECT_NE(r.history.front().energy, re.history.front().energy);
+  EXPECT_THROW(l1.set_diagonal(BlockDiagonal()), std::invalid_argument);
 }
 
 }  // namespace

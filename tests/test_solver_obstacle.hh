@@ -11,10 +11,12 @@
 // (the solvers never read fixed rows).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "solver/block_diagonal.hh"
 #include "solver/box_problem.hh"
 #include "test_solver_problems.hh"
 
@@ -130,6 +132,32 @@ inline BoxTestProblem contact_problem(int dim, int n0, int L, double push = 0.1,
   }
   p.P = prolongations(dim, n0, L, dim);
   return p;
+}
+
+/// Owner ("process") of each node of a grid with n nodes per direction
+/// (first coordinate fastest): `parts` slabs along the first coordinate.
+inline std::vector<int> slab_owners(long n_nodes, int n, int parts) {
+  std::vector<int> owner(n_nodes);
+  for (long k = 0; k < n_nodes; ++k) owner[k] = static_cast<int>(k % n) * parts / n;
+  return owner;
+}
+
+/// An ℓ1-style dominating diagonal (DESIGN.md "Room for what comes next"):
+/// the diagonal blocks of A plus, on each row's diagonal entry, Σ|A_ij| over
+/// the columns j whose node has another owner than the row's.
+inline BlockDiagonal l1_diagonal(const Matrix& A, int bs, const std::vector<int>& owner) {
+  const BlockDiagonal D(A, bs);
+  const int bb = bs * bs;
+  std::vector<double> blocks(static_cast<size_t>(D.n_blocks()) * bb);
+  for (int i = 0; i < D.n_blocks(); ++i)
+    std::copy(D.block(i), D.block(i) + bb, &blocks[static_cast<size_t>(i) * bb]);
+  for (int row = 0; row < A.rows(); ++row) {
+    const int node = row / bs, a = row % bs;
+    for (Matrix::InnerIterator it(A, row); it; ++it)
+      if (owner[it.col() / bs] != owner[node])
+        blocks[static_cast<size_t>(node) * bb + a * bs + a] += std::abs(it.value());
+  }
+  return BlockDiagonal::from_blocks(std::move(blocks), bs);
 }
 
 }  // namespace cmg::solver::testing

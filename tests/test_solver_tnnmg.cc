@@ -1,11 +1,15 @@
 // TNNMG: monotone energy, feasibility, level-independent rates on the 2D
 // obstacle problem, dirty-row truncation updates, block problems (contact,
-// trust-region boxes), agreement with the KKT conditions.
+// trust-region boxes), agreement with the KKT conditions, and its
+// replaceable parts (an ℓ1-style dominating smoother diagonal, a user's
+// linear correction).
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <memory>
 
 #include "solver/box_loop.hh"
+#include "solver/cg.hh"
 #include "solver/tnnmg.hh"
 #include "test_solver_obstacle.hh"
 
@@ -202,6 +206,98 @@ TEST(Tnnmg, NanInTheDataStopsTheLoop) {
   const BoxSolveResult r = solve_box_loop(tn, p, x, {});
   EXPECT_FALSE(r.converged);
   EXPECT_NE(r.reason.find("NaN"), std::string::npos) << r.reason;
+}
+
+TEST(Tnnmg, DominatingL1DiagonalStaysMonotoneAndReachesTheSameSolution) {
+  // The ℓ1 variant of a processor-block smoother (DESIGN.md "Room for what
+  // comes next"), three "processes" in slabs: every block step with the
+  // dominating diagonal still decreases J, so TNNMG stays monotone, and its
+  // fixed points are those of the exact diagonal.
+  for (int c = 0; c < 2; ++c) {
+    const BoxTestProblem t =
+        c == 0 ? obstacle_problem(3, 4, -10.0, true) : contact_problem(2, 3, 3);
+    const BoxConstrainedProblem p = t.problem();
+    const EnergyNorm norm(p.matrix());
+    BoxLoopOptions o;
+    o.loop.tolerance = 1e-12;
+    o.loop.max_iterations = 200;
+    TNNMG exact(p, t.P), l1(p, t.P);
+    l1.set_diagonal(
+        l1_diagonal(p.matrix(), p.block_size(), slab_owners(p.size() / p.block_size(), t.n, 3)));
+    Vector x_exact = Vector::Zero(p.size()), x = x_exact;
+    const BoxSolveResult re = solve_box_loop(exact, p, x_exact, o);
+    const BoxSolveResult r = solve_box_loop(l1, p, x, o);
+    std::printf("TNNMG %s: exact diagonal %d iterations, l1 diagonal %d iterations (rate %.3f)\n",
+                c == 0 ? "obstacle" : "2D contact", re.iterations, r.iterations, r.rate);
+    EXPECT_TRUE(r.converged) << r.reason;
+    expect_monotone(r);
+    EXPECT_EQ(p.infeasibility(x), 0.0);
+    EXPECT_LE(norm(x - x_exact), 1e-8 * norm(x_exact));
+    EXPECT_NE(r.history.front().energy, re.history.front().energy);  // the diagonal is the one set
+  }
+  const auto t = obstacle_problem(3, 3);
+  const BoxConstrainedProblem p = t.problem();
+  TNNMG tn(p, t.P);
+  EXPECT_THROW(tn.set_diagonal(BlockDiagonal::from_blocks(std::vector<double>(9, 1.0), 1)),
+               std::invalid_argument);
+}
+
+// A user's linear correction: unpreconditioned CG on the truncated matrix
+// to a tight tolerance, an (almost) exact truncated Newton step.
+class ExactTruncatedSolve : public LinearCorrection {
+ public:
+  explicit ExactTruncatedSolve(int& calls) : calls_(calls) {}
+  void compute(const TruncatedLinearSystem& s, const Vector& r, Vector& c) override {
+    ++calls_;
+    for (long i = 0; i < r.size(); ++i) {
+      if (s.masked[i]) {
+        ASSERT_EQ(r[i], 0.0) << i;
+      }
+    }
+    CgOptions cg;
+    cg.max_iterations = 2000;
+    cg.tolerance = 1e-13;
+    pcg(s.matrix, r, c, nullptr, cg);
+  }
+  std::string name() const override { return "exact"; }
+
+ private:
+  int& calls_;
+};
+
+TEST(Tnnmg, LinearCorrectionIsAReplaceablePart) {
+  const auto t = obstacle_problem(3, 4, -10.0, true);
+  const BoxConstrainedProblem p = t.problem();
+  BoxLoopOptions o;
+  o.loop.tolerance = 1e-12;
+  // The option chooses the built-in part; set by hand it gives the same iterates.
+  TnnmgOptions with_pcg;
+  with_pcg.linear_correction = TnnmgOptions::LinearCorrection::pcg;
+  with_pcg.linear_cycles = 2;
+  TNNMG by_option(p, t.P, with_pcg), by_part(p, t.P);
+  EXPECT_EQ(by_option.linear_correction().name(), "pcg");
+  EXPECT_EQ(by_part.linear_correction().name(), "cycles");
+  by_part.set_linear_correction(std::make_unique<PcgCorrection>(2));
+  Vector xo = Vector::Zero(p.size()), xp = xo;
+  const BoxSolveResult ro = solve_box_loop(by_option, p, xo, o);
+  const BoxSolveResult rp = solve_box_loop(by_part, p, xp, o);
+  EXPECT_EQ(ro.iterations, rp.iterations);
+  EXPECT_EQ(xo, xp);
+
+  // A user-defined correction: monotone, the same solution, fewer iterations.
+  TNNMG user(p, t.P);
+  int calls = 0;
+  user.set_linear_correction(std::make_unique<ExactTruncatedSolve>(calls));
+  Vector x = Vector::Zero(p.size());
+  const BoxSolveResult r = solve_box_loop(user, p, x, o);
+  std::printf("TNNMG 33x33 two-sided: pcg(2) %d iterations, exact truncated solve %d\n",
+              ro.iterations, r.iterations);
+  EXPECT_TRUE(r.converged) << r.reason;
+  expect_monotone(r);
+  EXPECT_EQ(calls, r.iterations);
+  EXPECT_LE(r.iterations, ro.iterations);
+  EXPECT_LE((x - xo).norm(), 1e-9 * xo.norm());
+  EXPECT_THROW(user.set_linear_correction(nullptr), std::invalid_argument);
 }
 
 }  // namespace

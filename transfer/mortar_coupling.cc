@@ -308,6 +308,220 @@ class FaceNeighbours {
   std::vector<std::vector<int>> node_faces_;
 };
 
+/// The sums of step 4 of the algorithm in the header, face by face.
+struct MortarSums {
+  std::vector<Eigen::Triplet<double>> dt, mt;  // entries of D and M
+  std::vector<Vec3> gap;                       // ∫φ_p (Φ(x) − x) dΓ per slave node
+  std::vector<double> covered;                 // ∫_covered N_p dΓ per slave node
+  double overlap_area = 0.0;                   // Σ |ω| over the covered faces
+};
+
+/// Step 4 for one slave face at a time: its integration points against its
+/// candidate master faces (from the SegmentIntegrator, lent), the local mass
+/// matrix on the covered part ω, and the contributions of its multipliers to
+/// D, M, the weighted gaps and the coverage.
+class FaceAssembly {
+ public:
+  FaceAssembly(const Surface& slave, const Surface& master, const MortarOptions& options,
+               SegmentIntegrator& integrator, std::size_t n_pairs)
+      : slave_(slave),
+        master_(master),
+        dual_(options.basis == MultiplierBasis::dual),
+        min_relative_area_(options.min_relative_area),
+        integrator_(integrator),
+        npf_(slave.nodes_per_face()),
+        mpf_(master.nodes_per_face()),
+        shape_(grid::shape_of(slave.face_type)),
+        master_shape_(grid::shape_of(master.face_type)) {
+    const int ns = slave.n_nodes();
+    sums_.dt.reserve(static_cast<std::size_t>(npf_) * ns);
+    sums_.mt.reserve(n_pairs * npf_);  // about a quarter of the candidates overlap
+    sums_.gap.assign(ns, Vec3::Zero());
+    sums_.covered.assign(ns, 0.0);
+  }
+
+  /// Integrates slave face s against `masters` into the points, the local
+  /// mass matrix and ∫N_a on ω; false if the face is not covered (beyond
+  /// min_relative_area).
+  bool integrate_face(int s, const std::vector<int>& masters) {
+    integrator_.integrate(s, masters.data(), static_cast<int>(masters.size()), points_);
+    if (points_.empty()) return false;
+    // Local mass matrix and ∫N_i on the covered part ω of the face.
+    Me_.setZero(npf_, npf_);
+    de_.setZero(npf_);
+    double N[4];
+    for (const auto& q : points_) {
+      face_shape(shape_, q.xi, N);
+      for (int a = 0; a < npf_; ++a) {
+        de_[a] += q.w * N[a];
+        for (int b = 0; b < npf_; ++b) Me_(a, b) += q.w * N[a] * N[b];
+      }
+    }
+    face_node_areas(slave_, s, face_nodal_);
+    const double full = std::accumulate(face_nodal_, face_nodal_ + npf_, 0.0);
+    return de_.sum() > min_relative_area_ * full;
+  }
+
+  /// The local mass matrix and ∫N_a on ω of the face last integrated.
+  const LocalMatrix& mass() const { return Me_; }
+  const LocalVector& covered_integrals() const { return de_; }
+
+  /// The D, M and gap contributions of slave face s (the face last
+  /// integrated), for the multipliers φ_r = Σ_b A(r,b) N_b of the slave
+  /// nodes row_node[r] (zero rows: no multiplier); bnd marks the face's
+  /// nodes on the removed rim.
+  void assemble(int s, const LocalMatrix& A, const int* row_node, const char* bnd) {
+    // D_e = (∫_ω φ_r N_b). Dual: by biorthogonality diagonal (plus the
+    // columns of removed rim nodes) up to round-off; the other columns are
+    // lumped into the diagonal, which makes that exact and keeps the row
+    // sums (Σ_k M_pk = Σ_q D_pq) also on sliver faces.
+    De_ = A * Me_;
+    for (int r = 0; r < A.rows(); ++r)
+      for (int b = 0; b < npf_; ++b) {
+        const int q = slave_.face_node(s, b);
+        if (dual_ && !bnd[b] && q != row_node[r]) De_(r, r) += De_(r, b), De_(r, b) = 0.0;
+      }
+    for (int r = 0; r < A.rows(); ++r)
+      for (int b = 0; b < npf_; ++b)
+        if (De_(r, b) != 0.0) sums_.dt.emplace_back(row_node[r], slave_.face_node(s, b), De_(r, b));
+    assemble_master_blocks(A, row_node);
+  }
+
+  /// Coverage: a face whose segments add up to its area is fully covered
+  /// (exact on flat faces, where ∫_ω N_a itself carries quadrature error
+  /// if the face is not affine).
+  void add_coverage(int s) {
+    const double omega = de_.sum();
+    const double full = std::accumulate(face_nodal_, face_nodal_ + npf_, 0.0);
+    const bool whole = omega >= (1 - 1e-10) * full;
+    for (int a = 0; a < npf_; ++a)
+      sums_.covered[slave_.face_node(s, a)] += whole ? face_nodal_[a] : de_[a];
+    sums_.overlap_area += omega;
+  }
+
+  const MortarSums& sums() const { return sums_; }
+
+ private:
+  // M and the weighted gap, one local block per master face (the points
+  // come grouped by master face).
+  void assemble_master_blocks(const LocalMatrix& A, const int* row_node) {
+    double N[4], phi[4], Nm[4];
+    for (std::size_t k = 0; k < points_.size();) {
+      const int m = points_[k].master;
+      block_.setZero(A.rows(), mpf_);
+      for (; k < points_.size() && points_[k].master == m; ++k) {
+        const auto& q = points_[k];
+        face_shape(shape_, q.xi, N);
+        face_shape(master_shape_, q.eta, Nm);
+        for (int r = 0; r < A.rows(); ++r) {
+          phi[r] = 0;
+          for (int b = 0; b < npf_; ++b) phi[r] += A(r, b) * N[b];
+          sums_.gap[row_node[r]] += q.w * phi[r] * q.gap;
+          for (int b = 0; b < mpf_; ++b) block_(r, b) += q.w * phi[r] * Nm[b];
+        }
+      }
+      for (int r = 0; r < A.rows(); ++r)
+        for (int b = 0; b < mpf_; ++b)
+          if (block_(r, b) != 0.0)
+            sums_.mt.emplace_back(row_node[r], master_.face_node(m, b), block_(r, b));
+    }
+  }
+
+  const Surface& slave_;
+  const Surface& master_;
+  const bool dual_;
+  const double min_relative_area_;
+  SegmentIntegrator& integrator_;
+  const int npf_, mpf_;
+  const grid::Shape shape_, master_shape_;
+  std::vector<IntegrationPoint> points_;
+  LocalMatrix Me_, De_, block_;
+  LocalVector de_;
+  double face_nodal_[4] = {0, 0, 0, 0};
+  MortarSums sums_;
+};
+
+/// A covered face whose nodes all lie on the removed rim, with its candidate
+/// master faces.
+using RimFace = std::pair<int, std::vector<int>>;
+
+/// The pass over the candidate pairs (grouped by slave face): every covered
+/// face with a node that can carry a multiplier is assembled with its own
+/// multiplier basis; the rim-only faces (boundary = remove) are returned
+/// for assemble_rim_faces, which needs the multiplier nodes first.
+std::vector<RimFace> assemble_faces(const std::vector<std::array<int, 2>>& pairs,
+                                    const Surface& slave, const MortarOptions& options,
+                                    const std::vector<char>& on_boundary, FaceAssembly& assembly,
+                                    MortarStatistics& stats) {
+  const int npf = slave.nodes_per_face();
+  const bool dual = options.basis == MultiplierBasis::dual;
+  const bool remove = options.boundary == SurfaceBoundary::remove;
+  std::vector<RimFace> rim_only;
+  std::vector<int> masters;
+  LocalMatrix A;
+  for (std::size_t i = 0; i < pairs.size();) {
+    const int s = pairs[i][0];
+    masters.clear();
+    for (; i < pairs.size() && pairs[i][0] == s; ++i) masters.push_back(pairs[i][1]);
+    char bnd[4] = {0, 0, 0, 0};
+    int n_rim = 0;
+    if (remove)
+      for (int a = 0; a < npf; ++a) n_rim += bnd[a] = on_boundary[slave.face_node(s, a)];
+    if (n_rim == npf) {
+      rim_only.emplace_back(s, masters);
+      continue;
+    }
+    if (!assembly.integrate_face(s, masters)) continue;
+
+    // Multiplier basis φ = A N, biorthogonal on ω; on a sliver ω (mass
+    // matrix too ill-conditioned for that) φ = N with D lumped.
+    if (dual) {
+      if (!dual_coefficients(assembly.mass(), assembly.covered_integrals(), A)) {
+        ++stats.sliver_faces;
+        A.setIdentity(npf, npf);
+      }
+    } else {
+      A.setIdentity(npf, npf);
+    }
+    if (remove) remove_boundary_multipliers(A, bnd);
+    int rows[4];
+    for (int a = 0; a < npf; ++a) rows[a] = slave.face_node(s, a);
+    assembly.assemble(s, A, rows, bnd);
+    assembly.add_coverage(s);
+  }
+  return rim_only;
+}
+
+/// Faces with only rim nodes (remove): their multiplier is the constant 1,
+/// shared in equal parts by the nearest slave nodes that carry a
+/// multiplier (dual_basis.hh, boundary modification), so that the
+/// multiplier space still contains the constants on every covered face.
+void assemble_rim_faces(const std::vector<RimFace>& rim_only, const Surface& slave,
+                        const std::vector<char>& on_boundary, FaceAssembly& assembly,
+                        MortarStatistics& stats) {
+  const int ns = slave.n_nodes(), npf = slave.nodes_per_face();
+  std::vector<double> diagonal(ns, 0.0);
+  for (const auto& t : assembly.sums().dt)
+    if (t.row() == t.col()) diagonal[t.row()] += t.value();
+  std::vector<char> carrier(ns, 0);
+  for (int p = 0; p < ns; ++p) carrier[p] = !on_boundary[p] && diagonal[p] > 0;
+  const FaceNeighbours neighbours(slave);
+  const char all_rim[4] = {1, 1, 1, 1};
+  LocalMatrix A;
+  for (const auto& [s, masters] : rim_only) {
+    if (!assembly.integrate_face(s, masters)) continue;
+    const std::vector<int> hosts = neighbours.nearest_nodes(s, carrier);
+    if (hosts.empty()) {
+      ++stats.dropped_faces;  // no multiplier anywhere on its part of the surface
+      continue;
+    }
+    ++stats.rim_faces;
+    A.setConstant(1, npf, 1.0 / static_cast<double>(hosts.size()));
+    for (int h : hosts) assembly.assemble(s, A, &h, all_rim);
+    assembly.add_coverage(s);
+  }
+}
+
 }  // namespace
 
 MortarCoupling::MortarCoupling(Surface slave, Surface master, const MortarOptions& options)
@@ -334,8 +548,7 @@ MortarCoupling::MortarCoupling(const grid::Mesh& slave_mesh,
                      make_surface(master_mesh, master_boundaries), options) {}
 
 void MortarCoupling::build() {
-  const int ns = slave_.n_nodes(), nm = master_.n_nodes(), npf = slave_.nodes_per_face();
-  const bool dual = options_.basis == MultiplierBasis::dual;
+  const int ns = slave_.n_nodes(), nm = master_.n_nodes();
   const bool remove = options_.boundary == SurfaceBoundary::remove;
   normals_ = averaged_normals(slave_);
   area_ = node_areas(slave_);
@@ -344,163 +557,24 @@ void MortarCoupling::build() {
   auto t0 = Clock::now();
   search_distance_ =
       options_.search_distance > 0 ? options_.search_distance : largest_face_diameter(slave_);
-  const std::vector<std::array<int, 2>> pairs = candidate_pairs(slave_, master_, search_distance_, &normals_);
+  const std::vector<std::array<int, 2>> pairs =
+      candidate_pairs(slave_, master_, search_distance_, &normals_);
   stats_.candidate_pairs = static_cast<long>(pairs.size());
   stats_.search_seconds = seconds_since(t0);
 
   t0 = Clock::now();
   SegmentIntegrator integrator(slave_, master_, normals_, options_, search_distance_, stats_);
-  std::vector<Eigen::Triplet<double>> dt, mt;
-  dt.reserve(static_cast<std::size_t>(npf) * ns);
-  mt.reserve(pairs.size() * npf);  // about a quarter of the candidates overlap
-  std::vector<Vec3> gap(ns, Vec3::Zero());
-  std::vector<double> covered(ns, 0.0);
-  std::vector<IntegrationPoint> points;
-  std::vector<int> masters;
-  LocalMatrix Me, A, De, block;
-  LocalVector de;
-  const grid::Shape shape = grid::shape_of(slave_.face_type);
-  const grid::Shape master_shape = grid::shape_of(master_.face_type);
-  const int mpf = master_.nodes_per_face();
-
-  // The D, M and gap contributions of slave face s from its integration
-  // points, for the multipliers φ_r = Σ_b A(r,b) N_b of the slave nodes
-  // row_node[r] (zero rows: no multiplier).
-  auto assemble = [&](int s, const LocalMatrix& A, const int* row_node, const char* bnd) {
-    // D_e = (∫_ω φ_r N_b). Dual: by biorthogonality diagonal (plus the
-    // columns of removed rim nodes) up to round-off; the other columns are
-    // lumped into the diagonal, which makes that exact and keeps the row
-    // sums (Σ_k M_pk = Σ_q D_pq) also on sliver faces.
-    De = A * Me;
-    for (int r = 0; r < A.rows(); ++r)
-      for (int b = 0; b < npf; ++b) {
-        const int q = slave_.face_node(s, b);
-        if (dual && !bnd[b] && q != row_node[r]) De(r, r) += De(r, b), De(r, b) = 0.0;
-      }
-    for (int r = 0; r < A.rows(); ++r)
-      for (int b = 0; b < npf; ++b)
-        if (De(r, b) != 0.0) dt.emplace_back(row_node[r], slave_.face_node(s, b), De(r, b));
-    // M and the weighted gap, one local block per master face (the points
-    // come grouped by master face).
-    double N[4], phi[4], Nm[4];
-    for (std::size_t k = 0; k < points.size();) {
-      const int m = points[k].master;
-      block.setZero(A.rows(), mpf);
-      for (; k < points.size() && points[k].master == m; ++k) {
-        const auto& q = points[k];
-        face_shape(shape, q.xi, N);
-        face_shape(master_shape, q.eta, Nm);
-        for (int r = 0; r < A.rows(); ++r) {
-          phi[r] = 0;
-          for (int b = 0; b < npf; ++b) phi[r] += A(r, b) * N[b];
-          gap[row_node[r]] += q.w * phi[r] * q.gap;
-          for (int b = 0; b < mpf; ++b) block(r, b) += q.w * phi[r] * Nm[b];
-        }
-      }
-      for (int r = 0; r < A.rows(); ++r)
-        for (int b = 0; b < mpf; ++b)
-          if (block(r, b) != 0.0)
-            mt.emplace_back(row_node[r], master_.face_node(m, b), block(r, b));
-    }
-  };
-
-  // Integrates slave face s against `masters` into `points`, Me and de;
-  // false if it is not covered (beyond min_relative_area).
-  double face_nodal[4];
-  auto integrate_face = [&](int s) {
-    integrator.integrate(s, masters.data(), static_cast<int>(masters.size()), points);
-    if (points.empty()) return false;
-    // Local mass matrix and ∫N_i on the covered part ω of the face.
-    Me.setZero(npf, npf);
-    de.setZero(npf);
-    double N[4];
-    for (const auto& q : points) {
-      face_shape(shape, q.xi, N);
-      for (int a = 0; a < npf; ++a) {
-        de[a] += q.w * N[a];
-        for (int b = 0; b < npf; ++b) Me(a, b) += q.w * N[a] * N[b];
-      }
-    }
-    face_node_areas(slave_, s, face_nodal);
-    const double full = std::accumulate(face_nodal, face_nodal + npf, 0.0);
-    return de.sum() > options_.min_relative_area * full;
-  };
-  // Coverage: a face whose segments add up to its area is fully covered
-  // (exact on flat faces, where ∫_ω N_a itself carries quadrature error
-  // if the face is not affine).
-  auto add_coverage = [&](int s) {
-    const double omega = de.sum();
-    const double full = std::accumulate(face_nodal, face_nodal + npf, 0.0);
-    const bool whole = omega >= (1 - 1e-10) * full;
-    for (int a = 0; a < npf; ++a) covered[slave_.face_node(s, a)] += whole ? face_nodal[a] : de[a];
-    overlap_area_ += omega;
-  };
-
-  // Covered faces with every node on the removed rim, with their candidate
-  // master faces: assembled once the multiplier nodes are known (below).
-  std::vector<std::pair<int, std::vector<int>>> rim_only;
-  for (std::size_t i = 0; i < pairs.size();) {
-    const int s = pairs[i][0];
-    masters.clear();
-    for (; i < pairs.size() && pairs[i][0] == s; ++i) masters.push_back(pairs[i][1]);
-    char bnd[4] = {0, 0, 0, 0};
-    int n_rim = 0;
-    if (remove)
-      for (int a = 0; a < npf; ++a) n_rim += bnd[a] = on_boundary_[slave_.face_node(s, a)];
-    if (n_rim == npf) {
-      rim_only.emplace_back(s, masters);
-      continue;
-    }
-    if (!integrate_face(s)) continue;
-
-    // Multiplier basis φ = A N, biorthogonal on ω; on a sliver ω (mass
-    // matrix too ill-conditioned for that) φ = N with D lumped.
-    if (dual) {
-      if (!dual_coefficients(Me, de, A)) {
-        ++stats_.sliver_faces;
-        A.setIdentity(npf, npf);
-      }
-    } else {
-      A.setIdentity(npf, npf);
-    }
-    if (remove) remove_boundary_multipliers(A, bnd);
-    int rows[4];
-    for (int a = 0; a < npf; ++a) rows[a] = slave_.face_node(s, a);
-    assemble(s, A, rows, bnd);
-    add_coverage(s);
-  }
-
-  // Faces with only rim nodes (remove): their multiplier is the constant 1,
-  // shared in equal parts by the nearest slave nodes that carry a
-  // multiplier (dual_basis.hh, boundary modification), so that the
-  // multiplier space still contains the constants on every covered face.
-  if (!rim_only.empty()) {
-    std::vector<double> diagonal(ns, 0.0);
-    for (const auto& t : dt)
-      if (t.row() == t.col()) diagonal[t.row()] += t.value();
-    std::vector<char> carrier(ns, 0);
-    for (int p = 0; p < ns; ++p) carrier[p] = !on_boundary_[p] && diagonal[p] > 0;
-    const FaceNeighbours neighbours(slave_);
-    const char all_rim[4] = {1, 1, 1, 1};
-    for (auto& [s, ms] : rim_only) {
-      masters.swap(ms);
-      if (!integrate_face(s)) continue;
-      const std::vector<int> hosts = neighbours.nearest_nodes(s, carrier);
-      if (hosts.empty()) {
-        ++stats_.dropped_faces;  // no multiplier anywhere on its part of the surface
-        continue;
-      }
-      ++stats_.rim_faces;
-      A.setConstant(1, npf, 1.0 / static_cast<double>(hosts.size()));
-      for (int h : hosts) assemble(s, A, &h, all_rim);
-      add_coverage(s);
-    }
-  }
+  FaceAssembly assembly(slave_, master_, options_, integrator, pairs.size());
+  const std::vector<RimFace> rim_only =
+      assemble_faces(pairs, slave_, options_, on_boundary_, assembly, stats_);
+  if (!rim_only.empty()) assemble_rim_faces(rim_only, slave_, on_boundary_, assembly, stats_);
+  const MortarSums& sums = assembly.sums();
+  overlap_area_ = sums.overlap_area;
 
   D_.resize(ns, ns);
-  D_.setFromTriplets(dt.begin(), dt.end());
+  D_.setFromTriplets(sums.dt.begin(), sums.dt.end());
   M_.resize(ns, nm);
-  M_.setFromTriplets(mt.begin(), mt.end());
+  M_.setFromTriplets(sums.mt.begin(), sums.mt.end());
   d_diag_.assign(ns, 0.0);
   for (int p = 0; p < ns; ++p) d_diag_[p] = D_.coeff(p, p);
   gap_.assign(ns, 0.0);
@@ -509,9 +583,10 @@ void MortarCoupling::build() {
   has_multiplier_.assign(ns, 0);
   for (int p = 0; p < ns; ++p) {
     const auto& n = normals_[p];
-    gap_vector_[p] = {gap[p][0], gap[p][1], gap[p][2]};
-    gap_[p] = n[0] * gap[p][0] + n[1] * gap[p][1] + n[2] * gap[p][2];
-    coverage_[p] = area_[p] > 0 ? covered[p] / area_[p] : 0.0;
+    const Vec3& g = sums.gap[p];
+    gap_vector_[p] = {g[0], g[1], g[2]};
+    gap_[p] = n[0] * g[0] + n[1] * g[1] + n[2] * g[2];
+    coverage_[p] = area_[p] > 0 ? sums.covered[p] / area_[p] : 0.0;
     has_multiplier_[p] = d_diag_[p] > 0 && !(remove && on_boundary_[p]);
     // Beyond the search distance the coverage is an artefact of where the
     // search stopped (header, has_multiplier()): no constraint there.
