@@ -382,7 +382,7 @@ int run_command(const RunOptions& options, Json* report_out) {
                 hierarchy.finest().n_nodes(), seconds_since(t0));
   const std::vector<int> solve_levels = levels_to_solve(cfg, hierarchy);
   Json report = report_header(cfg, hierarchy, solve_levels.back());
-  RunState st{cfg, options, data, hierarchy, obstacle};
+  RunState st{cfg, options, data, hierarchy, obstacle, true, {}, {}, {}, -1, {}};
   st.verbose = cfg.solver.verbose && !options.quiet;
   if (!options.reference_in.empty()) st.references = read_solutions(options.reference_in);
 

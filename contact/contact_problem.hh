@@ -75,6 +75,9 @@ struct ObstacleContactOptions {
 
 /// Two deformable bodies of the mesh coupled on non-matching surfaces.
 struct PairOptions {
+  PairOptions() = default;
+  PairOptions(std::string slave_boundary, std::string master_boundary, bool glued_interface = false)
+      : slave(std::move(slave_boundary)), master(std::move(master_boundary)), glued(glued_interface) {}
   std::string slave, master;  ///< boundary names
   bool glued = false;         ///< tied interface instead of contact
   transfer::MortarOptions mortar;

@@ -4,6 +4,7 @@
 // expressions round-trip exactly; the help lists the declared keys, with the
 // defaults the reader uses.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -28,7 +29,8 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scratch_dir() {
-  const auto dir = fs::temp_directory_path() / "contactmg_test_print_config";
+  // One per process: CTest runs the test cases of this file in parallel.
+  const auto dir = fs::temp_directory_path() / ("contactmg_test_print_config_" + std::to_string(getpid()));
   fs::create_directories(dir);
   return dir;
 }

@@ -120,7 +120,9 @@ TEST(ContactProblem, NestedStartFromTheCoarserLevel) {
   // The start holds the Dirichlet data exactly.
   const LinearSystem s = tp.assemble(3);
   for (long i = 0; i < s.b.size(); ++i)
-    if (s.fixed[i]) EXPECT_EQ(nested.initial[i], s.dirichlet_values[i]);
+    if (s.fixed[i]) {
+      EXPECT_EQ(nested.initial[i], s.dirichlet_values[i]);
+    }
 }
 
 TEST(ContactProblem, DataErrorsNameThePair) {
