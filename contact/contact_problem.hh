@@ -76,8 +76,12 @@ struct ObstacleContactOptions {
 /// Two deformable bodies of the mesh coupled on non-matching surfaces.
 struct PairOptions {
   PairOptions() = default;
-  PairOptions(std::string slave_boundary, std::string master_boundary, bool glued_interface = false)
-      : slave(std::move(slave_boundary)), master(std::move(master_boundary)), glued(glued_interface) {}
+  PairOptions(std::string slave_boundary, std::string master_boundary, bool glued_interface = false,
+              transfer::MortarOptions mortar_options = {})
+      : slave(std::move(slave_boundary)),
+        master(std::move(master_boundary)),
+        glued(glued_interface),
+        mortar(mortar_options) {}
   std::string slave, master;  ///< boundary names
   bool glued = false;         ///< tied interface instead of contact
   transfer::MortarOptions mortar;

@@ -19,11 +19,7 @@ BoxSolveResult IterativeBoxSolver::solve(Vector& x, const BoxLoopOptions& option
 }
 
 std::vector<std::pair<std::string, double>> IterativeBoxSolver::phase_seconds() const {
-  const auto* t = dynamic_cast<const TNNMG*>(step_.get());
-  if (!t) return {};
-  const TnnmgPhaseTotals& p = t->phase_totals();
-  return {{"smoothing", p.smoothing}, {"linear_cycle", p.linear}, {"truncation", p.truncation},
-          {"line_search", p.line_search}};
+  return step_->phase_seconds();
 }
 
 PdasBoxSolver::PdasBoxSolver(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations,
@@ -75,10 +71,20 @@ namespace {
 
 std::unique_ptr<IterationStep> make_step(const std::string& name, const BoxConstrainedProblem& problem,
                                          std::vector<Matrix> prolongations, const BoxSolverOptions& options) {
-  if (name == "tnnmg") return std::make_unique<TNNMG>(problem, std::move(prolongations), options.tnnmg);
-  if (name == "mmg")
-    return std::make_unique<TruncatedMonotoneMultigrid>(problem, std::move(prolongations), options.mmg);
-  return std::make_unique<ProjectedBlockGaussSeidel>(problem, options.pgs);
+  if (name == "tnnmg") {
+    auto t = std::make_unique<TNNMG>(problem, std::move(prolongations), options.tnnmg);
+    if (options.smoother_diagonal) t->set_diagonal(*options.smoother_diagonal);
+    if (options.linear_correction) t->set_linear_correction(options.linear_correction());
+    return t;
+  }
+  if (name == "mmg") {
+    auto m = std::make_unique<TruncatedMonotoneMultigrid>(problem, std::move(prolongations), options.mmg);
+    if (options.smoother_diagonal) m->set_diagonal(*options.smoother_diagonal);
+    return m;
+  }
+  auto g = std::make_unique<ProjectedBlockGaussSeidel>(problem, options.pgs);
+  if (options.smoother_diagonal) g->set_diagonal(*options.smoother_diagonal);
+  return g;
 }
 
 }  // namespace

@@ -13,7 +13,9 @@
 // Names: "tnnmg", "mmg", "pgs", "pdas-cholmod", "pdas-mg".
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +37,12 @@ struct BoxSolverOptions {
   /// pdas-*: `inner` is set from the name; max_steps and tolerance come
   /// from the BoxLoopOptions of solve().
   PdasOptions pdas;
+  /// tnnmg, mmg, pgs: replaces the finest smoother's diagonal blocks (e.g.
+  /// an ℓ1-dominated diagonal for processor-block sweeps); empty: A's own.
+  std::optional<BlockDiagonal> smoother_diagonal;
+  /// tnnmg: a user-defined inexact solve of the truncated linear problem
+  /// (called once per solver built); empty: the built-in one of `tnnmg`.
+  std::function<std::unique_ptr<LinearCorrection>()> linear_correction;
 };
 
 class BoxSolver {

@@ -10,6 +10,8 @@
 
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 #include <vector>
 
 #include "solver/solve_result.hh"
@@ -26,6 +28,9 @@ class IterationStep {
   virtual ~IterationStep() = default;
   virtual void iterate(Vector& x) = 0;
   virtual std::string name() const { return "iteration step"; }
+  /// Wall time of the method's named phases, summed over all iterations so
+  /// far (for reports); empty if the method does not time them.
+  virtual std::vector<std::pair<std::string, double>> phase_seconds() const { return {}; }
 };
 
 /// ‖v‖_A = sqrt(vᵀ A v) for a symmetric positive (semi)definite A (lent).

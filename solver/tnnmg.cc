@@ -133,4 +133,9 @@ void TNNMG::iterate(Vector& x) {
   ++totals_.iterations;
 }
 
+std::vector<std::pair<std::string, double>> TNNMG::phase_seconds() const {
+  return {{"smoothing", totals_.smoothing}, {"linear_cycle", totals_.linear}, {"truncation", totals_.truncation},
+          {"line_search", totals_.line_search}};
+}
+
 }  // namespace cmg::solver

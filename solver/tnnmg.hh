@@ -91,6 +91,8 @@ class TNNMG : public IterationStep {
   TNNMG(BoxConstrainedProblem&&, std::vector<Matrix>, TnnmgOptions = {}) = delete;  // would dangle
   void iterate(Vector& x) override;
   std::string name() const override { return "TNNMG"; }
+  /// smoothing, linear_cycle, truncation, line_search (phase_totals()).
+  std::vector<std::pair<std::string, double>> phase_seconds() const override;
 
   /// Replaces the diagonal blocks of the projected smoother (the linear cycle
   /// keeps those of its hierarchy). Every block step still decreases J when
