@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <sys/utsname.h>
 #include <unistd.h>
 
@@ -7,8 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "apps/compare_command.hh"
 #include "apps/json.hh"
@@ -60,8 +59,8 @@ int bench_command(const BenchOptions& options, const char* self) {
   char buf[4096];
   const ssize_t len = readlink("/proc/self/exe", buf, sizeof buf - 1);
   const std::string exe = !options.executable.empty() ? options.executable
-                          : len > 0                    ? std::string(buf, static_cast<std::size_t>(len))
-                                                       : std::string(self);
+                          : len > 0                   ? std::string(buf, static_cast<std::size_t>(len))
+                                                      : std::string(self);
   std::string data = options.data_directory;
 #ifdef CONTACTMG_DATA_DIR_DEFAULT
   if (data.empty()) data = CONTACTMG_DATA_DIR_DEFAULT;
@@ -73,15 +72,16 @@ int bench_command(const BenchOptions& options, const char* self) {
   // 0.82e6, sphere on block level 3: 1.05e6).
   std::vector<BenchCase> cases = {
       {"membrane_obstacle_tnnmg", "membrane_obstacle.toml", {fmt::format("mesh.levels={}", q ? 4 : 8)}},
-      {"membrane_obstacle_tnnmg_nested", "membrane_obstacle.toml",
+      {"membrane_obstacle_tnnmg_nested",
+       "membrane_obstacle.toml",
        {fmt::format("mesh.levels={}", q ? 4 : 8), "solver.nested=true", "solver.levels=all"}},
       {"hertz_cylinder_tnnmg", "hertz_cylinder.toml", {fmt::format("mesh.levels={}", q ? 2 : 5)}},
-      {"hertz_sphere_tnnmg", "hertz_sphere.toml",
+      {"hertz_sphere_tnnmg",
+       "hertz_sphere.toml",
        {fmt::format("mesh.levels={}", q ? 1 : 3), "solver.compare_linear=true"}},
       {"indentation_tnnmg", "indentation.toml", {fmt::format("mesh.levels={}", q ? 1 : 3)}},
       {"hertz_two_cylinders_mortar_tnnmg", "hertz_two_cylinders.toml", {fmt::format("mesh.levels={}", q ? 2 : 5)}},
-      {"hertz_sphere_on_block_mortar_tnnmg", "hertz_sphere_on_block.toml",
-       {fmt::format("mesh.levels={}", q ? 1 : 3)}},
+      {"hertz_sphere_on_block_mortar_tnnmg", "hertz_sphere_on_block.toml", {fmt::format("mesh.levels={}", q ? 1 : 3)}},
       {"cube_tet4_mg_cg", "cube.toml", {fmt::format("mesh.levels={}", q ? 2 : 4)}},
       {"cube_hex8_mg_cg", "cube_hex.toml", {fmt::format("mesh.levels={}", q ? 2 : 4)}},
   };
@@ -126,8 +126,8 @@ int bench_command(const BenchOptions& options, const char* self) {
                             100 * l.at("time_mortar").number() / total);
       }
       std::printf("bench: %-36s %9.0f dofs  %3.0f iterations  solve %8.3f s%s  (%s, %.1f s wall)\n", c.name.c_str(),
-                  l.at("dofs").number(), l.at("iterations").number(), l.at("time").at("solve").number(),
-                  extra.c_str(), code == 0 ? "ok" : "FAILED", wall);
+                  l.at("dofs").number(), l.at("iterations").number(), l.at("time").at("solve").number(), extra.c_str(),
+                  code == 0 ? "ok" : "FAILED", wall);
     } catch (const std::exception&) {
       std::printf("bench: %-32s FAILED (status %d, no report)\n", c.name.c_str(), code);
     }

@@ -1,5 +1,6 @@
 #include "apps/compare_command.hh"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,8 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "apps/json.hh"
 #include "apps/parameters.hh"
@@ -152,9 +151,8 @@ Json level_row(const Json& report, const Json& l, const std::string& s, std::str
   std::printf("%5.0f %10.0f %-13s %5s %6.0f %6.0f %7.3f %9.3f %9.3f %10.1f %8.0f %10.2e\n", row.at("level").number(),
               row.at("dofs").number(), s.c_str(), row.at("converged").boolean() ? "yes" : "NO",
               row.at("iterations").number(), row.at("inner_iterations").number(), row.at("rate").number(),
-              row.at("time_setup").number(), row.at("time_solve").number(),
-              row.at("peak_memory_bytes").number() / 1e6, row.at("active_dofs").number(),
-              row.at("energy_norm_difference").number());
+              row.at("time_setup").number(), row.at("time_solve").number(), row.at("peak_memory_bytes").number() / 1e6,
+              row.at("active_dofs").number(), row.at("energy_norm_difference").number());
   csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", row.at("level").number(), row.at("dofs").number(), s,
                      row.at("converged").boolean() ? 1 : 0, row.at("iterations").number(),
                      row.at("inner_iterations").number(), row.at("rate").number(), row.at("time_setup").number(),

@@ -1,8 +1,8 @@
 #include "apps/constrained_solve.hh"
 
-#include <cstdio>
-
 #include <fmt/format.h>
+
+#include <cstdio>
 
 #include "apps/parameters.hh"
 #include "solver/timer.hh"
@@ -22,7 +22,8 @@ contact::PairOptions pair_options(const PairInput& pin) {
   po.master = pin.master;
   po.glued = pin.type == "glued";
   po.mortar.basis = pin.basis == "standard" ? transfer::MultiplierBasis::standard : transfer::MultiplierBasis::dual;
-  po.mortar.boundary = pin.crosspoints == "remove" ? transfer::SurfaceBoundary::remove : transfer::SurfaceBoundary::keep;
+  po.mortar.boundary =
+      pin.crosspoints == "remove" ? transfer::SurfaceBoundary::remove : transfer::SurfaceBoundary::keep;
   po.mortar.search_distance = pin.search_distance;
   return po;
 }
@@ -32,7 +33,7 @@ std::string key_of(const RunConfig& cfg, contact::ProblemPart part, int index) {
   switch (part) {
     case contact::ProblemPart::pair:
       return index >= 0 && index < static_cast<int>(cfg.contact.pairs.size()) ? cfg.contact.pairs[index].where
-                                                                               : "contact.pair";
+                                                                              : "contact.pair";
     case contact::ProblemPart::obstacle:
     case contact::ProblemPart::pairs:
       return "contact";

@@ -20,8 +20,8 @@ namespace cmg::apps {
 struct ConstrainedLevel {
   contact::Solution solution;
   contact::ContactSetupInfo setup;
-  double t_setup = 0.0;       ///< transformation and solver set-up
-  long solver_nonzeros = 0;   ///< of the matrix the solver saw (Tᵀ A T, rotated)
+  double t_setup = 0.0;                                      ///< transformation and solver set-up
+  long solver_nonzeros = 0;                                  ///< of the matrix the solver saw (Tᵀ A T, rotated)
   std::optional<contact::LinearReference> linear_reference;  ///< compare_linear
 };
 

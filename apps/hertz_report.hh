@@ -16,8 +16,7 @@ namespace cmg::apps {
 
 /// `level` is the finest solved level of a signorini run with a contact
 /// summary, `mesh` its mesh. Prints the block unless `quiet`.
-Json hertz_report(const HertzInput& hertz, const grid::Mesh& mesh, const ConstrainedLevel& level,
-                  bool quiet);
+Json hertz_report(const HertzInput& hertz, const grid::Mesh& mesh, const ConstrainedLevel& level, bool quiet);
 
 /// "open DIR/NAME.xdmf in ParaView (fields: ...)" for the output of a
 /// contact run: where to look, and what to colour by.

@@ -29,8 +29,16 @@ class Json {
   Json(Array v) : value_(std::move(v)) {}
   Json(const std::vector<double>& v);
 
-  static Json object() { Json j; j.value_ = Object{}; return j; }
-  static Json array() { Json j; j.value_ = Array{}; return j; }
+  static Json object() {
+    Json j;
+    j.value_ = Object{};
+    return j;
+  }
+  static Json array() {
+    Json j;
+    j.value_ = Array{};
+    return j;
+  }
 
   /// Object access: inserts the key if missing (the value becomes an object
   /// on first use if it was null).
@@ -48,7 +56,7 @@ class Json {
   // Reading back (tests and studies inspect reports without a parser).
   const Json& at(const std::string& key) const;  ///< throws if missing
   const Json& at(std::size_t index) const;
-  std::size_t size() const;                      ///< array or object size
+  std::size_t size() const;  ///< array or object size
   double number() const;
   bool boolean() const;
   const std::string& string() const;

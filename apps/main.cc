@@ -7,14 +7,14 @@
 //   contactmg bench [--quick] [--output bench.json]
 //
 // Exit status: 0 success, 1 a solver did not converge, 2 bad input, 3 other errors.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 
-#include "apps/parameters.hh"
 #include "apps/compare_command.hh"
+#include "apps/parameters.hh"
 #include "apps/run_command.hh"
 #include "apps/run_config.hh"
 

@@ -1,11 +1,11 @@
 #include "apps/parameters.hh"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
-
-#include <fmt/format.h>
 
 namespace cmg::apps {
 
@@ -18,8 +18,7 @@ bool Limits::contains(double v) const {
 }
 
 std::string Limits::text() const {
-  if (min && max)
-    return fmt::format("{}{}, {}{}", min_open ? '(' : '[', *min, *max, max_open ? ')' : ']');
+  if (min && max) return fmt::format("{}{}, {}{}", min_open ? '(' : '[', *min, *max, max_open ? ')' : ']');
   if (min) return fmt::format("{} {}", min_open ? ">" : ">=", *min);
   if (max) return fmt::format("{} {}", max_open ? "<" : "<=", *max);
   return "";
@@ -103,9 +102,7 @@ std::vector<std::string> split_dotted(const std::string& path) {
   }
 }
 
-bool is_index(const std::string& s) {
-  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
-}
+bool is_index(const std::string& s) { return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos; }
 
 /// `name` against one component of a declared path ("N": an index, "NAME": any name).
 bool part_matches(const std::string& pattern, const std::string& name) {
@@ -125,16 +122,32 @@ std::string toml_string(const std::string& s) {
   std::string out = "\"";
   for (const unsigned char ch : s) {
     switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      case '\b': out += "\\b"; break;
-      case '\f': out += "\\f"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
       default:
-        if (ch < 0x20 || ch == 0x7f) out += fmt::format("\\u{:04X}", static_cast<unsigned>(ch));
-        else out += static_cast<char>(ch);
+        if (ch < 0x20 || ch == 0x7f)
+          out += fmt::format("\\u{:04X}", static_cast<unsigned>(ch));
+        else
+          out += static_cast<char>(ch);
     }
   }
   return out + "\"";
@@ -171,16 +184,20 @@ std::string toml_value(const KeyValue& v) {
 }
 
 std::string toml_key(const std::string& name) {
-  const bool bare = !name.empty() && name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
-                                                            "0123456789_-") == std::string::npos;
+  const bool bare = !name.empty() && name.find_first_not_of(
+                                         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                         "0123456789_-") == std::string::npos;
   return bare ? name : toml_string(name);
 }
 
 std::string source_text(const ConfigEntry& e) {
   switch (e.source) {
-    case KeySource::default_value: return "default";
-    case KeySource::file: return fmt::format("file:{}", e.line);
-    case KeySource::override: return "--set";
+    case KeySource::default_value:
+      return "default";
+    case KeySource::file:
+      return fmt::format("file:{}", e.line);
+    case KeySource::override:
+      return "--set";
   }
   return "";
 }
@@ -233,13 +250,20 @@ void emit(const TomlNode& table, const std::string& path, std::string& out) {
 
 const char* type_text(KeyType t) {
   switch (t) {
-    case KeyType::boolean: return "boolean";
-    case KeyType::integer: return "integer";
-    case KeyType::number: return "number";
-    case KeyType::string: return "string";
-    case KeyType::scalar: return "number or expression";
-    case KeyType::scalar_array: return "array";
-    case KeyType::file: return "file name";
+    case KeyType::boolean:
+      return "boolean";
+    case KeyType::integer:
+      return "integer";
+    case KeyType::number:
+      return "number";
+    case KeyType::string:
+      return "string";
+    case KeyType::scalar:
+      return "number or expression";
+    case KeyType::scalar_array:
+      return "array";
+    case KeyType::file:
+      return "file name";
   }
   return "";
 }
@@ -339,19 +363,18 @@ const ConfigRecord& ParameterSection::record() const {
 
 std::string ParameterSection::where(const toml::value& v) const {
   const auto loc = v.location();
-  if (loc.line() > 0 && loc.file_name() != "unknown file")
-    return fmt::format("{}:{}", loc.file_name(), loc.line());
+  if (loc.line() > 0 && loc.file_name() != "unknown file") return fmt::format("{}:{}", loc.file_name(), loc.line());
   return file_;
 }
 
-std::string ParameterSection::display(const std::string& key) const {
-  return path_.empty() ? key : path_ + "." + key;
-}
+std::string ParameterSection::display(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 void ParameterSection::fail(const std::string& key, const std::string& message) const {
   std::string place = file_;
-  if (table_->is_table() && table_->as_table().count(key)) place = where(table_->as_table().at(key));
-  else if (table_->is_table()) place = where(*table_);
+  if (table_->is_table() && table_->as_table().count(key))
+    place = where(table_->as_table().at(key));
+  else if (table_->is_table())
+    place = where(*table_);
   throw InputError(fmt::format("{}: '{}': {}", place, display(key), message));
 }
 
@@ -382,8 +405,8 @@ const KeyDecl* ParameterSection::declared(const std::string& key, KeyType type) 
   for (const auto& d : *declarations_) {
     if (!path_matches(split_dotted(d.path), path, false)) continue;
     if (d.type != type)
-      throw std::logic_error(fmt::format("parameter '{}' is declared as {} but read as {}", d.path, type_text(d.type),
-                                         type_text(type)));
+      throw std::logic_error(
+          fmt::format("parameter '{}' is declared as {} but read as {}", d.path, type_text(d.type), type_text(type)));
     return &d;
   }
   throw std::logic_error(fmt::format("parameter '{}' is read but not declared", display(key)));
@@ -436,13 +459,20 @@ void ParameterSection::record(const std::string& key, KeyValue value, bool from_
 
 static const char* type_name(const toml::value& v) {
   switch (v.type()) {
-    case toml::value_t::boolean: return "a boolean";
-    case toml::value_t::integer: return "an integer";
-    case toml::value_t::floating: return "a number";
-    case toml::value_t::string: return "a string";
-    case toml::value_t::array: return "an array";
-    case toml::value_t::table: return "a table";
-    default: return "a date or time";
+    case toml::value_t::boolean:
+      return "a boolean";
+    case toml::value_t::integer:
+      return "an integer";
+    case toml::value_t::floating:
+      return "a number";
+    case toml::value_t::string:
+      return "a string";
+    case toml::value_t::array:
+      return "an array";
+    case toml::value_t::table:
+      return "a table";
+    default:
+      return "a date or time";
   }
 }
 
@@ -455,9 +485,12 @@ double ParameterSection::number(const std::string& key, std::optional<double> fa
     x = *fallback;
   } else {
     const auto& v = get(key);
-    if (v.is_floating()) x = v.as_floating();
-    else if (v.is_integer()) x = static_cast<double>(v.as_integer());
-    else fail(key, fmt::format("expected a number, got {}", type_name(v)));
+    if (v.is_floating())
+      x = v.as_floating();
+    else if (v.is_integer())
+      x = static_cast<double>(v.as_integer());
+    else
+      fail(key, fmt::format("expected a number, got {}", type_name(v)));
   }
   check_limits(decl, key, x);
   record(key, KeyValue(std::in_place_type<double>, x), has(key));
@@ -543,7 +576,7 @@ ScalarInput ParameterSection::scalar(const std::string& key, std::optional<Scala
 }
 
 std::vector<ScalarInput> ParameterSection::scalar_array(const std::string& key, std::size_t max_length,
-                                                       std::optional<std::vector<ScalarInput>> fallback) {
+                                                        std::optional<std::vector<ScalarInput>> fallback) {
   const KeyDecl* decl = declared(key, KeyType::scalar_array);
   if (decl) max_length = decl->max_entries;
   fallback = fallback_of(decl, key, fallback);
@@ -626,9 +659,9 @@ void ParameterSection::check_all_used() const {
     if (used_.count(key)) continue;
     std::vector<std::string> known;
     for (const auto& k : used_) known.push_back(k);
-    throw InputError(fmt::format("{}: unknown key '{}'{}", where(v), display(key),
-                                 known.empty() ? std::string()
-                                               : fmt::format(" (keys read here: {})", fmt::join(known, ", "))));
+    throw InputError(
+        fmt::format("{}: unknown key '{}'{}", where(v), display(key),
+                    known.empty() ? std::string() : fmt::format(" (keys read here: {})", fmt::join(known, ", "))));
   }
 }
 
@@ -662,9 +695,10 @@ std::vector<std::string> apply_override(toml::value& root, const std::string& o)
       // [[section]] entries are addressed by their index: contact.pair.0.key.
       auto& entries = node->as_array();
       if (!is_index(part))
-        throw InputError(fmt::format("--set '{}': '{}' is a list of [[{}]] entries: address one by its index, "
-                                     "e.g. {}.0.{}", o, parent, parent, path.substr(0, path.size() - rest.size() - 1),
-                                     part));
+        throw InputError(
+            fmt::format("--set '{}': '{}' is a list of [[{}]] entries: address one by its index, "
+                        "e.g. {}.0.{}",
+                        o, parent, parent, path.substr(0, path.size() - rest.size() - 1), part));
       const std::size_t k = std::stoul(part);
       if (k >= entries.size())
         throw InputError(fmt::format("--set '{}': '{}' has {} entries (indices from 0)", o, parent, entries.size()));

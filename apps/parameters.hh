@@ -18,10 +18,9 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <toml.hpp>
 #include <variant>
 #include <vector>
-
-#include <toml.hpp>
 
 namespace cmg::apps {
 
@@ -47,8 +46,8 @@ struct Limits {
   bool contains(double v) const;
   std::string text() const;  ///< "(0, 1)", ">= 1", ... (empty without bounds)
 };
-Limits at_least(double min);                  ///< [min, inf)
-Limits above(double min);                     ///< (min, inf)
+Limits at_least(double min);  ///< [min, inf)
+Limits above(double min);     ///< (min, inf)
 Limits closed_interval(double min, double max);
 Limits open_interval(double min, double max);
 
@@ -106,7 +105,7 @@ struct ConfigEntry {
   std::vector<PathPart> path;
   KeyValue value;
   KeySource source = KeySource::default_value;
-  int line = 0;  ///< source file: the line in the parameter file
+  int line = 0;                ///< source file: the line in the parameter file
   std::string dotted() const;  ///< "boundary.0.y"
 };
 
@@ -154,12 +153,12 @@ class ParameterSection {
   /// A file name relative to the parameter file's directory, returned as that path (lexically normal); the
   /// record holds its absolute path, so that a printed configuration works from anywhere.
   std::string file_path(const std::string& key);
-  ParameterSection section(const std::string& key);          ///< required sub-table
+  ParameterSection section(const std::string& key);  ///< required sub-table
   std::optional<ParameterSection> optional_section(const std::string& key);
   /// The sub-table, or an empty one if absent: its keys then take their defaults (and are recorded).
   ParameterSection section_or_empty(const std::string& key);
   std::vector<ParameterSection> table_array(const std::string& key);  ///< [[key]] entries (may be empty)
-  std::vector<std::string> keys() const;                     ///< all keys of this table, sorted
+  std::vector<std::string> keys() const;                              ///< all keys of this table, sorted
 
   /// Throws InputError if a key of this table was never read.
   void check_all_used() const;
@@ -188,8 +187,8 @@ class ParameterSection {
   std::string file_;
   mutable std::set<std::string> used_;
   const std::vector<KeyDecl>* declarations_ = nullptr;  ///< lent; null: no declarations
-  std::shared_ptr<ConfigRecord> record_;  ///< shared by all sections of one file
-  std::vector<PathPart> record_path_;     ///< this table's path in the record ("boundary", "0")
+  std::shared_ptr<ConfigRecord> record_;                ///< shared by all sections of one file
+  std::vector<PathPart> record_path_;                   ///< this table's path in the record ("boundary", "0")
 };
 
 /// Parse a parameter file and apply overrides ("a.b=value"). Throws

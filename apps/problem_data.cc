@@ -1,8 +1,8 @@
 #include "apps/problem_data.hh"
 
-#include <set>
-
 #include <fmt/format.h>
+
+#include <set>
 
 #include "apps/parameters.hh"
 
@@ -41,9 +41,10 @@ void resolve_materials(const RunConfig& c, const grid::Mesh& mesh, const std::ma
   for (int id : ids) {
     const MaterialInput* m = chosen.count(id) ? chosen[id] : fallback;
     if (!m)
-      throw InputError(fmt::format("{}: [materials]: no material for the cells with material id {} of '{}' "
-                                   "(name them, or give [materials.default])",
-                                   c.file, id, c.mesh_file));
+      throw InputError(
+          fmt::format("{}: [materials]: no material for the cells with material id {} of '{}' "
+                      "(name them, or give [materials.default])",
+                      c.file, id, c.mesh_file));
     if (p.elastic) {
       contact::LinearElasticMaterial mat{m->young, m->poisson};
       mat.validate(m->name);
@@ -61,14 +62,14 @@ contact::BoundaryCondition resolve_boundary(const RunConfig& c, const grid::Mesh
                                  c.mesh_file, b.name, names_of(mesh.boundary_names)));
   contact::BoundaryCondition bc;
   bc.boundary = b.name;
-  bc.kind = b.type == "dirichlet" ? contact::BoundaryCondition::Kind::dirichlet
-                                  : contact::BoundaryCondition::Kind::neumann;
+  bc.kind =
+      b.type == "dirichlet" ? contact::BoundaryCondition::Kind::dirichlet : contact::BoundaryCondition::Kind::neumann;
   for (std::size_t k = 0; k < b.components.size() && k < 3; ++k) {
     if (!b.components[k]) continue;
     if (static_cast<int>(k) >= block_size && bc.kind == contact::BoundaryCondition::Kind::dirichlet) {
       if (auto* d = std::get_if<double>(&*b.components[k]); d && *d == 0.0) continue;
-      throw InputError(fmt::format("{}: [{}]: component {} given for a {}D problem", c.file, b.where, "xyz"[k],
-                                   mesh.dim));
+      throw InputError(
+          fmt::format("{}: [{}]: component {} given for a {}D problem", c.file, b.where, "xyz"[k], mesh.dim));
     }
     try {
       bc.value[k] = to_expression(*b.components[k]);

@@ -1,11 +1,11 @@
 #include "apps/run_command.hh"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-
-#include <fmt/format.h>
 
 #include "apps/constrained_solve.hh"
 #include "apps/hertz_report.hh"
@@ -52,8 +52,9 @@ double time_matvec(const solver::Matrix& A) {
 void print_row(const solver::IterationRecord& r, const char* what, bool constrained, bool header) {
   if (constrained) {
     if (header)
-      std::printf("   iter   %-14s rate    %-20s active  changes\n   ----   ------------   -----   %-20s ------  -------\n",
-                  what, "energy", "--------------------");
+      std::printf(
+          "   iter   %-14s rate    %-20s active  changes\n   ----   ------------   -----   %-20s ------  -------\n",
+          what, "energy", "--------------------");
     std::printf("   %4d   %12.6e   %5.3f   %20.12e %6ld  %7ld\n", r.iteration, r.norm, r.rate, r.energy, r.active,
                 r.active_changes);
   } else {
@@ -286,16 +287,19 @@ Json run_level(RunState& st, int level) {
   bool first_row = true;
   auto printer = [&](const solver::IterationRecord& r) {
     if (!st.verbose) return;
-    const char* what = cfg.solver.type == "mg-cg" ? "rel. residual" : cfg.solver.type.rfind("pdas", 0) == 0 ? "KKT residual" : "energy corr.";
+    const char* what = cfg.solver.type == "mg-cg"              ? "rel. residual"
+                       : cfg.solver.type.rfind("pdas", 0) == 0 ? "KKT residual"
+                                                               : "energy corr.";
     print_row(r, what, cfg.constrained(), first_row);
     first_row = false;
   };
   const solver::Vector* ref = st.references.count(level) ? &st.references[level] : nullptr;
   LevelRun run;
   if (cfg.constrained()) {
-    const contact::Solution* start = cfg.solver.nested && st.last_constrained ? &st.last_constrained->solution : nullptr;
-    ConstrainedLevel cl = solve_constrained_level(cfg, st.hierarchy, level, std::move(sys), st.obstacle, start, ref,
-                                                  printer);
+    const contact::Solution* start =
+        cfg.solver.nested && st.last_constrained ? &st.last_constrained->solution : nullptr;
+    ConstrainedLevel cl =
+        solve_constrained_level(cfg, st.hierarchy, level, std::move(sys), st.obstacle, start, ref, printer);
     if (ref) lj["reference_error"] = cl.solution.reference_error;
     report_constrained(cfg, st.options, st.verbose, level, cl, lj);
     run.result = cl.solution.result;
@@ -316,10 +320,11 @@ Json run_level(RunState& st, int level) {
   }
   if (!st.options.solutions_out.empty()) st.solutions[level] = run.x;
   if (!st.options.quiet)
-    std::printf("level %d: %s %s after %d iterations (rate %.3f), setup %.3f s, solve %.3f s, matvec %.4f s, "
-                "energy %.10e\n",
-                level, cfg.solver.type.c_str(), run.result.converged ? "converged" : "DID NOT CONVERGE",
-                run.result.iterations, run.result.rate, run.t_setup, run.t_solve, t_matvec, run.energy);
+    std::printf(
+        "level %d: %s %s after %d iterations (rate %.3f), setup %.3f s, solve %.3f s, matvec %.4f s, "
+        "energy %.10e\n",
+        level, cfg.solver.type.c_str(), run.result.converged ? "converged" : "DID NOT CONVERGE", run.result.iterations,
+        run.result.rate, run.t_setup, run.t_solve, t_matvec, run.energy);
   if (!run.result.converged) std::fprintf(stderr, "contactmg: level %d: %s\n", level, run.result.reason.c_str());
   report_history(run.result, lj);
   Json& tj = lj["time"];
@@ -373,9 +378,9 @@ int run_command(const RunOptions& options, Json* report_out) {
   const auto obstacle = make_obstacle(cfg);
 
   auto t0 = Clock::now();
-  const grid::GridHierarchy hierarchy(std::move(loaded.mesh), cfg.levels, loaded.projector.get(),
-                                      cfg.tet_refinement == "bey" ? grid::TetRefinement::bey
-                                                                  : grid::TetRefinement::shortest_diagonal);
+  const grid::GridHierarchy hierarchy(
+      std::move(loaded.mesh), cfg.levels, loaded.projector.get(),
+      cfg.tet_refinement == "bey" ? grid::TetRefinement::bey : grid::TetRefinement::shortest_diagonal);
   if (!options.quiet)
     std::printf("contactmg: %s, %dD %s, %d levels, finest %d nodes (refinement %.2f s)\n", cfg.problem.c_str(),
                 hierarchy.finest().dim, grid::name(hierarchy.finest().cell_type), hierarchy.n_levels(),
@@ -391,8 +396,8 @@ int run_command(const RunOptions& options, Json* report_out) {
     report["levels"].push_back(run_level(st, level));
     all_converged = all_converged && st.last->result.converged;
     if (cfg.write_output && cfg.output_per_level && level != solve_levels.back())  // the finest: below
-      write_xdmf(options.output_directory, fmt::format("{}_level{}", cfg.output_name, level),
-                 hierarchy.level(level), displacement_field(data, hierarchy.level(level), st.last->x));
+      write_xdmf(options.output_directory, fmt::format("{}_level{}", cfg.output_name, level), hierarchy.level(level),
+                 displacement_field(data, hierarchy.level(level), st.last->x));
   }
   report["result"] = finish_run(st, solve_levels.back());
   report["converged"] = all_converged;

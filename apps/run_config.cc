@@ -1,10 +1,10 @@
 #include "apps/run_config.hh"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <limits>
 #include <set>
-
-#include <fmt/format.h>
 
 #include "contact/contact_problem.hh"
 #include "grid/refinement.hh"
@@ -40,13 +40,14 @@ void read_problem(ParameterSection& top, RunConfig& c) {
 
 std::vector<KeyDecl> mesh_keys() {
   return {
-      file_key("mesh.file", "the gmsh mesh (.geo, meshed by gmsh, or .msh), relative to the parameter file; "
-                            "not with [[body]] entries"),
+      file_key("mesh.file",
+               "the gmsh mesh (.geo, meshed by gmsh, or .msh), relative to the parameter file; "
+               "not with [[body]] entries"),
       number_key("mesh.size", 0.0, "gmsh's characteristic mesh length (0: as in the .geo file)", at_least(0)),
       integer_key("mesh.levels", 0, "uniform refinements of the gmsh mesh (the hierarchy has levels + 1 levels)",
                   closed_interval(0, 12)),
-      string_key("mesh.tet_refinement", grid::name(grid::TetRefinement{}), "how a tetrahedron is split into 8 (grid/refinement.hh)",
-                 {"bey", "shortest-diagonal"}),
+      string_key("mesh.tet_refinement", grid::name(grid::TetRefinement{}),
+                 "how a tetrahedron is split into 8 (grid/refinement.hh)", {"bey", "shortest-diagonal"}),
       number_key("mesh.parameters.NAME", std::nullopt, "the value of the .geo file's DefineConstant NAME"),
       string_key("body.N.name", std::nullopt, "the body's name: its physical names become \"name/physical\""),
       file_key("body.N.file", "the body's gmsh mesh (.geo or .msh), relative to the parameter file"),
@@ -54,8 +55,9 @@ std::vector<KeyDecl> mesh_keys() {
                  at_least(0))
           .note("default: [mesh] size"),
       number_key("body.N.parameters.NAME", std::nullopt, "the value of this body's .geo DefineConstant NAME"),
-      string_key("body.N.material", "", "a [materials.NAME] for all cells of this body (empty: by the volumes' "
-                                        "physical names)"),
+      string_key("body.N.material", "",
+                 "a [materials.NAME] for all cells of this body (empty: by the volumes' "
+                 "physical names)"),
   };
 }
 
@@ -70,8 +72,7 @@ std::map<std::string, double> read_geo_parameters(ParameterSection& s) {
 
 void read_mesh(ParameterSection& top, RunConfig& c) {
   auto bodies = top.table_array("body");
-  if (!top.has("mesh") && bodies.empty())
-    top.fail("mesh", "give [mesh] file = \"...\" or one [[body]] entry per body");
+  if (!top.has("mesh") && bodies.empty()) top.fail("mesh", "give [mesh] file = \"...\" or one [[body]] entry per body");
   // With [[body]] entries [mesh] is optional, its sizes and levels still apply.
   auto s = top.section_or_empty("mesh");
   if (bodies.empty()) {
@@ -150,7 +151,8 @@ std::vector<KeyDecl> boundary_keys() {
   for (const char* k : {"x", "y", "z"})
     keys.push_back(scalar_key(fmt::format("boundary.N.{}", k), std::nullopt,
                               fmt::format("dirichlet: the {} displacement (a number or an expression in x, y, z); "
-                                          "elasticity, signorini (at least one of x, y, z)", k))
+                                          "elasticity, signorini (at least one of x, y, z)",
+                                          k))
                        .note("absent: free"));
   keys.push_back(scalar_key("boundary.N.value", 0.0, "dirichlet: the prescribed value; laplace, obstacle"));
   keys.push_back(array_key("boundary.N.traction", 3, std::nullopt,
@@ -250,9 +252,10 @@ void read_pairs(ParameterSection& k, RunConfig& c) {
     in.type = p.string("type");
     in.basis = p.string("basis");
     if (in.basis == "standard" && in.type == "contact")
-      p.fail("basis", "the standard multiplier basis is for type = \"glued\" only: with it the weak "
-                      "non-penetration condition does not decouple into one box per slave node; use "
-                      "basis = \"dual\" for contact");
+      p.fail("basis",
+             "the standard multiplier basis is for type = \"glued\" only: with it the weak "
+             "non-penetration condition does not decouple into one box per slave node; use "
+             "basis = \"dual\" for contact");
     in.crosspoints = p.string("crosspoints");
     in.search_distance = p.number("search_distance");
     in.where = p.path();
@@ -320,19 +323,20 @@ std::vector<KeyDecl> solver_keys() {
   all.insert(all.end(), kConstrainedSolvers.begin(), kConstrainedSolvers.end());
   return {
       string_key("solver.type", std::nullopt,
-                 "linear problems: mg, mg-cg, direct; signorini, obstacle: tnnmg, mmg, pgs, pdas-cholmod, pdas-mg",
-                 all)
+                 "linear problems: mg, mg-cg, direct; signorini, obstacle: tnnmg, mmg, pgs, pdas-cholmod, pdas-mg", all)
           .note("default: \"tnnmg\" for signorini and obstacle, \"mg-cg\" otherwise"),
       number_key("solver.tolerance", contact::ContactSolveOptions{}.tolerance,
                  "stop on this energy-norm correction, relative to the first one (mg) or to the iterate (tnnmg, mmg, "
                  "pgs); mg-cg: relative residual; pdas: |F(x)| relative to the load",
                  open_interval(0, 1)),
-      integer_key("solver.max_iterations", contact::ContactSolveOptions{}.max_iterations, "the most iterations (pdas: active-set steps)", at_least(1)),
+      integer_key("solver.max_iterations", contact::ContactSolveOptions{}.max_iterations,
+                  "the most iterations (pdas: active-set steps)", at_least(1)),
       integer_key("solver.pre_smoothing", solver::MultigridOptions{}.pre_smoothing,
                   "Gauss-Seidel sweeps before the coarse correction, every level (the linear cycle, also inside "
                   "tnnmg and pdas-mg; mmg: projected sweeps); not both 0",
                   at_least(0)),
-      integer_key("solver.post_smoothing", solver::MultigridOptions{}.post_smoothing, "sweeps after the coarse correction (as pre_smoothing)", at_least(0)),
+      integer_key("solver.post_smoothing", solver::MultigridOptions{}.post_smoothing,
+                  "sweeps after the coarse correction (as pre_smoothing)", at_least(0)),
       string_key("solver.cycle", "V", "the linear cycle (mg, mg-cg, inside tnnmg and pdas-mg)", {"V", "W"}),
       string_key("solver.smoother", "symmetric",
                  "the sweep direction of the linear cycle of mg and mg-cg (constrained solvers: only checked for "
@@ -345,17 +349,20 @@ std::vector<KeyDecl> solver_keys() {
       boolean_key("solver.verbose", true, "print the iteration tables (--quiet also turns them off)"),
       boolean_key("solver.compare_linear", false,
                   "signorini, obstacle: also solve without the constraints by linear multigrid, report both times"),
-      number_key("solver.pdas_c", solver::PdasOptions{}.c, "pdas: the complementarity parameter, relative to diag A", above(0)),
+      number_key("solver.pdas_c", solver::PdasOptions{}.c, "pdas: the complementarity parameter, relative to diag A",
+                 above(0)),
       integer_key("solver.nonlinear_pre_smoothing", solver::TnnmgOptions{}.pre_smoothing,
                   "tnnmg: projected Gauss-Seidel sweeps before the truncated linear correction (read for every "
                   "constrained solver, so that one file serves `contactmg compare`)",
                   at_least(0)),
-      integer_key("solver.nonlinear_post_smoothing", solver::TnnmgOptions{}.post_smoothing, "tnnmg: projected sweeps after the line search", at_least(0)),
+      integer_key("solver.nonlinear_post_smoothing", solver::TnnmgOptions{}.post_smoothing,
+                  "tnnmg: projected sweeps after the line search", at_least(0)),
       string_key("solver.linear_correction", "cycle",
                  "tnnmg: the truncated linear problem by linear_steps cycles, or by as many CG iterations "
                  "preconditioned by one cycle each (pcg: needs smoother = \"symmetric\", pre = post smoothing)",
                  {"cycle", "pcg"}),
-      integer_key("solver.linear_steps", solver::TnnmgOptions{}.linear_cycles, "tnnmg: cycles (or CG iterations) per iteration", at_least(1)),
+      integer_key("solver.linear_steps", solver::TnnmgOptions{}.linear_cycles,
+                  "tnnmg: cycles (or CG iterations) per iteration", at_least(1)),
   };
 }
 
@@ -365,8 +372,9 @@ void read_tnnmg_keys(ParameterSection& s, SolverInput& v) {
   v.linear_correction = s.string("linear_correction");
   v.linear_steps = static_cast<int>(s.integer("linear_steps"));
   if (v.linear_correction == "pcg" && (v.smoother != "symmetric" || v.pre_smoothing != v.post_smoothing))
-    s.fail("linear_correction", "pcg needs a symmetric cycle: smoother = \"symmetric\" and pre_smoothing = "
-                                "post_smoothing");
+    s.fail("linear_correction",
+           "pcg needs a symmetric cycle: smoother = \"symmetric\" and pre_smoothing = "
+           "post_smoothing");
 }
 
 void read_solver(ParameterSection& top, RunConfig& c) {
@@ -425,17 +433,19 @@ HertzInput read_hertz(ParameterSection& s, const RunConfig& c) {
   int contacts = c.has_obstacle() ? 1 : 0;
   for (const auto& p : c.contact.pairs) contacts += p.type == "contact" ? 1 : 0;
   if (contacts != 1)
-    throw InputError(fmt::format("{}: [verification.hertz]: Hertz's formulas describe one contact (the obstacle or "
-                                 "one [[contact.pair]] of type \"contact\"), this problem has {}",
-                                 c.file, contacts));
+    throw InputError(
+        fmt::format("{}: [verification.hertz]: Hertz's formulas describe one contact (the obstacle or "
+                    "one [[contact.pair]] of type \"contact\"), this problem has {}",
+                    c.file, contacts));
   h.deformable_bodies = c.has_obstacle() ? 1 : 2;
   const MaterialInput& first = c.materials.front();
   for (const MaterialInput& m : c.materials)
     if (m.young != first.young || m.poisson != first.poisson)
-      throw InputError(fmt::format("{}: [verification.hertz]: E and nu are taken from the material of the contact "
-                                   "bodies, but [materials.{}] (young = {}, poisson = {}) and [materials.{}] (young = "
-                                   "{}, poisson = {}) differ; give the bodies one material",
-                                   c.file, first.name, first.young, first.poisson, m.name, m.young, m.poisson));
+      throw InputError(
+          fmt::format("{}: [verification.hertz]: E and nu are taken from the material of the contact "
+                      "bodies, but [materials.{}] (young = {}, poisson = {}) and [materials.{}] (young = "
+                      "{}, poisson = {}) differ; give the bodies one material",
+                      c.file, first.name, first.young, first.poisson, m.name, m.young, m.poisson));
   h.young = first.young;
   h.poisson = first.poisson;
   return h;

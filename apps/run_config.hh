@@ -60,9 +60,9 @@ struct MaterialInput {
 
 struct BoundaryInput {
   std::string name;
-  std::string type;  ///< dirichlet | neumann
+  std::string type;                                    ///< dirichlet | neumann
   std::vector<std::optional<ScalarInput>> components;  ///< dirichlet: x,y,z (or value); neumann: traction
-  std::string where;  ///< file:line for messages
+  std::string where;                                   ///< file:line for messages
 };
 
 /// [obstacle]: a rigid obstacle (signorini) or the obstacle function of the
@@ -71,7 +71,7 @@ struct ObstacleInput {
   std::string type;  ///< signorini: plane | sphere | cylinder | distance
   std::vector<double> point, normal, centre, axis;
   double radius = 0.0;
-  std::string distance;  ///< signed-distance expression
+  std::string distance;                     ///< signed-distance expression
   std::optional<ScalarInput> upper, lower;  ///< scalar obstacle problem: u ≤ upper, u ≥ lower
   bool allow_initial_penetration = false;
 };
@@ -79,11 +79,11 @@ struct ObstacleInput {
 /// [[contact.pair]]: two deformable bodies (volumes of one mesh) coupled by
 /// the mortar L2 projection: in contact (non-penetration) or glued (tied).
 struct PairInput {
-  std::string slave, master;     ///< boundary names
-  std::string type = "contact";  ///< contact | glued
-  std::string basis = "dual";    ///< dual | standard (glued only; dense interface coupling)
+  std::string slave, master;         ///< boundary names
+  std::string type = "contact";      ///< contact | glued
+  std::string basis = "dual";        ///< dual | standard (glued only; dense interface coupling)
   std::string crosspoints = "keep";  ///< keep | remove (Wohlmuth's modification)
-  double search_distance = 0.0;  ///< 0: the largest slave face diameter
+  double search_distance = 0.0;      ///< 0: the largest slave face diameter
   std::string where;
 };
 
@@ -96,11 +96,11 @@ struct ContactInput {
 /// [[body]]: one deformable body with its own mesh file.
 struct BodyInput {
   std::string name;
-  std::string file;         ///< resolved path
-  double mesh_size = 0.0;   ///< 0: as in the .geo file
+  std::string file;                          ///< resolved path
+  double mesh_size = 0.0;                    ///< 0: as in the .geo file
   std::map<std::string, double> parameters;  ///< overrides of the .geo's DefineConstant values
-  std::string material;     ///< empty: by the volumes' physical names
-  std::string where;        ///< "body[i]" for messages
+  std::string material;                      ///< empty: by the volumes' physical names
+  std::string where;                         ///< "body[i]" for messages
 };
 
 struct SolverInput {
@@ -138,12 +138,12 @@ struct HertzInput {
 };
 
 struct RunConfig {
-  std::string file;           ///< the parameter file
+  std::string file;  ///< the parameter file
   std::string problem = "elasticity";
-  std::string mesh_file;      ///< resolved path ([[body]]: the files joined by " + ")
+  std::string mesh_file;          ///< resolved path ([[body]]: the files joined by " + ")
   std::vector<BodyInput> bodies;  ///< [[body]] entries; empty: [mesh] file
   double mesh_size = 0.0;
-  int levels = 0;             ///< refinements of the gmsh mesh
+  int levels = 0;                                    ///< refinements of the gmsh mesh
   std::map<std::string, double> geo_parameters;      ///< overrides of a .geo's DefineConstant values
   std::string tet_refinement = "shortest-diagonal";  ///< shortest-diagonal | bey (see grid/refinement.hh)
   std::vector<MaterialInput> materials;

@@ -1,8 +1,8 @@
 #include "apps/run_output.hh"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "apps/parameters.hh"
 #include "contact/error_norms.hh"

@@ -1,5 +1,6 @@
 #include "apps/xdmf_writer.hh"
 
+#include <fmt/format.h>
 #include <hdf5.h>
 
 #include <cstdio>
@@ -9,17 +10,19 @@
 
 #include "grid/bodies.hh"
 
-#include <fmt/format.h>
-
 namespace cmg::apps {
 namespace {
 
 const char* xdmf_topology(grid::CellType t) {
   switch (t) {
-    case grid::CellType::tri3: return "Triangle";
-    case grid::CellType::quad4: return "Quadrilateral";
-    case grid::CellType::tet4: return "Tetrahedron";
-    case grid::CellType::hex8: return "Hexahedron";
+    case grid::CellType::tri3:
+      return "Triangle";
+    case grid::CellType::quad4:
+      return "Quadrilateral";
+    case grid::CellType::tet4:
+      return "Tetrahedron";
+    case grid::CellType::hex8:
+      return "Hexahedron";
   }
   return "Mixed";
 }
@@ -93,8 +96,7 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
       file.write(prefix + "/mesh/geometry", xyz->data(), n_nodes, 3, H5T_NATIVE_DOUBLE);
       file.write(prefix + "/mesh/topology", topo, n_cells, npc, H5T_NATIVE_INT);
       const std::string indent = split ? "  " : "";
-      grids += fmt::format("{}  <Grid Name=\"{}\" GridType=\"Uniform\">\n", indent,
-                           split ? mesh.bodies[b].name : name);
+      grids += fmt::format("{}  <Grid Name=\"{}\" GridType=\"Uniform\">\n", indent, split ? mesh.bodies[b].name : name);
       grids += fmt::format(
           "{0}   <Topology TopologyType=\"{1}\" NumberOfElements=\"{2}\">\n{0}    <DataItem Dimensions=\"{2} {3}\" "
           "NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{4}:{5}/mesh/topology</DataItem>\n{0}   </Topology>\n",
@@ -107,8 +109,8 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
         const bool at_nodes = f.center == Field::Center::node;
         const std::size_t n_all = at_nodes ? mesh.nodes.size() : mesh.n_cells();
         if (f.values.size() != n_all * f.components)
-          throw std::logic_error(fmt::format("field '{}' has {} values, expected {}", f.name,
-                                             f.values.size(), n_all * f.components));
+          throw std::logic_error(
+              fmt::format("field '{}' has {} values, expected {}", f.name, f.values.size(), n_all * f.components));
         const std::vector<int>& entities = at_nodes ? part.nodes : part.cells;
         std::vector<double> values;
         if (split)
@@ -118,9 +120,13 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
         const hsize_t n = entities.size();
         file.write(prefix + "/fields/" + f.name, split ? values.data() : f.values.data(), n, f.components,
                    H5T_NATIVE_DOUBLE);
-        const char* type = f.components == 1 ? "Scalar" : f.components == 3 ? "Vector" : f.components == 6 ? "Tensor6" : "Matrix";
+        const char* type = f.components == 1   ? "Scalar"
+                           : f.components == 3 ? "Vector"
+                           : f.components == 6 ? "Tensor6"
+                                               : "Matrix";
         grids += fmt::format(
-            "{0}   <Attribute Name=\"{1}\" AttributeType=\"{2}\" Center=\"{3}\">\n{0}    <DataItem Dimensions=\"{4} {5}\" "
+            "{0}   <Attribute Name=\"{1}\" AttributeType=\"{2}\" Center=\"{3}\">\n{0}    <DataItem Dimensions=\"{4} "
+            "{5}\" "
             "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{6}:{7}/fields/{1}</DataItem>\n{0}   </Attribute>\n",
             indent, f.name, type, at_nodes ? "Node" : "Cell", n, f.components, h5_name, prefix);
       }

@@ -1,4 +1,3 @@
-#include "solver/timer.hh"
 #include "contact/assembly.hh"
 
 #include <chrono>
@@ -7,13 +6,13 @@
 #include "contact/detail/fe_values.hh"
 #include "contact/sparsity.hh"
 #include "contact/stiffness.hh"
+#include "solver/timer.hh"
 
 namespace cmg::contact {
-using solver::seconds_since;
 using solver::Clock;
+using solver::seconds_since;
 
 namespace {
-
 
 void check_mesh(const grid::Mesh& mesh) {
   if (mesh.dim != grid::cell_dimension(mesh.cell_type))
@@ -23,8 +22,8 @@ void check_mesh(const grid::Mesh& mesh) {
     throw std::runtime_error(mesh_label(mesh) + ": " + std::to_string(mesh.cell_material.size()) +
                              " material ids for " + std::to_string(mesh.n_cells()) + " cells");
   if (static_cast<int>(mesh.facet_tag.size()) != mesh.n_facets())
-    throw std::runtime_error(mesh_label(mesh) + ": " + std::to_string(mesh.facet_tag.size()) +
-                             " facet tags for " + std::to_string(mesh.n_facets()) + " facets");
+    throw std::runtime_error(mesh_label(mesh) + ": " + std::to_string(mesh.facet_tag.size()) + " facet tags for " +
+                             std::to_string(mesh.n_facets()) + " facets");
 }
 
 // Checks the boundary names before any expensive work, so a typo in a
@@ -35,8 +34,8 @@ void check_boundaries(const grid::Mesh& mesh, const std::vector<BoundaryConditio
 
 // Loads, Dirichlet data and elimination: shared by both problems.
 template <class Timer>
-void finish(const grid::Mesh& mesh, const VectorExpression& f,
-            const std::vector<BoundaryCondition>& bcs, LinearSystem& s, Timer&& lap) {
+void finish(const grid::Mesh& mesh, const VectorExpression& f, const std::vector<BoundaryCondition>& bcs,
+            LinearSystem& s, Timer&& lap) {
   s.b = solver::Vector::Zero(s.A.rows());
   add_volume_load(mesh, f, s.block_size, s.b);
   add_neumann_load(mesh, bcs, s.block_size, s.b);
@@ -48,18 +47,14 @@ void finish(const grid::Mesh& mesh, const VectorExpression& f,
   lap(3);
 }
 
-LinearSystem elasticity(const grid::Mesh& mesh,
-                        const std::map<int, LinearElasticMaterial>& materials,
-                        const VectorExpression& body_force,
-                        const std::vector<BoundaryCondition>& bcs, AssemblyTiming* timing) {
+LinearSystem elasticity(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& materials,
+                        const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs,
+                        AssemblyTiming* timing) {
   auto t0 = std::chrono::steady_clock::now();
   auto lap = [&](int step) {
     if (!timing) return;
     const double t = seconds_since(t0);
-    (step == 0   ? timing->pattern
-     : step == 1 ? timing->stiffness
-     : step == 2 ? timing->loads
-                 : timing->dirichlet) = t;
+    (step == 0 ? timing->pattern : step == 1 ? timing->stiffness : step == 2 ? timing->loads : timing->dirichlet) = t;
     t0 = std::chrono::steady_clock::now();
   };
   check_mesh(mesh);
@@ -81,8 +76,7 @@ LinearSystem elasticity(const grid::Mesh& mesh,
 
 }  // namespace
 
-LinearSystem assemble_laplace(const grid::Mesh& mesh,
-                              const std::map<int, double>& conductivity_per_material,
+LinearSystem assemble_laplace(const grid::Mesh& mesh, const std::map<int, double>& conductivity_per_material,
                               const Expression& source, const std::vector<BoundaryCondition>& bcs) {
   check_mesh(mesh);
   check_boundaries(mesh, bcs);
@@ -95,17 +89,15 @@ LinearSystem assemble_laplace(const grid::Mesh& mesh,
   return s;
 }
 
-LinearSystem assemble_elasticity(const grid::Mesh& mesh,
-                                 const std::map<int, LinearElasticMaterial>& per_material_id,
-                                 const VectorExpression& body_force,
-                                 const std::vector<BoundaryCondition>& bcs) {
+LinearSystem assemble_elasticity(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
+                                 const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs) {
   return elasticity(mesh, per_material_id, body_force, bcs, nullptr);
 }
 
 AssemblyTiming time_elasticity_assembly(const grid::Mesh& mesh,
                                         const std::map<int, LinearElasticMaterial>& per_material_id,
-                                        const VectorExpression& body_force,
-                                        const std::vector<BoundaryCondition>& bcs, int n_matvecs) {
+                                        const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs,
+                                        int n_matvecs) {
   AssemblyTiming t;
   const auto t0 = std::chrono::steady_clock::now();
   LinearSystem s = elasticity(mesh, per_material_id, body_force, bcs, &t);

@@ -57,18 +57,15 @@ struct LinearSystem {
 /// −div(k ∇u) = source, k per material id. Neumann values are fluxes k ∂u/∂n.
 /// Throws std::runtime_error for an unknown boundary name, a material id
 /// without conductivity, k ≤ 0, or an expression that fails to evaluate.
-LinearSystem assemble_laplace(const grid::Mesh& mesh,
-                              const std::map<int, double>& conductivity_per_material,
+LinearSystem assemble_laplace(const grid::Mesh& mesh, const std::map<int, double>& conductivity_per_material,
                               const Expression& source, const std::vector<BoundaryCondition>& bcs);
 
 /// −div σ(u) = body_force with σ = 2μ ε + λ tr ε I (plane strain in 2D),
 /// block size mesh.dim. Neumann values are tractions σn. Throws
 /// std::runtime_error for an unknown boundary name, a material id without
 /// material, or an invalid material (LinearElasticMaterial::validate).
-LinearSystem assemble_elasticity(const grid::Mesh& mesh,
-                                 const std::map<int, LinearElasticMaterial>& per_material_id,
-                                 const VectorExpression& body_force,
-                                 const std::vector<BoundaryCondition>& bcs);
+LinearSystem assemble_elasticity(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
+                                 const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs);
 
 /// Wall-clock seconds of the steps of assemble_elasticity, and of matrix-vector
 /// products with its matrix, measured in one run — the figure of merit is
@@ -81,8 +78,7 @@ struct AssemblyTiming {
 };
 AssemblyTiming time_elasticity_assembly(const grid::Mesh& mesh,
                                         const std::map<int, LinearElasticMaterial>& per_material_id,
-                                        const VectorExpression& body_force,
-                                        const std::vector<BoundaryCondition>& bcs,
+                                        const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs,
                                         int n_matvecs = 20);
 
 }  // namespace cmg::contact

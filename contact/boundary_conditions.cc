@@ -16,8 +16,7 @@ void check_components(const BoundaryCondition& bc, int block_size) {
   for (int c = block_size; c < 3; ++c)
     if (bc.value[c])
       throw std::runtime_error("boundary \"" + bc.boundary + "\": component " + component_name(c) +
-                               " given, but the problem has " + std::to_string(block_size) +
-                               " component(s) per node");
+                               " given, but the problem has " + std::to_string(block_size) + " component(s) per node");
 }
 
 }  // namespace
@@ -31,8 +30,7 @@ int boundary_tag(const grid::Mesh& mesh, const std::string& name) {
                            " (it has: " + (known.empty() ? "no named boundaries" : known) + ")");
 }
 
-DirichletData dirichlet_data(const grid::Mesh& mesh, const std::vector<BoundaryCondition>& bcs,
-                             int block_size) {
+DirichletData dirichlet_data(const grid::Mesh& mesh, const std::vector<BoundaryCondition>& bcs, int block_size) {
   const DofMap dofs(mesh.n_nodes(), block_size);
   DirichletData d;
   d.fixed.assign(dofs.n_dofs(), 0);
@@ -70,8 +68,8 @@ DirichletData dirichlet_data(const grid::Mesh& mesh, const std::vector<BoundaryC
   return d;
 }
 
-void add_neumann_load(const grid::Mesh& mesh, const std::vector<BoundaryCondition>& bcs,
-                      int block_size, solver::Vector& b) {
+void add_neumann_load(const grid::Mesh& mesh, const std::vector<BoundaryCondition>& bcs, int block_size,
+                      solver::Vector& b) {
   const DofMap dofs(mesh.n_nodes(), block_size);
   // Degree 3: two Gauss points on a line, enough for P1 with smooth data.
   FacetValues fv(grid::facet_type(mesh.cell_type), 3);
@@ -81,8 +79,7 @@ void add_neumann_load(const grid::Mesh& mesh, const std::vector<BoundaryConditio
     const int tag = boundary_tag(mesh, bc.boundary);
     bool any = false;
     for (int c = 0; c < block_size; ++c)
-      any = any ||
-            (bc.value[c] && !(bc.value[c]->is_constant() && bc.value[c]->constant_value() == 0.0));
+      any = any || (bc.value[c] && !(bc.value[c]->is_constant() && bc.value[c]->constant_value() == 0.0));
     if (!any) continue;
     for (int f = 0; f < mesh.n_facets(); ++f) {
       if (mesh.facet_tag[f] != tag) continue;
@@ -99,12 +96,10 @@ void add_neumann_load(const grid::Mesh& mesh, const std::vector<BoundaryConditio
   }
 }
 
-void add_volume_load(const grid::Mesh& mesh, const VectorExpression& f, int block_size,
-                     solver::Vector& b) {
+void add_volume_load(const grid::Mesh& mesh, const VectorExpression& f, int block_size, solver::Vector& b) {
   if (f.is_zero()) return;
   const DofMap dofs(mesh.n_nodes(), block_size);
-  const bool simplex =
-      mesh.cell_type == grid::CellType::tri3 || mesh.cell_type == grid::CellType::tet4;
+  const bool simplex = mesh.cell_type == grid::CellType::tri3 || mesh.cell_type == grid::CellType::tet4;
   // Constant data need only integrals of N_a: exact with 1 point on simplices
   // and 2 per direction on bilinear/trilinear cells. Variable data: degree 2
   // on simplices and 3 (2 points per direction) on Q1 keep the P1/Q1 L2 order.
@@ -125,8 +120,7 @@ void add_volume_load(const grid::Mesh& mesh, const VectorExpression& f, int bloc
   }
 }
 
-double apply_dirichlet(solver::Matrix& A, solver::Vector& b, const solver::DofMask& fixed,
-                       const solver::Vector& g) {
+double apply_dirichlet(solver::Matrix& A, solver::Vector& b, const solver::DofMask& fixed, const solver::Vector& g) {
   const int n = static_cast<int>(A.rows());
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();

@@ -45,22 +45,19 @@ struct DirichletData {
 /// Fixed dofs and their values from the Dirichlet conditions in `bcs`
 /// (Neumann entries are skipped). Nodes that belong to no cell are fixed at
 /// 0, since nothing else determines them (a .msh file may carry such nodes).
-DirichletData dirichlet_data(const grid::Mesh& mesh, const std::vector<BoundaryCondition>& bcs,
-                             int block_size);
+DirichletData dirichlet_data(const grid::Mesh& mesh, const std::vector<BoundaryCondition>& bcs, int block_size);
 
 /// b += ∫_Γ t·v over the Neumann conditions in `bcs` (Dirichlet entries skipped).
-void add_neumann_load(const grid::Mesh& mesh, const std::vector<BoundaryCondition>& bcs,
-                      int block_size, solver::Vector& b);
+void add_neumann_load(const grid::Mesh& mesh, const std::vector<BoundaryCondition>& bcs, int block_size,
+                      solver::Vector& b);
 
 /// b += ∫ f·v over all cells; f has block_size components (missing ones 0).
-void add_volume_load(const grid::Mesh& mesh, const VectorExpression& f, int block_size,
-                     solver::Vector& b);
+void add_volume_load(const grid::Mesh& mesh, const VectorExpression& f, int block_size, solver::Vector& b);
 
 /// Symmetric elimination of the fixed dofs (see top). `b` holds the full load
 /// f on entry. Returns the energy offset c with
 /// ½uᵀKu − fᵀu = ½xᵀAx − bᵀx + c at x = u (u_fixed = g), namely
 /// c = ½gᵀg + ½gᵀK_gg g − f_gᵀg.
-double apply_dirichlet(solver::Matrix& A, solver::Vector& b, const solver::DofMask& fixed,
-                       const solver::Vector& g);
+double apply_dirichlet(solver::Matrix& A, solver::Vector& b, const solver::DofMask& fixed, const solver::Vector& g);
 
 }  // namespace cmg::contact

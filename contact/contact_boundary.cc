@@ -53,8 +53,7 @@ BoundaryNodes boundary_nodes(const grid::Mesh& mesh, const std::vector<std::stri
       }
       // Half the cross product: of two edges for a triangle, of the two
       // diagonals for a quadrilateral (exact for planar quads).
-      n = {0.5 * (u[1] * v[2] - u[2] * v[1]), 0.5 * (u[2] * v[0] - u[0] * v[2]),
-           0.5 * (u[0] * v[1] - u[1] * v[0])};
+      n = {0.5 * (u[1] * v[2] - u[2] * v[1]), 0.5 * (u[2] * v[0] - u[0] * v[2]), 0.5 * (u[0] * v[1] - u[1] * v[0])};
     }
     const double area = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     // Orient outwards: away from the centroid of the cell the facet bounds.

@@ -1,10 +1,10 @@
 #include "contact/contact_problem.hh"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "contact/mortar_pairs.hh"
 #include "solver/block_structure.hh"
@@ -26,8 +26,8 @@ ProblemDataError::ProblemDataError(ProblemPart part, int index, std::string enti
 ContactProblem::ContactProblem(const grid::GridHierarchy& hierarchy, int level, LinearSystem system)
     : hierarchy_(hierarchy), level_(level), input_(std::move(system)) {
   if (level < 0 || level >= hierarchy.n_levels())
-    throw std::invalid_argument(fmt::format("ContactProblem: level {} outside the hierarchy (0..{})", level,
-                                            hierarchy.n_levels() - 1));
+    throw std::invalid_argument(
+        fmt::format("ContactProblem: level {} outside the hierarchy (0..{})", level, hierarchy.n_levels() - 1));
   n_dofs_ = static_cast<long>(input_.b.size());
   block_size_ = input_.block_size;
   if (n_dofs_ != static_cast<long>(mesh().n_nodes()) * block_size_ || input_.A.rows() != n_dofs_)
@@ -167,8 +167,8 @@ void TransformedSystem::finish() {
 
 solver::Vector TransformedSystem::to_solver(const solver::Vector& u) const {
   if (u.size() != n_dofs())
-    throw std::invalid_argument(fmt::format("TransformedSystem::to_solver: {} entries, the system has {}", u.size(),
-                                            n_dofs()));
+    throw std::invalid_argument(
+        fmt::format("TransformedSystem::to_solver: {} entries, the system has {}", u.size(), n_dofs()));
   solver::Vector v = u;
   for (const auto& ch : changes_) v = ch.to_transformed(v);
   for (const auto& pc : pair_constraints_) pc.to_local(v);
@@ -178,8 +178,8 @@ solver::Vector TransformedSystem::to_solver(const solver::Vector& u) const {
 
 solver::Vector TransformedSystem::to_global(const solver::Vector& x) const {
   if (x.size() != n_dofs())
-    throw std::invalid_argument(fmt::format("TransformedSystem::to_global: {} entries, the system has {}", x.size(),
-                                            n_dofs()));
+    throw std::invalid_argument(
+        fmt::format("TransformedSystem::to_global: {} entries, the system has {}", x.size(), n_dofs()));
   solver::Vector v = x;
   if (obstacle_) obstacle_->to_global(v);
   for (auto it = pair_constraints_.rbegin(); it != pair_constraints_.rend(); ++it) it->to_global(v);
@@ -187,8 +187,6 @@ solver::Vector TransformedSystem::to_global(const solver::Vector& x) const {
   return v;
 }
 
-double TransformedSystem::energy(const solver::Vector& x) const {
-  return problem_->energy(x) + sys_.energy_offset;
-}
+double TransformedSystem::energy(const solver::Vector& x) const { return problem_->energy(x) + sys_.energy_offset; }
 
 }  // namespace cmg::contact

@@ -118,9 +118,9 @@ struct Solution {
 
 /// Set-up figures of the transformed system.
 struct ContactSetupInfo {
-  double seconds = 0.0;          ///< the whole transformation
-  double mortar_seconds = 0.0;   ///< mortar couplings and basis changes (inside seconds)
-  double coupling_seconds = 0.0; ///< of which the couplings (search, integration)
+  double seconds = 0.0;                       ///< the whole transformation
+  double mortar_seconds = 0.0;                ///< mortar couplings and basis changes (inside seconds)
+  double coupling_seconds = 0.0;              ///< of which the couplings (search, integration)
   std::vector<std::string> mortar_summaries;  ///< MortarCoupling::summary() per pair, finest level
   std::vector<ProblemWarning> warnings;
 };
@@ -149,8 +149,7 @@ class ContactProblem {
   const ContactSetupInfo& setup_info();
 
   /// A registered box solver on system() with its prolongations.
-  std::unique_ptr<solver::BoxSolver> make_solver(const std::string& name,
-                                                 const solver::BoxSolverOptions& options = {});
+  std::unique_ptr<solver::BoxSolver> make_solver(const std::string& name, const solver::BoxSolverOptions& options = {});
   Solution solve(solver::BoxSolver& solver, const ContactSolveOptions& options = {});
   Solution solve(const std::string& solver_name, const solver::BoxSolverOptions& solver_options = {},
                  const ContactSolveOptions& options = {});

@@ -1,9 +1,9 @@
 // The mortar pairs of a ContactProblem: couplings, basis changes composed in
 // a valid order (contact/mortar_pairs.hh), and for glued pairs the changes
 // on every coarse level (transfer/basis_change.hh, "Coarse levels").
-#include <array>
-
 #include <fmt/format.h>
+
+#include <array>
 
 #include "contact/contact_problem.hh"
 #include "contact/mortar_pairs.hh"
@@ -56,23 +56,27 @@ void ContactProblem::build_pairs() {
       info_.coupling_seconds += seconds_since(tc);
       info_.mortar_summaries.push_back(coupling.summary());
       if (coupling.overlap_area() <= 0)
-        warn(ProblemPart::pair, k, fmt::format("the surfaces '{}' and '{}' never meet within the search distance; "
-                                               "the pair is left out", pair.slave, pair.master));
+        warn(ProblemPart::pair, k,
+             fmt::format("the surfaces '{}' and '{}' never meet within the search distance; "
+                         "the pair is left out",
+                         pair.slave, pair.master));
       const transfer::DofLayout layout = transfer::same_mesh_layout(coupling, m.n_nodes(), d);
       ts.changes_.emplace_back(coupling, layout, pair.glued ? transfer::Interface::tied : transfer::Interface::contact);
       const auto& ch = ts.changes_.back();
       for (int p : ch.constrained_nodes())
         for (int c = 0; c < d; ++c)
           if (ts.sys_.fixed[d * p + c])
-            throw std::runtime_error(fmt::format("slave node {} of '{}' has Dirichlet data: make the other side "
-                                                 "the slave or move the Dirichlet boundary", p, pair.slave));
+            throw std::runtime_error(
+                fmt::format("slave node {} of '{}' has Dirichlet data: make the other side "
+                            "the slave or move the Dirichlet boundary",
+                            p, pair.slave));
       solver::Matrix At = ch.transform_matrix(ts.sys_.A);
       ts.sys_.A.swap(At);
       ts.sys_.b = ch.transform_rhs(ts.sys_.b);
       if (!ts.prolongations_.empty()) ts.prolongations_.back() = ch.transform_prolongation(ts.prolongations_.back());
-      ts.pair_constraints_.emplace_back(m.n_nodes(), ch.constrained_nodes(), ch.constraint_normals(),
-                                        ch.normal_bound(), constrained_areas(coupling, layout, ch, m.n_nodes()),
-                                        ts.sys_.fixed, d, pair.glued);
+      ts.pair_constraints_.emplace_back(m.n_nodes(), ch.constrained_nodes(), ch.constraint_normals(), ch.normal_bound(),
+                                        constrained_areas(coupling, layout, ch, m.n_nodes()), ts.sys_.fixed, d,
+                                        pair.glued);
     } catch (const ProblemDataError&) {
       throw;
     } catch (const std::exception& e) {
@@ -110,8 +114,10 @@ void ContactProblem::build_coarse_glued_changes() {
                              transfer::Interface::tied);
       }
     } catch (const std::exception& e) {
-      warn(ProblemPart::pairs, -1, fmt::format("no mortar basis change on coarse level {} ({}); that level keeps "
-                                               "the nodal basis", l, e.what()));
+      warn(ProblemPart::pairs, -1,
+           fmt::format("no mortar basis change on coarse level {} ({}); that level keeps "
+                       "the nodal basis",
+                       l, e.what()));
       changes.clear();
     }
     if (changes.empty()) continue;

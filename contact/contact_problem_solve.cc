@@ -1,9 +1,9 @@
 // Solving a ContactProblem: start and reference in solver coordinates, the
 // box solver, and the contact quantities read off the residual.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "contact/contact_problem.hh"
 #include "solver/block_structure.hh"
@@ -56,8 +56,10 @@ Solution ContactProblem::solve(solver::BoxSolver& box_solver, const ContactSolve
   const long n = n_dofs_;
   for (const auto* v : {&options.initial, &options.reference})
     if (v->size() != 0 && v->size() != n)
-      throw std::invalid_argument(fmt::format("ContactProblem::solve: a start or reference vector has {} entries, "
-                                              "the problem {}", v->size(), n));
+      throw std::invalid_argument(
+          fmt::format("ContactProblem::solve: a start or reference vector has {} entries, "
+                      "the problem {}",
+                      v->size(), n));
   solver::Vector x = options.initial.size() ? ts.to_solver(options.initial) : solver::Vector::Zero(n);
   for (long i = 0; i < n; ++i)
     if (ts.fixed()[i]) x[i] = ts.fixed_values()[i];
@@ -133,8 +135,8 @@ LinearReference ContactProblem::solve_without_constraints(const solver::Multigri
 
 solver::Vector ContactProblem::prolongate(const Solution& coarser) const {
   if (coarser.level > level_ || coarser.level < 0)
-    throw std::invalid_argument(fmt::format("ContactProblem::prolongate: a solution of level {} onto level {}",
-                                            coarser.level, level_));
+    throw std::invalid_argument(
+        fmt::format("ContactProblem::prolongate: a solution of level {} onto level {}", coarser.level, level_));
   solver::Vector v = coarser.u;
   for (int k = coarser.level + 1; k <= level_; ++k) {
     solver::Vector w = solver::expand_blocks(hierarchy_.prolongation(k), block_size_) * v;

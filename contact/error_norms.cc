@@ -13,11 +13,10 @@ namespace cmg::contact {
 namespace {
 
 void check_size(const grid::Mesh& mesh, const solver::Vector& u, int block_size) {
-  if (block_size < 1 || block_size > 3 ||
-      u.size() != static_cast<long>(mesh.n_nodes()) * block_size)
-    throw std::invalid_argument("error norm: vector of " + std::to_string(u.size()) +
-                                " entries does not match " + std::to_string(mesh.n_nodes()) +
-                                " nodes with block size " + std::to_string(block_size));
+  if (block_size < 1 || block_size > 3 || u.size() != static_cast<long>(mesh.n_nodes()) * block_size)
+    throw std::invalid_argument("error norm: vector of " + std::to_string(u.size()) + " entries does not match " +
+                                std::to_string(mesh.n_nodes()) + " nodes with block size " +
+                                std::to_string(block_size));
 }
 
 // ∇(u − u_h) at point q, as H_ij (3×3, unused rows/columns zero).
@@ -38,8 +37,7 @@ Tensor error_gradient(const CellValues& cv, int q, const solver::Vector& u_h, co
 
 }  // namespace
 
-double l2_error(const grid::Mesh& mesh, const solver::Vector& u_h, int bs, const ExactValue& exact,
-                int order) {
+double l2_error(const grid::Mesh& mesh, const solver::Vector& u_h, int bs, const ExactValue& exact, int order) {
   check_size(mesh, u_h, bs);
   const DofMap dofs(mesh.n_nodes(), bs);
   CellValues cv(mesh.cell_type, order);
@@ -60,22 +58,20 @@ double l2_error(const grid::Mesh& mesh, const solver::Vector& u_h, int bs, const
   return std::sqrt(sum);
 }
 
-double h1_seminorm_error(const grid::Mesh& mesh, const solver::Vector& u_h, int bs,
-                         const ExactGradient& exact_gradient, int order) {
+double h1_seminorm_error(const grid::Mesh& mesh, const solver::Vector& u_h, int bs, const ExactGradient& exact_gradient,
+                         int order) {
   check_size(mesh, u_h, bs);
   CellValues cv(mesh.cell_type, order);
   double sum = 0.0;
   for (int c = 0; c < mesh.n_cells(); ++c) {
     cv.reinit(mesh, c);
     for (int q = 0; q < cv.n_points(); ++q)
-      sum += error_gradient(cv, q, u_h, DofMap(mesh.n_nodes(), bs), exact_gradient).squaredNorm() *
-             cv.JxW(q);
+      sum += error_gradient(cv, q, u_h, DofMap(mesh.n_nodes(), bs), exact_gradient).squaredNorm() * cv.JxW(q);
   }
   return std::sqrt(sum);
 }
 
-double energy_error(const grid::Mesh& mesh,
-                    const std::map<int, LinearElasticMaterial>& per_material_id,
+double energy_error(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
                     const solver::Vector& u_h, const ExactGradient& exact_gradient, int order) {
   check_size(mesh, u_h, mesh.dim);
   CellValues cv(mesh.cell_type, order);

@@ -23,16 +23,15 @@ using ExactValue = std::function<std::array<double, 3>(const grid::Point&)>;
 using ExactGradient = std::function<std::array<double, 9>(const grid::Point&)>;
 
 /// ‖u − u_h‖_L2.
-double l2_error(const grid::Mesh& mesh, const solver::Vector& u_h, int block_size,
-                const ExactValue& exact, int order = 6);
+double l2_error(const grid::Mesh& mesh, const solver::Vector& u_h, int block_size, const ExactValue& exact,
+                int order = 6);
 
 /// |u − u_h|_H1 = ‖∇(u − u_h)‖_L2 (the energy norm of the Laplacian with k = 1).
 double h1_seminorm_error(const grid::Mesh& mesh, const solver::Vector& u_h, int block_size,
                          const ExactGradient& exact_gradient, int order = 6);
 
 /// Energy norm of linear elasticity (∫ σ(e):ε(e))^½, e = u − u_h, block size mesh.dim.
-double energy_error(const grid::Mesh& mesh,
-                    const std::map<int, LinearElasticMaterial>& per_material_id,
+double energy_error(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
                     const solver::Vector& u_h, const ExactGradient& exact_gradient, int order = 6);
 
 }  // namespace cmg::contact

@@ -69,23 +69,19 @@ double Expression::evaluate(double x, double y, double z, double t) const {
 
 VectorExpression::VectorExpression(std::initializer_list<Expression> components) {
   if (components.size() > 3)
-    throw std::runtime_error("a vector expression has at most 3 components, got " +
-                             std::to_string(components.size()));
+    throw std::runtime_error("a vector expression has at most 3 components, got " + std::to_string(components.size()));
   int k = 0;
   for (const auto& c : components) c_[k++] = c;
 }
 
 VectorExpression::VectorExpression(const std::vector<std::string>& components) {
   if (components.size() > 3)
-    throw std::runtime_error("a vector expression has at most 3 components, got " +
-                             std::to_string(components.size()));
+    throw std::runtime_error("a vector expression has at most 3 components, got " + std::to_string(components.size()));
   int k = 0;
   for (const auto& c : components) c_[k++] = Expression(c);
 }
 
-bool VectorExpression::is_constant() const {
-  return c_[0].is_constant() && c_[1].is_constant() && c_[2].is_constant();
-}
+bool VectorExpression::is_constant() const { return c_[0].is_constant() && c_[1].is_constant() && c_[2].is_constant(); }
 
 bool VectorExpression::is_zero() const {
   for (const auto& c : c_)

@@ -22,7 +22,7 @@ class Expression {
   /// The constant 0.
   Expression();
   /// A constant (implicit on purpose: `value = {1.0, {}, {}}` reads naturally).
-  Expression(double value);  // NOLINT(google-explicit-constructor)
+  Expression(double value);                                          // NOLINT(google-explicit-constructor)
   Expression(int value) : Expression(static_cast<double>(value)) {}  // NOLINT: else 0 is ambiguous
   /// A muParser formula in x, y, z, t. Throws std::runtime_error naming the
   /// text and muParser's message if it does not parse (the caller adds the
@@ -37,9 +37,7 @@ class Expression {
   ~Expression();
 
   double operator()(double x, double y, double z) const { return (*this)(x, y, z, 0.0); }
-  double operator()(double x, double y, double z, double t) const {
-    return parser_ ? evaluate(x, y, z, t) : value_;
-  }
+  double operator()(double x, double y, double z, double t) const { return parser_ ? evaluate(x, y, z, t) : value_; }
 
   bool is_constant() const { return !parser_; }
   /// The constant value (only meaningful if is_constant()).

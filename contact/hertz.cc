@@ -12,17 +12,16 @@ namespace {
 
 void check_material(double young, double poisson, const char* which) {
   if (!(young > 0.0))
-    throw std::invalid_argument(fmt::format(
-        "Hertz: Young's modulus of the {} body must be positive, got {}", which, young));
+    throw std::invalid_argument(
+        fmt::format("Hertz: Young's modulus of the {} body must be positive, got {}", which, young));
   if (std::isinf(young)) return;  // rigid: ν does not enter
   if (!(poisson > -1.0 && poisson < 0.5))
-    throw std::invalid_argument(fmt::format(
-        "Hertz: Poisson ratio of the {} body must lie in (-1, 0.5), got {}", which, poisson));
+    throw std::invalid_argument(
+        fmt::format("Hertz: Poisson ratio of the {} body must lie in (-1, 0.5), got {}", which, poisson));
 }
 
 double distance(const grid::Point& a, const grid::Point& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                   (a[2] - b[2]) * (a[2] - b[2]));
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
 
 // Largest edge of the boundary facets with an active node. Facets rather
@@ -40,8 +39,7 @@ double active_zone_mesh_size(const grid::Mesh& mesh, const std::vector<int>& con
     for (int k = 0; k < npf; ++k) touches = touches || node_active[mesh.facet_node(f, k)];
     if (!touches) continue;
     for (int k = 0; k < npf; ++k)
-      h = std::max(h, distance(mesh.nodes[mesh.facet_node(f, k)],
-                               mesh.nodes[mesh.facet_node(f, (k + 1) % npf)]));
+      h = std::max(h, distance(mesh.nodes[mesh.facet_node(f, k)], mesh.nodes[mesh.facet_node(f, (k + 1) % npf)]));
   }
   return h;
 }
@@ -64,15 +62,11 @@ double effective_radius(double radius1, double radius2) {
 
 HertzSolution hertz_solution(int dim, double force, double radius, double e_star) {
   constexpr double pi = std::numbers::pi;
-  if (dim != 2 && dim != 3)
-    throw std::invalid_argument(fmt::format("Hertz: dimension must be 2 or 3, got {}", dim));
-  if (!(force >= 0.0))
-    throw std::invalid_argument(fmt::format("Hertz: contact force must be >= 0, got {}", force));
-  if (!(radius > 0.0))
-    throw std::invalid_argument(fmt::format("Hertz: radius must be positive, got {}", radius));
+  if (dim != 2 && dim != 3) throw std::invalid_argument(fmt::format("Hertz: dimension must be 2 or 3, got {}", dim));
+  if (!(force >= 0.0)) throw std::invalid_argument(fmt::format("Hertz: contact force must be >= 0, got {}", force));
+  if (!(radius > 0.0)) throw std::invalid_argument(fmt::format("Hertz: radius must be positive, got {}", radius));
   if (!(e_star > 0.0))
-    throw std::invalid_argument(
-        fmt::format("Hertz: effective modulus must be positive, got {}", e_star));
+    throw std::invalid_argument(fmt::format("Hertz: effective modulus must be positive, got {}", e_star));
   if (force == 0.0) return {};
   if (dim == 2) {
     const double a = std::sqrt(4.0 * force * radius / (pi * e_star));
@@ -83,11 +77,10 @@ HertzSolution hertz_solution(int dim, double force, double radius, double e_star
 }
 
 HertzComparison compare_with_hertz(const ContactSummary& summary, const grid::Mesh& mesh,
-                                   const std::vector<int>& contact_nodes, double radius,
-                                   double e_star) {
+                                   const std::vector<int>& contact_nodes, double radius, double e_star) {
   if (contact_nodes.size() != summary.active.size())
-    throw std::invalid_argument(fmt::format("Hertz: {} contact nodes for a summary of {}",
-                                            contact_nodes.size(), summary.active.size()));
+    throw std::invalid_argument(
+        fmt::format("Hertz: {} contact nodes for a summary of {}", contact_nodes.size(), summary.active.size()));
   HertzComparison c;
   c.dim = mesh.dim;
   const auto& f = summary.total_force;
@@ -96,8 +89,7 @@ HertzComparison compare_with_hertz(const ContactSummary& summary, const grid::Me
   // body); without a common normal (contact on opposite sides) fall back to
   // the magnitude.
   const double fn = -(f[0] * n[0] + f[1] * n[1] + f[2] * n[2]);
-  c.force = n == grid::Point{0, 0, 0} ? std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2])
-                                      : std::max(fn, 0.0);
+  c.force = n == grid::Point{0, 0, 0} ? std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) : std::max(fn, 0.0);
   c.radius = radius;
   c.e_star = e_star;
   c.hertz = hertz_solution(mesh.dim, c.force, radius, e_star);

@@ -33,8 +33,7 @@ struct HertzSolution {
 
 /// E* from the two bodies' E and ν; the defaults make the second body rigid.
 /// Throws std::invalid_argument for E ≤ 0 or |ν| outside (−1, 0.5).
-double effective_modulus(double young1, double poisson1,
-                         double young2 = std::numeric_limits<double>::infinity(),
+double effective_modulus(double young1, double poisson1, double young2 = std::numeric_limits<double>::infinity(),
                          double poisson2 = 0.0);
 
 /// R from the two radii of curvature; the default makes the second body flat.
@@ -49,13 +48,12 @@ HertzSolution hertz_solution(int dim, double force, double radius, double e_star
 /// A computed contact next to Hertz's prediction for its own contact force.
 struct HertzComparison {
   int dim = 3;
-  double force = 0.0;         ///< F: the normal component of the total contact force
-  double radius = 0.0;        ///< R (effective)
-  double e_star = 0.0;        ///< E* (effective)
-  HertzSolution hertz;        ///< a, p₀ for F
-  double max_pressure = 0.0;  ///< measured p_max (nodal)
-  double contact_radius =
-      0.0;  ///< measured radius of the active set (ContactSummary::contact_radius)
+  double force = 0.0;           ///< F: the normal component of the total contact force
+  double radius = 0.0;          ///< R (effective)
+  double e_star = 0.0;          ///< E* (effective)
+  HertzSolution hertz;          ///< a, p₀ for F
+  double max_pressure = 0.0;    ///< measured p_max (nodal)
+  double contact_radius = 0.0;  ///< measured radius of the active set (ContactSummary::contact_radius)
   /// Largest edge of the boundary facets touching an active node: the active
   /// set is resolved to this, so |contact_radius − a| below it is agreement.
   double mesh_size = 0.0;
@@ -70,7 +68,6 @@ struct HertzComparison {
 /// pressure's resultant; tangential parts only come from non-parallel
 /// normals). Throws std::invalid_argument if the sizes do not match.
 HertzComparison compare_with_hertz(const ContactSummary& summary, const grid::Mesh& mesh,
-                                   const std::vector<int>& contact_nodes, double radius,
-                                   double e_star);
+                                   const std::vector<int>& contact_nodes, double radius, double e_star);
 
 }  // namespace cmg::contact

@@ -1,9 +1,9 @@
 #include "contact/obstacle.hh"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace cmg::contact {
 namespace {
@@ -25,9 +25,7 @@ class PlaneObstacle final : public Obstacle {
   PlaneObstacle(const Point& p, const Point& n) : p_(p), n_(normalized(n, "plane normal")) {}
   double distance(const Point& x) const override { return dot(sub(x, p_), n_); }
   Point gradient(const Point&) const override { return n_; }
-  std::string describe() const override {
-    return fmt::format("plane through {} with normal {}", str(p_), str(n_));
-  }
+  std::string describe() const override { return fmt::format("plane through {} with normal {}", str(p_), str(n_)); }
 
  private:
   Point p_, n_;

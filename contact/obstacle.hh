@@ -34,8 +34,7 @@ std::unique_ptr<Obstacle> make_plane_obstacle(const grid::Point& point, const gr
 /// A rigid ball |x − c| ≤ R (in 2D: a disc, z ignored if c and x have z = 0).
 std::unique_ptr<Obstacle> make_sphere_obstacle(const grid::Point& centre, double radius);
 /// A rigid infinite cylinder of radius R around the line through p along a.
-std::unique_ptr<Obstacle> make_cylinder_obstacle(const grid::Point& point, const grid::Point& axis,
-                                                 double radius);
+std::unique_ptr<Obstacle> make_cylinder_obstacle(const grid::Point& point, const grid::Point& axis, double radius);
 /// d given as an expression in x, y, z; `length_scale` sets the difference
 /// step of the gradient (1e-6 × length_scale).
 std::unique_ptr<Obstacle> make_expression_obstacle(const Expression& distance, double length_scale);

@@ -11,20 +11,18 @@ namespace cmg::contact {
 
 namespace {
 
-const LinearElasticMaterial& lookup(const grid::Mesh& mesh,
-                                    const std::map<int, LinearElasticMaterial>& m, int id) {
+const LinearElasticMaterial& lookup(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& m, int id) {
   auto it = m.find(id);
   if (it == m.end())
-    throw std::runtime_error("no material parameters given for material " +
-                             material_label(mesh, id) + " of " + mesh_label(mesh));
+    throw std::runtime_error("no material parameters given for material " + material_label(mesh, id) + " of " +
+                             mesh_label(mesh));
   return it->second;
 }
 
 void check_size(const grid::Mesh& mesh, const solver::Vector& u) {
   if (u.size() != static_cast<long>(mesh.n_nodes()) * mesh.dim)
     throw std::invalid_argument("displacement has " + std::to_string(u.size()) + " entries for " +
-                                std::to_string(mesh.n_nodes()) + " nodes in " +
-                                std::to_string(mesh.dim) + "D");
+                                std::to_string(mesh.n_nodes()) + " nodes in " + std::to_string(mesh.dim) + "D");
 }
 
 // H_ij = Σ_a u_a,i ∂N_a/∂x_j at point q (third row/column zero in 2D).
@@ -52,8 +50,7 @@ double von_mises(const Stress& s) {
   return std::sqrt(0.5 * (a * a + b * b + c * c) + 3.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]));
 }
 
-std::vector<Stress> cell_stress(const grid::Mesh& mesh,
-                                const std::map<int, LinearElasticMaterial>& per_material_id,
+std::vector<Stress> cell_stress(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
                                 const solver::Vector& u) {
   check_size(mesh, u);
   std::vector<Stress> out(mesh.n_cells());
@@ -69,19 +66,16 @@ std::vector<Stress> cell_stress(const grid::Mesh& mesh,
   return out;
 }
 
-double strain_energy(const grid::Mesh& mesh,
-                     const std::map<int, LinearElasticMaterial>& per_material_id,
+double strain_energy(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
                      const solver::Vector& u) {
   check_size(mesh, u);
-  const bool simplex =
-      mesh.cell_type == grid::CellType::tri3 || mesh.cell_type == grid::CellType::tet4;
+  const bool simplex = mesh.cell_type == grid::CellType::tri3 || mesh.cell_type == grid::CellType::tet4;
   CellValues cv(mesh.cell_type, simplex ? 0 : 2);  // exact for |∇u|² on affine cells
   double e = 0.0;
   for (int c = 0; c < mesh.n_cells(); ++c) {
     cv.reinit(mesh, c);
     const auto& m = lookup(mesh, per_material_id, mesh.cell_material[c]);
-    for (int q = 0; q < cv.n_points(); ++q)
-      e += m.energy_density(displacement_gradient(cv, q, u)) * cv.JxW(q);
+    for (int q = 0; q < cv.n_points(); ++q) e += m.energy_density(displacement_gradient(cv, q, u)) * cv.JxW(q);
   }
   return e;
 }

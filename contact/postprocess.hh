@@ -28,16 +28,14 @@ const std::array<const char*, 6>& stress_component_names();
 
 /// Stress at each cell's centroid. u: node-major displacement, block size mesh.dim.
 /// Throws std::runtime_error for a material id without material.
-std::vector<Stress> cell_stress(const grid::Mesh& mesh,
-                                const std::map<int, LinearElasticMaterial>& per_material_id,
+std::vector<Stress> cell_stress(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
                                 const solver::Vector& u);
 
 /// von Mises stress sqrt(½[(σxx−σyy)² + (σyy−σzz)² + (σzz−σxx)²] + 3(σyz² + σxz² + σxy²)).
 double von_mises(const Stress& s);
 
 /// Strain energy ∫ W(∇u) (= ½∫σ:ε for linear elasticity).
-double strain_energy(const grid::Mesh& mesh,
-                     const std::map<int, LinearElasticMaterial>& per_material_id,
+double strain_energy(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
                      const solver::Vector& u);
 
 /// Physical potential energy ½uᵀKu − fᵀu of the assembled problem at x:

@@ -67,8 +67,8 @@ int n_fixed_rigid_modes(const grid::Mesh& mesh, const solver::DofMask& fixed, in
   const DofMap dofs(mesh.n_nodes(), block_size);
   const long n_dofs = dofs.n_dofs();
   if (static_cast<long>(fixed.size()) != n_dofs)
-    throw std::invalid_argument("rigid modes: mask has " + std::to_string(fixed.size()) +
-                                " entries for " + std::to_string(n_dofs) + " dofs");
+    throw std::invalid_argument("rigid modes: mask has " + std::to_string(fixed.size()) + " entries for " +
+                                std::to_string(n_dofs) + " dofs");
   // Nodes of no cell are fixed by dirichlet_data but hold nothing in place;
   // counting them could hide a floating body.
   std::vector<char> used(mesh.n_nodes(), 0);
@@ -102,8 +102,7 @@ int n_fixed_rigid_modes(const grid::Mesh& mesh, const solver::DofMask& fixed, in
   for (long i = 0; i < n_dofs; ++i) {
     if (!is_fixed(i)) continue;
     const auto& x = mesh.nodes[dofs.node(static_cast<int>(i))];
-    const double p[3] = {(x[0] - centre[0]) * scale, (x[1] - centre[1]) * scale,
-                         (x[2] - centre[2]) * scale};
+    const double p[3] = {(x[0] - centre[0]) * scale, (x[1] - centre[1]) * scale, (x[2] - centre[2]) * scale};
     mode_values(mesh.dim, block_size, p, dofs.component(static_cast<int>(i)), r);
     for (int a = 0; a < m; ++a)
       for (int b = 0; b < m; ++b) G(a, b) += r[a] * r[b];
@@ -148,8 +147,9 @@ void check_rigid_modes_fixed(const grid::Mesh& mesh, const solver::DofMask& fixe
     for (int b = 0; b < nb; ++b)
       if (find(b) == root) names += (names.empty() ? "'" : ", '") + mesh.bodies[b].name + "'";
     const bool several = names.find(',') != std::string::npos;
-    throw std::runtime_error("body " + names + (several ? " (glued together)" : "") + " is floating: its Dirichlet data do not fix " +
-                             what + " (" + std::to_string(k) + " of " + std::to_string(m) +
+    throw std::runtime_error("body " + names + (several ? " (glued together)" : "") +
+                             " is floating: its Dirichlet data do not fix " + what + " (" + std::to_string(k) + " of " +
+                             std::to_string(m) +
                              " fixed); contact does not hold a body (frictionless), only Dirichlet data or a glued "
                              "interface to a held body do");
   }

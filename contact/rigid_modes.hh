@@ -11,10 +11,9 @@
 // / length ~ 1e-5).
 #pragma once
 
+#include <Eigen/Core>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "grid/mesh.hh"
 #include "solver/types.hh"

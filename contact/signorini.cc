@@ -57,16 +57,16 @@ void choose_frame(ContactNode& c, const solver::DofMask& fixed, int d_, const Po
     c.component = axis;
     c.sign = c.normal[axis] > 0 ? 1.0 : -1.0;
     if (fixed[d_ * p + axis])
-      throw std::runtime_error(fmt::format(
-          "contact node {} ({}, {}, {}) has its constrained component {} fixed by Dirichlet data",
-          p, x[0], x[1], x[2], "xyz"[axis]));
+      throw std::runtime_error(
+          fmt::format("contact node {} ({}, {}, {}) has its constrained component {} fixed by Dirichlet data", p, x[0],
+                      x[1], x[2], "xyz"[axis]));
   } else {
     if (n_fixed > 0)
-      throw std::runtime_error(fmt::format(
-          "contact node {} ({}, {}, {}) has Dirichlet components and a contact normal ({:.3g}, "
-          "{:.3g}, {:.3g}) "
-          "that is no coordinate axis: remove it from the contact or the Dirichlet boundary",
-          p, x[0], x[1], x[2], c.normal[0], c.normal[1], c.normal[2]));
+      throw std::runtime_error(
+          fmt::format("contact node {} ({}, {}, {}) has Dirichlet components and a contact normal ({:.3g}, "
+                      "{:.3g}, {:.3g}) "
+                      "that is no coordinate axis: remove it from the contact or the Dirichlet boundary",
+                      p, x[0], x[1], x[2], c.normal[0], c.normal[1], c.normal[2]));
     c.rotated = true;
     c.component = 0;
     c.sign = 1.0;
@@ -76,14 +76,12 @@ void choose_frame(ContactNode& c, const solver::DofMask& fixed, int d_, const Po
 
 }  // namespace
 
-SignoriniContact::SignoriniContact(const grid::Mesh& mesh,
-                                   const std::vector<std::string>& contact_boundaries,
-                                   const Obstacle& obstacle, const solver::DofMask& fixed,
-                                   int block_size, const SignoriniOptions& options)
+SignoriniContact::SignoriniContact(const grid::Mesh& mesh, const std::vector<std::string>& contact_boundaries,
+                                   const Obstacle& obstacle, const solver::DofMask& fixed, int block_size,
+                                   const SignoriniOptions& options)
     : d_(block_size) {
   if (d_ != mesh.dim)
-    throw std::runtime_error(
-        "Signorini contact needs an elasticity problem (block size = dimension)");
+    throw std::runtime_error("Signorini contact needs an elasticity problem (block size = dimension)");
   const BoundaryNodes bn = boundary_nodes(mesh, contact_boundaries);
   int n_penetrating = 0;
   int deepest = -1;
@@ -99,9 +97,8 @@ SignoriniContact::SignoriniContact(const grid::Mesh& mesh,
     if (d_ == 2) g[2] = 0;
     const double gl = std::sqrt(dot3(g, g));
     if (!(gl > 0) || !std::isfinite(gl))
-      throw std::runtime_error(
-          fmt::format("the obstacle ({}) has no usable gradient at node {} ({}, {}, {})",
-                      obstacle.describe(), p, x[0], x[1], x[2]));
+      throw std::runtime_error(fmt::format("the obstacle ({}) has no usable gradient at node {} ({}, {}, {})",
+                                           obstacle.describe(), p, x[0], x[1], x[2]));
     ContactNode c;
     c.node = p;
     c.normal = {-g[0] / gl, -g[1] / gl, -g[2] / gl};
@@ -121,12 +118,12 @@ SignoriniContact::SignoriniContact(const grid::Mesh& mesh,
   }
   if (n_penetrating > 0 && !options.allow_initial_penetration) {
     const Point& x = mesh.nodes[deepest];
-    throw std::runtime_error(fmt::format(
-        "the obstacle ({}) penetrates the body in the initial configuration at {} nodes of the "
-        "contact boundary, "
-        "deepest by {:.6g} at node {} ({:.6g}, {:.6g}, {:.6g}); move the obstacle or set "
-        "obstacle.allow_initial_penetration = true",
-        obstacle.describe(), n_penetrating, max_penetration_, deepest, x[0], x[1], x[2]));
+    throw std::runtime_error(
+        fmt::format("the obstacle ({}) penetrates the body in the initial configuration at {} nodes of the "
+                    "contact boundary, "
+                    "deepest by {:.6g} at node {} ({:.6g}, {:.6g}, {:.6g}); move the obstacle or set "
+                    "obstacle.allow_initial_penetration = true",
+                    obstacle.describe(), n_penetrating, max_penetration_, deepest, x[0], x[1], x[2]));
   }
 }
 
@@ -152,10 +149,10 @@ SignoriniContact::SignoriniContact(int n_nodes_total, const std::vector<int>& no
     for (int k = 0; k < d_; ++k) n_fixed += fixed[d_ * c.node + k] ? 1 : 0;
     if (n_fixed == d_) continue;
     if (glued_ && n_fixed > 0)
-      throw std::runtime_error(fmt::format(
-          "glued interface node {} has Dirichlet components: use the crosspoint modification "
-          "(no multipliers on the slave surface's rim) or move the Dirichlet boundary",
-          c.node));
+      throw std::runtime_error(
+          fmt::format("glued interface node {} has Dirichlet components: use the crosspoint modification "
+                      "(no multipliers on the slave surface's rim) or move the Dirichlet boundary",
+                      c.node));
     if (!glued_) choose_frame(c, fixed, d_, Point{0, 0, 0});
     if (!glued_ && -c.gap > max_penetration_) {
       max_penetration_ = -c.gap;
@@ -176,8 +173,7 @@ void SignoriniContact::rotate_system(solver::Matrix& A, solver::Vector& b) const
   const int n_nodes = static_cast<int>(A.rows() / d);
   int max_node = -1;
   for (const auto& c : nodes_) max_node = std::max(max_node, c.node);
-  if (A.rows() != A.cols() || A.rows() != static_cast<long>(d) * n_nodes || max_node >= n_nodes ||
-      b.size() != A.rows())
+  if (A.rows() != A.cols() || A.rows() != static_cast<long>(d) * n_nodes || max_node >= n_nodes || b.size() != A.rows())
     throw std::logic_error("rotate_system: the matrix or vector does not fit the contact nodes");
   if (n_rotated() == 0) return;
   if (!A.isCompressed()) A.makeCompressed();  // the loop below reads the CSR arrays
@@ -201,8 +197,7 @@ void SignoriniContact::rotate_system(solver::Matrix& A, solver::Vector& b) const
       for (int k = 0; k < d; ++k)
         for (int l = 0; l < d; ++l) {
           const int pos = outer[d * i + k] + m + l;
-          if (col[pos] != d * j + l)
-            throw std::logic_error("rotate_system: the matrix has no block pattern");
+          if (col[pos] != d * j + l) throw std::logic_error("rotate_system: the matrix has no block pattern");
           B[k][l] = val[pos];
         }
       // C = Q_iᵀ B Q_j.
@@ -233,8 +228,7 @@ solver::Matrix SignoriniContact::rotate_prolongation(const solver::Matrix& P) co
     if (c.rotated) {
       rotated[c.node] = 1;
       for (int r = 0; r < d; ++r)
-        for (int k = 0; k < d; ++k)
-          t.emplace_back(d * c.node + r, d * c.node + k, c.frame[3 * k + r]);  // Qᵀ
+        for (int k = 0; k < d; ++k) t.emplace_back(d * c.node + r, d * c.node + k, c.frame[3 * k + r]);  // Qᵀ
     }
   for (int i = 0; i < static_cast<int>(rotated.size()); ++i)
     if (!rotated[i])
@@ -270,8 +264,8 @@ void SignoriniContact::to_global(solver::Vector& x) const {
   }
 }
 
-void SignoriniContact::bounds(const solver::DofMask& fixed, const solver::Vector& fixed_values,
-                              solver::Vector& lower, solver::Vector& upper) const {
+void SignoriniContact::bounds(const solver::DofMask& fixed, const solver::Vector& fixed_values, solver::Vector& lower,
+                              solver::Vector& upper) const {
   const double inf = std::numeric_limits<double>::infinity();
   const long n = static_cast<long>(fixed.size());
   lower.setConstant(n, -inf);
@@ -284,7 +278,8 @@ void SignoriniContact::bounds(const solver::DofMask& fixed, const solver::Vector
 void SignoriniContact::add_bounds(solver::Vector& lower, solver::Vector& upper) const {
   for (const auto& c : nodes_) {
     if (glued_) {
-      for (int k = 0; k < d_; ++k) lower[static_cast<long>(d_) * c.node + k] = upper[static_cast<long>(d_) * c.node + k] = 0.0;
+      for (int k = 0; k < d_; ++k)
+        lower[static_cast<long>(d_) * c.node + k] = upper[static_cast<long>(d_) * c.node + k] = 0.0;
       continue;
     }
     const long dof = static_cast<long>(d_) * c.node + c.component;
@@ -295,8 +290,7 @@ void SignoriniContact::add_bounds(solver::Vector& lower, solver::Vector& upper) 
   }
 }
 
-ContactSummary summarize_contact(const SignoriniContact& contact, const grid::Mesh& mesh,
-                                 const solver::Vector& x_local,
+ContactSummary summarize_contact(const SignoriniContact& contact, const grid::Mesh& mesh, const solver::Vector& x_local,
                                  const solver::Vector& residual_local, double active_tolerance) {
   const int d = contact.block_size();
   ContactSummary s;

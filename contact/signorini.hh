@@ -35,13 +35,13 @@ namespace cmg::contact {
 
 struct ContactNode {
   int node = -1;
-  grid::Point normal{};         ///< n_p = −∇d/|∇d|: the constraint direction
-  double gap = 0.0;             ///< g_p = d(x_p)/|∇d|
-  double area = 0.0;            ///< ∫φ_p dΓ
-  grid::Point outer_normal{};   ///< the body's averaged outer normal
-  bool rotated = false;         ///< frame rotated (else: bound on one coordinate)
-  int component = 0;            ///< the constrained local component
-  double sign = 1.0;            ///< unrotated: constraint sign·u_component ≤ gap
+  grid::Point normal{};           ///< n_p = −∇d/|∇d|: the constraint direction
+  double gap = 0.0;               ///< g_p = d(x_p)/|∇d|
+  double area = 0.0;              ///< ∫φ_p dΓ
+  grid::Point outer_normal{};     ///< the body's averaged outer normal
+  bool rotated = false;           ///< frame rotated (else: bound on one coordinate)
+  int component = 0;              ///< the constrained local component
+  double sign = 1.0;              ///< unrotated: constraint sign·u_component ≤ gap
   std::array<double, 9> frame{};  ///< Q row-major: Q[3*r + c], columns = local axes
 };
 
@@ -60,9 +60,8 @@ class SignoriniContact {
   /// std::runtime_error for unknown boundary names, an initially
   /// penetrating obstacle (depth and place in the message) unless allowed,
   /// or a Dirichlet/rotation conflict.
-  SignoriniContact(const grid::Mesh& mesh, const std::vector<std::string>& contact_boundaries,
-                   const Obstacle& obstacle, const solver::DofMask& fixed, int block_size,
-                   const SignoriniOptions& options = {});
+  SignoriniContact(const grid::Mesh& mesh, const std::vector<std::string>& contact_boundaries, const Obstacle& obstacle,
+                   const solver::DofMask& fixed, int block_size, const SignoriniOptions& options = {});
 
   /// Constraints given directly, n_p·u_p ≤ gap_p at `nodes` (e.g. the
   /// mortar constraints n_p·ũ_p ≤ g̃_p/D_pp after the basis change of
@@ -110,13 +109,13 @@ class SignoriniContact {
 /// Contact quantities of a solution, from the local residual r̃ = b̃ − Ãx̃.
 struct ContactSummary {
   int n_contact_nodes = 0;
-  int n_active = 0;                    ///< nodes with the constraint active (gap closed)
-  std::vector<double> pressure;        ///< per contact node, ≥ 0
-  std::vector<double> gap;             ///< g_p − n_p·u_p per contact node (≥ 0 when feasible)
+  int n_active = 0;              ///< nodes with the constraint active (gap closed)
+  std::vector<double> pressure;  ///< per contact node, ≥ 0
+  std::vector<double> gap;       ///< g_p − n_p·u_p per contact node (≥ 0 when feasible)
   std::vector<char> active;
-  grid::Point total_force{0, 0, 0};    ///< Σ force on the body
+  grid::Point total_force{0, 0, 0};  ///< Σ force on the body
   double max_pressure = 0.0;
-  double contact_area = 0.0;           ///< Σ area of active nodes (length in 2D)
+  double contact_area = 0.0;  ///< Σ area of active nodes (length in 2D)
   /// Max distance of an active node from the active nodes' centroid, in the
   /// plane normal to their mean constraint normal (in space if those cancel).
   /// An active-set measure: within about one mesh size of the true radius.
@@ -128,8 +127,7 @@ struct ContactSummary {
 };
 
 /// `x_local`, `residual_local` in local coordinates; `mesh` for positions.
-ContactSummary summarize_contact(const SignoriniContact& contact, const grid::Mesh& mesh,
-                                 const solver::Vector& x_local, const solver::Vector& residual_local,
-                                 double active_tolerance);
+ContactSummary summarize_contact(const SignoriniContact& contact, const grid::Mesh& mesh, const solver::Vector& x_local,
+                                 const solver::Vector& residual_local, double active_tolerance);
 
 }  // namespace cmg::contact

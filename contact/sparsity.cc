@@ -22,8 +22,8 @@ NodeCells node_cells(const grid::Mesh& mesh) {
   nc_map.offsets.assign(n + 1, 0);
   for (int v : mesh.cells) {
     if (v < 0 || v >= n)
-      throw std::runtime_error(mesh_label(mesh) + ": cell refers to node " + std::to_string(v) +
-                               " of " + std::to_string(n));
+      throw std::runtime_error(mesh_label(mesh) + ": cell refers to node " + std::to_string(v) + " of " +
+                               std::to_string(n));
     ++nc_map.offsets[v + 1];
   }
   for (int i = 0; i < n; ++i) nc_map.offsets[i + 1] += nc_map.offsets[i];
@@ -67,8 +67,7 @@ solver::Matrix block_pattern(const NodeGraph& graph, int d) {
   const DofMap dofs(n, d);
   const long long nnz = static_cast<long long>(graph.neighbors.size()) * d * d;
   if (nnz > 2147483647LL)
-    throw std::runtime_error("stiffness pattern has " + std::to_string(nnz) +
-                             " entries, more than int indices allow");
+    throw std::runtime_error("stiffness pattern has " + std::to_string(nnz) + " entries, more than int indices allow");
   solver::Matrix A(dofs.n_dofs(), dofs.n_dofs());
   A.resizeNonZeros(static_cast<Eigen::Index>(nnz));
   int* outer = A.outerIndexPtr();

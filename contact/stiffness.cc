@@ -54,8 +54,7 @@ ReferenceGradients<D, NN> reference_gradients(grid::CellType type) {
 
 // Physical gradients g[a][j] and weight |det J| w_q at point q.
 template <int D, int NN>
-double physical_gradients(const ReferenceGradients<D, NN>& r, int q, const double (&x)[NN][D],
-                          double (&g)[NN][D]) {
+double physical_gradients(const ReferenceGradients<D, NN>& r, int q, const double (&x)[NN][D], double (&g)[NN][D]) {
   double J[D * D] = {}, Jinv[D * D];
   for (int a = 0; a < NN; ++a)
     for (int i = 0; i < D; ++i)
@@ -80,8 +79,8 @@ class MaterialCache {
     if (id != last_id_ || !last_) {
       auto it = map_.find(id);
       if (it == map_.end())
-        throw std::runtime_error("no material parameters given for material " +
-                                 material_label(mesh_, id) + " of " + mesh_label(mesh_));
+        throw std::runtime_error("no material parameters given for material " + material_label(mesh_, id) + " of " +
+                                 mesh_label(mesh_));
       last_id_ = id;
       last_ = &it->second;
     }
@@ -98,8 +97,7 @@ class MaterialCache {
 // Adds the element matrix K (NN*B square, node-major) of the cell with the
 // given nodes into the block pattern of A.
 template <int NN, int B>
-void scatter(const DofMap& dofs, const int* nodes, const double (&K)[NN * B][NN * B],
-             solver::Matrix& A) {
+void scatter(const DofMap& dofs, const int* nodes, const double (&K)[NN * B][NN * B], solver::Matrix& A) {
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   double* val = A.valuePtr();
@@ -139,8 +137,7 @@ void check_square(const grid::Mesh& mesh, int block, const solver::Matrix& A) {
 }
 
 template <int D, int NN>
-void laplace_kernel(const grid::Mesh& mesh, const std::map<int, double>& conductivity,
-                    solver::Matrix& A) {
+void laplace_kernel(const grid::Mesh& mesh, const std::map<int, double>& conductivity, solver::Matrix& A) {
   const auto ref = reference_gradients<D, NN>(mesh.cell_type);
   MaterialCache<double> material(mesh, conductivity);
   const DofMap dofs(mesh.n_nodes(), 1);
@@ -164,8 +161,8 @@ void laplace_kernel(const grid::Mesh& mesh, const std::map<int, double>& conduct
 }
 
 template <int D, int NN>
-void elasticity_kernel(const grid::Mesh& mesh,
-                       const std::map<int, LinearElasticMaterial>& materials, solver::Matrix& A) {
+void elasticity_kernel(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& materials,
+                       solver::Matrix& A) {
   const auto ref = reference_gradients<D, NN>(mesh.cell_type);
   MaterialCache<LinearElasticMaterial> material(mesh, materials);
   const DofMap dofs(mesh.n_nodes(), D);
@@ -192,8 +189,7 @@ void elasticity_kernel(const grid::Mesh& mesh,
           double dot = 0.0;
           for (int j = 0; j < D; ++j) dot += g[a][j] * g[b][j];
           for (int i = 0; i < D; ++i) {
-            for (int j = 0; j < D; ++j)
-              K[a * D + i][b * D + j] += wl * g[a][i] * g[b][j] + wm * g[a][j] * g[b][i];
+            for (int j = 0; j < D; ++j) K[a * D + i][b * D + j] += wl * g[a][i] * g[b][j] + wm * g[a][j] * g[b][i];
             K[a * D + i][b * D + i] += wm * dot;
           }
         }
@@ -209,8 +205,7 @@ void elasticity_kernel(const grid::Mesh& mesh,
 
 }  // namespace
 
-void add_laplace_stiffness(const grid::Mesh& mesh, const std::map<int, double>& conductivity,
-                           solver::Matrix& A) {
+void add_laplace_stiffness(const grid::Mesh& mesh, const std::map<int, double>& conductivity, solver::Matrix& A) {
   check_square(mesh, 1, A);
   for (const auto& [id, k] : conductivity)
     if (!(k > 0.0) || !std::isfinite(k))
@@ -228,8 +223,7 @@ void add_laplace_stiffness(const grid::Mesh& mesh, const std::map<int, double>& 
   }
 }
 
-void add_elasticity_stiffness(const grid::Mesh& mesh,
-                              const std::map<int, LinearElasticMaterial>& materials,
+void add_elasticity_stiffness(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& materials,
                               solver::Matrix& A) {
   check_square(mesh, mesh.dim, A);
   for (const auto& [id, m] : materials) m.validate(material_name(mesh, id));

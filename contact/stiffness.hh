@@ -24,13 +24,11 @@
 namespace cmg::contact {
 
 /// A += ∫ k ∇u·∇v. A must have (at least) the pattern stiffness_pattern(mesh, 1).
-void add_laplace_stiffness(const grid::Mesh& mesh, const std::map<int, double>& conductivity,
-                           solver::Matrix& A);
+void add_laplace_stiffness(const grid::Mesh& mesh, const std::map<int, double>& conductivity, solver::Matrix& A);
 
 /// A += ∫ σ(u):ε(v), block size mesh.dim (plane strain in 2D). A must have the
 /// pattern stiffness_pattern(mesh, mesh.dim): all rows of a node share their columns.
-void add_elasticity_stiffness(const grid::Mesh& mesh,
-                              const std::map<int, LinearElasticMaterial>& materials,
+void add_elasticity_stiffness(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& materials,
                               solver::Matrix& A);
 
 /// Human-readable name of a material id for messages: `"steel" (id 3)` or `id 3`.

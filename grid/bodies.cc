@@ -14,16 +14,14 @@ namespace {
 // Dispatches to the projector of the body an (offset) entity tag belongs to.
 class MultiBodyProjector final : public BoundaryProjector {
  public:
-  explicit MultiBodyProjector(std::vector<std::unique_ptr<BoundaryProjector>> parts)
-      : parts_(std::move(parts)) {}
+  explicit MultiBodyProjector(std::vector<std::unique_ptr<BoundaryProjector>> parts) : parts_(std::move(parts)) {}
 
   void project(const GeometricEntity& e, std::vector<Point>& points) const override {
     const auto [body, local] = split(e);
     if (const BoundaryProjector* p = part(body)) p->project(local, points);
   }
 
-  GeometricEntity common_boundary(const GeometricEntity& a, const GeometricEntity& b,
-                                  const Point& p) const override {
+  GeometricEntity common_boundary(const GeometricEntity& a, const GeometricEntity& b, const Point& p) const override {
     const auto [body_a, local_a] = split(a);
     const auto [body_b, local_b] = split(b);
     const BoundaryProjector* pr = part(body_a);
@@ -45,9 +43,7 @@ class MultiBodyProjector final : public BoundaryProjector {
   std::vector<std::unique_ptr<BoundaryProjector>> parts_;
 };
 
-[[noreturn]] void fail(const std::string& what) {
-  throw std::invalid_argument("merge_bodies: " + what);
-}
+[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("merge_bodies: " + what); }
 
 // Renumbers the ids of one kind (materials or boundaries) of all bodies and
 // builds the merged names by the rule of bodies.hh. ids[b] are the ids in use
@@ -88,9 +84,8 @@ LoadedMesh merge_bodies(std::vector<Body> bodies) {
   const Mesh& first = bodies.front().mesh;
   for (const Body& b : bodies) {
     if (b.mesh.dim != first.dim || b.mesh.cell_type != first.cell_type)
-      fail("all bodies need the same cell type: '" + first.source + "' (body '" +
-           bodies.front().name + "') has " + name(first.cell_type) + ", '" + b.mesh.source +
-           "' (body '" + b.name + "') has " + name(b.mesh.cell_type));
+      fail("all bodies need the same cell type: '" + first.source + "' (body '" + bodies.front().name + "') has " +
+           name(first.cell_type) + ", '" + b.mesh.source + "' (body '" + b.name + "') has " + name(b.mesh.cell_type));
   }
 
   std::vector<std::set<int>> materials(bodies.size()), boundaries(bodies.size());

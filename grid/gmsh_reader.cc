@@ -1,6 +1,7 @@
 #include "grid/gmsh_reader.hh"
 
 #include <gmsh.h>
+#include <unistd.h>  // getpid
 
 #include <algorithm>
 #include <atomic>
@@ -12,8 +13,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
-
-#include <unistd.h>  // getpid
 
 #include "grid/topology.hh"
 
@@ -36,9 +35,9 @@ std::atomic<bool> gmsh_finalized{false};
 // One gmsh model kept alive for projection, shared by the projectors of all
 // meshes loaded from it. Removes its gmsh model when the last user goes away.
 struct ModelRecord {
-  std::string name;       // gmsh model name, unique per load (see open_model)
-  std::string path;       // for error messages
-  std::string signature;  // canonical path + parameters: identical CAD?
+  std::string name;                                // gmsh model name, unique per load (see open_model)
+  std::string path;                                // for error messages
+  std::string signature;                           // canonical path + parameters: identical CAD?
   std::map<int, std::vector<int>> surface_curves;  // cache for common_boundary
 
   // Make this model gmsh's current one; the caller holds the mutex.
@@ -92,15 +91,13 @@ class GmshProjector final : public BoundaryProjector {
       for (int j = 0; j < 3; ++j) xyz[3 * i + j] = points[i][j];
     gmsh::model::getClosestPoint(e.dim, e.tag, xyz, out, par);
     if (out.size() != xyz.size())
-      throw std::runtime_error("BoundaryProjector of '" + record_->path +
-                               "': gmsh cannot project onto entity (" + std::to_string(e.dim) +
-                               ", " + std::to_string(e.tag) + ")");
+      throw std::runtime_error("BoundaryProjector of '" + record_->path + "': gmsh cannot project onto entity (" +
+                               std::to_string(e.dim) + ", " + std::to_string(e.tag) + ")");
     for (size_t i = 0; i < points.size(); ++i)
       for (int j = 0; j < 3; ++j) points[i][j] = out[3 * i + j];
   }
 
-  GeometricEntity common_boundary(const GeometricEntity& a, const GeometricEntity& b,
-                                  const Point& p) const override {
+  GeometricEntity common_boundary(const GeometricEntity& a, const GeometricEntity& b, const Point& p) const override {
     if (a.dim != 2 || b.dim != 2) return {-1, -1};
     std::lock_guard lock(gmsh_mutex());
     record_->select();
@@ -116,8 +113,8 @@ class GmshProjector final : public BoundaryProjector {
       std::vector<double> out, par;
       gmsh::model::getClosestPoint(1, c, {p[0], p[1], p[2]}, out, par);
       if (out.size() != 3) continue;
-      const double d2 = (out[0] - p[0]) * (out[0] - p[0]) + (out[1] - p[1]) * (out[1] - p[1]) +
-                        (out[2] - p[2]) * (out[2] - p[2]);
+      const double d2 =
+          (out[0] - p[0]) * (out[0] - p[0]) + (out[1] - p[1]) * (out[1] - p[1]) + (out[2] - p[2]) * (out[2] - p[2]);
       if (d2 < best_d2) best_d2 = d2, best = c;
     }
     return {1, best};
@@ -200,8 +197,7 @@ void open_model(const std::string& path, const MeshReadOptions& options) {
   gmsh::option::setNumber("Mesh.MeshSizeMax", 1e22);  // gmsh's defaults: undo earlier loads
   gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
   // The process id keeps the temporary files of parallel test runs apart.
-  const std::string name =
-      "contactmg_" + std::to_string(::getpid()) + "_" + std::to_string(s.counter++);
+  const std::string name = "contactmg_" + std::to_string(::getpid()) + "_" + std::to_string(s.counter++);
   const bool msh = has_extension(path, ".msh");
   gmsh::model::add(name);  // empty: open reuses it
   if (!msh) open_named_model(path, name);
@@ -287,9 +283,8 @@ Mesh read_current_model(const std::string& path) {
     for (int e : entities) {
       if (auto [it, fresh] = entity_group.emplace(e, g); !fresh)
         fail(path, "entity (" + std::to_string(dim) + ", " + std::to_string(e) +
-                       ") is in two physical groups of the top dimension (" +
-                       std::to_string(it->second) + " and " + std::to_string(g) +
-                       "): its material would be ambiguous");
+                       ") is in two physical groups of the top dimension (" + std::to_string(it->second) + " and " +
+                       std::to_string(g) + "): its material would be ambiguous");
       Block b{g, {}, {}};
       std::vector<std::vector<std::size_t>> etags;
       gmsh::model::mesh::getElements(b.types, etags, b.nodes, dim, e);
@@ -306,12 +301,10 @@ Mesh read_current_model(const std::string& path) {
   for (const Block& b : blocks)
     for (size_t i = 0; i < b.types.size(); ++i)
       if (!b.nodes[i].empty()) types_found.insert(b.types[i]);
-  if (types_found.empty())
-    fail(path, "no cells in the physical groups of dimension " + std::to_string(dim));
+  if (types_found.empty()) fail(path, "no cells in the physical groups of dimension " + std::to_string(dim));
   std::string found;
   for (int t : types_found) found += (found.empty() ? "" : ", ") + element_name(t);
-  if (types_found.size() > 1)
-    fail(path, "mixed element types (" + found + "): one cell type per mesh");
+  if (types_found.size() > 1) fail(path, "mixed element types (" + found + "): one cell type per mesh");
   const int ctype = *types_found.begin();
   if (dim == 2 && ctype == 2)
     mesh.cell_type = CellType::tri3;
@@ -394,9 +387,8 @@ Mesh read_current_model(const std::string& path) {
       for (size_t i = 0; i < types.size(); ++i) {
         if (ntags[i].empty()) continue;
         if (types[i] != gmsh_type_of(ft))
-          fail(path, "boundary group '" + name + "' (" + std::to_string(g) +
-                         ") has elements of type " + element_name(types[i]) + ", expected " +
-                         grid::name(ft));
+          fail(path, "boundary group '" + name + "' (" + std::to_string(g) + ") has elements of type " +
+                         element_name(types[i]) + ", expected " + grid::name(ft));
         for (size_t f = 0; f * npf < ntags[i].size(); ++f) {
           int v[4];
           bool inside = true;  // facets off the cells read (other volumes) are skipped
@@ -456,8 +448,7 @@ LoadedMesh load_mesh(const std::string& path, const MeshReadOptions& options) {
   return out;
 }
 
-void convert_to_msh(const std::string& input, const std::string& output,
-                    const MeshReadOptions& options) {
+void convert_to_msh(const std::string& input, const std::string& output, const MeshReadOptions& options) {
   std::lock_guard lock(gmsh_mutex());
   open_model(input, options);
   gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);

@@ -51,8 +51,7 @@ class BoundaryProjector {
   /// The curve shared by two surfaces (dim-2 entities) closest to point p, or
   /// {-1,-1} if none. Needed for nodes created on edges between two boundary
   /// facets of different surfaces.
-  virtual GeometricEntity common_boundary(const GeometricEntity& a, const GeometricEntity& b,
-                                          const Point& p) const = 0;
+  virtual GeometricEntity common_boundary(const GeometricEntity& a, const GeometricEntity& b, const Point& p) const = 0;
 };
 
 /// projector: null if the file has no geometry (.msh: its entities are
@@ -75,7 +74,6 @@ LoadedMesh load_mesh(const std::string& path, const MeshReadOptions& options = {
 
 /// Mesh `input` (.geo, or read a .msh) with gmsh and write it as an ASCII
 /// .msh 4.1 file to `output` (only physical elements, gmsh's default).
-void convert_to_msh(const std::string& input, const std::string& output,
-                    const MeshReadOptions& options = {});
+void convert_to_msh(const std::string& input, const std::string& output, const MeshReadOptions& options = {});
 
 }  // namespace cmg::grid

@@ -8,8 +8,8 @@ namespace cmg::grid {
 GridHierarchy::GridHierarchy(Mesh coarse, int n_refinements, const BoundaryProjector* projector,
                              TetRefinement tet_rule) {
   if (n_refinements < 0)
-    throw std::invalid_argument("GridHierarchy: negative number of refinements (" +
-                                std::to_string(n_refinements) + ")");
+    throw std::invalid_argument("GridHierarchy: negative number of refinements (" + std::to_string(n_refinements) +
+                                ")");
   levels_.reserve(n_refinements + 1);
   prolongations_.reserve(n_refinements + 1);
   levels_.push_back(std::move(coarse));
@@ -30,8 +30,8 @@ const Mesh& GridHierarchy::level(int l) const {
 
 const NodeMatrix& GridHierarchy::prolongation(int l) const {
   if (l < 1 || l >= n_levels())
-    throw std::out_of_range("GridHierarchy::prolongation: level " + std::to_string(l) +
-                            " outside 1.." + std::to_string(n_levels() - 1));
+    throw std::out_of_range("GridHierarchy::prolongation: level " + std::to_string(l) + " outside 1.." +
+                            std::to_string(n_levels() - 1));
   return prolongations_[l];
 }
 

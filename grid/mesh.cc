@@ -82,8 +82,6 @@ const char* name(FacetType t) {
 
 int Mesh::n_cells() const { return static_cast<int>(cells.size()) / nodes_per_cell(cell_type); }
 
-int Mesh::n_facets() const {
-  return static_cast<int>(facets.size()) / nodes_per_facet(facet_type(cell_type));
-}
+int Mesh::n_facets() const { return static_cast<int>(facets.size()) / nodes_per_facet(facet_type(cell_type)); }
 
 }  // namespace cmg::grid

@@ -45,18 +45,18 @@ struct Mesh {
   int dim = 0;  ///< spatial dimension 2 or 3 (= cell dimension)
   CellType cell_type = CellType::tri3;
   std::vector<Point> nodes;
-  std::vector<int> cells;          ///< n_cells * nodes_per_cell, gmsh node ordering
-  std::vector<int> cell_material;  ///< material id (gmsh physical tag) per cell
-  std::vector<int> facets;         ///< tagged boundary facets, n_facets * nodes_per_facet,
-                                   ///< oriented outward (see orient_facets_outward)
-  std::vector<int> facet_tag;      ///< boundary tag (gmsh physical tag) per facet
+  std::vector<int> cells;                     ///< n_cells * nodes_per_cell, gmsh node ordering
+  std::vector<int> cell_material;             ///< material id (gmsh physical tag) per cell
+  std::vector<int> facets;                    ///< tagged boundary facets, n_facets * nodes_per_facet,
+                                              ///< oriented outward (see orient_facets_outward)
+  std::vector<int> facet_tag;                 ///< boundary tag (gmsh physical tag) per facet
   std::vector<GeometricEntity> facet_entity;  ///< gmsh entity per facet (may be empty)
   std::map<std::string, int> material_names;  ///< physical name -> material id
   std::map<std::string, int> boundary_names;  ///< physical name -> boundary tag
   /// Physical names of groups of dimension < dim − 1 (curves and points in
   /// 3D, points in 2D) -> their dimension: not read, kept for messages.
   std::map<std::string, int> lower_dimensional_names;
-  std::string source;                         ///< file it came from (for error messages)
+  std::string source;  ///< file it came from (for error messages)
   /// Several disjoint bodies (merge_bodies, label_connected_bodies): their
   /// names and the body index of every node and cell. All three empty for a
   /// mesh that is not split into bodies; refinement keeps them (children
@@ -70,9 +70,7 @@ struct Mesh {
   int n_facets() const;
   int n_bodies() const { return bodies.empty() ? 1 : static_cast<int>(bodies.size()); }
   int cell_node(int c, int k) const { return cells[c * nodes_per_cell(cell_type) + k]; }
-  int facet_node(int f, int k) const {
-    return facets[f * nodes_per_facet(facet_type(cell_type)) + k];
-  }
+  int facet_node(int f, int k) const { return facets[f * nodes_per_facet(facet_type(cell_type)) + k]; }
 };
 
 }  // namespace cmg::grid

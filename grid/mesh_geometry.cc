@@ -25,8 +25,7 @@ double jacobian_determinant(const Mesh& mesh, int c, const Point& xi) {
       for (int j = 0; j < d; ++j) J[i][j] += x[i] * dN[k * d + j];
   }
   if (d == 2) return J[0][0] * J[1][1] - J[0][1] * J[1][0];
-  return J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
-         J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+  return J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
          J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
 }
 
@@ -50,8 +49,7 @@ std::string describe_cell(const Mesh& mesh, int c) {
 
 void corner_jacobian_determinants(const Mesh& mesh, int c, double* det) {
   const Shape s = shape_of(mesh.cell_type);
-  for (int k = 0; k < shape_nodes(s); ++k)
-    det[k] = jacobian_determinant(mesh, c, reference_node(s, k));
+  for (int k = 0; k < shape_nodes(s); ++k) det[k] = jacobian_determinant(mesh, c, reference_node(s, k));
 }
 
 double cell_volume(const Mesh& mesh, int c) {
@@ -59,8 +57,7 @@ double cell_volume(const Mesh& mesh, int c) {
   // det J is constant on simplices and of degree <= 2 per variable on hex8.
   const QuadratureRule& q = quadrature_rule(s, (s == Shape::tri3 || s == Shape::tet4) ? 0 : 2);
   double v = 0.0;
-  for (size_t i = 0; i < q.points.size(); ++i)
-    v += q.weights[i] * jacobian_determinant(mesh, c, q.points[i]);
+  for (size_t i = 0; i < q.points.size(); ++i) v += q.weights[i] * jacobian_determinant(mesh, c, q.points[i]);
   return v;
 }
 
@@ -70,8 +67,7 @@ double typical_cell_size(const Mesh& mesh) {
   for (int c = 0; c < mesh.n_cells(); ++c) {
     const Point& a = mesh.nodes[mesh.cell_node(c, 0)];
     const Point& b = mesh.nodes[mesh.cell_node(c, 1)];
-    sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                     (a[2] - b[2]) * (a[2] - b[2]));
+    sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
   }
   return sum / mesh.n_cells();
 }
@@ -79,8 +75,7 @@ double typical_cell_size(const Mesh& mesh) {
 bool orient_cells_counterclockwise(Mesh& mesh) {
   if (mesh.dim != 2 || mesh.n_cells() == 0) return false;
   for (int c = 0; c < mesh.n_cells(); ++c)
-    if (jacobian_determinant(mesh, c, reference_node(shape_of(mesh.cell_type), 0)) >= 0.0)
-      return false;
+    if (jacobian_determinant(mesh, c, reference_node(shape_of(mesh.cell_type), 0)) >= 0.0) return false;
   const int npc = nodes_per_cell(mesh.cell_type);
   // tri (0,1,2) -> (0,2,1); quad (0,1,2,3) -> (0,3,2,1): keep node 0, reverse the rest.
   for (int c = 0; c < mesh.n_cells(); ++c) {
@@ -92,25 +87,19 @@ bool orient_cells_counterclockwise(Mesh& mesh) {
 
 void validate_mesh(const Mesh& mesh) {
   if (mesh.dim != cell_dimension(mesh.cell_type))
-    fail(mesh, "dimension " + std::to_string(mesh.dim) + " does not match cell type " +
-                   name(mesh.cell_type));
+    fail(mesh, "dimension " + std::to_string(mesh.dim) + " does not match cell type " + name(mesh.cell_type));
   const int npc = nodes_per_cell(mesh.cell_type), npf = nodes_per_facet(facet_type(mesh.cell_type));
-  if (mesh.cells.size() % npc != 0)
-    fail(mesh, "cell array size is not a multiple of " + std::to_string(npc));
-  if (mesh.facets.size() % npf != 0)
-    fail(mesh, "facet array size is not a multiple of " + std::to_string(npf));
+  if (mesh.cells.size() % npc != 0) fail(mesh, "cell array size is not a multiple of " + std::to_string(npc));
+  if (mesh.facets.size() % npf != 0) fail(mesh, "facet array size is not a multiple of " + std::to_string(npf));
   if (int(mesh.cell_material.size()) != mesh.n_cells())
     fail(mesh, "cell_material size differs from the number of cells");
-  if (int(mesh.facet_tag.size()) != mesh.n_facets())
-    fail(mesh, "facet_tag size differs from the number of facets");
+  if (int(mesh.facet_tag.size()) != mesh.n_facets()) fail(mesh, "facet_tag size differs from the number of facets");
   if (!mesh.facet_entity.empty() && int(mesh.facet_entity.size()) != mesh.n_facets())
     fail(mesh, "facet_entity is neither empty nor of the number of facets");
   for (int v : mesh.cells)
-    if (v < 0 || v >= mesh.n_nodes())
-      fail(mesh, "cell node index " + std::to_string(v) + " out of range");
+    if (v < 0 || v >= mesh.n_nodes()) fail(mesh, "cell node index " + std::to_string(v) + " out of range");
   for (int v : mesh.facets)
-    if (v < 0 || v >= mesh.n_nodes())
-      fail(mesh, "facet node index " + std::to_string(v) + " out of range");
+    if (v < 0 || v >= mesh.n_nodes()) fail(mesh, "facet node index " + std::to_string(v) + " out of range");
 
   const double h = typical_cell_size(mesh);
   const double tol = 1e-12 * std::pow(h, mesh.dim);
@@ -120,9 +109,8 @@ void validate_mesh(const Mesh& mesh) {
     for (int k = 0; k < npc; ++k) {
       if (det[k] > tol) continue;
       std::ostringstream os;
-      os << "cell " << c << " is " << (std::abs(det[k]) <= tol ? "degenerate" : "inverted")
-         << " (det J = " << det[k] << " at corner " << k << ", tolerance " << tol << "); "
-         << describe_cell(mesh, c);
+      os << "cell " << c << " is " << (std::abs(det[k]) <= tol ? "degenerate" : "inverted") << " (det J = " << det[k]
+         << " at corner " << k << ", tolerance " << tol << "); " << describe_cell(mesh, c);
       if (mesh.dim == 2 && det[k] < 0) os << " (2D cells of mixed orientation)";
       fail(mesh, os.str());
     }

@@ -101,14 +101,8 @@ constexpr std::array<Point, 2> line2_nodes{{{-1, 0, 0}, {1, 0, 0}}};
 constexpr std::array<Point, 3> tri3_nodes{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}};
 constexpr std::array<Point, 4> quad4_nodes{{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}};
 constexpr std::array<Point, 4> tet4_nodes{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
-constexpr std::array<Point, 8> hex8_nodes{{{-1, -1, -1},
-                                           {1, -1, -1},
-                                           {1, 1, -1},
-                                           {-1, 1, -1},
-                                           {-1, -1, 1},
-                                           {1, -1, 1},
-                                           {1, 1, 1},
-                                           {-1, 1, 1}}};
+constexpr std::array<Point, 8> hex8_nodes{
+    {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}};
 
 // Gauss-Jacobi rule for the weight (1-x)^alpha on [-1,1] (Golub & Welsch 1969):
 // the nodes are the eigenvalues of the Jacobi matrix of the recurrence below.
@@ -206,8 +200,7 @@ QuadratureRule triangle_rule(int order) {
     return q;
   }
   if (order == 2) {  // Strang & Fix: the three interior points, degree 2.
-    q.points = {
-        {1.0 / 6.0, 1.0 / 6.0, 0.0}, {2.0 / 3.0, 1.0 / 6.0, 0.0}, {1.0 / 6.0, 2.0 / 3.0, 0.0}};
+    q.points = {{1.0 / 6.0, 1.0 / 6.0, 0.0}, {2.0 / 3.0, 1.0 / 6.0, 0.0}, {1.0 / 6.0, 2.0 / 3.0, 0.0}};
     q.weights = {1.0 / 6.0, 1.0 / 6.0, 1.0 / 6.0};
     return q;
   }
@@ -244,8 +237,7 @@ QuadratureRule tetrahedron_rule(int order) {
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const double u = gu.x[i], v = gv.x[j], w = gw.x[k];
-        q.points.push_back({(1.0 + u) * (1.0 - v) * (1.0 - w) / 8.0, (1.0 + v) * (1.0 - w) / 4.0,
-                            (1.0 + w) / 2.0});
+        q.points.push_back({(1.0 + u) * (1.0 - v) * (1.0 - w) / 8.0, (1.0 + v) * (1.0 - w) / 4.0, (1.0 + w) / 2.0});
         q.weights.push_back(gu.w[i] * gv.w[j] * gw.w[k] / 64.0);
       }
   return q;

@@ -16,9 +16,9 @@ namespace {
 // 4 + k (k = local tet edge: x01, x02, x03, x12, x13, x23). Children 6 and 8
 // of the paper have vertices 1 and 3 swapped (see the header).
 constexpr int x01 = 4, x02 = 5, x03 = 6, x12 = 7, x13 = 8, x23 = 9;
-constexpr int bey_children[8][4] = {
-    {0, x01, x02, x03},   {x01, 1, x12, x13},   {x02, x12, 2, x23},   {x03, x13, x23, 3},
-    {x01, x02, x03, x13}, {x01, x13, x12, x02}, {x02, x03, x13, x23}, {x02, x23, x13, x12}};
+constexpr int bey_children[8][4] = {{0, x01, x02, x03},   {x01, 1, x12, x13},   {x02, x12, 2, x23},
+                                    {x03, x13, x23, 3},   {x01, x02, x03, x13}, {x01, x13, x12, x02},
+                                    {x02, x03, x13, x23}, {x02, x23, x13, x12}};
 
 // Red refinement of hex8 on the 3x3x3 lattice of the parent's corners, edge
 // midpoints, face centres and centre. Each lattice point is identified once
@@ -29,8 +29,7 @@ struct HexLattice {
   static int id(int i, int j, int k) { return i + 3 * j + 9 * k; }
   HexLattice() {
     // gmsh hex8 corner q sits at these 0/1 offsets.
-    const int off[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                           {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+    const int off[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
     auto corner_at = [&](int i, int j, int k) {  // i, j, k in {0, 2}
       for (int q = 0; q < 8; ++q)
         if (2 * off[q][0] == i && 2 * off[q][1] == j && 2 * off[q][2] == k) return q;
@@ -64,8 +63,7 @@ struct HexLattice {
           }
         }
     for (int c = 0; c < 8; ++c)
-      for (int q = 0; q < 8; ++q)
-        child[c][q] = id(off[c][0] + off[q][0], off[c][1] + off[q][1], off[c][2] + off[q][2]);
+      for (int q = 0; q < 8; ++q) child[c][q] = id(off[c][0] + off[q][0], off[c][1] + off[q][1], off[c][2] + off[q][2]);
   }
 };
 
@@ -79,9 +77,7 @@ const HexLattice& hex_lattice() {
                            " is not made of edges/faces of the cells");
 }
 
-bool same(const GeometricEntity& a, const GeometricEntity& b) {
-  return a.dim == b.dim && a.tag == b.tag;
-}
+bool same(const GeometricEntity& a, const GeometricEntity& b) { return a.dim == b.dim && a.tag == b.tag; }
 
 }  // namespace
 
@@ -129,8 +125,7 @@ RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projec
     if (ct == CellType::hex8)
       q = F.keys[f];
     else
-      std::copy_n(coarse.cells.begin() + size_t(f) * 4, 4, q.begin()),
-          std::sort(q.begin(), q.end());
+      std::copy_n(coarse.cells.begin() + size_t(f) * 4, 4, q.begin()), std::sort(q.begin(), q.end());
     add_row(face_base + f, q.data(), 4);
   }
   for (int c = 0; c < ncentre; ++c) {
@@ -163,16 +158,14 @@ RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projec
     switch (ct) {
       case CellType::tri3: {
         const int m01 = edge_base + ce[0], m12 = edge_base + ce[1], m20 = edge_base + ce[2];
-        const int ch[4][3] = {
-            {v[0], m01, m20}, {m01, v[1], m12}, {m20, m12, v[2]}, {m01, m12, m20}};
+        const int ch[4][3] = {{v[0], m01, m20}, {m01, v[1], m12}, {m20, m12, v[2]}, {m01, m12, m20}};
         std::copy(&ch[0][0], &ch[0][0] + 12, w);
         break;
       }
       case CellType::quad4: {
-        const int m01 = edge_base + ce[0], m12 = edge_base + ce[1], m23 = edge_base + ce[2],
-                  m30 = edge_base + ce[3], mc = face_base + c;
-        const int ch[4][4] = {
-            {v[0], m01, mc, m30}, {m01, v[1], m12, mc}, {mc, m12, v[2], m23}, {m30, mc, m23, v[3]}};
+        const int m01 = edge_base + ce[0], m12 = edge_base + ce[1], m23 = edge_base + ce[2], m30 = edge_base + ce[3],
+                  mc = face_base + c;
+        const int ch[4][4] = {{v[0], m01, mc, m30}, {m01, v[1], m12, mc}, {mc, m12, v[2], m23}, {m30, mc, m23, v[3]}};
         std::copy(&ch[0][0], &ch[0][0] + 16, w);
         break;
       }
@@ -204,9 +197,8 @@ RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projec
         const double d0 = dist2(mid(0, 1), mid(2, 3)), d1 = dist2(mid(0, 2), mid(1, 3)),
                      d2 = dist2(mid(0, 3), mid(1, 2));
         // diagonal (p, q) and the equator cycle around it
-        static const int diag[3][6] = {{x01, x23, x02, x03, x13, x12},
-                                       {x02, x13, x01, x03, x23, x12},
-                                       {x03, x12, x01, x02, x23, x13}};
+        static const int diag[3][6] = {
+            {x01, x23, x02, x03, x13, x12}, {x02, x13, x01, x03, x23, x12}, {x03, x12, x01, x02, x23, x13}};
         const int which = (d0 <= d1 && d0 <= d2) ? 0 : (d1 <= d2 ? 1 : 2);
         const int* dg = diag[which];
         int children[8][4] = {{0, x01, x02, x03}, {x01, 1, x12, x13}, {x02, x12, 2, x23}, {x03, x13, x23, 3}};
@@ -220,8 +212,13 @@ RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projec
           Point p[4];
           for (int q = 0; q < 4; ++q) {
             const int l = children[k][q];
-            p[q] = l < 4 ? coarse.nodes[v[l]] : (l == x01 ? mid(0, 1) : l == x02 ? mid(0, 2) : l == x03 ? mid(0, 3)
-                                                 : l == x12 ? mid(1, 2) : l == x13 ? mid(1, 3) : mid(2, 3));
+            p[q] = l < 4 ? coarse.nodes[v[l]]
+                         : (l == x01   ? mid(0, 1)
+                            : l == x02 ? mid(0, 2)
+                            : l == x03 ? mid(0, 3)
+                            : l == x12 ? mid(1, 2)
+                            : l == x13 ? mid(1, 3)
+                                       : mid(2, 3));
           }
           double a[3], b[3], cc[3];
           for (int j = 0; j < 3; ++j) a[j] = p[1][j] - p[0][j], b[j] = p[2][j] - p[0][j], cc[j] = p[3][j] - p[0][j];
@@ -266,8 +263,7 @@ RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projec
     const int* v = coarse.facets.data() + size_t(f) * npf;
     int* w = fine.facets.data() + size_t(f) * nfc * npf;
     std::fill_n(fine.facet_tag.begin() + size_t(f) * nfc, nfc, coarse.facet_tag[f]);
-    if (has_entities)
-      std::fill_n(fine.facet_entity.begin() + size_t(f) * nfc, nfc, coarse.facet_entity[f]);
+    if (has_entities) std::fill_n(fine.facet_entity.begin() + size_t(f) * nfc, nfc, coarse.facet_entity[f]);
     int edge[4];
     for (int k = 0; k < npf && (npf > 2 || k == 0); ++k) {
       edge[k] = E.find(v[k], v[(k + 1) % npf]);
@@ -291,10 +287,9 @@ RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projec
     } else {
       const int face = F.find({v[0], v[1], v[2], v[3]});
       if (face < 0) facet_not_in_mesh(coarse, f);
-      if (project && coarse.facet_entity[f].dim >= 0 && face_ent[face].dim < 0)
-        face_ent[face] = coarse.facet_entity[f];
-      const int ab = edge_base + edge[0], bc = edge_base + edge[1], cd = edge_base + edge[2],
-                da = edge_base + edge[3], mc = face_base + face;
+      if (project && coarse.facet_entity[f].dim >= 0 && face_ent[face].dim < 0) face_ent[face] = coarse.facet_entity[f];
+      const int ab = edge_base + edge[0], bc = edge_base + edge[1], cd = edge_base + edge[2], da = edge_base + edge[3],
+                mc = face_base + face;
       const int ch[16] = {v[0], ab, mc, da, ab, v[1], bc, mc, mc, bc, v[2], cd, da, mc, cd, v[3]};
       std::copy(ch, ch + 16, w);
     }
@@ -307,15 +302,13 @@ RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projec
       if (edge_ent[e].dim < 0) continue;
       GeometricEntity target = edge_ent[e];
       if (edge_ent2[e].dim == 2 && target.dim == 2) {
-        const GeometricEntity curve =
-            projector->common_boundary(target, edge_ent2[e], fine.nodes[edge_base + e]);
+        const GeometricEntity curve = projector->common_boundary(target, edge_ent2[e], fine.nodes[edge_base + e]);
         if (curve.dim >= 0) target = curve;
       }
       batches[{target.dim, target.tag}].push_back(edge_base + e);
     }
     for (int f = 0; f < int(face_ent.size()); ++f)
-      if (face_ent[f].dim >= 0)
-        batches[{face_ent[f].dim, face_ent[f].tag}].push_back(face_base + f);
+      if (face_ent[f].dim >= 0) batches[{face_ent[f].dim, face_ent[f].tag}].push_back(face_base + f);
     std::vector<Point> pts;
     for (const auto& [ent, nodes] : batches) {
       pts.resize(nodes.size());

@@ -12,20 +12,9 @@ namespace {
 // Tet edges in the order x01, x02, x03, x12, x13, x23 (refinement relies on it).
 constexpr std::array<std::array<int, 2>, 3> tri_edges{{{0, 1}, {1, 2}, {2, 0}}};
 constexpr std::array<std::array<int, 2>, 4> quad_edges{{{0, 1}, {1, 2}, {2, 3}, {3, 0}}};
-constexpr std::array<std::array<int, 2>, 6> tet_edges{
-    {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
-constexpr std::array<std::array<int, 2>, 12> hex_edges{{{0, 1},
-                                                        {0, 3},
-                                                        {0, 4},
-                                                        {1, 2},
-                                                        {1, 5},
-                                                        {2, 3},
-                                                        {2, 6},
-                                                        {3, 7},
-                                                        {4, 5},
-                                                        {4, 7},
-                                                        {5, 6},
-                                                        {6, 7}}};
+constexpr std::array<std::array<int, 2>, 6> tet_edges{{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
+constexpr std::array<std::array<int, 2>, 12> hex_edges{
+    {{0, 1}, {0, 3}, {0, 4}, {1, 2}, {1, 5}, {2, 3}, {2, 6}, {3, 7}, {4, 5}, {4, 7}, {5, 6}, {6, 7}}};
 // Outward-oriented faces (gmsh's face lists).
 constexpr std::array<std::array<int, 3>, 4> tet_faces{{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {3, 1, 2}}};
 constexpr std::array<std::array<int, 4>, 6> hex_faces{
@@ -34,8 +23,7 @@ constexpr std::array<std::array<int, 4>, 6> hex_faces{
 // Counting sort of items by a node index in [0, n): returns CSR offsets and
 // the item order. Used instead of a comparison sort over all keys because the
 // buckets are tiny, so the whole numbering is O(n) and cache friendly.
-void bucket_by_node(const std::vector<int>& node_of_item, int n, std::vector<int>& offset,
-                    std::vector<int>& order) {
+void bucket_by_node(const std::vector<int>& node_of_item, int n, std::vector<int>& offset, std::vector<int>& order) {
   offset.assign(n + 1, 0);
   for (int a : node_of_item) ++offset[a + 1];
   for (int i = 0; i < n; ++i) offset[i + 1] += offset[i];
@@ -216,8 +204,7 @@ FacetCells match_facets_to_cells(const Mesh& mesh) {
   for (int f = 0; f < nf; ++f)
     if (fc.cell[f] < 0) {
       std::ostringstream msg;
-      msg << "mesh '" << mesh.source << "': boundary facet " << f << " (tag " << mesh.facet_tag[f]
-          << ", nodes";
+      msg << "mesh '" << mesh.source << "': boundary facet " << f << " (tag " << mesh.facet_tag[f] << ", nodes";
       for (int i = 0; i < npf; ++i) msg << " " << mesh.facets[size_t(f) * npf + i];
       msg << ") is not a face of any cell";
       throw std::runtime_error(msg.str());
@@ -238,8 +225,7 @@ void orient_facets_outward(Mesh& mesh) {
     int start = 0;
     for (int i = 0; i < npf; ++i)
       if (mesh.cells[size_t(fc.cell[f]) * npc + local[i]] == nodes[0]) start = i;
-    for (int i = 0; i < npf; ++i)
-      nodes[i] = mesh.cells[size_t(fc.cell[f]) * npc + local[(start + i) % npf]];
+    for (int i = 0; i < npf; ++i) nodes[i] = mesh.cells[size_t(fc.cell[f]) * npc + local[(start + i) % npf]];
   }
 }
 

@@ -8,15 +8,12 @@
 
 namespace cmg::solver {
 
-BlockDiagonal::BlockDiagonal(const Matrix& A, int block_size, const DofMask* fixed)
-    : bs_(block_size) {
+BlockDiagonal::BlockDiagonal(const Matrix& A, int block_size, const DofMask* fixed) : bs_(block_size) {
   if (block_size < 1 || block_size > 3)
-    throw std::invalid_argument("BlockDiagonal: block size must be 1, 2 or 3, got " +
-                                std::to_string(block_size));
+    throw std::invalid_argument("BlockDiagonal: block size must be 1, 2 or 3, got " + std::to_string(block_size));
   if (A.rows() != A.cols() || A.rows() % block_size != 0)
-    throw std::invalid_argument("BlockDiagonal: matrix " + std::to_string(A.rows()) + "x" +
-                                std::to_string(A.cols()) + " is not square with blocks of " +
-                                std::to_string(block_size));
+    throw std::invalid_argument("BlockDiagonal: matrix " + std::to_string(A.rows()) + "x" + std::to_string(A.cols()) +
+                                " is not square with blocks of " + std::to_string(block_size));
   if (fixed && static_cast<long>(fixed->size()) != A.rows())
     throw std::invalid_argument("BlockDiagonal: mask size does not match the matrix");
   n_blocks_ = static_cast<int>(A.rows() / block_size);
@@ -28,8 +25,7 @@ BlockDiagonal::BlockDiagonal(const Matrix& A, int block_size, const DofMask* fix
   }
 }
 
-BlockDiagonal BlockDiagonal::from_blocks(std::vector<double> blocks, int block_size,
-                                         const DofMask* fixed) {
+BlockDiagonal BlockDiagonal::from_blocks(std::vector<double> blocks, int block_size, const DofMask* fixed) {
   BlockDiagonal D;
   if (block_size < 1 || block_size > 3 || blocks.size() % (block_size * block_size) != 0)
     throw std::invalid_argument("BlockDiagonal::from_blocks: bad block size or length");
@@ -43,8 +39,7 @@ BlockDiagonal BlockDiagonal::from_blocks(std::vector<double> blocks, int block_s
   return D;
 }
 
-void BlockDiagonal::update_blocks(const Matrix& A, std::span<const int> blocks,
-                                  const DofMask* fixed) {
+void BlockDiagonal::update_blocks(const Matrix& A, std::span<const int> blocks, const DofMask* fixed) {
   for (int i : blocks) {
     read_block(A, i);
     invert_block(i, fixed);

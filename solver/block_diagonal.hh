@@ -31,8 +31,7 @@ class BlockDiagonal {
   BlockDiagonal(const Matrix& A, int block_size, const DofMask* fixed = nullptr);
   /// From given blocks (n_blocks·d·d values, row-major per block), e.g. an
   /// ℓ1-modified diagonal.
-  static BlockDiagonal from_blocks(std::vector<double> blocks, int block_size,
-                                   const DofMask* fixed = nullptr);
+  static BlockDiagonal from_blocks(std::vector<double> blocks, int block_size, const DofMask* fixed = nullptr);
 
   /// Re-reads the given blocks from A and re-inverts them with the new mask.
   void update_blocks(const Matrix& A, std::span<const int> blocks, const DofMask* fixed);

@@ -24,8 +24,7 @@ Matrix allocate_csr(int rows, int cols, const std::vector<int>& row_nnz) {
 }  // namespace
 
 Matrix expand_blocks(const Matrix& P_nodes_in, int d) {
-  if (d < 1)
-    throw std::invalid_argument("expand_blocks: block size must be >= 1, got " + std::to_string(d));
+  if (d < 1) throw std::invalid_argument("expand_blocks: block size must be >= 1, got " + std::to_string(d));
   Matrix P_nodes = P_nodes_in;
   P_nodes.makeCompressed();
   if (d == 1) return P_nodes;
@@ -51,8 +50,8 @@ Matrix expand_blocks(const Matrix& P_nodes_in, int d) {
 
 Matrix truncate_rows(const Matrix& P_in, const DofMask& mask) {
   if (static_cast<long>(mask.size()) != P_in.rows())
-    throw std::invalid_argument("truncate_rows: mask has " + std::to_string(mask.size()) +
-                                " entries, matrix has " + std::to_string(P_in.rows()) + " rows");
+    throw std::invalid_argument("truncate_rows: mask has " + std::to_string(mask.size()) + " entries, matrix has " +
+                                std::to_string(P_in.rows()) + " rows");
   Matrix P = P_in;
   P.makeCompressed();
   const int nr = static_cast<int>(P.rows());

@@ -16,8 +16,7 @@ std::string breakdown_reason(const IterationRecord& rec, const Vector& x, int bl
   for (long i = 0; i < x.size() && dof < 0; ++i)
     if (!std::isfinite(x[i])) dof = i;
   return "NaN or infinity in the iterate at iteration " + std::to_string(rec.iteration) +
-         (dof >= 0 ? ", first at dof " + std::to_string(dof) + " (node " +
-                         std::to_string(dof / block_size) + ")"
+         (dof >= 0 ? ", first at dof " + std::to_string(dof) + " (node " + std::to_string(dof / block_size) + ")"
                    : std::string(" (in the energy)"));
 }
 
@@ -29,11 +28,10 @@ BoxSolveResult solve_box_loop(IterationStep& step, const BoxConstrainedProblem& 
 }
 
 BoxSolveResult solve_box_loop(IterationStep& step, const BoxConstrainedProblem& problem, Vector& x,
-                              const BoxLoopOptions& options,
-                              const std::vector<LoopMonitor*>& monitors) {
+                              const BoxLoopOptions& options, const std::vector<LoopMonitor*>& monitors) {
   if (x.size() != problem.size())
-    throw std::invalid_argument("solve_box_loop: x has " + std::to_string(x.size()) +
-                                " entries, the problem " + std::to_string(problem.size()));
+    throw std::invalid_argument("solve_box_loop: x has " + std::to_string(x.size()) + " entries, the problem " +
+                                std::to_string(problem.size()));
   const Matrix& A = problem.matrix();
   problem.project(x);
   IncrementalEnergyNorm norm(A);
@@ -49,9 +47,8 @@ BoxSolveResult solve_box_loop(IterationStep& step, const BoxConstrainedProblem& 
   }
   for (LoopMonitor* m : monitors) loop.add_monitor(*m);
   const int block_size = problem.block_size();
-  loop.set_breakdown_reason([block_size](const IterationRecord& rec, const Vector& xk) {
-    return breakdown_reason(rec, xk, block_size);
-  });
+  loop.set_breakdown_reason(
+      [block_size](const IterationRecord& rec, const Vector& xk) { return breakdown_reason(rec, xk, block_size); });
 
   BoxSolveResult result;
   static_cast<SolveResult&>(result) = loop.solve(x);

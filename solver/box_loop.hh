@@ -44,7 +44,6 @@ BoxSolveResult solve_box_loop(IterationStep& step, const BoxConstrainedProblem& 
 /// The same with the caller's monitors (lent), called after the built-in
 /// ones, so that they see the energy, active-set and error columns filled.
 BoxSolveResult solve_box_loop(IterationStep& step, const BoxConstrainedProblem& problem, Vector& x,
-                              const BoxLoopOptions& options,
-                              const std::vector<LoopMonitor*>& monitors);
+                              const BoxLoopOptions& options, const std::vector<LoopMonitor*>& monitors);
 
 }  // namespace cmg::solver

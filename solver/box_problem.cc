@@ -9,15 +9,13 @@
 
 namespace cmg::solver {
 
-BoxConstrainedProblem::BoxConstrainedProblem(const Matrix& A, Vector b, Vector lower, Vector upper,
-                                             int block_size)
+BoxConstrainedProblem::BoxConstrainedProblem(const Matrix& A, Vector b, Vector lower, Vector upper, int block_size)
     : A_(A), b_(std::move(b)), lo_(std::move(lower)), hi_(std::move(upper)), bs_(block_size) {
   const long n = A.rows();
   if (A.cols() != n || b_.size() != n || lo_.size() != n || hi_.size() != n)
     throw std::invalid_argument("BoxConstrainedProblem: A is " + std::to_string(A.rows()) + "x" +
-                                std::to_string(A.cols()) + ", b/lower/upper have " +
-                                std::to_string(b_.size()) + "/" + std::to_string(lo_.size()) + "/" +
-                                std::to_string(hi_.size()) + " entries");
+                                std::to_string(A.cols()) + ", b/lower/upper have " + std::to_string(b_.size()) + "/" +
+                                std::to_string(lo_.size()) + "/" + std::to_string(hi_.size()) + " entries");
   if (block_size < 1 || block_size > 3 || n % block_size != 0)
     throw std::invalid_argument("BoxConstrainedProblem: block size " + std::to_string(block_size) +
                                 " must be 1..3 and divide " + std::to_string(n));
@@ -25,9 +23,8 @@ BoxConstrainedProblem::BoxConstrainedProblem(const Matrix& A, Vector b, Vector l
   fixed_.assign(n, 0);
   for (long i = 0; i < n; ++i) {
     if (std::isnan(lo_[i]) || std::isnan(hi_[i]) || lo_[i] > hi_[i])
-      throw std::invalid_argument("BoxConstrainedProblem: invalid bounds at dof " +
-                                  std::to_string(i) + ": [" + std::to_string(lo_[i]) + ", " +
-                                  std::to_string(hi_[i]) + "]");
+      throw std::invalid_argument("BoxConstrainedProblem: invalid bounds at dof " + std::to_string(i) + ": [" +
+                                  std::to_string(lo_[i]) + ", " + std::to_string(hi_[i]) + "]");
     fixed_[i] = lo_[i] == hi_[i];
   }
 }

@@ -18,9 +18,7 @@ BoxSolveResult IterativeBoxSolver::solve(Vector& x, const BoxLoopOptions& option
   return solve_box_loop(*step_, problem_, x, options);
 }
 
-std::vector<std::pair<std::string, double>> IterativeBoxSolver::phase_seconds() const {
-  return step_->phase_seconds();
-}
+std::vector<std::pair<std::string, double>> IterativeBoxSolver::phase_seconds() const { return step_->phase_seconds(); }
 
 PdasBoxSolver::PdasBoxSolver(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations,
                              PdasOptions options)

@@ -1,19 +1,17 @@
 #include "solver/cg.hh"
 
-#include <cstdio>
-
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 namespace cmg::solver {
 
-SolveResult pcg(const LinearOperator& A, const Vector& b, Vector& x, Preconditioner* M,
-                const CgOptions& options) {
+SolveResult pcg(const LinearOperator& A, const Vector& b, Vector& x, Preconditioner* M, const CgOptions& options) {
   const int n = A.rows();
   if (b.size() != n || x.size() != n)
-    throw std::invalid_argument("pcg: operator has " + std::to_string(n) + " rows, b " +
-                                std::to_string(b.size()) + ", x " + std::to_string(x.size()));
+    throw std::invalid_argument("pcg: operator has " + std::to_string(n) + " rows, b " + std::to_string(b.size()) +
+                                ", x " + std::to_string(x.size()));
   SolveResult result;
   Vector r(n), z(n), p(n), q(n);
   if (x.isZero(0.0)) {
@@ -29,9 +27,7 @@ SolveResult pcg(const LinearOperator& A, const Vector& b, Vector& x, Preconditio
     IterationRecord rec;
     rec.iteration = k;
     rec.norm = rel;
-    rec.rate = result.history.empty() || result.history.back().norm == 0.0
-                   ? 0.0
-                   : rel / result.history.back().norm;
+    rec.rate = result.history.empty() || result.history.back().norm == 0.0 ? 0.0 : rel / result.history.back().norm;
     result.history.push_back(rec);
     if (options.on_iteration) options.on_iteration(rec);
   };
@@ -67,8 +63,8 @@ SolveResult pcg(const LinearOperator& A, const Vector& b, Vector& x, Preconditio
       break;
     }
     if (pq <= 0.0) {
-      result.reason = "breakdown at iteration " + std::to_string(k) +
-                      ": pᵀAp = " + std::to_string(pq) + " <= 0, operator not positive definite";
+      result.reason = "breakdown at iteration " + std::to_string(k) + ": pᵀAp = " + std::to_string(pq) +
+                      " <= 0, operator not positive definite";
       break;
     }
     const double alpha = rz / pq;
@@ -84,24 +80,21 @@ SolveResult pcg(const LinearOperator& A, const Vector& b, Vector& x, Preconditio
     }
     if (rn <= options.tolerance * r0) {
       result.converged = true;
-      result.reason = "relative residual " + scientific(rn / r0) + " <= tolerance " +
-                      scientific(options.tolerance);
+      result.reason = "relative residual " + scientific(rn / r0) + " <= tolerance " + scientific(options.tolerance);
       break;
     }
     precondition();
     const double rz_new = r.dot(z);
     if (!(rz_new > 0.0)) {
       result.reason = "preconditioner breakdown at iteration " + std::to_string(k) +
-                      " (rᵀz = " + std::to_string(rz_new) +
-                      "): preconditioner not positive definite";
+                      " (rᵀz = " + std::to_string(rz_new) + "): preconditioner not positive definite";
       break;
     }
     p = z + (rz_new / rz) * p;
     rz = rz_new;
   }
   if (result.reason.empty())
-    result.reason =
-        "maximum number of iterations (" + std::to_string(options.max_iterations) + ") reached";
+    result.reason = "maximum number of iterations (" + std::to_string(options.max_iterations) + ") reached";
   result.rate = asymptotic_rate(result.history);
   return result;
 }

@@ -22,7 +22,6 @@ struct CgOptions {
 /// iterations. Stops on tolerance, max_iterations, a NaN/inf residual, or a
 /// breakdown (pᵀAp ≤ 0: A not positive definite; rᵀz ≤ 0: M not positive
 /// definite); the reason says which.
-SolveResult pcg(const LinearOperator& A, const Vector& b, Vector& x, Preconditioner* M,
-                const CgOptions& options);
+SolveResult pcg(const LinearOperator& A, const Vector& b, Vector& x, Preconditioner* M, const CgOptions& options);
 
 }  // namespace cmg::solver

@@ -1,4 +1,3 @@
-#include "solver/timer.hh"
 #include "solver/direct_solver.hh"
 
 #include <Eigen/CholmodSupport>
@@ -6,12 +5,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "solver/timer.hh"
+
 namespace cmg::solver {
 
 namespace {
 
 using CholMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
-
 
 // Eigen's wrapper keeps the CHOLMOD factor protected; the pivot check needs it.
 class Cholesky : public Eigen::CholmodDecomposition<CholMatrix, Eigen::Lower> {
@@ -28,8 +28,7 @@ struct DirectSolver::Impl {
   Vector diag;   // diagonal of A, for the pivot check
 };
 
-DirectSolver::DirectSolver(DirectSolverOptions options)
-    : impl_(std::make_unique<Impl>()), options_(options) {}
+DirectSolver::DirectSolver(DirectSolverOptions options) : impl_(std::make_unique<Impl>()), options_(options) {}
 DirectSolver::~DirectSolver() = default;
 DirectSolver::DirectSolver(DirectSolver&&) noexcept = default;
 DirectSolver& DirectSolver::operator=(DirectSolver&&) noexcept = default;
@@ -51,14 +50,13 @@ bool DirectSolver::analyze(const Matrix& A) {
   for (int i = 0; i <= n_; ++i) M.outerIndexPtr()[i] = A.outerIndexPtr()[i];
   for (long k = 0; k < A.nonZeros(); ++k) M.innerIndexPtr()[k] = A.innerIndexPtr()[k];
   std::copy(A.valuePtr(), A.valuePtr() + A.nonZeros(), M.valuePtr());
-  impl_->chol.setMode(n_ >= options_.supernodal_from ? Eigen::CholmodSupernodalLLt
-                                                     : Eigen::CholmodSimplicialLLt);
+  impl_->chol.setMode(n_ >= options_.supernodal_from ? Eigen::CholmodSupernodalLLt : Eigen::CholmodSimplicialLLt);
   impl_->chol.cholmod().print = 0;  // failures are reported through error()
   impl_->chol.analyzePattern(M);
   analyze_seconds_ = seconds_since(t0);
   if (impl_->chol.failed()) {
-    error_ = "DirectSolver: CHOLMOD analysis failed (status " +
-             std::to_string(impl_->chol.cholmod().status) + ", out of memory?)";
+    error_ = "DirectSolver: CHOLMOD analysis failed (status " + std::to_string(impl_->chol.cholmod().status) +
+             ", out of memory?)";
     return false;
   }
   analyzed_ = true;
@@ -84,8 +82,8 @@ bool DirectSolver::factorize(const Matrix& A) {
   factorize_seconds_ = seconds_since(t0);
   const cholmod_factor* L = impl_->chol.factor();
   if (impl_->chol.failed() && impl_->chol.cholmod().status != CHOLMOD_NOT_POSDEF) {
-    error_ = "DirectSolver: CHOLMOD factorisation failed (status " +
-             std::to_string(impl_->chol.cholmod().status) + ", out of memory?)";
+    error_ = "DirectSolver: CHOLMOD factorisation failed (status " + std::to_string(impl_->chol.cholmod().status) +
+             ", out of memory?)";
     return false;
   }
   if (impl_->chol.info() != Eigen::Success) {
@@ -120,9 +118,8 @@ bool DirectSolver::factorize(const Matrix& A) {
     for (long k = 0; k < n_; ++k) check(k, x[p[k]]);
   }
   if (!(worst >= options_.singular_tolerance)) {
-    error_ = "DirectSolver: matrix is numerically singular (relative pivot " +
-             std::to_string(worst) + " at row " + std::to_string(worst_row) + ", tolerance " +
-             std::to_string(options_.singular_tolerance) + ")";
+    error_ = "DirectSolver: matrix is numerically singular (relative pivot " + std::to_string(worst) + " at row " +
+             std::to_string(worst_row) + ", tolerance " + std::to_string(options_.singular_tolerance) + ")";
     return false;
   }
   ok_ = true;
@@ -130,8 +127,7 @@ bool DirectSolver::factorize(const Matrix& A) {
 }
 
 void DirectSolver::solve(const Vector& b, Vector& x) const {
-  if (!ok_)
-    throw std::logic_error("DirectSolver::solve without a successful factorisation: " + error_);
+  if (!ok_) throw std::logic_error("DirectSolver::solve without a successful factorisation: " + error_);
   x = impl_->chol.solve(b);
 }
 

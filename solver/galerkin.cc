@@ -13,11 +13,9 @@ Matrix galerkin_product(const Matrix& P, const Matrix& A) {
 
 GalerkinProduct::GalerkinProduct(Matrix P, const Matrix& A) : P_(std::move(P)) {
   if (A.rows() != A.cols() || P_.rows() != A.rows())
-    throw std::invalid_argument("GalerkinProduct: A is " + std::to_string(A.rows()) + "x" +
-                                std::to_string(A.cols()) + ", P is " + std::to_string(P_.rows()) +
-                                "x" + std::to_string(P_.cols()));
-  if (!A.isCompressed())
-    throw std::invalid_argument("GalerkinProduct: A must be compressed (call makeCompressed)");
+    throw std::invalid_argument("GalerkinProduct: A is " + std::to_string(A.rows()) + "x" + std::to_string(A.cols()) +
+                                ", P is " + std::to_string(P_.rows()) + "x" + std::to_string(P_.cols()));
+  if (!A.isCompressed()) throw std::invalid_argument("GalerkinProduct: A must be compressed (call makeCompressed)");
   P_.makeCompressed();
   R_ = P_.transpose();  // storage-order-changing copy: CSR of Pᵀ
   R_.makeCompressed();
@@ -134,8 +132,8 @@ void GalerkinProduct::check(const Matrix& A) const {
     throw std::invalid_argument(
         "GalerkinProduct::update: A must have the (compressed) pattern the product was built "
         "for: expected " +
-        std::to_string(a_rows_) + " rows and " + std::to_string(a_nnz_) + " nonzeros, got " +
-        std::to_string(A.rows()) + " rows and " + std::to_string(A.nonZeros()));
+        std::to_string(a_rows_) + " rows and " + std::to_string(a_nnz_) + " nonzeros, got " + std::to_string(A.rows()) +
+        " rows and " + std::to_string(A.nonZeros()));
 }
 
 void GalerkinProduct::update(const Matrix& A) {
@@ -151,9 +149,8 @@ void GalerkinProduct::update_rows(const Matrix& A, std::span<const int> coarse_r
 
 void GalerkinProduct::set_row_mask(const DofMask* mask) {
   if (mask && static_cast<long>(mask->size()) != P_.rows())
-    throw std::invalid_argument("GalerkinProduct::set_row_mask: mask has " +
-                                std::to_string(mask->size()) + " entries, P has " +
-                                std::to_string(P_.rows()) + " rows");
+    throw std::invalid_argument("GalerkinProduct::set_row_mask: mask has " + std::to_string(mask->size()) +
+                                " entries, P has " + std::to_string(P_.rows()) + " rows");
   mask_ = mask;
 }
 

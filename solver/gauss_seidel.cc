@@ -23,8 +23,8 @@ const char* name(SweepDirection d) {
 namespace {
 
 template <int BS>
-void sweep_pass(const kernel::Csr& A, const double* b, double* x, int n_blocks,
-                const BlockDiagonal& D, const char* fixed, bool forward) {
+void sweep_pass(const kernel::Csr& A, const double* b, double* x, int n_blocks, const BlockDiagonal& D,
+                const char* fixed, bool forward) {
   double r[BS], dx[BS];
   for (int s = 0; s < n_blocks; ++s) {
     const int i = forward ? s : n_blocks - 1 - s;
@@ -52,9 +52,8 @@ void sweep_pass(const kernel::Csr& A, const double* b, double* x, int n_blocks,
 }  // namespace
 
 template <int BS>
-void block_gauss_seidel_sweep(const Matrix& A, const Vector& b, Vector& x,
-                              const BlockDiagonal& inv_diag, const DofMask* fixed,
-                              SweepDirection dir) {
+void block_gauss_seidel_sweep(const Matrix& A, const Vector& b, Vector& x, const BlockDiagonal& inv_diag,
+                              const DofMask* fixed, SweepDirection dir) {
   assert(A.rows() == A.cols() && A.rows() % BS == 0);
   assert(b.size() == A.rows() && x.size() == A.rows());
   assert(inv_diag.block_size() == BS && inv_diag.size() == A.rows());
@@ -63,22 +62,19 @@ void block_gauss_seidel_sweep(const Matrix& A, const Vector& b, Vector& x,
   const kernel::Csr csr(A);
   const int nb = static_cast<int>(A.rows() / BS);
   const char* fx = fixed ? fixed->data() : nullptr;
-  if (dir != SweepDirection::backward)
-    sweep_pass<BS>(csr, b.data(), x.data(), nb, inv_diag, fx, true);
-  if (dir != SweepDirection::forward)
-    sweep_pass<BS>(csr, b.data(), x.data(), nb, inv_diag, fx, false);
+  if (dir != SweepDirection::backward) sweep_pass<BS>(csr, b.data(), x.data(), nb, inv_diag, fx, true);
+  if (dir != SweepDirection::forward) sweep_pass<BS>(csr, b.data(), x.data(), nb, inv_diag, fx, false);
 }
 
-template void block_gauss_seidel_sweep<1>(const Matrix&, const Vector&, Vector&,
-                                          const BlockDiagonal&, const DofMask*, SweepDirection);
-template void block_gauss_seidel_sweep<2>(const Matrix&, const Vector&, Vector&,
-                                          const BlockDiagonal&, const DofMask*, SweepDirection);
-template void block_gauss_seidel_sweep<3>(const Matrix&, const Vector&, Vector&,
-                                          const BlockDiagonal&, const DofMask*, SweepDirection);
+template void block_gauss_seidel_sweep<1>(const Matrix&, const Vector&, Vector&, const BlockDiagonal&, const DofMask*,
+                                          SweepDirection);
+template void block_gauss_seidel_sweep<2>(const Matrix&, const Vector&, Vector&, const BlockDiagonal&, const DofMask*,
+                                          SweepDirection);
+template void block_gauss_seidel_sweep<3>(const Matrix&, const Vector&, Vector&, const BlockDiagonal&, const DofMask*,
+                                          SweepDirection);
 
 void block_gauss_seidel_sweep(int block_size, const Matrix& A, const Vector& b, Vector& x,
-                              const BlockDiagonal& inv_diag, const DofMask* fixed,
-                              SweepDirection dir) {
+                              const BlockDiagonal& inv_diag, const DofMask* fixed, SweepDirection dir) {
   switch (block_size) {
     case 1:
       return block_gauss_seidel_sweep<1>(A, b, x, inv_diag, fixed, dir);

@@ -30,23 +30,18 @@ const char* name(SweepDirection d);
 /// is restricted to the free dofs). `fixed` may be null (no fixed dofs).
 /// A must be square, compressed, with rows a multiple of BS.
 template <int BS>
-void block_gauss_seidel_sweep(const Matrix& A, const Vector& b, Vector& x,
-                              const BlockDiagonal& inv_diag, const DofMask* fixed,
-                              SweepDirection dir);
+void block_gauss_seidel_sweep(const Matrix& A, const Vector& b, Vector& x, const BlockDiagonal& inv_diag,
+                              const DofMask* fixed, SweepDirection dir);
 
-extern template void block_gauss_seidel_sweep<1>(const Matrix&, const Vector&, Vector&,
-                                                 const BlockDiagonal&, const DofMask*,
-                                                 SweepDirection);
-extern template void block_gauss_seidel_sweep<2>(const Matrix&, const Vector&, Vector&,
-                                                 const BlockDiagonal&, const DofMask*,
-                                                 SweepDirection);
-extern template void block_gauss_seidel_sweep<3>(const Matrix&, const Vector&, Vector&,
-                                                 const BlockDiagonal&, const DofMask*,
-                                                 SweepDirection);
+extern template void block_gauss_seidel_sweep<1>(const Matrix&, const Vector&, Vector&, const BlockDiagonal&,
+                                                 const DofMask*, SweepDirection);
+extern template void block_gauss_seidel_sweep<2>(const Matrix&, const Vector&, Vector&, const BlockDiagonal&,
+                                                 const DofMask*, SweepDirection);
+extern template void block_gauss_seidel_sweep<3>(const Matrix&, const Vector&, Vector&, const BlockDiagonal&,
+                                                 const DofMask*, SweepDirection);
 
 /// Runtime dispatch on block_size (1, 2 or 3; throws std::invalid_argument otherwise).
 void block_gauss_seidel_sweep(int block_size, const Matrix& A, const Vector& b, Vector& x,
-                              const BlockDiagonal& inv_diag, const DofMask* fixed,
-                              SweepDirection dir);
+                              const BlockDiagonal& inv_diag, const DofMask* fixed, SweepDirection dir);
 
 }  // namespace cmg::solver

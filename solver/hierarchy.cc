@@ -1,20 +1,18 @@
-#include "solver/timer.hh"
 #include "solver/hierarchy.hh"
-
-#include <cmath>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "solver/block_structure.hh"
 #include "solver/operator.hh"
+#include "solver/timer.hh"
 
 namespace cmg::solver {
 
 namespace {
-
 
 std::vector<int> all_rows(long n) {
   std::vector<int> rows(n);
@@ -45,13 +43,10 @@ void single_level_values(const Matrix& fine, const DofMask& mask, Matrix& M) {
 
 }  // namespace
 
-const char* name(TruncationUpdate u) {
-  return u == TruncationUpdate::dirty_rows ? "dirty_rows" : "full";
-}
+const char* name(TruncationUpdate u) { return u == TruncationUpdate::dirty_rows ? "dirty_rows" : "full"; }
 
-GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed,
-                                     std::vector<Matrix> prolongations, int block_size,
-                                     DirectSolverOptions coarse_options)
+GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vector<Matrix> prolongations,
+                                     int block_size, DirectSolverOptions coarse_options)
     : fine_(&fine), fixed_(std::move(fixed)), bs_(block_size), coarse_(coarse_options) {
   if (fine.rows() != fine.cols() || !fine.isCompressed())
     throw std::invalid_argument("GalerkinHierarchy: fine matrix must be square and compressed");
@@ -59,17 +54,15 @@ GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed,
     throw std::invalid_argument("GalerkinHierarchy: block size " + std::to_string(block_size) +
                                 " does not divide the matrix size " + std::to_string(fine.rows()));
   if (static_cast<long>(fixed_.size()) != fine.rows())
-    throw std::invalid_argument("GalerkinHierarchy: fixed mask has " +
-                                std::to_string(fixed_.size()) + " entries, matrix has " +
-                                std::to_string(fine.rows()) + " rows");
+    throw std::invalid_argument("GalerkinHierarchy: fixed mask has " + std::to_string(fixed_.size()) +
+                                " entries, matrix has " + std::to_string(fine.rows()) + " rows");
   const int L = static_cast<int>(prolongations.size());
   for (int l = L; l >= 1; --l) {
     const long rows_expected = l == L ? fine.rows() : prolongations[l].cols();
     const Matrix& P = prolongations[l - 1];
     if (P.rows() != rows_expected || P.cols() % block_size != 0)
-      throw std::invalid_argument("GalerkinHierarchy: prolongation P_" + std::to_string(l) +
-                                  " is " + std::to_string(P.rows()) + "x" +
-                                  std::to_string(P.cols()) + ", expected " +
+      throw std::invalid_argument("GalerkinHierarchy: prolongation P_" + std::to_string(l) + " is " +
+                                  std::to_string(P.rows()) + "x" + std::to_string(P.cols()) + ", expected " +
                                   std::to_string(rows_expected) + " rows");
   }
   products_.resize(L + 1);
@@ -108,8 +101,7 @@ GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed,
   timings_.galerkin_seconds = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  for (int l = 0; l <= L; ++l)
-    diag_[l] = BlockDiagonal(matrix(l), bs_, l == L ? &mask_[L] : nullptr);
+  for (int l = 0; l <= L; ++l) diag_[l] = BlockDiagonal(matrix(l), bs_, l == L ? &mask_[L] : nullptr);
   timings_.smoother_setup_seconds = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -120,9 +112,7 @@ GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed,
   timings_.factorization_seconds = seconds_since(t0);
 }
 
-const Matrix& GalerkinHierarchy::matrix(int l) const {
-  return l == finest() ? *fine_ : products_[l + 1].result();
-}
+const Matrix& GalerkinHierarchy::matrix(int l) const { return l == finest() ? *fine_ : products_[l + 1].result(); }
 
 Matrix& GalerkinHierarchy::coarse_result(int l) { return products_[l + 1].result(); }
 
@@ -164,16 +154,14 @@ void GalerkinHierarchy::refactorize() {
     }
   }
   {
-    throw std::runtime_error(
-        "coarse grid matrix (" + std::to_string(A0.rows()) +
-        " dofs) is singular or not positive definite; most likely the Dirichlet data do not fix "
-        "the body (a floating body, or rigid-body modes left free) [" +
-        coarse_.error() + "]");
+    throw std::runtime_error("coarse grid matrix (" + std::to_string(A0.rows()) +
+                             " dofs) is singular or not positive definite; most likely the Dirichlet data do not fix "
+                             "the body (a floating body, or rigid-body modes left free) [" +
+                             coarse_.error() + "]");
   }
 }
 
-void GalerkinHierarchy::support(int l, std::span<const int> fine_rows,
-                                std::vector<int>& coarse_rows) {
+void GalerkinHierarchy::support(int l, std::span<const int> fine_rows, std::vector<int>& coarse_rows) {
   const Matrix& P = prolongation(l);
   auto& mark = marker_[l - 1];
   coarse_rows.clear();
@@ -238,9 +226,8 @@ void GalerkinHierarchy::dirty_update(const std::vector<int>& changed) {
 void GalerkinHierarchy::set_truncation(const DofMask& frozen, TruncationUpdate mode) {
   const int L = finest();
   if (static_cast<long>(frozen.size()) != fine_->rows())
-    throw std::invalid_argument("GalerkinHierarchy::set_truncation: mask has " +
-                                std::to_string(frozen.size()) + " entries, expected " +
-                                std::to_string(fine_->rows()));
+    throw std::invalid_argument("GalerkinHierarchy::set_truncation: mask has " + std::to_string(frozen.size()) +
+                                " entries, expected " + std::to_string(fine_->rows()));
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<int> changed;
   DofMask& m = mask_[L];

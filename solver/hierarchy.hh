@@ -41,12 +41,12 @@ enum class TruncationUpdate {
 const char* name(TruncationUpdate u);
 
 struct HierarchyTimings {
-  double galerkin_seconds = 0.0;        ///< coarse matrices at setup
-  double factorization_seconds = 0.0;   ///< CHOLMOD analysis + factorisation at setup
-  double smoother_setup_seconds = 0.0;  ///< block diagonals at setup
-  double truncation_seconds = 0.0;      ///< all set_truncation() calls so far
-  long truncation_updates = 0;          ///< number of set_truncation() calls that changed something
-  long rows_recomputed = 0;             ///< coarse rows recomputed by those calls (all levels)
+  double galerkin_seconds = 0.0;               ///< coarse matrices at setup
+  double factorization_seconds = 0.0;          ///< CHOLMOD analysis + factorisation at setup
+  double smoother_setup_seconds = 0.0;         ///< block diagonals at setup
+  double truncation_seconds = 0.0;             ///< all set_truncation() calls so far
+  long truncation_updates = 0;                 ///< number of set_truncation() calls that changed something
+  long rows_recomputed = 0;                    ///< coarse rows recomputed by those calls (all levels)
   long regularized_coarse_factorizations = 0;  ///< truncated coarse matrices that needed a diagonal shift
 };
 
@@ -62,8 +62,8 @@ struct HierarchyTimings {
 /// Throws std::runtime_error if the coarsest matrix cannot be factorised.
 class GalerkinHierarchy {
  public:
-  GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vector<Matrix> prolongations,
-                    int block_size, DirectSolverOptions coarse_options = {});
+  GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vector<Matrix> prolongations, int block_size,
+                    DirectSolverOptions coarse_options = {});
   GalerkinHierarchy(Matrix&&, DofMask, std::vector<Matrix>, int, DirectSolverOptions = {}) = delete;  // would dangle
 
   int finest() const { return static_cast<int>(products_.size()) - 1; }

@@ -10,8 +10,7 @@ MultigridCycleCorrection::MultigridCycleCorrection(int cycles) : cycles_(cycles)
   if (cycles < 1) throw std::invalid_argument("MultigridCycleCorrection: cycles < 1");
 }
 
-void MultigridCycleCorrection::compute(const TruncatedLinearSystem& system, const Vector& r,
-                                       Vector& c) {
+void MultigridCycleCorrection::compute(const TruncatedLinearSystem& system, const Vector& r, Vector& c) {
   for (int k = 0; k < cycles_; ++k) system.multigrid.cycle(r, c);
 }
 

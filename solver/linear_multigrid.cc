@@ -7,11 +7,9 @@ namespace cmg::solver {
 
 namespace {
 
-GalerkinHierarchy make_hierarchy(const Matrix& A, DofMask fixed, std::vector<Matrix> P,
-                                 const MultigridOptions& o) {
+GalerkinHierarchy make_hierarchy(const Matrix& A, DofMask fixed, std::vector<Matrix> P, const MultigridOptions& o) {
   if (o.pre_smoothing < 0 || o.post_smoothing < 0 || o.cycle_gamma < 1)
-    throw std::invalid_argument(
-        "LinearMultigrid: smoothing steps must be >= 0 and cycle_gamma >= 1");
+    throw std::invalid_argument("LinearMultigrid: smoothing steps must be >= 0 and cycle_gamma >= 1");
   return GalerkinHierarchy(A, std::move(fixed), std::move(P), o.block_size, o.coarse_solver);
 }
 
@@ -19,8 +17,7 @@ GalerkinHierarchy make_hierarchy(const Matrix& A, DofMask fixed, std::vector<Mat
 
 LinearMultigrid::LinearMultigrid(const Matrix& A, DofMask fixed, std::vector<Matrix> prolongations,
                                  MultigridOptions options)
-    : options_(options),
-      h_(make_hierarchy(A, std::move(fixed), std::move(prolongations), options)) {
+    : options_(options), h_(make_hierarchy(A, std::move(fixed), std::move(prolongations), options)) {
   const int levels = h_.n_levels();
   x_.resize(levels);
   b_.resize(levels);
@@ -61,9 +58,8 @@ void LinearMultigrid::level_cycle(int l, const Vector& b, Vector& x) {
 void LinearMultigrid::cycle(const Vector& b, Vector& x) {
   const long n = h_.matrix(h_.finest()).rows();
   if (b.size() != n || x.size() != n)
-    throw std::invalid_argument("LinearMultigrid::cycle: vectors of size " +
-                                std::to_string(b.size()) + "/" + std::to_string(x.size()) +
-                                ", matrix of size " + std::to_string(n));
+    throw std::invalid_argument("LinearMultigrid::cycle: vectors of size " + std::to_string(b.size()) + "/" +
+                                std::to_string(x.size()) + ", matrix of size " + std::to_string(n));
   level_cycle(h_.finest(), b, x);
 }
 

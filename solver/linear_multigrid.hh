@@ -43,8 +43,7 @@ using MultigridTimings = HierarchyTimings;
 /// Not thread-safe: keeps per-level work vectors.
 class LinearMultigrid : public Preconditioner {
  public:
-  LinearMultigrid(const Matrix& A, DofMask fixed, std::vector<Matrix> prolongations,
-                  MultigridOptions options = {});
+  LinearMultigrid(const Matrix& A, DofMask fixed, std::vector<Matrix> prolongations, MultigridOptions options = {});
   LinearMultigrid(Matrix&&, DofMask, std::vector<Matrix>, MultigridOptions = {}) = delete;  // would dangle
 
   /// One V- or W-cycle for A x = b on the finest level, starting from x.

@@ -31,9 +31,9 @@ void EnergyMonitor::observe(const LoopState& state, IterationRecord& record) {
   // Round-off of evaluating J itself: the sums behind Ax, xᵀAx and bᵀx
   // cancel, so their error scales with |x|ᵀ|A||x| + Σ|b_i x_i| (bounded by
   // ‖x‖_∞ Σ_i |x_i| Σ_j |A_ij|), not with |J|.
-  const double J_roundoff = 64.0 * std::numeric_limits<double>::epsilon() *
-                            (0.5 * x.lpNorm<Eigen::Infinity>() * x.cwiseAbs().dot(row_abs_sum_) +
-                             b_.cwiseProduct(x).cwiseAbs().sum());
+  const double J_roundoff =
+      64.0 * std::numeric_limits<double>::epsilon() *
+      (0.5 * x.lpNorm<Eigen::Infinity>() * x.cwiseAbs().dot(row_abs_sum_) + b_.cwiseProduct(x).cwiseAbs().sum());
   if (J_new > J_ + tolerance_ * (std::abs(J_) + std::abs(J0_ - J_)) + J_roundoff) ++increases_;
   J_ = J_new;
   record.energy = J_new;

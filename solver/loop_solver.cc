@@ -53,18 +53,17 @@ namespace detail {
 
 void print_record(const IterationRecord& r, bool header) {
   if (header)
-    std::printf("%6s %14s %10s %16s %14s %8s %8s\n", "iter", "norm", "rate", "energy", "error",
-                "active", "changes");
-  std::printf("%6d %14.6e %10.4f %16.8e %14.6e %8ld %8ld\n", r.iteration, r.norm, r.rate, r.energy,
-              r.error, r.active, r.active_changes);
+    std::printf("%6s %14s %10s %16s %14s %8s %8s\n", "iter", "norm", "rate", "energy", "error", "active", "changes");
+  std::printf("%6d %14.6e %10.4f %16.8e %14.6e %8ld %8ld\n", r.iteration, r.norm, r.rate, r.energy, r.error, r.active,
+              r.active_changes);
 }
 
-bool correction_converged(const LoopOptions& options, int k, double norm, double first_norm,
-                          double iterate_norm, std::string& reason) {
+bool correction_converged(const LoopOptions& options, int k, double norm, double first_norm, double iterate_norm,
+                          std::string& reason) {
   if (options.relative_to_iterate) {
     if (norm > options.tolerance * iterate_norm) return false;
-    reason = "relative correction " + scientific(norm / iterate_norm) + " <= tolerance " +
-             scientific(options.tolerance);
+    reason =
+        "relative correction " + scientific(norm / iterate_norm) + " <= tolerance " + scientific(options.tolerance);
     return true;
   }
   if (k <= 1 || norm > options.tolerance * first_norm) return false;
@@ -84,28 +83,22 @@ namespace {
 std::string default_breakdown_reason(const IterationRecord& rec, const Vector&) {
   const bool in_norm = !std::isfinite(rec.norm);
   const double v = in_norm ? rec.norm : rec.energy;
-  return std::string(in_norm ? "correction norm" : "energy") + " is " +
-         (std::isnan(v) ? "NaN" : "infinite") + " at iteration " + std::to_string(rec.iteration);
+  return std::string(in_norm ? "correction norm" : "energy") + " is " + (std::isnan(v) ? "NaN" : "infinite") +
+         " at iteration " + std::to_string(rec.iteration);
 }
 
 }  // namespace
 
 LoopSolver::LoopSolver(IterationStep& step, LoopNorm& norm, LoopOptions options)
-    : step_(step),
-      norm_(norm),
-      options_(std::move(options)),
-      breakdown_reason_(default_breakdown_reason) {}
+    : step_(step), norm_(norm), options_(std::move(options)), breakdown_reason_(default_breakdown_reason) {}
 
 void LoopSolver::add_monitor(LoopMonitor& monitor) { monitors_.push_back(&monitor); }
 
-IterationRecord LoopSolver::measure(int k, const Vector& x_old, const Vector& x,
-                                    const SolveResult& result) {
+IterationRecord LoopSolver::measure(int k, const Vector& x_old, const Vector& x, const SolveResult& result) {
   IterationRecord rec;
   rec.iteration = k;
   rec.norm = norm_.diff(x_old, x);
-  rec.rate = result.history.empty() || result.history.back().norm == 0.0
-                 ? 0.0
-                 : rec.norm / result.history.back().norm;
+  rec.rate = result.history.empty() || result.history.back().norm == 0.0 ? 0.0 : rec.norm / result.history.back().norm;
   const LoopState state{k, x, &x_old, norm_.product()};
   for (LoopMonitor* m : monitors_) m->observe(state, rec);
   return rec;
@@ -126,8 +119,8 @@ bool LoopSolver::stop(const IterationRecord& rec, const Vector& x, SolveResult& 
     return true;
   }
   const double iterate_norm = options_.relative_to_iterate ? norm_.norm(x) : 0.0;
-  result.converged = detail::correction_converged(options_, k, rec.norm, result.initial_norm,
-                                                  iterate_norm, result.reason);
+  result.converged =
+      detail::correction_converged(options_, k, rec.norm, result.initial_norm, iterate_norm, result.reason);
   return result.converged;
 }
 
@@ -158,8 +151,7 @@ SolveResult LoopSolver::solve(Vector& x) {
   return result;
 }
 
-SolveResult solve_loop(IterationStep& step, Vector& x, const EnergyNorm& norm,
-                       const LoopOptions& options) {
+SolveResult solve_loop(IterationStep& step, Vector& x, const EnergyNorm& norm, const LoopOptions& options) {
   EnergyLoopNorm loop_norm(norm);
   LoopSolver loop(step, loop_norm, options);
   return loop.solve(x);

@@ -12,7 +12,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-#include <vector>
 
 #include "solver/solve_result.hh"
 #include "solver/types.hh"
@@ -55,7 +54,7 @@ struct LoopOptions {
   /// nested iteration, whose first correction is already small; the same
   /// criterion for every solver compared.
   bool relative_to_iterate = false;
-  bool verbose = false;     ///< print a table to stdout when no on_iteration is set
+  bool verbose = false;                                      ///< print a table to stdout when no on_iteration is set
   std::function<void(const IterationRecord&)> on_iteration;  ///< table line printer, set by apps
 };
 
@@ -143,8 +142,7 @@ class LoopMonitor {
 class LoopSolver {
  public:
   /// What the result says when the loop stops on a NaN or infinity.
-  using BreakdownReason =
-      std::function<std::string(const IterationRecord& record, const Vector& x)>;
+  using BreakdownReason = std::function<std::string(const IterationRecord& record, const Vector& x)>;
 
   LoopSolver(IterationStep& step, LoopNorm& norm, LoopOptions options = {});
   LoopSolver(IterationStep&, LoopNorm&&, LoopOptions = {}) = delete;  // would dangle
@@ -173,8 +171,7 @@ class LoopSolver {
 
 /// The loop with the energy norm of the difference and no monitors: history
 /// rows iteration, norm, rate.
-SolveResult solve_loop(IterationStep& step, Vector& x, const EnergyNorm& norm,
-                       const LoopOptions& options);
+SolveResult solve_loop(IterationStep& step, Vector& x, const EnergyNorm& norm, const LoopOptions& options);
 
 /// One multigrid cycle for A x = b as an IterationStep (multigrid and b lent).
 class LinearMultigridStep : public IterationStep {
@@ -197,8 +194,8 @@ std::string describe_stop(int iterations, int max_iterations);
 /// The correction test shared by the solver loops: true (and `reason` set)
 /// when the k-th correction norm meets options.tolerance, relative to the
 /// first correction or (relative_to_iterate) to `iterate_norm` = ‖x_k‖_A.
-bool correction_converged(const LoopOptions& options, int k, double norm, double first_norm,
-                          double iterate_norm, std::string& reason);
+bool correction_converged(const LoopOptions& options, int k, double norm, double first_norm, double iterate_norm,
+                          std::string& reason);
 }  // namespace detail
 
 }  // namespace cmg::solver

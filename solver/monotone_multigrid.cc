@@ -34,8 +34,7 @@ TruncatedMonotoneMultigrid::TruncatedMonotoneMultigrid(const BoxConstrainedProbl
                                                        MonotoneMultigridOptions options)
     : problem_(problem),
       options_(options),
-      h_(problem.matrix(), problem.fixed(), std::move(prolongations), problem.block_size(),
-         options.coarse_solver),
+      h_(problem.matrix(), problem.fixed(), std::move(prolongations), problem.block_size(), options.coarse_solver),
       D_(problem.matrix(), problem.block_size()) {
   const int L = h_.finest();
   monotone_.assign(L + 1, 0);
@@ -44,8 +43,7 @@ TruncatedMonotoneMultigrid::TruncatedMonotoneMultigrid(const BoxConstrainedProbl
     const Matrix& P = h_.prolongation(l);
     const bool ok = weights_monotone(P);
     if (options.restriction == ObstacleRestriction::monotone && !ok)
-      throw std::invalid_argument("TruncatedMonotoneMultigrid: prolongation P_" +
-                                  std::to_string(l) +
+      throw std::invalid_argument("TruncatedMonotoneMultigrid: prolongation P_" + std::to_string(l) +
                                   " has weights outside [0, 1] (or row sums > 1); the monotone "
                                   "obstacle restriction is invalid, use conservative/automatic");
     monotone_[l] = options.restriction == ObstacleRestriction::conservative ? 0 : ok;
@@ -53,8 +51,7 @@ TruncatedMonotoneMultigrid::TruncatedMonotoneMultigrid(const BoxConstrainedProbl
       auto& s = row_abs_sum_[l];
       s.assign(P.rows(), 0.0);
       for (int j = 0; j < P.rows(); ++j)
-        for (int k = P.outerIndexPtr()[j]; k < P.outerIndexPtr()[j + 1]; ++k)
-          s[j] += std::abs(P.valuePtr()[k]);
+        for (int k = P.outerIndexPtr()[j]; k < P.outerIndexPtr()[j + 1]; ++k) s[j] += std::abs(P.valuePtr()[k]);
     }
   }
   for (auto* v : {&w_, &f_, &r_, &lo_, &hi_, &lo_tmp_, &hi_tmp_}) v->resize(L + 1);
@@ -67,23 +64,21 @@ TruncatedMonotoneMultigrid::TruncatedMonotoneMultigrid(const BoxConstrainedProbl
 
 void TruncatedMonotoneMultigrid::set_diagonal(BlockDiagonal D) {
   if (D.block_size() != problem_.block_size() || D.size() != problem_.size())
-    throw std::invalid_argument(
-        "TruncatedMonotoneMultigrid::set_diagonal: " + std::to_string(D.n_blocks()) +
-        " blocks of size " + std::to_string(D.block_size()) + " for a problem of " +
-        std::to_string(problem_.size()) + " dofs in blocks of " +
-        std::to_string(problem_.block_size()));
+    throw std::invalid_argument("TruncatedMonotoneMultigrid::set_diagonal: " + std::to_string(D.n_blocks()) +
+                                " blocks of size " + std::to_string(D.block_size()) + " for a problem of " +
+                                std::to_string(problem_.size()) + " dofs in blocks of " +
+                                std::to_string(problem_.block_size()));
   D_ = std::move(D);
 }
 
-void TruncatedMonotoneMultigrid::smooth(int l, const Vector& f, Vector& w, const Vector& lo,
-                                        const Vector& hi, int sweeps) {
+void TruncatedMonotoneMultigrid::smooth(int l, const Vector& f, Vector& w, const Vector& lo, const Vector& hi,
+                                        int sweeps) {
   for (int s = 0; s < sweeps; ++s)
-    projected_block_gauss_seidel_sweep(h_.block_size(), h_.matrix(l), f, w, h_.diagonal(l), lo, hi,
-                                       options_.smoother);
+    projected_block_gauss_seidel_sweep(h_.block_size(), h_.matrix(l), f, w, h_.diagonal(l), lo, hi, options_.smoother);
 }
 
-void TruncatedMonotoneMultigrid::restrict_obstacles(int l, const Vector& lo, const Vector& hi,
-                                                    Vector& lo_c, Vector& hi_c) const {
+void TruncatedMonotoneMultigrid::restrict_obstacles(int l, const Vector& lo, const Vector& hi, Vector& lo_c,
+                                                    Vector& hi_c) const {
   const Matrix& R = h_.restriction(l);
   const char* mask = h_.mask(l).data();
   const int nc = static_cast<int>(R.rows());
@@ -155,8 +150,7 @@ void TruncatedMonotoneMultigrid::iterate(Vector& x) {
   const int L = h_.finest();
   const int bs = p.block_size();
   for (int s = 0; s < options_.pre_smoothing; ++s)
-    projected_block_gauss_seidel_sweep(bs, p.matrix(), p.rhs(), x, D_, p.lower(), p.upper(),
-                                       options_.smoother);
+    projected_block_gauss_seidel_sweep(bs, p.matrix(), p.rhs(), x, D_, p.lower(), p.upper(), options_.smoother);
   if (L > 0) {
     p.active_set(x, frozen_);
     h_.set_truncation(frozen_, options_.truncation_update);
@@ -170,8 +164,7 @@ void TruncatedMonotoneMultigrid::iterate(Vector& x) {
     p.project(x);  // round-off only
   }
   for (int s = 0; s < options_.post_smoothing; ++s)
-    projected_block_gauss_seidel_sweep(bs, p.matrix(), p.rhs(), x, D_, p.lower(), p.upper(),
-                                       options_.smoother);
+    projected_block_gauss_seidel_sweep(bs, p.matrix(), p.rhs(), x, D_, p.lower(), p.upper(), options_.smoother);
 }
 
 }  // namespace cmg::solver

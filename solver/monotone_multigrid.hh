@@ -62,8 +62,7 @@ struct MonotoneMultigridOptions {
 /// With no prolongations it reduces to projected GS.
 class TruncatedMonotoneMultigrid : public IterationStep {
  public:
-  TruncatedMonotoneMultigrid(const BoxConstrainedProblem& problem,
-                             std::vector<Matrix> prolongations,
+  TruncatedMonotoneMultigrid(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations,
                              MonotoneMultigridOptions options = {});
   TruncatedMonotoneMultigrid(BoxConstrainedProblem&&, std::vector<Matrix>,
                              MonotoneMultigridOptions = {}) = delete;  // would dangle
@@ -89,8 +88,7 @@ class TruncatedMonotoneMultigrid : public IterationStep {
 
  private:
   void coarse_correction(int l);
-  void restrict_obstacles(int l, const Vector& lo, const Vector& hi, Vector& lo_c,
-                          Vector& hi_c) const;
+  void restrict_obstacles(int l, const Vector& lo, const Vector& hi, Vector& lo_c, Vector& hi_c) const;
   void smooth(int l, const Vector& f, Vector& w, const Vector& lo, const Vector& hi, int sweeps);
 
   const BoxConstrainedProblem& problem_;

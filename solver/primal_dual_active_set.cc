@@ -1,4 +1,3 @@
-#include "solver/timer.hh"
 #include "solver/primal_dual_active_set.hh"
 
 #include <algorithm>
@@ -10,12 +9,11 @@
 #include <utility>
 
 #include "solver/operator.hh"
+#include "solver/timer.hh"
 
 namespace cmg::solver {
 
 namespace {
-
-
 
 // splitmix64 finaliser: spreads dof indices over 64 bits, so that the sum
 // over a set is a set hash independent of the order.
@@ -42,9 +40,7 @@ MultigridOptions multigrid_options(const PdasOptions& o, int block_size) {
 
 }  // namespace
 
-const char* name(PdasOptions::Inner inner) {
-  return inner == PdasOptions::Inner::cholmod ? "pdas-cholmod" : "pdas-mg";
-}
+const char* name(PdasOptions::Inner inner) { return inner == PdasOptions::Inner::cholmod ? "pdas-cholmod" : "pdas-mg"; }
 
 PdasOptions::Inner pdas_inner_from_name(const std::string& name) {
   if (name == "pdas-cholmod") return PdasOptions::Inner::cholmod;
@@ -71,8 +67,8 @@ const char* name(PdasStop stop) {
   return "?";
 }
 
-PrimalDualActiveSet::PrimalDualActiveSet(const BoxConstrainedProblem& problem,
-                                         std::vector<Matrix> prolongations, PdasOptions options)
+PrimalDualActiveSet::PrimalDualActiveSet(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations,
+                                         PdasOptions options)
     : problem_(problem), options_(std::move(options)), direct_(options_.direct) {
   if (!(options_.c > 0.0) || !std::isfinite(options_.c))
     throw std::invalid_argument("PrimalDualActiveSet: c must be positive and finite, got " +
@@ -90,12 +86,11 @@ PrimalDualActiveSet::PrimalDualActiveSet(const BoxConstrainedProblem& problem,
     const double d = pos >= 0 ? A.valuePtr()[pos] : 0.0;
     const bool fixed = problem.fixed()[i];
     if (!fixed && !(d > 0.0))
-      throw std::invalid_argument("PrimalDualActiveSet: diagonal entry of free dof " +
-                                  std::to_string(i) + " is " + std::to_string(d) +
-                                  ", A must be positive definite");
+      throw std::invalid_argument("PrimalDualActiveSet: diagonal entry of free dof " + std::to_string(i) + " is " +
+                                  std::to_string(d) + ", A must be positive definite");
     if (exact && pos < 0)
-      throw std::invalid_argument("PrimalDualActiveSet: no diagonal entry stored in row " +
-                                  std::to_string(i) + " (pdas-cholmod keeps the pattern of A)");
+      throw std::invalid_argument("PrimalDualActiveSet: no diagonal entry stored in row " + std::to_string(i) +
+                                  " (pdas-cholmod keeps the pattern of A)");
     // Fixed rows of A may be anything (the solvers never read them); their
     // row in the reduced matrix only needs a positive scale.
     diag_[i] = d > 0.0 ? d : 1.0;
@@ -108,8 +103,7 @@ PrimalDualActiveSet::PrimalDualActiveSet(const BoxConstrainedProblem& problem,
     // reduced matrices differ only in values (explicit zeros where rows and
     // columns are cut).
     reduced_ = A;
-    if (!direct_.analyze(reduced_))
-      throw std::runtime_error("PrimalDualActiveSet: " + direct_.error());
+    if (!direct_.analyze(reduced_)) throw std::runtime_error("PrimalDualActiveSet: " + direct_.error());
   } else {
     mg_ = std::make_unique<LinearMultigrid>(A, problem.fixed(), std::move(prolongations),
                                             multigrid_options(options_, problem.block_size()));
@@ -153,8 +147,8 @@ double PrimalDualActiveSet::kkt_norm(const Vector& x, const Vector& lambda) cons
   for (long i = 0; i < x.size(); ++i) {
     if (fixed[i]) continue;
     const double ci = options_.c * diag_[i];
-    const double f = lambda[i] - std::max(0.0, lambda[i] + ci * (x[i] - hi[i])) -
-                     std::min(0.0, lambda[i] + ci * (x[i] - lo[i]));
+    const double f =
+        lambda[i] - std::max(0.0, lambda[i] + ci * (x[i] - hi[i])) - std::min(0.0, lambda[i] + ci * (x[i] - lo[i]));
     sum += f * f;
   }
   return std::sqrt(sum);
@@ -179,8 +173,7 @@ void PrimalDualActiveSet::bound_values(Vector& w) const {
   }
 }
 
-PrimalDualActiveSet::StepOutcome PrimalDualActiveSet::solve_exact(Vector& x, PdasStepInfo& info,
-                                                                  PdasTimings& t) {
+PrimalDualActiveSet::StepOutcome PrimalDualActiveSet::solve_exact(Vector& x, PdasStepInfo& info, PdasTimings& t) {
   const Matrix& A = problem_.matrix();
   const int n = problem_.size();
   auto t0 = Clock::now();
@@ -223,8 +216,7 @@ PrimalDualActiveSet::StepOutcome PrimalDualActiveSet::solve_exact(Vector& x, Pda
   return {};
 }
 
-PrimalDualActiveSet::StepOutcome PrimalDualActiveSet::solve_inexact(Vector& x, double target,
-                                                                    PdasStepInfo& info,
+PrimalDualActiveSet::StepOutcome PrimalDualActiveSet::solve_inexact(Vector& x, double target, PdasStepInfo& info,
                                                                     PdasTimings& t) {
   const int n = problem_.size();
   auto t0 = Clock::now();
@@ -356,12 +348,11 @@ bool PrimalDualActiveSet::stop_before_step(int k, SolveState& st) const {
   PdasResult& res = st.res;
   const bool exact = options_.inner == PdasOptions::Inner::cholmod;
   const double rel = st.f / st.s;
-  const std::string state =
-      "‖F‖/s = " + sci(rel) + ", " + std::to_string(st.changes) + " dofs would change side";
+  const std::string state = "‖F‖/s = " + sci(rel) + ", " + std::to_string(st.changes) + " dofs would change side";
   if (k > 1 && st.changes == 0 && rel <= options_.tolerance) {
     res.stop = PdasStop::converged;
-    res.reason = "active set unchanged and KKT residual ‖F‖/s = " + sci(rel) + " <= tolerance " +
-                 sci(options_.tolerance);
+    res.reason =
+        "active set unchanged and KKT residual ‖F‖/s = " + sci(rel) + " <= tolerance " + sci(options_.tolerance);
     return true;
   }
   if (k > 1 && st.changes == 0 && exact) {
@@ -373,8 +364,7 @@ bool PrimalDualActiveSet::stop_before_step(int k, SolveState& st) const {
   }
   if (k > options_.max_steps) {
     res.stop = PdasStop::max_steps;
-    res.reason =
-        "maximum number of steps (" + std::to_string(options_.max_steps) + ") reached, " + state;
+    res.reason = "maximum number of steps (" + std::to_string(options_.max_steps) + ") reached, " + state;
     return true;
   }
   // An unchanged set (inexact solves) continues the same Newton step; any
@@ -394,8 +384,7 @@ double PrimalDualActiveSet::forcing_term(int k, SolveState& st) const {
   double eta = options_.forcing_max;
   if (k > 1 && st.f_prev > 0.0) {
     eta = options_.forcing_gamma * std::pow(st.f / st.f_prev, options_.forcing_exponent);
-    const double safeguard =
-        options_.forcing_gamma * std::pow(st.eta_prev, options_.forcing_exponent);
+    const double safeguard = options_.forcing_gamma * std::pow(st.eta_prev, options_.forcing_exponent);
     if (safeguard > 0.1) eta = std::max(eta, safeguard);
     eta = std::min(eta, options_.forcing_max);
   }

@@ -197,15 +197,13 @@ class PrimalDualActiveSet {
     int inner_iterations = -1;
     bool inner_converged = true;
   };
-  void predict(const Vector& x, const Vector& lambda, bool newton_multiplier,
-               std::vector<signed char>& side) const;
+  void predict(const Vector& x, const Vector& lambda, bool newton_multiplier, std::vector<signed char>& side) const;
   double kkt_norm(const Vector& x, const Vector& lambda) const;
   std::uint64_t hash(const std::vector<signed char>& side) const;
   void bound_values(Vector& w) const;  // bounds at fixed/active dofs, 0 elsewhere
   struct SolveState;                   // the loop state of one solve (primal_dual_active_set.cc)
   void begin_solve(Vector& x, SolveState& st);
-  void record_row(int k, const Vector& x, long active, long changes, long inner,
-                  SolveState& st) const;
+  void record_row(int k, const Vector& x, long active, long changes, long inner, SolveState& st) const;
   bool stop_before_step(int k, SolveState& st) const;
   double forcing_term(int k, SolveState& st) const;
   bool take_step(int k, Vector& x, SolveState& st);

@@ -98,8 +98,7 @@ struct LocalProblem {
 }  // namespace
 
 template <int BS>
-void solve_local_box(const double* D, const double* r, const double* lo, const double* hi,
-                     double* x) {
+void solve_local_box(const double* D, const double* r, const double* lo, const double* hi, double* x) {
   int idx[BS];
   LocalProblem lp;
   int nb = 0, the_bounded = -1;
@@ -147,18 +146,15 @@ void solve_local_box(const double* D, const double* r, const double* lo, const d
   }
 }
 
-template void solve_local_box<1>(const double*, const double*, const double*, const double*,
-                                 double*);
-template void solve_local_box<2>(const double*, const double*, const double*, const double*,
-                                 double*);
-template void solve_local_box<3>(const double*, const double*, const double*, const double*,
-                                 double*);
+template void solve_local_box<1>(const double*, const double*, const double*, const double*, double*);
+template void solve_local_box<2>(const double*, const double*, const double*, const double*, double*);
+template void solve_local_box<3>(const double*, const double*, const double*, const double*, double*);
 
 namespace {
 
 template <int BS>
-void projected_pass(const kernel::Csr& A, const double* b, double* x, int n_blocks,
-                    const BlockDiagonal& D, const double* lo, const double* hi, bool forward) {
+void projected_pass(const kernel::Csr& A, const double* b, double* x, int n_blocks, const BlockDiagonal& D,
+                    const double* lo, const double* hi, bool forward) {
   double r[BS], dx[BS];
   for (int s = 0; s < n_blocks; ++s) {
     const int i = forward ? s : n_blocks - 1 - s;
@@ -183,9 +179,8 @@ void projected_pass(const kernel::Csr& A, const double* b, double* x, int n_bloc
 }  // namespace
 
 template <int BS>
-void projected_block_gauss_seidel_sweep(const Matrix& A, const Vector& b, Vector& x,
-                                        const BlockDiagonal& D, const Vector& lower,
-                                        const Vector& upper, SweepDirection dir) {
+void projected_block_gauss_seidel_sweep(const Matrix& A, const Vector& b, Vector& x, const BlockDiagonal& D,
+                                        const Vector& lower, const Vector& upper, SweepDirection dir) {
   const kernel::Csr csr(A);
   const int nb = static_cast<int>(A.rows() / BS);
   if (dir != SweepDirection::backward)
@@ -194,19 +189,16 @@ void projected_block_gauss_seidel_sweep(const Matrix& A, const Vector& b, Vector
     projected_pass<BS>(csr, b.data(), x.data(), nb, D, lower.data(), upper.data(), false);
 }
 
-template void projected_block_gauss_seidel_sweep<1>(const Matrix&, const Vector&, Vector&,
-                                                    const BlockDiagonal&, const Vector&,
-                                                    const Vector&, SweepDirection);
-template void projected_block_gauss_seidel_sweep<2>(const Matrix&, const Vector&, Vector&,
-                                                    const BlockDiagonal&, const Vector&,
-                                                    const Vector&, SweepDirection);
-template void projected_block_gauss_seidel_sweep<3>(const Matrix&, const Vector&, Vector&,
-                                                    const BlockDiagonal&, const Vector&,
-                                                    const Vector&, SweepDirection);
+template void projected_block_gauss_seidel_sweep<1>(const Matrix&, const Vector&, Vector&, const BlockDiagonal&,
+                                                    const Vector&, const Vector&, SweepDirection);
+template void projected_block_gauss_seidel_sweep<2>(const Matrix&, const Vector&, Vector&, const BlockDiagonal&,
+                                                    const Vector&, const Vector&, SweepDirection);
+template void projected_block_gauss_seidel_sweep<3>(const Matrix&, const Vector&, Vector&, const BlockDiagonal&,
+                                                    const Vector&, const Vector&, SweepDirection);
 
 void projected_block_gauss_seidel_sweep(int block_size, const Matrix& A, const Vector& b, Vector& x,
-                                        const BlockDiagonal& D, const Vector& lower,
-                                        const Vector& upper, SweepDirection dir) {
+                                        const BlockDiagonal& D, const Vector& lower, const Vector& upper,
+                                        SweepDirection dir) {
   switch (block_size) {
     case 1:
       return projected_block_gauss_seidel_sweep<1>(A, b, x, D, lower, upper, dir);
@@ -215,9 +207,8 @@ void projected_block_gauss_seidel_sweep(int block_size, const Matrix& A, const V
     case 3:
       return projected_block_gauss_seidel_sweep<3>(A, b, x, D, lower, upper, dir);
   }
-  throw std::invalid_argument(
-      "projected_block_gauss_seidel_sweep: block size must be 1, 2 or 3, got " +
-      std::to_string(block_size));
+  throw std::invalid_argument("projected_block_gauss_seidel_sweep: block size must be 1, 2 or 3, got " +
+                              std::to_string(block_size));
 }
 
 ProjectedBlockGaussSeidel::ProjectedBlockGaussSeidel(const BoxConstrainedProblem& problem,
@@ -226,8 +217,8 @@ ProjectedBlockGaussSeidel::ProjectedBlockGaussSeidel(const BoxConstrainedProblem
 
 void ProjectedBlockGaussSeidel::iterate(Vector& x) {
   for (int s = 0; s < options_.sweeps; ++s)
-    projected_block_gauss_seidel_sweep(problem_.block_size(), problem_.matrix(), problem_.rhs(), x,
-                                       D_, problem_.lower(), problem_.upper(), options_.direction);
+    projected_block_gauss_seidel_sweep(problem_.block_size(), problem_.matrix(), problem_.rhs(), x, D_,
+                                       problem_.lower(), problem_.upper(), options_.direction);
 }
 
 void ProjectedBlockGaussSeidel::set_diagonal(BlockDiagonal D) {

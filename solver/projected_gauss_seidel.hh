@@ -27,8 +27,7 @@ namespace cmg::solver {
 /// left unchanged. If x is infeasible the result is still the exact
 /// minimiser over the box.
 template <int BS>
-void solve_local_box(const double* D, const double* r, const double* lo, const double* hi,
-                     double* x);
+void solve_local_box(const double* D, const double* r, const double* lo, const double* hi, double* x);
 
 /// One projected block Gauss-Seidel sweep for min ½xᵀAx − bᵀx, lower ≤ x ≤ upper.
 /// D supplies the diagonal blocks (unrestricted, i.e. built without a fixed
@@ -36,21 +35,17 @@ void solve_local_box(const double* D, const double* r, const double* lo, const d
 /// increase J when D is the exact diagonal of A (or dominates it, as the ℓ1
 /// variant does).
 template <int BS>
-void projected_block_gauss_seidel_sweep(const Matrix& A, const Vector& b, Vector& x,
-                                        const BlockDiagonal& D, const Vector& lower,
-                                        const Vector& upper, SweepDirection dir);
+void projected_block_gauss_seidel_sweep(const Matrix& A, const Vector& b, Vector& x, const BlockDiagonal& D,
+                                        const Vector& lower, const Vector& upper, SweepDirection dir);
 
 /// Runtime dispatch on block_size ∈ {1, 2, 3}.
 void projected_block_gauss_seidel_sweep(int block_size, const Matrix& A, const Vector& b, Vector& x,
-                                        const BlockDiagonal& D, const Vector& lower,
-                                        const Vector& upper, SweepDirection dir);
+                                        const BlockDiagonal& D, const Vector& lower, const Vector& upper,
+                                        SweepDirection dir);
 
-extern template void solve_local_box<1>(const double*, const double*, const double*, const double*,
-                                        double*);
-extern template void solve_local_box<2>(const double*, const double*, const double*, const double*,
-                                        double*);
-extern template void solve_local_box<3>(const double*, const double*, const double*, const double*,
-                                        double*);
+extern template void solve_local_box<1>(const double*, const double*, const double*, const double*, double*);
+extern template void solve_local_box<2>(const double*, const double*, const double*, const double*, double*);
+extern template void solve_local_box<3>(const double*, const double*, const double*, const double*, double*);
 
 struct ProjectedGaussSeidelOptions {
   int sweeps = 1;  ///< sweeps per iterate()
@@ -61,8 +56,7 @@ struct ProjectedGaussSeidelOptions {
 /// (lent). Expects a feasible x (project it first); keeps it feasible.
 class ProjectedBlockGaussSeidel : public IterationStep {
  public:
-  explicit ProjectedBlockGaussSeidel(const BoxConstrainedProblem& problem,
-                                     ProjectedGaussSeidelOptions options = {});
+  explicit ProjectedBlockGaussSeidel(const BoxConstrainedProblem& problem, ProjectedGaussSeidelOptions options = {});
   explicit ProjectedBlockGaussSeidel(BoxConstrainedProblem&&, ProjectedGaussSeidelOptions = {}) = delete;
   void iterate(Vector& x) override;
   std::string name() const override { return "projected block Gauss-Seidel"; }

@@ -26,12 +26,10 @@ std::unique_ptr<LinearCorrection> builtin_correction(const TnnmgOptions& o) {
 
 }  // namespace
 
-TNNMG::TNNMG(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations,
-             TnnmgOptions options)
+TNNMG::TNNMG(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations, TnnmgOptions options)
     : problem_(problem),
       options_(options),
-      mg_(problem.matrix(), problem.fixed(), std::move(prolongations),
-          inner_options(options, problem.block_size())),
+      mg_(problem.matrix(), problem.fixed(), std::move(prolongations), inner_options(options, problem.block_size())),
       D_(problem.matrix(), problem.block_size()),
       truncated_(problem.matrix(), mg_.hierarchy().mask(mg_.hierarchy().finest())) {
   frozen_.assign(problem.size(), 0);
@@ -46,10 +44,10 @@ TNNMG::TNNMG(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongat
 
 void TNNMG::set_diagonal(BlockDiagonal D) {
   if (D.block_size() != problem_.block_size() || D.size() != problem_.size())
-    throw std::invalid_argument("TNNMG::set_diagonal: " + std::to_string(D.n_blocks()) +
-                                " blocks of size " + std::to_string(D.block_size()) +
-                                " for a problem of " + std::to_string(problem_.size()) +
-                                " dofs in blocks of " + std::to_string(problem_.block_size()));
+    throw std::invalid_argument("TNNMG::set_diagonal: " + std::to_string(D.n_blocks()) + " blocks of size " +
+                                std::to_string(D.block_size()) + " for a problem of " +
+                                std::to_string(problem_.size()) + " dofs in blocks of " +
+                                std::to_string(problem_.block_size()));
   D_ = std::move(D);
 }
 
@@ -60,8 +58,8 @@ void TNNMG::set_linear_correction(std::unique_ptr<LinearCorrection> correction) 
 
 void TNNMG::smooth(Vector& x, int sweeps) {
   for (int s = 0; s < sweeps; ++s)
-    projected_block_gauss_seidel_sweep(problem_.block_size(), problem_.matrix(), problem_.rhs(), x,
-                                       D_, problem_.lower(), problem_.upper(), options_.smoother);
+    projected_block_gauss_seidel_sweep(problem_.block_size(), problem_.matrix(), problem_.rhs(), x, D_,
+                                       problem_.lower(), problem_.upper(), options_.smoother);
 }
 
 // Truncation: GS puts constrained dofs exactly on their bounds.
@@ -134,7 +132,9 @@ void TNNMG::iterate(Vector& x) {
 }
 
 std::vector<std::pair<std::string, double>> TNNMG::phase_seconds() const {
-  return {{"smoothing", totals_.smoothing}, {"linear_cycle", totals_.linear}, {"truncation", totals_.truncation},
+  return {{"smoothing", totals_.smoothing},
+          {"linear_cycle", totals_.linear},
+          {"truncation", totals_.truncation},
           {"line_search", totals_.line_search}};
 }
 

@@ -86,8 +86,7 @@ struct TnnmgPhaseTotals {
 /// cycle.
 class TNNMG : public IterationStep {
  public:
-  TNNMG(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations,
-        TnnmgOptions options = {});
+  TNNMG(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations, TnnmgOptions options = {});
   TNNMG(BoxConstrainedProblem&&, std::vector<Matrix>, TnnmgOptions = {}) = delete;  // would dangle
   void iterate(Vector& x) override;
   std::string name() const override { return "TNNMG"; }
@@ -120,7 +119,7 @@ class TNNMG : public IterationStep {
   const BoxConstrainedProblem& problem_;
   TnnmgOptions options_;
   LinearMultigrid mg_;
-  BlockDiagonal D_;  // unrestricted diagonal blocks for the projected smoother
+  BlockDiagonal D_;              // unrestricted diagonal blocks for the projected smoother
   TruncatedOperator truncated_;  // the truncated matrix, for the linear correction
   std::unique_ptr<LinearCorrection> correction_;
   DofMask frozen_;

@@ -95,7 +95,8 @@ TEST(AppsBodies, AmbiguousNameListsCandidates) {
   EXPECT_NE(e.find("ambiguous"), std::string::npos) << e;
   EXPECT_NE(e.find("lower/contact, upper/contact"), std::string::npos) << e;
   EXPECT_NE(e.find("contact.pair[0]"), std::string::npos) << e;
-  const std::string u = test::input_error_of(variant("name = \"lower/flat\"", "name = \"flat\"", "ambiguous_bc.toml"), {});
+  const std::string u =
+      test::input_error_of(variant("name = \"lower/flat\"", "name = \"flat\"", "ambiguous_bc.toml"), {});
   EXPECT_NE(u.find("lower/flat, upper/flat"), std::string::npos) << u;
 }
 
@@ -130,11 +131,11 @@ TEST(AppsBodies, DifferentCellTypesRejected) {
 }
 
 TEST(AppsBodies, MeshFileBesideBodiesRejected) {
-  const std::string e = test::input_error_of(
-      variant("[mesh]\n", "[mesh]\nfile = \"hertz_two_cylinders.geo\"\n", "both.toml"), {});
+  const std::string e =
+      test::input_error_of(variant("[mesh]\n", "[mesh]\nfile = \"hertz_two_cylinders.geo\"\n", "both.toml"), {});
   EXPECT_NE(e.find("[[body]]"), std::string::npos) << e;
-  const std::string m = test::input_error_of(
-      variant("material = \"upper_steel\"", "material = \"brass\"", "no_material.toml"), {});
+  const std::string m =
+      test::input_error_of(variant("material = \"upper_steel\"", "material = \"brass\"", "no_material.toml"), {});
   EXPECT_NE(m.find("brass"), std::string::npos) << m;
   EXPECT_NE(m.find("body[0]"), std::string::npos) << m;
 }
@@ -143,7 +144,8 @@ TEST(AppsBodies, MeshFileBesideBodiesRejected) {
 // force for the same prescribed displacement.
 TEST(AppsBodies, PerBodyMaterial) {
   const Json soft = test::run_parameters("hertz_two_cylinders_files.toml", {"mesh.levels=1"});
-  const Json stiff = test::run_parameters("hertz_two_cylinders_files.toml", {"mesh.levels=1", "materials.upper_steel.young=3.0"});
+  const Json stiff =
+      test::run_parameters("hertz_two_cylinders_files.toml", {"mesh.levels=1", "materials.upper_steel.young=3.0"});
   const double f0 = soft.at("result").at("contact").at("total_force").at(1).number();
   const double f1 = stiff.at("result").at("contact").at("total_force").at(1).number();
   EXPECT_GT(std::fabs(f1), 1.2 * std::fabs(f0));

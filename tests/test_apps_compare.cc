@@ -4,13 +4,12 @@
 // pdas-cholmod and pdas-mg agree in their number of active-set steps within
 // 2; the table, the JSON and the plots are written.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
-
-#include <unistd.h>
 
 #include "apps/compare_command.hh"
 #include "apps/json.hh"
@@ -41,7 +40,8 @@ Json compare(const std::string& example, const std::string& levels, const std::v
   ss << in.rdbuf();
   for (const char* f : {"compare.csv", "compare.json", "convergence.png", "iterations.png", "time.png"}) {
     EXPECT_TRUE(fs::exists(fs::path(o.output_directory) / f)) << f;
-    if (fs::exists(fs::path(o.output_directory) / f)) EXPECT_GT(fs::file_size(fs::path(o.output_directory) / f), 500u) << f;
+    if (fs::exists(fs::path(o.output_directory) / f))
+      EXPECT_GT(fs::file_size(fs::path(o.output_directory) / f), 500u) << f;
   }
   return Json::parse(ss.str());
 }
@@ -49,7 +49,7 @@ Json compare(const std::string& example, const std::string& levels, const std::v
 void expect_agreement(const Json& c, const std::string& what) {
   const Json& rows = c.at("rows");
   ASSERT_GT(rows.size(), 0u);
-  std::map<double, double> active;                     // level -> active dofs (of the first solver)
+  std::map<double, double> active;                        // level -> active dofs (of the first solver)
   std::map<double, std::map<std::string, double>> steps;  // level -> solver -> iterations
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Json& r = rows.at(i);

@@ -39,9 +39,8 @@ LevelFigures figures(const Json& r, const std::string& what) {
     f.iterations.push_back(l.at("iterations").number());
     EXPECT_TRUE(l.at("converged").boolean()) << what << " level " << l.at("level").number();
     EXPECT_EQ(l.at("energy_increases").number(), 0) << what << ": energy increased";
-    std::printf("%s: level %g, %g dofs, %g iterations, rate %.4f, active %g\n", what.c_str(),
-                l.at("level").number(), l.at("dofs").number(), f.iterations.back(), f.rates.back(),
-                l.at("active_dofs").number());
+    std::printf("%s: level %g, %g dofs, %g iterations, rate %.4f, active %g\n", what.c_str(), l.at("level").number(),
+                l.at("dofs").number(), f.iterations.back(), f.rates.back(), l.at("active_dofs").number());
   }
   return f;
 }
@@ -72,9 +71,8 @@ TEST(ObstacleProblem, NestedIterationNeedsFewIterationsOnEveryLevel) {
 TEST(ObstacleProblem, ThreeMethodsReachTheSameSolution) {
   std::vector<double> energies;
   for (const char* type : {"tnnmg", "mmg", "pgs"}) {
-    Json r = run("membrane_obstacle.toml",
-                 {"mesh.levels=2", std::string("solver.type=") + type, "solver.max_iterations=20000",
-                  "solver.tolerance=1e-13"});
+    Json r = run("membrane_obstacle.toml", {"mesh.levels=2", std::string("solver.type=") + type,
+                                            "solver.max_iterations=20000", "solver.tolerance=1e-13"});
     energies.push_back(r.at("result").at("energy").number());
     EXPECT_EQ(r.at("result").at("active_dofs").number(),
               run("membrane_obstacle.toml", {"mesh.levels=2"}).at("result").at("active_dofs").number())
@@ -118,9 +116,9 @@ TEST(Signorini, IndentationWithRotatedFramesConverges) {
 }
 
 TEST(Signorini, ObstacleNeverTouchedGivesTheUnconstrainedSolution) {
-  Json c = run("hertz_cylinder.toml", {"mesh.levels=2", "obstacle.point=[0.0, -1.0]", "contact.search_distance=2.0",
-                                       "load.body_force=[0.0, -0.01]",
-                                       "solver.compare_linear=true", "solver.tolerance=1e-12"});
+  Json c = run("hertz_cylinder.toml",
+               {"mesh.levels=2", "obstacle.point=[0.0, -1.0]", "contact.search_distance=2.0",
+                "load.body_force=[0.0, -0.01]", "solver.compare_linear=true", "solver.tolerance=1e-12"});
   EXPECT_EQ(c.at("result").at("contact").at("active_nodes").number(), 0);
   EXPECT_GT(c.at("result").at("contact").at("contact_nodes").number(), 0);
   const double e = c.at("levels").at(0).at("linear_reference").at("energy").number();
@@ -132,8 +130,8 @@ TEST(Signorini, InitialPenetrationIsReported) {
   EXPECT_NE(e.find("penetrates"), std::string::npos) << e;
   EXPECT_NE(e.find("0.02"), std::string::npos) << e;  // the depth
   // ... and allowed on request: the body is pushed out.
-  Json r = run("hertz_cylinder.toml", {"mesh.levels=1", "obstacle.point=[0.0, 0.002]",
-                                       "obstacle.allow_initial_penetration=true"});
+  Json r = run("hertz_cylinder.toml",
+               {"mesh.levels=1", "obstacle.point=[0.0, 0.002]", "obstacle.allow_initial_penetration=true"});
   EXPECT_GT(r.at("result").at("contact").at("active_nodes").number(), 0);
 }
 

@@ -237,8 +237,8 @@ TEST(BadInput, UnknownBoundaryName) {
 }
 
 TEST(BadInput, UnknownMaterialName) {
-  const std::string e = input_error("square.toml", {"materials.steel.young=1.0", "materials.steel.poisson=0.3"},
-                                    "unknown_material");
+  const std::string e =
+      input_error("square.toml", {"materials.steel.young=1.0", "materials.steel.poisson=0.3"}, "unknown_material");
   EXPECT_NE(e.find("steel"), std::string::npos) << e;
 }
 

@@ -74,9 +74,10 @@ TEST(MortarBadInput, UnknownSlaveBoundaryIsNamed) {
 }
 
 TEST(MortarBadInput, StandardBasisForContactIsRefusedWithTheLine) {
-  const std::string message = test::input_error_of(
-      variant_of_two_cylinders("type = \"contact\"", "type = \"contact\"\nbasis = \"standard\"", "standard_contact.toml"),
-      {"mesh.levels=1"});
+  const std::string message =
+      test::input_error_of(variant_of_two_cylinders("type = \"contact\"", "type = \"contact\"\nbasis = \"standard\"",
+                                                    "standard_contact.toml"),
+                           {"mesh.levels=1"});
   EXPECT_NE(message.find("standard_contact.toml:38"), std::string::npos) << message;
   EXPECT_NE(message.find("basis"), std::string::npos) << message;
   EXPECT_NE(message.find("one box per slave node"), std::string::npos) << message;
@@ -143,8 +144,9 @@ std::string glued_manufactured_file(int dim, const std::string& basis) {
          std::to_string(lambda + mu) + "*cos(pi*x)*sin(pi*y)*cos(pi*z)\"]\n";
   }
   t += "[[contact.pair]]\nslave = \"upper_interface\"\nmaster = \"lower_interface\"\ntype = \"glued\"\n"
-       "crosspoints = \"remove\"\nbasis = \"" + basis + "\"\n[solver]\ntype = \"tnnmg\"\ntolerance = " +
-       (dim == 2 ? "1e-12" : "1e-10") + "\nmax_iterations = 300\n[verification]\n";
+       "crosspoints = \"remove\"\nbasis = \"" +
+       basis + "\"\n[solver]\ntype = \"tnnmg\"\ntolerance = " + (dim == 2 ? "1e-12" : "1e-10") +
+       "\nmax_iterations = 300\n[verification]\n";
   if (dim == 2)
     t += "exact = [\"sin(pi*x)*sin(pi*y)\", \"0\"]\n"
          "gradient = [\"pi*cos(pi*x)*sin(pi*y)\", \"pi*sin(pi*x)*cos(pi*y)\", \"0\", \"0\"]\n";
@@ -165,10 +167,11 @@ void expect_optimal_orders(int dim, const std::string& basis) {
     const Json& l = r.at("levels").at(0);
     l2.push_back(r.at("result").at("verification").at("l2_error").number());
     en.push_back(r.at("result").at("verification").at("energy_error").number());
-    std::printf("glued manufactured %dD %s: level %d, %g dofs, L2 %.4e, energy %.4e, %g iterations, "
-                "%g solver nonzeros, mortar %.3f s\n",
-                dim, basis.c_str(), level, l.at("dofs").number(), l2.back(), en.back(), l.at("iterations").number(),
-                l.at("solver_nonzeros").number(), l.at("time_mortar").number());
+    std::printf(
+        "glued manufactured %dD %s: level %d, %g dofs, L2 %.4e, energy %.4e, %g iterations, "
+        "%g solver nonzeros, mortar %.3f s\n",
+        dim, basis.c_str(), level, l.at("dofs").number(), l2.back(), en.back(), l.at("iterations").number(),
+        l.at("solver_nonzeros").number(), l.at("time_mortar").number());
   }
   for (std::size_t k = 1; k < l2.size(); ++k) {
     const double r2 = std::log2(l2[k - 1] / l2[k]), r1 = std::log2(en[k - 1] / en[k]);
@@ -193,11 +196,13 @@ namespace {
 /// meshes in data/bad/.
 std::string bad_pair_error(int dim, const std::string& slave, const std::string& master) {
   const std::string mesh = kData + "/bad/contact_surfaces_" + std::to_string(dim) + "d.geo";
-  std::string t = "[problem]\ntype = \"signorini\"\n[mesh]\nfile = \"" + mesh + "\"\nlevels = 0\n"
+  std::string t = "[problem]\ntype = \"signorini\"\n[mesh]\nfile = \"" + mesh +
+                  "\"\nlevels = 0\n"
                   "[materials.default]\nyoung = 1.0\npoisson = 0.3\n"
-                  "[[boundary]]\nname = \"" + std::string(dim == 3 ? "top" : "lower_bottom") +
-                  "\"\ntype = \"dirichlet\"\nx = 0.0\ny = 0.0\n" + (dim == 3 ? "z = 0.0\n" : "") +
-                  "[[contact.pair]]\nslave = \"" + slave + "\"\nmaster = \"" + master + "\"\n"
+                  "[[boundary]]\nname = \"" +
+                  std::string(dim == 3 ? "top" : "lower_bottom") + "\"\ntype = \"dirichlet\"\nx = 0.0\ny = 0.0\n" +
+                  (dim == 3 ? "z = 0.0\n" : "") + "[[contact.pair]]\nslave = \"" + slave + "\"\nmaster = \"" + master +
+                  "\"\n"
                   "[solver]\ntype = \"tnnmg\"\n";
   const std::string file = write_parameters("bad_pair_" + slave + ".toml", t);
   const std::string message = test::input_error_of(file, {});
@@ -218,7 +223,8 @@ TEST(MortarBadInput, SurfaceOfTheWrongDimensionIsNamed) {
              "'block' is a volume, a contact surface must be a boundary surface");
   expect_has(bad_pair_error(3, "top_edge", "edge_box_bottom"), "'top_edge' is a curve");
   expect_has(bad_pair_error(3, "edge_box_bottom", "corner"), "'corner' is a point group");
-  expect_has(bad_pair_error(2, "tip", "upper_top"), "'tip' is a point group, a contact surface must be a boundary curve");
+  expect_has(bad_pair_error(2, "tip", "upper_top"),
+             "'tip' is a point group, a contact surface must be a boundary curve");
   expect_has(bad_pair_error(2, "upper", "lower_bottom"), "'upper' is a surface (a 2D body)");
 }
 
@@ -297,13 +303,15 @@ allow_initial_penetration = true
 boundaries = ["lower_contact"]
 search_distance = 0.1
 
-[[contact.pair]])", "with_obstacle.toml");
+[[contact.pair]])",
+                                                    "with_obstacle.toml");
   const Json t = run_file(file, {"mesh.levels=2"});
   const Json p = run_file(file, {"mesh.levels=2", "solver.type=pdas-cholmod"});
   const Json free = run_file(kData + "/hertz_two_cylinders.toml", {"mesh.levels=2"});
   const double et = t.at("result").at("energy").number(), ep = p.at("result").at("energy").number();
   const double ef = free.at("result").at("energy").number();
-  std::printf("two cylinders with a rigid disc: energy %.12e (tnnmg) %.12e (pdas-cholmod), without %.12e\n", et, ep, ef);
+  std::printf("two cylinders with a rigid disc: energy %.12e (tnnmg) %.12e (pdas-cholmod), without %.12e\n", et, ep,
+              ef);
   EXPECT_NEAR(et, ep, 1e-9 * std::fabs(ep));
   EXPECT_GT(et, 1.2 * ef);
 }

@@ -3,9 +3,10 @@
 // again, gives the same result; each key shows its source; numbers and
 // expressions round-trip exactly; the help lists the declared keys, with the
 // defaults the reader uses.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,8 +16,6 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "apps/json.hh"
 #include "apps/parameters.hh"
@@ -188,8 +187,13 @@ TEST(PrintConfig, NumbersAndExpressionsRoundTripExactly) {
 }
 
 TEST(PrintConfig, SpecialDoublesAreTomlFloats) {
-  const std::vector<double> values{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                                   1e16, 123456789.0, 5e-324, 1.0 / 3.0, -2.5e-8};
+  const std::vector<double> values{std::numeric_limits<double>::infinity(),
+                                   -std::numeric_limits<double>::infinity(),
+                                   1e16,
+                                   123456789.0,
+                                   5e-324,
+                                   1.0 / 3.0,
+                                   -2.5e-8};
   ConfigRecord r;
   for (std::size_t i = 0; i < values.size(); ++i)
     r.entries.push_back({{{"s", false}, {fmt::format("k{}", i), false}}, KeyValue(values[i]), KeySource::file, 3});

@@ -141,8 +141,7 @@ TEST(ContactStiffness, MaterialInterfaceMatchesFastKernel) {
   // Gradients of the tet's P1 functions by solving for the affine map.
   Eigen::Matrix4d V;
   for (int a = 0; a < 4; ++a)
-    V.row(a) << 1, one.nodes[one.cells[a]][0], one.nodes[one.cells[a]][1],
-        one.nodes[one.cells[a]][2];
+    V.row(a) << 1, one.nodes[one.cells[a]][0], one.nodes[one.cells[a]][1], one.nodes[one.cells[a]][2];
   const Eigen::Matrix4d C = V.inverse();  // column a: coefficients of N_a
   const double vol = std::abs(V.determinant()) / 6;
   const Tangent T = mat.second_derivative(Tensor::Zero());
@@ -276,8 +275,7 @@ TEST(ContactLoads, TotalsOfConstantLoads) {
     const grid::Mesh m = test::structured_mesh(t, 3, 0.3);
     const int d = m.dim;
     // Body force (1, 2, 3) on the unit cube/square and traction (0.5, -1, 2) on "right".
-    const VectorExpression f =
-        d == 3 ? VectorExpression{1.0, 2.0, 3.0} : VectorExpression{1.0, 2.0};
+    const VectorExpression f = d == 3 ? VectorExpression{1.0, 2.0, 3.0} : VectorExpression{1.0, 2.0};
     BoundaryCondition tr{"right", Kind::neumann, {Expression(0.5), Expression(-1.0), {}}};
     if (d == 3) tr.value[2] = Expression("2");
     const LinearSystem s = assemble_elasticity(m, steel(), f, {tr});
@@ -297,8 +295,7 @@ TEST(ContactLoads, TotalsOfConstantLoads) {
 TEST(ContactRigidModes, CountsFixedModes) {
   const grid::Mesh m2 = test::structured_mesh(CellType::quad4, 3);
   const grid::Mesh m3 = test::structured_mesh(CellType::hex8, 3);
-  auto fixed = [](const grid::Mesh& m, const std::vector<std::string>& boundaries,
-                  std::array<bool, 3> comps) {
+  auto fixed = [](const grid::Mesh& m, const std::vector<std::string>& boundaries, std::array<bool, 3> comps) {
     std::vector<BoundaryCondition> bcs;
     for (const auto& b : boundaries) {
       BoundaryCondition bc{b, Kind::dirichlet, {}};
@@ -311,9 +308,8 @@ TEST(ContactRigidModes, CountsFixedModes) {
   EXPECT_EQ(n_fixed_rigid_modes(m2, fixed(m2, {"left"}, {true, true, true}), 2), 3);
   EXPECT_EQ(n_fixed_rigid_modes(m2, fixed(m2, {"left"}, {true, false, false}), 2), 2);
   EXPECT_EQ(n_fixed_rigid_modes(m2, fixed(m2, {"left", "bottom"}, {true, false, false}), 2), 2);
-  std::vector<BoundaryCondition> lx_by = {
-      {"left", Kind::dirichlet, {Expression(0.0), std::nullopt, std::nullopt}},
-      {"bottom", Kind::dirichlet, {std::nullopt, Expression(0.0), std::nullopt}}};
+  std::vector<BoundaryCondition> lx_by = {{"left", Kind::dirichlet, {Expression(0.0), std::nullopt, std::nullopt}},
+                                          {"bottom", Kind::dirichlet, {std::nullopt, Expression(0.0), std::nullopt}}};
   EXPECT_EQ(n_fixed_rigid_modes(m2, dirichlet_data(m2, lx_by, 2).fixed, 2), 3);
   EXPECT_EQ(n_fixed_rigid_modes(m3, fixed(m3, {"front"}, {true, true, true}), 3), 6);
   EXPECT_EQ(n_fixed_rigid_modes(m3, fixed(m3, {"front"}, {false, false, true}), 3), 3);

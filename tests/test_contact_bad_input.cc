@@ -30,8 +30,7 @@ std::string message_of(F&& f) {
   return {};
 }
 
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "message: " << (text)
+#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << "message: " << (text)
 
 const std::vector<BoundaryCondition> clamp_left = {
     {"left", Kind::dirichlet, {Expression(0.0), Expression(0.0), Expression(0.0)}}};
@@ -61,9 +60,7 @@ TEST(ContactBadInput, NegativeYoungsModulusNamesMaterial) {
   EXPECT_CONTAINS(msg, "-3");
   // Through assembly the material is named by the mesh's physical name.
   const grid::Mesh m = test::structured_mesh(CellType::tri3, 2);
-  const std::string msg2 = message_of([&] {
-    assemble_elasticity(m, {{1, {0.0, 0.3}}}, {}, clamp(2));
-  });
+  const std::string msg2 = message_of([&] { assemble_elasticity(m, {{1, {0.0, 0.3}}}, {}, clamp(2)); });
   EXPECT_CONTAINS(msg2, "body");
   EXPECT_CONTAINS(msg2, "Young");
 }
@@ -83,9 +80,7 @@ TEST(ContactBadInput, UnknownBoundaryName) {
 TEST(ContactBadInput, MissingMaterialId) {
   grid::Mesh m = test::structured_mesh(CellType::tet4, 2);
   m.cell_material[5] = 42;
-  const std::string msg = message_of([&] {
-    assemble_elasticity(m, {{1, {1.0, 0.3}}}, {}, clamp(3));
-  });
+  const std::string msg = message_of([&] { assemble_elasticity(m, {{1, {1.0, 0.3}}}, {}, clamp(3)); });
   EXPECT_CONTAINS(msg, "42");
   const std::string msg2 = message_of([&] { assemble_laplace(m, {{1, 1.0}}, 0.0, {}); });
   EXPECT_CONTAINS(msg2, "42");
@@ -96,9 +91,7 @@ TEST(ContactBadInput, MissingMaterialId) {
 
 TEST(ContactBadInput, ComponentBeyondDimension) {
   const grid::Mesh m = test::structured_mesh(CellType::tri3, 2);
-  const std::string msg = message_of([&] {
-    assemble_elasticity(m, {{1, {1.0, 0.3}}}, {}, clamp_left);
-  });
+  const std::string msg = message_of([&] { assemble_elasticity(m, {{1, {1.0, 0.3}}}, {}, clamp_left); });
   EXPECT_CONTAINS(msg, "left");
   EXPECT_CONTAINS(msg, "component z");
 }

@@ -40,23 +40,16 @@ TEST(ContactBenchmark, ElasticityAssemblyAgainstMatvec) {
     for (int c = 0; c < m.n_cells(); ++c) std::copy_n(&m.cells[4 * order[c]], 4, &cells[4 * c]);
     m.cells.swap(cells);
   }
-  const double t_mesh =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double t_mesh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::vector<BoundaryCondition> bcs = {
-      {"front",
-       BoundaryCondition::Kind::dirichlet,
-       {Expression(0.0), Expression(0.0), Expression(0.0)}},
-      {"back",
-       BoundaryCondition::Kind::neumann,
-       {Expression(0.0), Expression(0.0), Expression(-0.1)}}};
-  const AssemblyTiming t =
-      time_elasticity_assembly(m, {{1, {1.0, 0.3}}}, {0.0, 0.0, -1.0}, bcs, 20);
-  std::printf("tet4 n=%d: %d cells, %ld dofs, %ld nonzeros (mesh built in %.2f s)\n", n,
-              m.n_cells(), t.n_dofs, t.nnz, t_mesh);
-  std::printf("assembly %.3f s = pattern %.3f + stiffness %.3f + loads %.3f + dirichlet %.3f\n",
-              t.total, t.pattern, t.stiffness, t.loads, t.dirichlet);
-  std::printf("matvec %.4f s (mean of %d)  ->  assembly = %.1f matvecs\n", t.matvec, t.n_matvecs,
-              t.total / t.matvec);
+      {"front", BoundaryCondition::Kind::dirichlet, {Expression(0.0), Expression(0.0), Expression(0.0)}},
+      {"back", BoundaryCondition::Kind::neumann, {Expression(0.0), Expression(0.0), Expression(-0.1)}}};
+  const AssemblyTiming t = time_elasticity_assembly(m, {{1, {1.0, 0.3}}}, {0.0, 0.0, -1.0}, bcs, 20);
+  std::printf("tet4 n=%d: %d cells, %ld dofs, %ld nonzeros (mesh built in %.2f s)\n", n, m.n_cells(), t.n_dofs, t.nnz,
+              t_mesh);
+  std::printf("assembly %.3f s = pattern %.3f + stiffness %.3f + loads %.3f + dirichlet %.3f\n", t.total, t.pattern,
+              t.stiffness, t.loads, t.dirichlet);
+  std::printf("matvec %.4f s (mean of %d)  ->  assembly = %.1f matvecs\n", t.matvec, t.n_matvecs, t.total / t.matvec);
   if (env_int("CONTACTMG_BENCH_ASSERT", 0)) {
     EXPECT_LE(t.total, 50 * t.matvec);
   }

@@ -76,13 +76,10 @@ HertzValues hertz(int d, double F) {
 class HertzProblem {
  public:
   explicit HertzProblem(const HertzCase& c)
-      : c_(c),
-        obstacle_(make_plane_obstacle({0, 0, 0},
-                                      c.d == 2 ? grid::Point{0, 1, 0} : grid::Point{0, 0, 1})) {
+      : c_(c), obstacle_(make_plane_obstacle({0, 0, 0}, c.d == 2 ? grid::Point{0, 1, 0} : grid::Point{0, 0, 1})) {
     grid::LoadedMesh lm = grid::load_mesh(data(c.file), {.parameters = c.mesh_parameters});
-    h_ =
-        std::make_unique<grid::GridHierarchy>(std::move(lm.mesh), c.refinements, lm.projector.get(),
-                                              grid::TetRefinement::shortest_diagonal);
+    h_ = std::make_unique<grid::GridHierarchy>(std::move(lm.mesh), c.refinements, lm.projector.get(),
+                                               grid::TetRefinement::shortest_diagonal);
     BoundaryCondition top{"top", Kind::dirichlet, {}};
     for (int k = 0; k < c.d; ++k) top.value[k] = Expression(k == c.d - 1 ? -c.delta : 0.0);
     bcs_ = {top};
@@ -106,8 +103,7 @@ double contact_mesh_size(const grid::Mesh& m, double r) {
   const int tag = m.boundary_names.at("contact");
   const int npf = grid::nodes_per_facet(grid::facet_type(m.cell_type));
   auto dist = [](const grid::Point& a, const grid::Point& b) {
-    return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                     (a[2] - b[2]) * (a[2] - b[2]));
+    return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
   };
   double h = 0;
   for (int f = 0; f < m.n_facets(); ++f) {
@@ -130,8 +126,7 @@ struct LevelReport {
   long energy_increases = 0;
 };
 
-LevelReport report(const test::ContactLevel& lev, const Vector& x, const solver::BoxSolveResult& r,
-                   double seconds) {
+LevelReport report(const test::ContactLevel& lev, const Vector& x, const solver::BoxSolveResult& r, double seconds) {
   const int d = lev.d();
   const ContactSummary s = lev.summary(x);
   LevelReport o;
@@ -157,13 +152,13 @@ LevelReport report(const test::ContactLevel& lev, const Vector& x, const solver:
 }
 
 void print_header() {
-  std::printf("%5s %9s %5s %7s %10s %8s %8s %8s %8s %8s %7s %6s %7s\n", "level", "dofs", "its",
-              "rate", "F", "a", "radius", "r_orig", "h_c", "p_max", "p0", "p/p0", "s");
+  std::printf("%5s %9s %5s %7s %10s %8s %8s %8s %8s %8s %7s %6s %7s\n", "level", "dofs", "its", "rate", "F", "a",
+              "radius", "r_orig", "h_c", "p_max", "p0", "p/p0", "s");
 }
 void print(int l, const LevelReport& o) {
-  std::printf("%5d %9ld %5d %7.3f %10.4e %8.5f %8.5f %8.5f %8.5f %8.5f %7.5f %6.4f %7.2f\n", l,
-              o.dofs, o.iterations, o.rate, o.F, o.a, o.contact_radius, o.radius_from_origin,
-              o.h_contact, o.p_max, o.p0, o.p_max / o.p0, o.seconds);
+  std::printf("%5d %9ld %5d %7.3f %10.4e %8.5f %8.5f %8.5f %8.5f %8.5f %7.5f %6.4f %7.2f\n", l, o.dofs, o.iterations,
+              o.rate, o.F, o.a, o.contact_radius, o.radius_from_origin, o.h_contact, o.p_max, o.p0, o.p_max / o.p0,
+              o.seconds);
   std::fflush(stdout);
 }
 
@@ -180,8 +175,7 @@ LevelReport solve_nested(const HertzProblem& hp, double tolerance) {
   for (int l = 0; l < hp.hierarchy().n_levels(); ++l) {
     const auto t0 = std::chrono::steady_clock::now();
     auto lev = hp.level(l);
-    Vector x = prev ? test::prolongate_solution(hp.hierarchy(), *prev, *lev, x_prev)
-                    : Vector::Zero(lev->n_dofs());
+    Vector x = prev ? test::prolongate_solution(hp.hierarchy(), *prev, *lev, x_prev) : Vector::Zero(lev->n_dofs());
     solver::TNNMG tn(*lev->problem, lev->P);
     solver::BoxLoopOptions o;
     o.loop.max_iterations = 200;
@@ -237,8 +231,7 @@ void expect_solvers_agree(const HertzCase& c) {
   runs.push_back({"TMMG", std::make_unique<solver::TruncatedMonotoneMultigrid>(p, lev->P), 2000});
   runs.push_back({"PGS", std::make_unique<solver::ProjectedBlockGaussSeidel>(p), 200000});
   Vector x_ref;
-  std::printf("%-6s %9s %7s %10s %7s %10s %9s\n", "solver", "dofs", "its", "mean rate", "s",
-              "rel. diff", "converged");
+  std::printf("%-6s %9s %7s %10s %7s %10s %9s\n", "solver", "dofs", "its", "mean rate", "s", "rel. diff", "converged");
   for (auto& run : runs) {
     const auto t0 = std::chrono::steady_clock::now();
     Vector x = Vector::Zero(lev->n_dofs());
@@ -256,10 +249,9 @@ void expect_solvers_agree(const HertzCase& c) {
     const double diff = norm(x - x_ref) / norm(x_ref);
     // The mean rate of the correction norms over the run (the asymptotic
     // one of PGS is spoilt by round-off once it has converged).
-    const double mean_rate =
-        std::pow(r.final_norm / r.initial_norm, 1.0 / std::max(1, r.iterations - 1));
-    std::printf("%-6s %9ld %7d %10.4f %7.2f %10.2e %9s\n", run.name.c_str(), lev->n_dofs(),
-                r.iterations, mean_rate, seconds_since(t0), diff, r.converged ? "yes" : "no");
+    const double mean_rate = std::pow(r.final_norm / r.initial_norm, 1.0 / std::max(1, r.iterations - 1));
+    std::printf("%-6s %9ld %7d %10.4f %7.2f %10.2e %9s\n", run.name.c_str(), lev->n_dofs(), r.iterations, mean_rate,
+                seconds_since(t0), diff, r.converged ? "yes" : "no");
     EXPECT_LT(diff, 1e-8) << run.name << " after " << r.iterations << " iterations: " << r.reason;
     EXPECT_EQ(lev->summary(x).n_active, lev->summary(x_ref).n_active) << run.name;
   }
@@ -293,20 +285,18 @@ void rate_study(HertzCase c, int n_levels) {
   const HertzProblem hp(c);
   solver::TnnmgOptions v33;
   v33.pre_smoothing = v33.post_smoothing = 3;
-  const std::pair<const char*, solver::TnnmgOptions> configs[2] = {{"default", {}},
-                                                                   {"V(3,3)", v33}};
-  std::printf("%5s %9s %7s %8s %8s %6s | %-17s %-17s | %-17s %-17s\n", "level", "dofs", "p/p0",
-              "r-a/h_c", "r0-a/h_c", "active", "default zero", "default nested", "V(3,3) zero",
-              "V(3,3) nested");
-  std::printf("%5s %9s %7s %8s %8s %6s | %-17s %-17s | %-17s %-17s\n", "", "", "", "", "", "",
-              "its  rate   s", "its  rate   s", "its  rate   s", "its  rate   s");
+  const std::pair<const char*, solver::TnnmgOptions> configs[2] = {{"default", {}}, {"V(3,3)", v33}};
+  std::printf("%5s %9s %7s %8s %8s %6s | %-17s %-17s | %-17s %-17s\n", "level", "dofs", "p/p0", "r-a/h_c", "r0-a/h_c",
+              "active", "default zero", "default nested", "V(3,3) zero", "V(3,3) nested");
+  std::printf("%5s %9s %7s %8s %8s %6s | %-17s %-17s | %-17s %-17s\n", "", "", "", "", "", "", "its  rate   s",
+              "its  rate   s", "its  rate   s", "its  rate   s");
   std::unique_ptr<test::ContactLevel> prev;
   Vector x_prev;
   for (int l = 0; l < hp.hierarchy().n_levels(); ++l) {
     auto lev = hp.level(l);
     const auto& p = *lev->problem;
-    const Vector x_nested = prev ? test::prolongate_solution(hp.hierarchy(), *prev, *lev, x_prev)
-                                 : Vector::Zero(lev->n_dofs());
+    const Vector x_nested =
+        prev ? test::prolongate_solution(hp.hierarchy(), *prev, *lev, x_prev) : Vector::Zero(lev->n_dofs());
     Vector x_ref = x_nested;
     {
       solver::TNNMG tn(p, lev->P);
@@ -321,8 +311,8 @@ void rate_study(HertzCase c, int n_levels) {
     const double ref_norm = norm(x_ref);
     const LevelReport rep = report(*lev, x_ref, {}, 0.0);
     std::printf("%5d %9ld %7.4f %8.3f %8.3f %6d |", l, lev->n_dofs(), rep.p_max / rep.p0,
-                (rep.contact_radius - rep.a) / rep.h_contact,
-                (rep.radius_from_origin - rep.a) / rep.h_contact, rep.n_active);
+                (rep.contact_radius - rep.a) / rep.h_contact, (rep.radius_from_origin - rep.a) / rep.h_contact,
+                rep.n_active);
     for (const auto& [name, opt] : configs) {
       for (int nested = 0; nested < 2; ++nested) {
         if (nested && l == 0) {
@@ -357,12 +347,8 @@ void rate_study(HertzCase c, int n_levels) {
   }
 }
 
-TEST(HertzStudy, DISABLED_Rates2D) {
-  rate_study(case_2d, levels_from_env("CONTACTMG_HERTZ_LEVELS_2D", 7));
-}
-TEST(HertzStudy, DISABLED_Rates3D) {
-  rate_study(case_3d, levels_from_env("CONTACTMG_HERTZ_LEVELS_3D", 4));
-}
+TEST(HertzStudy, DISABLED_Rates2D) { rate_study(case_2d, levels_from_env("CONTACTMG_HERTZ_LEVELS_2D", 7)); }
+TEST(HertzStudy, DISABLED_Rates3D) { rate_study(case_3d, levels_from_env("CONTACTMG_HERTZ_LEVELS_3D", 4)); }
 
 }  // namespace
 }  // namespace cmg::contact

@@ -27,8 +27,7 @@ struct Wave {
   double k[3];  // wave vector
   double phase;
 };
-const Wave waves[2] = {{{0.3, -0.2, 0.1}, {1.3, 0.7, -0.9}, 0.4},
-                       {{0.1, 0.25, -0.15}, {-0.6, 1.9, 0.8}, 1.1}};
+const Wave waves[2] = {{{0.3, -0.2, 0.1}, {1.3, 0.7, -0.9}, 0.4}, {{0.1, 0.25, -0.15}, {-0.6, 1.9, 0.8}, 1.1}};
 
 std::string num(double v) {
   std::ostringstream s;
@@ -62,8 +61,8 @@ solver::Vector solve(const LinearSystem& s) {
 
 double rate(double coarse, double fine) { return std::log2(coarse / fine); }
 
-void check_rates(const char* what, CellType t, const std::vector<int>& ns,
-                 const std::vector<double>& l2, const std::vector<double>& en) {
+void check_rates(const char* what, CellType t, const std::vector<int>& ns, const std::vector<double>& l2,
+                 const std::vector<double>& en) {
   for (size_t l = 0; l < ns.size(); ++l) {
     std::printf("%s %s n=%3d  L2 %.4e", what, grid::name(t), ns[l], l2[l]);
     if (l > 0) std::printf(" (rate %.3f)", rate(l2[l - 1], l2[l]));
@@ -72,16 +71,13 @@ void check_rates(const char* what, CellType t, const std::vector<int>& ns,
     std::printf("\n");
   }
   for (size_t l = 1; l < ns.size(); ++l) {
-    EXPECT_NEAR(rate(l2[l - 1], l2[l]), 2.0, 0.15)
-        << what << " " << grid::name(t) << " n=" << ns[l];
-    EXPECT_NEAR(rate(en[l - 1], en[l]), 1.0, 0.15)
-        << what << " " << grid::name(t) << " n=" << ns[l];
+    EXPECT_NEAR(rate(l2[l - 1], l2[l]), 2.0, 0.15) << what << " " << grid::name(t) << " n=" << ns[l];
+    EXPECT_NEAR(rate(en[l - 1], en[l]), 1.0, 0.15) << what << " " << grid::name(t) << " n=" << ns[l];
   }
 }
 
 std::vector<int> levels(CellType t) {
-  return grid::cell_dimension(t) == 2 ? std::vector<int>{8, 16, 32, 64}
-                                      : std::vector<int>{3, 6, 12, 24};
+  return grid::cell_dimension(t) == 2 ? std::vector<int>{8, 16, 32, 64} : std::vector<int>{3, 6, 12, 24};
 }
 
 class ContactManufactured : public ::testing::TestWithParam<CellType> {};
@@ -140,8 +136,7 @@ TEST_P(ContactManufactured, Elasticity) {
     for (int i = 0; i < d; ++i) {
       u_text[i] += "+" + num(w.a[i]) + "*" + s;
       f_text[i] += "+" + num((lambda + mu) * ak * w.k[i] + mu * kk * w.a[i]) + "*" + s;
-      t_text[i] +=
-          "+" + num(lambda * ak * (i == 0) + mu * (w.a[i] * w.k[0] + w.k[i] * w.a[0])) + "*" + c;
+      t_text[i] += "+" + num(lambda * ak * (i == 0) + mu * (w.a[i] * w.k[0] + w.k[i] * w.a[0])) + "*" + c;
     }
   }
   std::vector<BoundaryCondition> bcs;
@@ -181,8 +176,7 @@ TEST_P(ContactManufactured, Elasticity) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cells, ContactManufactured,
-                         ::testing::Values(CellType::tri3, CellType::quad4, CellType::tet4,
-                                           CellType::hex8),
+                         ::testing::Values(CellType::tri3, CellType::quad4, CellType::tet4, CellType::hex8),
                          [](const auto& info) { return std::string(grid::name(info.param)); });
 
 }  // namespace

@@ -15,8 +15,7 @@
 
 namespace cmg::contact::test {
 
-inline grid::Mesh structured_mesh(grid::CellType type, int n, double perturb = 0.0,
-                                  unsigned seed = 7) {
+inline grid::Mesh structured_mesh(grid::CellType type, int n, double perturb = 0.0, unsigned seed = 7) {
   using grid::CellType;
   grid::Mesh m;
   m.cell_type = type;
@@ -57,8 +56,7 @@ inline grid::Mesh structured_mesh(grid::CellType type, int n, double perturb = 0
   for (int k = 0; k < (d == 3 ? n : 1); ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const int v0 = id(i, j, k), v1 = id(i + 1, j, k), v2 = id(i + 1, j + 1, k),
-                  v3 = id(i, j + 1, k);
+        const int v0 = id(i, j, k), v1 = id(i + 1, j, k), v2 = id(i + 1, j + 1, k), v3 = id(i, j + 1, k);
         if (type == CellType::quad4) {
           m.cells.insert(m.cells.end(), {v0, v1, v2, v3});
         } else if (type == CellType::tri3) {
@@ -94,12 +92,9 @@ inline grid::Mesh structured_mesh(grid::CellType type, int n, double perturb = 0
   static const int tri_f[3][2] = {{0, 1}, {1, 2}, {2, 0}};
   static const int quad_f[4][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
   static const int tet_f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  static const int hex_f[6][4] = {{0, 3, 2, 1}, {0, 1, 5, 4}, {0, 4, 7, 3},
-                                  {1, 2, 6, 5}, {2, 3, 7, 6}, {4, 5, 6, 7}};
+  static const int hex_f[6][4] = {{0, 3, 2, 1}, {0, 1, 5, 4}, {0, 4, 7, 3}, {1, 2, 6, 5}, {2, 3, 7, 6}, {4, 5, 6, 7}};
   const int npc = grid::nodes_per_cell(type);
-  auto lattice = [&](int v, int c) {
-    return c == 0 ? v % n1 : (c == 1 ? (v / n1) % n1 : v / (n1 * n1));
-  };
+  auto lattice = [&](int v, int c) { return c == 0 ? v % n1 : (c == 1 ? (v / n1) % n1 : v / (n1 * n1)); };
   auto add_faces = [&](const int* f, int n_faces, int nf) {
     for (int c = 0; c < m.n_cells(); ++c)
       for (int s = 0; s < n_faces; ++s) {
@@ -107,8 +102,7 @@ inline grid::Mesh structured_mesh(grid::CellType type, int n, double perturb = 0
         for (int axis = 0; axis < d; ++axis)
           for (int side = 0; side < 2; ++side) {
             bool on = true;
-            for (int a = 0; a < nf; ++a)
-              on = on && lattice(m.cells[c * npc + local[a]], axis) == side * n;
+            for (int a = 0; a < nf; ++a) on = on && lattice(m.cells[c * npc + local[a]], axis) == side * n;
             if (!on) continue;
             for (int a = 0; a < nf; ++a) m.facets.push_back(m.cells[c * npc + local[a]]);
             m.facet_tag.push_back(2 * axis + side + 1);

@@ -41,11 +41,13 @@ struct ContactLevel {
 };
 
 /// Levels 0..l of `h` carry the multigrid hierarchy of level l.
-inline std::unique_ptr<ContactLevel> make_contact_level(
-    const grid::GridHierarchy& h, int l, const std::map<int, LinearElasticMaterial>& materials,
-    const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs,
-    const std::vector<std::string>& contact_boundaries, const Obstacle& obstacle,
-    const SignoriniOptions& options = {}) {
+inline std::unique_ptr<ContactLevel> make_contact_level(const grid::GridHierarchy& h, int l,
+                                                        const std::map<int, LinearElasticMaterial>& materials,
+                                                        const VectorExpression& body_force,
+                                                        const std::vector<BoundaryCondition>& bcs,
+                                                        const std::vector<std::string>& contact_boundaries,
+                                                        const Obstacle& obstacle,
+                                                        const SignoriniOptions& options = {}) {
   auto c = std::make_unique<ContactLevel>();
   c->cp = std::make_unique<ContactProblem>(h, l, assemble_elasticity(h.level(l), materials, body_force, bcs));
   // The caller keeps the obstacle alive: share it without ownership.

@@ -38,8 +38,7 @@ using solver::Matrix;
 using solver::Vector;
 using Kind = BoundaryCondition::Kind;
 
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "message: " << (text)
+#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << "message: " << (text)
 
 const std::map<int, LinearElasticMaterial> materials{{1, {1.0, 0.3}}};
 
@@ -71,8 +70,7 @@ Matrix rotation_matrix(const SignoriniContact& c, long n_dofs) {
     if (n.rotated) {
       rotated[n.node] = 1;
       for (int r = 0; r < d; ++r)
-        for (int k = 0; k < d; ++k)
-          t.emplace_back(d * n.node + r, d * n.node + k, n.frame[3 * r + k]);
+        for (int k = 0; k < d; ++k) t.emplace_back(d * n.node + r, d * n.node + k, n.frame[3 * r + k]);
     }
   for (long i = 0; i < n_dofs / d; ++i)
     if (!rotated[i])
@@ -89,9 +87,7 @@ double max_abs(const Matrix& M) {
   return m;
 }
 
-grid::Mesh unit_mesh(int d) {
-  return test::structured_mesh(d == 2 ? CellType::tri3 : CellType::tet4, 4);
-}
+grid::Mesh unit_mesh(int d) { return test::structured_mesh(d == 2 ? CellType::tri3 : CellType::tet4, 4); }
 
 class SignoriniDim : public ::testing::TestWithParam<int> {};
 
@@ -124,8 +120,7 @@ TEST_P(SignoriniDim, RotationIsOrthogonalAndMatchesSparseProducts) {
       EXPECT_EQ(cn.sign, -1.0);
       continue;
     }
-    for (int r = 0; r < d; ++r)
-      EXPECT_NEAR(cn.frame[3 * r], cn.normal[r], 1e-15) << "first axis = n";
+    for (int r = 0; r < d; ++r) EXPECT_NEAR(cn.frame[3 * r], cn.normal[r], 1e-15) << "first axis = n";
     Eigen::Matrix3d Q = Eigen::Matrix3d::Identity();
     for (int r = 0; r < d; ++r)
       for (int k = 0; k < d; ++k) Q(r, k) = cn.frame[3 * r + k];
@@ -188,8 +183,7 @@ TEST_P(SignoriniDim, BoundsOfPlaneAndBallObstacles) {
   cases.push_back({"bottom", "top", ball_below(d, 0.05)});                            // rotated
   for (const auto& cs : cases) {
     SCOPED_TRACE(cs.obstacle->describe());
-    const LinearSystem s =
-        assemble_elasticity(m, materials, {}, {clamp(cs.clamped, d, {0.01, -0.02, 0.03})});
+    const LinearSystem s = assemble_elasticity(m, materials, {}, {clamp(cs.clamped, d, {0.01, -0.02, 0.03})});
     const SignoriniContact c(m, {cs.contact}, *cs.obstacle, s.fixed, d);
     Vector lo, hi;
     c.bounds(s.fixed, s.dirichlet_values, lo, hi);
@@ -399,13 +393,11 @@ TEST_P(SignoriniDim, KktConditionsAtTheTnnmgSolution) {
   std::printf(
       "%dD ball: %ld dofs, %d of %d contact nodes active (%d rotated); TNNMG %d, TMMG %d "
       "iterations\n",
-      d, lev->n_dofs(), sum.n_active, sum.n_contact_nodes, lev->contact->n_rotated(),
-      res.iterations, rm.iterations);
+      d, lev->n_dofs(), sum.n_active, sum.n_contact_nodes, lev->contact->n_rotated(), res.iterations, rm.iterations);
 }
 
 TEST(SignoriniBoundary, AreasAndNormalsOnTheHalfDiscArc) {
-  const grid::LoadedMesh lm =
-      grid::load_mesh(std::string(CONTACTMG_DATA_DIR) + "/hertz_halfdisc.geo");
+  const grid::LoadedMesh lm = grid::load_mesh(std::string(CONTACTMG_DATA_DIR) + "/hertz_halfdisc.geo");
   const grid::Mesh& m = lm.mesh;
   const BoundaryNodes bn = boundary_nodes(m, {"contact"});
   double length = 0, h = 0;
@@ -450,10 +442,9 @@ TEST(SignoriniBoundary, ContactMeshFiles) {
     Point graded_to;
     double contact_area;
   };
-  const File files[] = {
-      {"hertz_halfdisc.geo", {"contact", "top"}, "contact", {0, 0, 0}, M_PI},
-      {"hertz_hemisphere.geo", {"contact", "top"}, "contact", {0, 0, 0}, 2 * M_PI},
-      {"indentation_block.geo", {"top", "bottom", "sides"}, "top", {0, 0, 1}, 4.0}};
+  const File files[] = {{"hertz_halfdisc.geo", {"contact", "top"}, "contact", {0, 0, 0}, M_PI},
+                        {"hertz_hemisphere.geo", {"contact", "top"}, "contact", {0, 0, 0}, 2 * M_PI},
+                        {"indentation_block.geo", {"top", "bottom", "sides"}, "top", {0, 0, 1}, 4.0}};
   for (const auto& f : files) {
     SCOPED_TRACE(f.name);
     const grid::LoadedMesh lm = grid::load_mesh(std::string(CONTACTMG_DATA_DIR) + "/" + f.name);
@@ -465,8 +456,7 @@ TEST(SignoriniBoundary, ContactMeshFiles) {
     EXPECT_LE(m.n_nodes(), 5000);
     int at_point = 0;
     for (const auto& x : m.nodes)
-      at_point +=
-          std::hypot(x[0] - f.graded_to[0], x[1] - f.graded_to[1], x[2] - f.graded_to[2]) < 1e-9;
+      at_point += std::hypot(x[0] - f.graded_to[0], x[1] - f.graded_to[1], x[2] - f.graded_to[2]) < 1e-9;
     EXPECT_EQ(at_point, 1);
     const BoundaryNodes bn = boundary_nodes(m, {f.contact});
     double area = 0;

@@ -64,12 +64,11 @@ TEST(Bodies, MergedSizesIdsAndNames) {
   EXPECT_NE(m.material_names.at("a/body"), m.material_names.at("b/body"));
   // Distinct ids per body, even where the files used the same ones.
   std::vector<int> tags_a, tags_b;
-  for (int f = 0; f < m.n_facets(); ++f)
-    (f < a.n_facets() ? tags_a : tags_b).push_back(m.facet_tag[f]);
+  for (int f = 0; f < m.n_facets(); ++f) (f < a.n_facets() ? tags_a : tags_b).push_back(m.facet_tag[f]);
   for (int t : tags_a) EXPECT_EQ(std::count(tags_b.begin(), tags_b.end(), t), 0);
-  EXPECT_EQ(m.boundary_names.at("a/bottom"), m.facet_tag[std::find(a.facet_tag.begin(), a.facet_tag.end(),
-                                                                   a.boundary_names.at("bottom")) -
-                                                         a.facet_tag.begin()]);
+  EXPECT_EQ(m.boundary_names.at("a/bottom"),
+            m.facet_tag[std::find(a.facet_tag.begin(), a.facet_tag.end(), a.boundary_names.at("bottom")) -
+                        a.facet_tag.begin()]);
 }
 
 TEST(Bodies, FindNameQualifiedUniqueAndAmbiguous) {
@@ -183,8 +182,7 @@ TEST(Bodies, ConnectedBodiesOfOneFile) {
   EXPECT_EQ(m.bodies[0].name == "upper" ? m.bodies[1].name : m.bodies[0].name, "lower");
   EXPECT_EQ(m.boundary_names, names);  // names are not touched
   for (int c = 0; c < m.n_cells(); ++c)
-    EXPECT_EQ(m.bodies[m.cell_body[c]].name,
-              m.cell_material[c] == m.material_names.at("upper") ? "upper" : "lower");
+    EXPECT_EQ(m.bodies[m.cell_body[c]].name, m.cell_material[c] == m.material_names.at("upper") ? "upper" : "lower");
   Mesh square = load_mesh(data("square.geo")).mesh;
   label_connected_bodies(square);
   EXPECT_EQ(square.n_bodies(), 1);

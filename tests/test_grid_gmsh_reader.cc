@@ -20,8 +20,7 @@ namespace {
 std::string data(const std::string& f) { return std::string(CONTACTMG_DATA_DIR) + "/" + f; }
 
 std::string scratch(const std::string& f) {
-  const std::filesystem::path dir =
-      std::filesystem::path(CONTACTMG_BINARY_DIR) / "test_grid_scratch";
+  const std::filesystem::path dir = std::filesystem::path(CONTACTMG_BINARY_DIR) / "test_grid_scratch";
   std::filesystem::create_directories(dir);
   return (dir / f).string();
 }
@@ -115,12 +114,10 @@ TEST(GmshReader, CubeIsStructuredAndFacetsPointOutward) {
   EXPECT_EQ(m.n_nodes(), 27);
   EXPECT_EQ(m.n_facets(), 6 * 4 * 2);
   // The outward normal of each named face is known.
-  const std::map<std::string, Point> normal = {{"left", {-1, 0, 0}},   {"right", {1, 0, 0}},
-                                               {"front", {0, -1, 0}},  {"back", {0, 1, 0}},
-                                               {"bottom", {0, 0, -1}}, {"top", {0, 0, 1}}};
+  const std::map<std::string, Point> normal = {{"left", {-1, 0, 0}}, {"right", {1, 0, 0}},   {"front", {0, -1, 0}},
+                                               {"back", {0, 1, 0}},  {"bottom", {0, 0, -1}}, {"top", {0, 0, 1}}};
   for (int f = 0; f < m.n_facets(); ++f) {
-    const Point &a = m.nodes[m.facet_node(f, 0)], &b = m.nodes[m.facet_node(f, 1)],
-                &c = m.nodes[m.facet_node(f, 2)];
+    const Point &a = m.nodes[m.facet_node(f, 0)], &b = m.nodes[m.facet_node(f, 1)], &c = m.nodes[m.facet_node(f, 2)];
     const Point u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
     const Point n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
     std::string name;
@@ -198,8 +195,7 @@ TEST(GmshReader, ProjectorSurvivesLaterLoads) {
 // models after the file).
 TEST(GmshReader, SameBaseNameKeepsBothModels) {
   const std::string copy = scratch("square.geo");
-  std::filesystem::copy_file(data("square.geo"), copy,
-                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(data("square.geo"), copy, std::filesystem::copy_options::overwrite_existing);
   LoadedMesh a = load_mesh(data("square.geo"));
   LoadedMesh b = load_mesh(copy);  // another file named square.geo
   std::vector<Point> p = {{0.5, 0.5, 0.0}}, q = p;

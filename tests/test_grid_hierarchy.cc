@@ -53,8 +53,7 @@ TEST(GridHierarchy, CurvedBoundaryOnEveryLevel) {
     for (int f = 0; f < m.n_facets(); ++f)
       for (int k = 0; k < 3; ++k) {
         const Point& x = m.nodes[m.facet_node(f, k)];
-        if (m.facet_tag[f] == curved)
-          dev = std::max(dev, std::abs(std::hypot(x[0], x[1], x[2] - 1.0) - 1.0));
+        if (m.facet_tag[f] == curved) dev = std::max(dev, std::abs(std::hypot(x[0], x[1], x[2] - 1.0) - 1.0));
         if (m.facet_tag[f] == flat) flat_dev = std::max(flat_dev, std::abs(x[2] - 1.0));
       }
     EXPECT_LT(dev, 1e-8) << "level " << l;

@@ -81,8 +81,7 @@ TEST(ReferenceElement, PartitionOfUnityAndGradients) {
         p[j] += 1e-3, m[j] -= 1e-3;
         shape_values(s, p, Np.data());
         shape_values(s, m, Nm.data());
-        for (int k = 0; k < n; ++k)
-          EXPECT_NEAR(dN[k * d + j], (Np[k] - Nm[k]) / 2e-3, 1e-10) << name(s);
+        for (int k = 0; k < n; ++k) EXPECT_NEAR(dN[k * d + j], (Np[k] - Nm[k]) / 2e-3, 1e-10) << name(s);
       }
     }
   }

@@ -59,12 +59,10 @@ void expect_facets_outward(const Mesh& m) {
   for (int f = 0; f < m.n_facets(); ++f) {
     const Point& a = m.nodes[m.facet_node(f, 0)];
     const Point& b = m.nodes[m.facet_node(f, 1)];
-    Point n = m.dim == 2 ? Point{b[1] - a[1], a[0] - b[0], 0.0}
-                         : cross(sub(b, a), sub(m.nodes[m.facet_node(f, 2)], a));
+    Point n = m.dim == 2 ? Point{b[1] - a[1], a[0] - b[0], 0.0} : cross(sub(b, a), sub(m.nodes[m.facet_node(f, 2)], a));
     Point centre{0, 0, 0};
     for (int k = 0; k < nodes_per_cell(m.cell_type); ++k)
-      for (int j = 0; j < 3; ++j)
-        centre[j] += m.nodes[m.cell_node(fc.cell[f], k)][j] / nodes_per_cell(m.cell_type);
+      for (int j = 0; j < 3; ++j) centre[j] += m.nodes[m.cell_node(fc.cell[f], k)][j] / nodes_per_cell(m.cell_type);
     bad += dot(n, sub(a, centre)) <= 0.0;
   }
   EXPECT_EQ(bad, 0);
@@ -88,8 +86,7 @@ TetShape tet_shape(const Mesh& m, int c) {
   double min_angle = M_PI, lmax = 0.0;
   for (int a = 0; a < 4; ++a)
     for (int b = a + 1; b < 4; ++b) {
-      min_angle =
-          std::min(min_angle, M_PI - std::acos(dot(n[a], n[b]) / (norm(n[a]) * norm(n[b]))));
+      min_angle = std::min(min_angle, M_PI - std::acos(dot(n[a], n[b]) / (norm(n[a]) * norm(n[b]))));
       lmax = std::max(lmax, norm(sub(x[a], x[b])));
     }
   const double inradius = 3.0 * cell_volume(m, c) / area;
@@ -116,8 +113,7 @@ void check_refinement(const Mesh& coarse, const RefinedMesh& r, int children) {
   const EdgeNumbering E = number_edges(coarse);
   int expected = coarse.n_nodes() + E.n_edges();
   if (coarse.cell_type == CellType::quad4) expected += coarse.n_cells();
-  if (coarse.cell_type == CellType::hex8)
-    expected += number_quad_faces(coarse).n_faces() + coarse.n_cells();
+  if (coarse.cell_type == CellType::hex8) expected += number_quad_faces(coarse).n_faces() + coarse.n_cells();
   EXPECT_EQ(fine.n_nodes(), expected);
   ASSERT_EQ(r.prolongation.rows(), fine.n_nodes());
   ASSERT_EQ(r.prolongation.cols(), coarse.n_nodes());
@@ -129,8 +125,7 @@ void check_refinement(const Mesh& coarse, const RefinedMesh& r, int children) {
   const Eigen::VectorXd ones = r.prolongation * Eigen::VectorXd::Ones(coarse.n_nodes());
   EXPECT_LT((ones.array() - 1.0).abs().maxCoeff(), 1e-15);
   EXPECT_NEAR(total_volume(fine), total_volume(coarse), 1e-12 * total_volume(coarse));
-  for (int c = 0; c < fine.n_cells(); ++c)
-    EXPECT_EQ(fine.cell_material[c], coarse.cell_material[c / children]);
+  for (int c = 0; c < fine.n_cells(); ++c) EXPECT_EQ(fine.cell_material[c], coarse.cell_material[c / children]);
   for (int f = 0; f < fine.n_facets(); ++f)
     EXPECT_EQ(fine.facet_tag[f], coarse.facet_tag[f / (fine.n_facets() / coarse.n_facets())]);
   EXPECT_NO_THROW(validate_mesh(fine));
@@ -144,8 +139,7 @@ class RefineFlat : public ::testing::TestWithParam<std::tuple<const char*, int>>
 
 TEST_P(RefineFlat, CountsLinearReproductionVolumeOrientation) {
   const auto [file, children] = GetParam();
-  LoadedMesh lm =
-      load_mesh(data(file), {.mesh_size = 0.0, .verbosity = 0, .parameters = {{"N", 3}}});
+  LoadedMesh lm = load_mesh(data(file), {.mesh_size = 0.0, .verbosity = 0, .parameters = {{"N", 3}}});
   Mesh m = lm.mesh;
   for (int level = 1; level <= 3; ++level) {
     // Flat geometry: projecting must not move anything off the planes/lines.
@@ -158,10 +152,8 @@ TEST_P(RefineFlat, CountsLinearReproductionVolumeOrientation) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Meshes, RefineFlat,
-                         ::testing::Values(std::make_tuple("square.geo", 4),
-                                           std::make_tuple("square_quad.geo", 4),
-                                           std::make_tuple("lshape.geo", 4),
-                                           std::make_tuple("cube.geo", 8),
+                         ::testing::Values(std::make_tuple("square.geo", 4), std::make_tuple("square_quad.geo", 4),
+                                           std::make_tuple("lshape.geo", 4), std::make_tuple("cube.geo", 8),
                                            std::make_tuple("cube_hex.geo", 8)),
                          [](const auto& info) {
                            std::string n = std::get<0>(info.param);
@@ -261,8 +253,7 @@ TEST(Refinement, HalfDiscArcStaysOnCircle) {
     for (int f = 0; f < m.n_facets(); ++f)
       for (int k = 0; k < 2; ++k) {
         const Point& x = m.nodes[m.facet_node(f, k)];
-        if (m.facet_tag[f] == curved)
-          max_dev = std::max(max_dev, std::abs(norm(sub(x, {0, 1, 0})) - 1.0));
+        if (m.facet_tag[f] == curved) max_dev = std::max(max_dev, std::abs(norm(sub(x, {0, 1, 0})) - 1.0));
       }
     EXPECT_LT(max_dev, 1e-8);
     expect_positive(m, "halfdisc");
@@ -290,8 +281,7 @@ TEST(Refinement, DISABLED_TimingLargeTetMesh) {
     const auto t0 = std::chrono::steady_clock::now();
     RefinedMesh r = refine_uniformly(m, lm.projector.get());
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("level %d: %d cells, %d nodes, refine %.3f s\n", level, r.mesh.n_cells(),
-                r.mesh.n_nodes(), s);
+    std::printf("level %d: %d cells, %d nodes, refine %.3f s\n", level, r.mesh.n_cells(), r.mesh.n_nodes(), s);
     m = std::move(r.mesh);
   }
 }

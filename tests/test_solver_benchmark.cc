@@ -19,9 +19,7 @@ namespace {
 using namespace testing;
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Fine grid with an odd number of nodes per direction, 3·n³ ≈ target dofs.
 int fine_nodes_per_direction() {
@@ -37,9 +35,8 @@ TEST(Benchmark, DISABLED_GalerkinVsEigen3dElasticity) {
   auto t0 = Clock::now();
   const Matrix A = assemble(Grid{3, n}, Pde::elasticity);
   const Matrix P = expand_blocks(prolongation_nodes(3, (n + 1) / 2), 3);
-  std::printf("3D elasticity: %ld dofs, %.1f nnz/row, coarse %ld dofs (assembly %.2f s)\n",
-              static_cast<long>(A.rows()), double(A.nonZeros()) / A.rows(),
-              static_cast<long>(P.cols()), since(t0));
+  std::printf("3D elasticity: %ld dofs, %.1f nnz/row, coarse %ld dofs (assembly %.2f s)\n", static_cast<long>(A.rows()),
+              double(A.nonZeros()) / A.rows(), static_cast<long>(P.cols()), since(t0));
 
   t0 = Clock::now();
   GalerkinProduct gp(P, A);
@@ -52,8 +49,8 @@ TEST(Benchmark, DISABLED_GalerkinVsEigen3dElasticity) {
   t0 = Clock::now();
   gp.update_rows(A, rows);
   const double t_rows = since(t0);
-  std::printf("GalerkinProduct: symbolic+numeric %.3f s, numeric only %.3f s, 1%% of rows %.4f s\n",
-              t_full, t_numeric, t_rows);
+  std::printf("GalerkinProduct: symbolic+numeric %.3f s, numeric only %.3f s, 1%% of rows %.4f s\n", t_full, t_numeric,
+              t_rows);
 
   t0 = Clock::now();
   Matrix E = Matrix(P.transpose()) * A * P;
@@ -88,19 +85,19 @@ TEST(Benchmark, DISABLED_GaussSeidelSweepVsMatvec) {
   const int reps = 7;
   const double t_mv = best_time(reps, [&] { multiply(A, b, y); });
   const double t_eigen = best_time(reps, [&] { y.noalias() = A * b; });
-  const double t_gs3 = best_time(
-      reps, [&] { block_gauss_seidel_sweep<3>(A, b, x, D3, &fixed, SweepDirection::forward); });
-  const double t_gs3_nomask = best_time(
-      reps, [&] { block_gauss_seidel_sweep<3>(A, b, x, D3, nullptr, SweepDirection::forward); });
-  const double t_gs1 = best_time(
-      reps, [&] { block_gauss_seidel_sweep<1>(A, b, x, D1, &fixed, SweepDirection::forward); });
-  const double t_sym = best_time(
-      reps, [&] { block_gauss_seidel_sweep<3>(A, b, x, D3, &fixed, SweepDirection::symmetric); });
+  const double t_gs3 =
+      best_time(reps, [&] { block_gauss_seidel_sweep<3>(A, b, x, D3, &fixed, SweepDirection::forward); });
+  const double t_gs3_nomask =
+      best_time(reps, [&] { block_gauss_seidel_sweep<3>(A, b, x, D3, nullptr, SweepDirection::forward); });
+  const double t_gs1 =
+      best_time(reps, [&] { block_gauss_seidel_sweep<1>(A, b, x, D1, &fixed, SweepDirection::forward); });
+  const double t_sym =
+      best_time(reps, [&] { block_gauss_seidel_sweep<3>(A, b, x, D3, &fixed, SweepDirection::symmetric); });
   std::printf(
       "%ld dofs, %.1f nnz/row: matvec %.4f s (Eigen %.4f s); forward GS sweep: block-3 %.4f s "
       "(%.2fx matvec), without mask %.4f s, scalar %.4f s; symmetric block-3 %.4f s\n",
-      static_cast<long>(A.rows()), double(A.nonZeros()) / A.rows(), t_mv, t_eigen, t_gs3,
-      t_gs3 / t_mv, t_gs3_nomask, t_gs1, t_sym);
+      static_cast<long>(A.rows()), double(A.nonZeros()) / A.rows(), t_mv, t_eigen, t_gs3, t_gs3 / t_mv, t_gs3_nomask,
+      t_gs1, t_sym);
   EXPECT_TRUE(x.allFinite());
 }
 

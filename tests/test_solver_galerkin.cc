@@ -37,8 +37,7 @@ TEST(BlockStructure, ExpandBlocksIsKroneckerWithIdentity) {
   for (int i = 0; i < Pn.rows(); ++i)
     for (int j = 0; j < Pn.cols(); ++j)
       for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b)
-          ASSERT_EQ(P.coeff(2 * i + a, 2 * j + b), a == b ? Pn.coeff(i, j) : 0.0);
+        for (int b = 0; b < 2; ++b) ASSERT_EQ(P.coeff(2 * i + a, 2 * j + b), a == b ? Pn.coeff(i, j) : 0.0);
 }
 
 TEST(BlockStructure, TruncateRowsRemovesRowsFromPattern) {
@@ -91,8 +90,7 @@ TEST(Galerkin, RandomRectangularProlongation) {
   std::vector<Eigen::Triplet<double>> t;
   const Vector r = random_vector(nf * 3, 11);
   for (long i = 0; i < nf; ++i)
-    for (int k = 0; k < 3; ++k)
-      t.emplace_back(i, static_cast<int>((r[3 * i + k] + 1) * 0.5 * (nc - 1)), r[3 * i + k]);
+    for (int k = 0; k < 3; ++k) t.emplace_back(i, static_cast<int>((r[3 * i + k] + 1) * 0.5 * (nc - 1)), r[3 * i + k]);
   Matrix P(nf, nc);
   P.setFromTriplets(t.begin(), t.end());
   const Matrix C = galerkin_product(P, A);
@@ -129,8 +127,7 @@ TEST(Galerkin, UpdateRowsUnderTruncationAgreesWithFullRecompute) {
   // Dirty coarse rows: coarse support of the A-neighbourhood of the changed dofs.
   std::vector<char> near(A.rows(), 0), dirty_mark(P.cols(), 0);
   for (int m : changed)
-    for (int k = A.outerIndexPtr()[m]; k < A.outerIndexPtr()[m + 1]; ++k)
-      near[A.innerIndexPtr()[k]] = 1;
+    for (int k = A.outerIndexPtr()[m]; k < A.outerIndexPtr()[m + 1]; ++k) near[A.innerIndexPtr()[k]] = 1;
   std::vector<int> dirty;
   for (int j = 0; j < A.rows(); ++j)
     if (near[j])

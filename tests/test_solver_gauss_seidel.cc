@@ -16,9 +16,7 @@ Matrix from_dense(const Eigen::MatrixXd& D) {
   return A;
 }
 
-double energy(const Matrix& A, const Vector& b, const Vector& x) {
-  return 0.5 * x.dot(A * x) - b.dot(x);
-}
+double energy(const Matrix& A, const Vector& b, const Vector& x) { return 0.5 * x.dot(A * x) - b.dot(x); }
 
 TEST(GaussSeidel, ScalarForwardSweepMatchesHandComputation) {
   Eigen::MatrixXd D(3, 3);
@@ -71,8 +69,7 @@ TEST(GaussSeidel, FixedDofsAreUntouchedAndActLikeOffDiagonalTerms) {
   EXPECT_EQ(x[1], 0.7);
   // First block: only dof 0 free, x0 = (b0 − A01·0.7) / A00.
   EXPECT_NEAR(x[0], (1.0 - 1.0 * 0.7) / 5.0, 1e-15);
-  const Eigen::Vector2d x1 =
-      D.block(2, 2, 2, 2).ldlt().solve(b.tail(2) - D.block(2, 0, 2, 2) * x.head(2));
+  const Eigen::Vector2d x1 = D.block(2, 2, 2, 2).ldlt().solve(b.tail(2) - D.block(2, 0, 2, 2) * x.head(2));
   EXPECT_NEAR((x.tail(2) - x1).norm(), 0.0, 1e-15);
 }
 
@@ -105,8 +102,7 @@ TEST(GaussSeidel, ConvergesToSolution) {
   const Vector b = random_vector(p.A.rows(), 7);
   Vector x = Vector::Zero(p.A.rows());
   const BlockDiagonal inv(p.A, 1);
-  for (int s = 0; s < 500; ++s)
-    block_gauss_seidel_sweep<1>(p.A, b, x, inv, nullptr, SweepDirection::symmetric);
+  for (int s = 0; s < 500; ++s) block_gauss_seidel_sweep<1>(p.A, b, x, inv, nullptr, SweepDirection::symmetric);
   Vector Ax;
   multiply(p.A, x, Ax);
   EXPECT_LT((Ax - b).norm(), 1e-10 * b.norm());
@@ -119,9 +115,8 @@ TEST(GaussSeidel, BadInputThrows) {
   EXPECT_THROW(BlockDiagonal(A, 2), std::runtime_error);
   const BlockDiagonal scalar(A, 1);  // 1x1 blocks are fine
   Vector x = Vector::Zero(2);
-  EXPECT_THROW(
-      block_gauss_seidel_sweep(4, A, Vector::Zero(2), x, scalar, nullptr, SweepDirection::forward),
-      std::invalid_argument);
+  EXPECT_THROW(block_gauss_seidel_sweep(4, A, Vector::Zero(2), x, scalar, nullptr, SweepDirection::forward),
+               std::invalid_argument);
 }
 
 }  // namespace

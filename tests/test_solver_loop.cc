@@ -209,9 +209,8 @@ TEST(LoopSolver, NonFiniteMonitorColumnStopsTheLoop) {
   EXPECT_EQ(r.iterations, 3);
   EXPECT_EQ(r.reason, "energy is NaN at iteration 3");
 
-  loop.set_breakdown_reason([](const IterationRecord& rec, const Vector&) {
-    return "poisoned at " + std::to_string(rec.iteration);
-  });
+  loop.set_breakdown_reason(
+      [](const IterationRecord& rec, const Vector&) { return "poisoned at " + std::to_string(rec.iteration); });
   x.setZero();
   r = loop.solve(x);
   EXPECT_EQ(r.reason, "poisoned at 3");

@@ -17,8 +17,8 @@ namespace {
 
 using namespace testing;
 
-BoxSolveResult run(IterationStep& step, const BoxConstrainedProblem& p, Vector& x, int max_it,
-                   double tol, const Vector* ref = nullptr) {
+BoxSolveResult run(IterationStep& step, const BoxConstrainedProblem& p, Vector& x, int max_it, double tol,
+                   const Vector* ref = nullptr) {
   BoxLoopOptions o;
   o.loop.max_iterations = max_it;
   o.loop.tolerance = tol;
@@ -38,8 +38,8 @@ TEST(MonotoneMultigrid, MonotoneFeasibleAndConvergent) {
   for (int l = 1; l < mmg.hierarchy().n_levels(); ++l) EXPECT_TRUE(mmg.monotone_restriction(l));
   Vector x = Vector::Zero(p.size());
   const BoxSolveResult r = run(mmg, p, x, 100, 1e-12);
-  std::printf("MMG 129x129 obstacle: %d iterations, rate %.4f, %ld active, %ld coarse cut-backs\n",
-              r.iterations, r.rate, r.history.back().active, mmg.coarse_cutbacks());
+  std::printf("MMG 129x129 obstacle: %d iterations, rate %.4f, %ld active, %ld coarse cut-backs\n", r.iterations,
+              r.rate, r.history.back().active, mmg.coarse_cutbacks());
   EXPECT_TRUE(r.converged) << r.reason;
   EXPECT_EQ(r.energy_increases, 0);
   EXPECT_EQ(p.infeasibility(x), 0.0);
@@ -48,8 +48,7 @@ TEST(MonotoneMultigrid, MonotoneFeasibleAndConvergent) {
 
 TEST(MonotoneMultigrid, AllThreeMethodsAgree) {
   for (bool two_sided : {false, true}) {
-    const auto t =
-        obstacle_problem(3, 4, -10.0, two_sided);  // 33x33: projected GS alone is feasible
+    const auto t = obstacle_problem(3, 4, -10.0, two_sided);  // 33x33: projected GS alone is feasible
     const BoxConstrainedProblem p = t.problem();
     Vector x_gs = Vector::Zero(p.size()), x_tn = x_gs, x_mmg = x_gs;
     ProjectedBlockGaussSeidel gs(p, {1, SweepDirection::symmetric});
@@ -58,9 +57,8 @@ TEST(MonotoneMultigrid, AllThreeMethodsAgree) {
     const BoxSolveResult r_gs = run(gs, p, x_gs, 20000, 1e-13);
     const BoxSolveResult r_tn = run(tn, p, x_tn, 100, 1e-13);
     const BoxSolveResult r_mmg = run(mmg, p, x_mmg, 200, 1e-13);
-    std::printf("33x33 %s: projected GS %d, TNNMG %d, MMG %d iterations\n",
-                two_sided ? "two-sided" : "one-sided", r_gs.iterations, r_tn.iterations,
-                r_mmg.iterations);
+    std::printf("33x33 %s: projected GS %d, TNNMG %d, MMG %d iterations\n", two_sided ? "two-sided" : "one-sided",
+                r_gs.iterations, r_tn.iterations, r_mmg.iterations);
     for (const auto* r : {&r_gs, &r_tn, &r_mmg}) {
       EXPECT_TRUE(r->converged) << r->reason;
       EXPECT_EQ(r->energy_increases, 0);
@@ -89,8 +87,8 @@ TEST(MonotoneMultigrid, AgreesWithTnnmgOnFineGridsAndBlockProblems) {
     Vector x_tn = Vector::Zero(p.size()), x_mmg = x_tn;
     const BoxSolveResult r_tn = run(tn, p, x_tn, 200, 1e-13);
     const BoxSolveResult r_mmg = run(mmg, p, x_mmg, 400, 1e-13, &x_tn);
-    std::printf("%-26s: TNNMG %3d iterations (rate %.3f), MMG %3d iterations (error rate %.3f)\n",
-                c.name, r_tn.iterations, r_tn.rate, r_mmg.iterations, r_mmg.error_rate);
+    std::printf("%-26s: TNNMG %3d iterations (rate %.3f), MMG %3d iterations (error rate %.3f)\n", c.name,
+                r_tn.iterations, r_tn.rate, r_mmg.iterations, r_mmg.error_rate);
     EXPECT_TRUE(r_tn.converged) << c.name << ": " << r_tn.reason;
     EXPECT_TRUE(r_mmg.converged) << c.name << ": " << r_mmg.reason;
     EXPECT_EQ(r_tn.energy_increases, 0) << c.name;
@@ -127,8 +125,7 @@ TEST(MonotoneMultigrid, ConservativeRestrictionStaysMonotone) {
   Vector xc = Vector::Zero(p.size()), xm = xc;
   const BoxSolveResult rc = run(cons, p, xc, 400, 1e-12);
   const BoxSolveResult rm = run(mono, p, xm, 400, 1e-12);
-  std::printf("MMG 65x65: monotone restriction %d iterations, conservative %d\n", rm.iterations,
-              rc.iterations);
+  std::printf("MMG 65x65: monotone restriction %d iterations, conservative %d\n", rm.iterations, rc.iterations);
   EXPECT_TRUE(rc.converged) << rc.reason;
   EXPECT_EQ(rc.energy_increases, 0);
   EXPECT_EQ(p.infeasibility(xc), 0.0);
@@ -160,13 +157,11 @@ TEST(MonotoneMultigrid, DominatingL1DiagonalStaysMonotone) {
   Vector x_exact = Vector::Zero(p.size()), x = x_exact;
   const BoxSolveResult re = run(exact, p, x_exact, 200, 1e-12);
   const BoxSolveResult r = run(l1, p, x, 200, 1e-12);
-  std::printf("MMG 65x65 two-sided: exact diagonal %d iterations, l1 diagonal %d\n", re.iterations,
-              r.iterations);
+  std::printf("MMG 65x65 two-sided: exact diagonal %d iterations, l1 diagonal %d\n", re.iterations, r.iterations);
   EXPECT_TRUE(r.converged) << r.reason;
   EXPECT_EQ(r.energy_increases, 0);
   EXPECT_EQ(p.infeasibility(x), 0.0);
-  EXPECT_LE(energy_distance(t.A, x, x_exact),
-            1e-8 * energy_distance(t.A, x_exact, Vector::Zero(p.size())));
+  EXPECT_LE(energy_distance(t.A, x, x_exact), 1e-8 * energy_distance(t.A, x_exact, Vector::Zero(p.size())));
   EXPECT_NE(r.history.front().energy, re.history.front().energy);
   EXPECT_THROW(l1.set_diagonal(BlockDiagonal()), std::invalid_argument);
 }

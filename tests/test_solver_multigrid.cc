@@ -41,8 +41,8 @@ TEST(LinearMultigrid, VCycleRate2dLaplaceIsSmallAndLevelIndependent) {
     const auto p = make_problem(2, Pde::laplace, 3, L);
     LinearMultigrid mg(p.A, p.fixed, p.P, {});
     rates.push_back(measure_rate(mg, p));
-    std::printf("2D Laplace V(2,2): %d levels, %ld dofs, rate %.4f\n", L + 1,
-                static_cast<long>(p.A.rows()), rates.back());
+    std::printf("2D Laplace V(2,2): %d levels, %ld dofs, rate %.4f\n", L + 1, static_cast<long>(p.A.rows()),
+                rates.back());
     EXPECT_LE(rates.back(), 0.2);
   }
   // Level independence: a slow creep that dies out (the 3-level case is
@@ -91,8 +91,8 @@ TEST(LinearMultigrid, CgWithMultigridConvergesInFewIterations) {
     Vector x = Vector::Zero(p.A.rows());
     const MatrixOperator op(p.A);
     const SolveResult res = pcg(op, b, x, &mg, {});
-    std::printf("2D Laplace CG+MG %ld dofs: %d iterations, %s\n", static_cast<long>(p.A.rows()),
-                res.iterations, res.reason.c_str());
+    std::printf("2D Laplace CG+MG %ld dofs: %d iterations, %s\n", static_cast<long>(p.A.rows()), res.iterations,
+                res.reason.c_str());
     EXPECT_TRUE(res.converged);
     EXPECT_LE(res.iterations, 10);
     for (long i = 0; i < x.size(); ++i) {
@@ -134,9 +134,8 @@ TEST(LinearMultigrid, ElasticityWithBlockSmoothing) {
     Vector x = Vector::Zero(p.A.rows());
     const MatrixOperator op(p.A);
     const SolveResult res = pcg(op, b, x, &mg, {});
-    std::printf(
-        "%dD elasticity (%ld dofs, clamped at x=0): V(2,2) rate %.4f, CG+MG %d iterations\n", dim,
-        static_cast<long>(p.A.rows()), rate, res.iterations);
+    std::printf("%dD elasticity (%ld dofs, clamped at x=0): V(2,2) rate %.4f, CG+MG %d iterations\n", dim,
+                static_cast<long>(p.A.rows()), rate, res.iterations);
     // P1 elasticity (λ = μ) with point-block GS: the V(2,2) rate is about
     // 0.45-0.5 (a W-cycle gives 0.33), bounded over levels.
     EXPECT_LE(rate, 0.6);

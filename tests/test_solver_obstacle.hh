@@ -43,8 +43,7 @@ inline Matrix bilinear_prolongation(int n_coarse) {
       const int ci[2] = {i / 2, i / 2 + 1}, cj[2] = {j / 2, j / 2 + 1};
       const double wi[2] = {i % 2 ? 0.5 : 1.0, 0.5}, wj[2] = {j % 2 ? 0.5 : 1.0, 0.5};
       for (int b = 0; b < (j % 2 ? 2 : 1); ++b)
-        for (int a = 0; a < (i % 2 ? 2 : 1); ++a)
-          t.emplace_back(fi, cj[b] * nc + ci[a], wi[a] * wj[b]);
+        for (int a = 0; a < (i % 2 ? 2 : 1); ++a) t.emplace_back(fi, cj[b] * nc + ci[a], wi[a] * wj[b]);
     }
   Matrix P(static_cast<long>(nf) * nf, static_cast<long>(nc) * nc);
   P.setFromTriplets(t.begin(), t.end());
@@ -56,8 +55,7 @@ inline Matrix bilinear_prolongation(int n_coarse) {
 /// ψ_lo = 0.3 − 2((x−½)² + (y−½)²) (a paraboloid bump) and, if two_sided,
 /// an upper obstacle ψ_hi = max(ψ_lo + 0.05, −0.1), active in a ring near the
 /// boundary where the membrane would otherwise rise towards u = 0.
-inline BoxTestProblem obstacle_problem(int n0, int L, double force = -10.0,
-                                       bool two_sided = false) {
+inline BoxTestProblem obstacle_problem(int n0, int L, double force = -10.0, bool two_sided = false) {
   BoxTestProblem p;
   const int n = fine_n(n0, L);
   p.n = n;
@@ -102,8 +100,7 @@ inline BoxTestProblem obstacle_problem(int n0, int L, double force = -10.0,
 /// the rigid obstacle below the bottom face: u_last ≥ −(gap0 + |x − ½|²).
 /// If trust_region > 0, every free component is additionally boxed by
 /// |u_i| ≤ trust_region (several bounded components per block).
-inline BoxTestProblem contact_problem(int dim, int n0, int L, double push = 0.1,
-                                      double trust_region = 0.0) {
+inline BoxTestProblem contact_problem(int dim, int n0, int L, double push = 0.1, double trust_region = 0.0) {
   BoxTestProblem p;
   const Grid g{dim, fine_n(n0, L)};
   p.n = g.n;
@@ -149,8 +146,7 @@ inline BlockDiagonal l1_diagonal(const Matrix& A, int bs, const std::vector<int>
   const BlockDiagonal D(A, bs);
   const int bb = bs * bs;
   std::vector<double> blocks(static_cast<size_t>(D.n_blocks()) * bb);
-  for (int i = 0; i < D.n_blocks(); ++i)
-    std::copy(D.block(i), D.block(i) + bb, &blocks[static_cast<size_t>(i) * bb]);
+  for (int i = 0; i < D.n_blocks(); ++i) std::copy(D.block(i), D.block(i) + bb, &blocks[static_cast<size_t>(i) * bb]);
   for (int row = 0; row < A.rows(); ++row) {
     const int node = row / bs, a = row % bs;
     for (Matrix::InnerIterator it(A, row); it; ++it)

@@ -17,13 +17,10 @@ namespace {
 
 using namespace testing;
 
-double energy_distance(const Matrix& A, const Vector& a, const Vector& b) {
-  return EnergyNorm(A)(a - b);
-}
+double energy_distance(const Matrix& A, const Vector& a, const Vector& b) { return EnergyNorm(A)(a - b); }
 
 // TNNMG to round-off: the reference every PDAS result is checked against.
-BoxSolveResult tnnmg_solve(const BoxConstrainedProblem& p, std::vector<Matrix> P, Vector& x,
-                           int max_iterations = 100) {
+BoxSolveResult tnnmg_solve(const BoxConstrainedProblem& p, std::vector<Matrix> P, Vector& x, int max_iterations = 100) {
   TNNMG tn(p, std::move(P));
   x = Vector::Zero(p.size());
   BoxLoopOptions o;
@@ -41,8 +38,7 @@ PdasOptions options(PdasOptions::Inner inner, double c = 1.0) {
 
 // Non-fixed dofs whose side (lower/upper/inactive) differs between the PDAS
 // active set and the dofs at which the TNNMG solution sits on a bound.
-long active_set_mismatches(const BoxConstrainedProblem& p, const PrimalDualActiveSet& pdas,
-                           const Vector& x_ref) {
+long active_set_mismatches(const BoxConstrainedProblem& p, const PrimalDualActiveSet& pdas, const Vector& x_ref) {
   long mismatches = 0;
   for (int i = 0; i < p.size(); ++i) {
     if (p.fixed()[i]) continue;
@@ -59,8 +55,8 @@ struct Comparison {
   long mismatches = 0;
 };
 
-Comparison run_and_compare(const BoxTestProblem& t, const BoxConstrainedProblem& p,
-                           const Vector& x_ref, PdasOptions o) {
+Comparison run_and_compare(const BoxTestProblem& t, const BoxConstrainedProblem& p, const Vector& x_ref,
+                           PdasOptions o) {
   PrimalDualActiveSet pdas(p, t.P, std::move(o));
   Vector x = Vector::Zero(p.size());
   Comparison c;
@@ -95,18 +91,17 @@ TEST(Pdas, ObstacleProblemAgreesWithTnnmgOverLevels) {
       Vector x_ref;
       const auto t0 = std::chrono::steady_clock::now();
       const BoxSolveResult r_ref = tnnmg_solve(p, t.P, x_ref);
-      const double t_ref =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double t_ref = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       ASSERT_TRUE(r_ref.converged) << r_ref.reason;
       const Comparison ch = run_and_compare(t, p, x_ref, options(PdasOptions::Inner::cholmod));
       const Comparison mg = run_and_compare(t, p, x_ref, options(PdasOptions::Inner::multigrid));
       std::printf(
           "  %s %3dx%-3d %6d %7ld | %5d %7.3f | %8d %8.3f+%6.3f (%6.3f) | %7d %3ld %6.3f+%6.3f "
           "(%6.3f)\n",
-          two_sided ? "two-sided" : "one-sided", t.n, t.n, p.size(), p.count_active(x_ref),
-          r_ref.iterations, t_ref, ch.result.iterations, ch.setup_seconds, ch.result.timings.total,
-          ch.result.timings.factorization, mg.result.iterations, mg.result.inner_iterations,
-          mg.setup_seconds, mg.result.timings.total, mg.result.timings.inner_solve);
+          two_sided ? "two-sided" : "one-sided", t.n, t.n, p.size(), p.count_active(x_ref), r_ref.iterations, t_ref,
+          ch.result.iterations, ch.setup_seconds, ch.result.timings.total, ch.result.timings.factorization,
+          mg.result.iterations, mg.result.inner_iterations, mg.setup_seconds, mg.result.timings.total,
+          mg.result.timings.inner_solve);
       expect_agreement(ch, "pdas-cholmod");
       expect_agreement(mg, "pdas-mg");
       EXPECT_LE(std::abs(ch.result.iterations - mg.result.iterations), 2);
@@ -134,9 +129,8 @@ TEST(Pdas, ElasticContactAgreesWithTnnmg) {
     std::printf(
         "%s (%d dofs, %ld active): TNNMG %d its, pdas-cholmod %d steps (%.3f s factorising), "
         "pdas-mg %d steps / %ld CG its (%.3f s)\n",
-        what, p.size(), p.count_active(x_ref), r_ref.iterations, ch.result.iterations,
-        ch.result.timings.factorization, mg.result.iterations, mg.result.inner_iterations,
-        mg.result.timings.inner_solve);
+        what, p.size(), p.count_active(x_ref), r_ref.iterations, ch.result.iterations, ch.result.timings.factorization,
+        mg.result.iterations, mg.result.inner_iterations, mg.result.timings.inner_solve);
     expect_agreement(ch, what);
     expect_agreement(mg, what);
     EXPECT_LE(std::abs(ch.result.iterations - mg.result.iterations), 2) << what;
@@ -214,8 +208,7 @@ BoxTestProblem corner_box_problem(int L, double lambda) {
     }
   const long top = g.n - 1, corner = g.index({0, static_cast<int>(top), 0}),
              below = g.index({0, static_cast<int>(top - 1), 0});
-  const long dofs[6] = {2 * corner, 2 * corner + 1, 2 * (corner + 1),
-                        2 * below,  2 * below + 1,  2 * (below + 1)};
+  const long dofs[6] = {2 * corner, 2 * corner + 1, 2 * (corner + 1), 2 * below, 2 * below + 1, 2 * (below + 1)};
   // {load, lower bound, box width}; bounds in units of 0.01.
   const double data[6][3] = {{-0.71, -0.85, 0.87}, {0.05, -0.39, 1.85}, {0.51, -0.39, 1.39},
                              {0.56, -0.08, 1.29},  {0.78, -0.65, 1.88}, {0.68, -0.69, 1.11}};
@@ -236,10 +229,8 @@ TEST(Pdas, CyclesHonestlyWhereTheMatrixIsFarFromAnMMatrix) {
     // Slow (rate ≈ 0.97: P1 elasticity near incompressibility locks the
     // multigrid), but monotone and convergent.
     const BoxSolveResult r_ref = tnnmg_solve(p, t.P, x_ref, 3000);
-    std::printf(
-        "corner boxes %dx%d, λ/μ = 1000: TNNMG %s in %d iterations (rate %.3f, %ld active)\n", t.n,
-        t.n, r_ref.converged ? "converged" : "FAILED", r_ref.iterations, r_ref.rate,
-        p.count_active(x_ref));
+    std::printf("corner boxes %dx%d, λ/μ = 1000: TNNMG %s in %d iterations (rate %.3f, %ld active)\n", t.n, t.n,
+                r_ref.converged ? "converged" : "FAILED", r_ref.iterations, r_ref.rate, p.count_active(x_ref));
     ASSERT_TRUE(r_ref.converged) << r_ref.reason;
     EXPECT_EQ(r_ref.energy_increases, 0);
     EXPECT_EQ(p.infeasibility(x_ref), 0.0);
@@ -248,8 +239,8 @@ TEST(Pdas, CyclesHonestlyWhereTheMatrixIsFarFromAnMMatrix) {
         PdasOptions o = options(inner, c);
         o.max_steps = 60;
         const Comparison r = run_and_compare(t, p, x_ref, o);
-        std::printf("  %s c = %g: %s after %d steps: %s\n", name(inner), c, name(r.result.stop),
-                    r.result.iterations, r.result.reason.c_str());
+        std::printf("  %s c = %g: %s after %d steps: %s\n", name(inner), c, name(r.result.stop), r.result.iterations,
+                    r.result.reason.c_str());
         if (r.result.converged) {
           // A claimed success must be the solution, whatever the variant.
           EXPECT_LE(r.distance, 1e-8) << name(inner) << " claims convergence to a wrong point";
@@ -266,8 +257,7 @@ TEST(Pdas, CyclesHonestlyWhereTheMatrixIsFarFromAnMMatrix) {
           EXPECT_GT(r.result.final_norm, 1e-6);
           EXPECT_GT(r.distance, 1e-6);
         } else {
-          EXPECT_TRUE(r.result.converged || r.result.stop == PdasStop::cycling ||
-                      r.result.stop == PdasStop::max_steps)
+          EXPECT_TRUE(r.result.converged || r.result.stop == PdasStop::cycling || r.result.stop == PdasStop::max_steps)
               << r.result.reason;
         }
       }
@@ -278,8 +268,7 @@ TEST(Pdas, CyclesHonestlyWhereTheMatrixIsFarFromAnMMatrix) {
   const BoxConstrainedProblem p = t.problem();
   Vector x_ref;
   ASSERT_TRUE(tnnmg_solve(p, t.P, x_ref, 300).converged);
-  expect_agreement(run_and_compare(t, p, x_ref, options(PdasOptions::Inner::cholmod, 1e6)),
-                   "control λ/μ = 100");
+  expect_agreement(run_and_compare(t, p, x_ref, options(PdasOptions::Inner::cholmod, 1e6)), "control λ/μ = 100");
 }
 
 TEST(Pdas, SingularTruncatedHierarchyIsAnInnerFailureNotACrash) {
@@ -328,8 +317,7 @@ TEST(Pdas, StepLimitAndBadDataAreReported) {
         << name(inner) << ": " << rb.reason;
   }
 
-  EXPECT_THROW(PrimalDualActiveSet(p, {}, options(PdasOptions::Inner::cholmod, 0.0)),
-               std::invalid_argument);
+  EXPECT_THROW(PrimalDualActiveSet(p, {}, options(PdasOptions::Inner::cholmod, 0.0)), std::invalid_argument);
   EXPECT_THROW(pdas_inner_from_name("pdas-gmres"), std::invalid_argument);
   Vector wrong(3);
   EXPECT_THROW(pdas.solve(wrong), std::invalid_argument);
@@ -346,8 +334,8 @@ TEST(Pdas, InexactInnerSolvesStopAtTheCgLimitWithoutFailing) {
   PrimalDualActiveSet pdas(p, t.P, o);
   Vector x = Vector::Zero(p.size());
   const PdasResult r = pdas.solve(x);
-  std::printf("pdas-mg with 1 CG iteration per step: %s after %d steps, %ld capped solves\n",
-              name(r.stop), r.iterations, r.inner_not_converged);
+  std::printf("pdas-mg with 1 CG iteration per step: %s after %d steps, %ld capped solves\n", name(r.stop),
+              r.iterations, r.inner_not_converged);
   EXPECT_GT(r.inner_not_converged, 0);
   if (r.converged) {
     Vector x_ref;

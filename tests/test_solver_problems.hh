@@ -86,8 +86,8 @@ inline std::vector<double> cube_matrix(int dim, Pde pde, double h, double lambda
         } else {
           for (int a = 0; a < dim; ++a)
             for (int b = 0; b < dim; ++b) {
-              const double v = lambda * grad[i][a] * grad[j][b] + mu * grad[i][b] * grad[j][a] +
-                               (a == b ? mu * gg : 0.0);
+              const double v =
+                  lambda * grad[i][a] * grad[j][b] + mu * grad[i][b] * grad[j][a] + (a == b ? mu * gg : 0.0);
               K[static_cast<size_t>(vi * bs + a) * m + vj * bs + b] += vol * v;
             }
         }
@@ -208,8 +208,7 @@ inline std::vector<Matrix> prolongations(int dim, int n0, int L, int bs) {
 inline int fine_n(int n0, int L) { return (n0 - 1) * (1 << L) + 1; }
 
 /// Dofs of all nodes for which on_boundary(coords) holds.
-inline DofMask node_mask(const Grid& g, int bs,
-                         const std::function<bool(const std::array<int, 3>&)>& pred) {
+inline DofMask node_mask(const Grid& g, int bs, const std::function<bool(const std::array<int, 3>&)>& pred) {
   DofMask m(static_cast<size_t>(g.nodes()) * bs, 0);
   for (long p = 0; p < g.nodes(); ++p)
     if (pred(g.coords(p)))
@@ -255,8 +254,7 @@ inline Vector random_vector(long n, unsigned seed = 1) {
   unsigned long s = seed * 2654435761ul + 12345;
   for (long i = 0; i < n; ++i) {
     s = s * 6364136223846793005ul + 1442695040888963407ul;
-    v[i] =
-        static_cast<double>((s >> 11) & ((1ul << 52) - 1)) / static_cast<double>(1ul << 51) - 1.0;
+    v[i] = static_cast<double>((s >> 11) & ((1ul << 52) - 1)) / static_cast<double>(1ul << 51) - 1.0;
   }
   return v;
 }

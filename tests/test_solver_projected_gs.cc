@@ -15,8 +15,8 @@ using namespace testing;
 
 // Reference: projected coordinate descent to convergence (exact for SPD).
 template <int BS>
-void brute_force(const Eigen::Matrix<double, BS, BS>& D, const double* r, const double* lo,
-                 const double* hi, double* x) {
+void brute_force(const Eigen::Matrix<double, BS, BS>& D, const double* r, const double* lo, const double* hi,
+                 double* x) {
   Eigen::Matrix<double, BS, 1> d = Eigen::Matrix<double, BS, 1>::Zero();
   for (int it = 0; it < 20000; ++it)
     for (int a = 0; a < BS; ++a) {
@@ -28,8 +28,7 @@ void brute_force(const Eigen::Matrix<double, BS, BS>& D, const double* r, const 
 }
 
 template <int BS>
-double local_energy(const Eigen::Matrix<double, BS, BS>& D, const double* r, const double* x0,
-                    const double* x) {
+double local_energy(const Eigen::Matrix<double, BS, BS>& D, const double* r, const double* x0, const double* x) {
   Eigen::Matrix<double, BS, 1> d;
   for (int a = 0; a < BS; ++a) d(a) = x[a] - x0[a];
   Eigen::Matrix<double, BS, 1> rv = Eigen::Map<const Eigen::Matrix<double, BS, 1>>(r);
@@ -46,8 +45,7 @@ void check_local_solves(int n_cases) {
     Eigen::Matrix<double, BS, BS> G;
     for (int i = 0; i < BS; ++i)
       for (int j = 0; j < BS; ++j) G(i, j) = next();
-    const Eigen::Matrix<double, BS, BS> D =
-        G * G.transpose() + 0.2 * Eigen::Matrix<double, BS, BS>::Identity();
+    const Eigen::Matrix<double, BS, BS> D = G * G.transpose() + 0.2 * Eigen::Matrix<double, BS, BS>::Identity();
     double r[BS], lo[BS], hi[BS], x[BS], y[BS];
     for (int a = 0; a < BS; ++a) {
       r[a] = 2.0 * next();
@@ -98,8 +96,7 @@ TEST(ProjectedGaussSeidel, MonotoneFeasibleAndConvergentOnObstacleProblem) {
   EXPECT_TRUE(res.converged) << res.reason;
   EXPECT_EQ(res.energy_increases, 0);
   for (size_t k = 1; k < res.history.size(); ++k)
-    EXPECT_LE(res.history[k].energy,
-              res.history[k - 1].energy + 1e-13 * std::abs(res.history[k].energy));
+    EXPECT_LE(res.history[k].energy, res.history[k - 1].energy + 1e-13 * std::abs(res.history[k].energy));
   EXPECT_EQ(p.infeasibility(x), 0.0);
   EXPECT_GT(res.history.back().active, 10);
   EXPECT_EQ(res.history.back().active_changes, 0);

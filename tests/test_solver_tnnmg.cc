@@ -31,8 +31,7 @@ Vector reference_solution(const BoxConstrainedProblem& p, std::vector<Matrix> P)
 void expect_monotone(const BoxSolveResult& r) {
   EXPECT_EQ(r.energy_increases, 0);
   for (size_t k = 1; k < r.history.size(); ++k)
-    EXPECT_LE(r.history[k].energy,
-              r.history[k - 1].energy + 1e-12 * std::abs(r.history[k - 1].energy))
+    EXPECT_LE(r.history[k].energy, r.history[k - 1].energy + 1e-12 * std::abs(r.history[k - 1].energy))
         << "iteration " << k;
 }
 
@@ -107,8 +106,7 @@ TEST(Tnnmg, RateIsSmallAndLevelIndependentOverFiveLevels) {
       expect_monotone(r);
       rates.push_back(r.error_rate);
       std::printf("TNNMG (%s) %3dx%-3d: %2d iterations, energy-error rate %.4f, %ld active\n",
-                  config == 0 ? "default" : "lean   ", t.n, t.n, r.iterations, r.error_rate,
-                  r.history.back().active);
+                  config == 0 ? "default" : "lean   ", t.n, t.n, r.iterations, r.error_rate, r.history.back().active);
       EXPECT_LE(r.error_rate, 0.3);
       EXPECT_LE((x - ref).norm(), 1e-9 * ref.norm());
     }
@@ -131,8 +129,8 @@ TEST(Tnnmg, DirtyRowUpdatesGiveTheSameIteratesAsFullRecomputation) {
   }
   const auto& ta = a.multigrid().timings();
   const auto& tb = b.multigrid().timings();
-  std::printf("truncation updates: dirty rows %ld rows (%.4f s), full %ld rows (%.4f s)\n",
-              ta.rows_recomputed, ta.truncation_seconds, tb.rows_recomputed, tb.truncation_seconds);
+  std::printf("truncation updates: dirty rows %ld rows (%.4f s), full %ld rows (%.4f s)\n", ta.rows_recomputed,
+              ta.truncation_seconds, tb.rows_recomputed, tb.truncation_seconds);
   EXPECT_LT(ta.rows_recomputed, tb.rows_recomputed / 4);
 }
 
@@ -148,8 +146,7 @@ TEST(Tnnmg, ElasticContactBlockProblems) {
       o.loop.max_iterations = 200;
       const BoxSolveResult r = solve_box_loop(tn, p, x, o);
       std::printf("TNNMG %dD contact%s: %d dofs, %d iterations, rate %.3f, %ld active\n", dim,
-                  tr > 0 ? " + trust region" : "", p.size(), r.iterations, r.rate,
-                  r.history.back().active);
+                  tr > 0 ? " + trust region" : "", p.size(), r.iterations, r.rate, r.history.back().active);
       EXPECT_TRUE(r.converged) << r.reason;
       expect_monotone(r);
       EXPECT_EQ(p.infeasibility(x), 0.0);
@@ -214,16 +211,14 @@ TEST(Tnnmg, DominatingL1DiagonalStaysMonotoneAndReachesTheSameSolution) {
   // dominating diagonal still decreases J, so TNNMG stays monotone, and its
   // fixed points are those of the exact diagonal.
   for (int c = 0; c < 2; ++c) {
-    const BoxTestProblem t =
-        c == 0 ? obstacle_problem(3, 4, -10.0, true) : contact_problem(2, 3, 3);
+    const BoxTestProblem t = c == 0 ? obstacle_problem(3, 4, -10.0, true) : contact_problem(2, 3, 3);
     const BoxConstrainedProblem p = t.problem();
     const EnergyNorm norm(p.matrix());
     BoxLoopOptions o;
     o.loop.tolerance = 1e-12;
     o.loop.max_iterations = 200;
     TNNMG exact(p, t.P), l1(p, t.P);
-    l1.set_diagonal(
-        l1_diagonal(p.matrix(), p.block_size(), slab_owners(p.size() / p.block_size(), t.n, 3)));
+    l1.set_diagonal(l1_diagonal(p.matrix(), p.block_size(), slab_owners(p.size() / p.block_size(), t.n, 3)));
     Vector x_exact = Vector::Zero(p.size()), x = x_exact;
     const BoxSolveResult re = solve_box_loop(exact, p, x_exact, o);
     const BoxSolveResult r = solve_box_loop(l1, p, x, o);
@@ -238,8 +233,7 @@ TEST(Tnnmg, DominatingL1DiagonalStaysMonotoneAndReachesTheSameSolution) {
   const auto t = obstacle_problem(3, 3);
   const BoxConstrainedProblem p = t.problem();
   TNNMG tn(p, t.P);
-  EXPECT_THROW(tn.set_diagonal(BlockDiagonal::from_blocks(std::vector<double>(9, 1.0), 1)),
-               std::invalid_argument);
+  EXPECT_THROW(tn.set_diagonal(BlockDiagonal::from_blocks(std::vector<double>(9, 1.0), 1)), std::invalid_argument);
 }
 
 // A user's linear correction: unpreconditioned CG on the truncated matrix
@@ -290,8 +284,7 @@ TEST(Tnnmg, LinearCorrectionIsAReplaceablePart) {
   user.set_linear_correction(std::make_unique<ExactTruncatedSolve>(calls));
   Vector x = Vector::Zero(p.size());
   const BoxSolveResult r = solve_box_loop(user, p, x, o);
-  std::printf("TNNMG 33x33 two-sided: pcg(2) %d iterations, exact truncated solve %d\n",
-              ro.iterations, r.iterations);
+  std::printf("TNNMG 33x33 two-sided: pcg(2) %d iterations, exact truncated solve %d\n", ro.iterations, r.iterations);
   EXPECT_TRUE(r.converged) << r.reason;
   expect_monotone(r);
   EXPECT_EQ(calls, r.iterations);

@@ -179,12 +179,10 @@ TEST(TransferBasisChange, StandardBasisTied) {
     SurfaceBoundary boundary;
     bool distorted;
   };
-  const Case cases[] = {{CellType::quad4, SurfaceBoundary::keep, false},
-                        {CellType::quad4, SurfaceBoundary::remove, false},
-                        {CellType::hex8, SurfaceBoundary::keep, false},
-                        {CellType::hex8, SurfaceBoundary::remove, false},
-                        {CellType::hex8, SurfaceBoundary::remove, true},
-                        {CellType::tet4, SurfaceBoundary::keep, false}};
+  const Case cases[] = {
+      {CellType::quad4, SurfaceBoundary::keep, false}, {CellType::quad4, SurfaceBoundary::remove, false},
+      {CellType::hex8, SurfaceBoundary::keep, false},  {CellType::hex8, SurfaceBoundary::remove, false},
+      {CellType::hex8, SurfaceBoundary::remove, true}, {CellType::tet4, SurfaceBoundary::keep, false}};
   for (const Case& k : cases) {
     const std::string what = std::string(grid::name(k.t)) +
                              (k.boundary == SurfaceBoundary::keep ? " keep" : " remove") +
@@ -192,9 +190,9 @@ TEST(TransferBasisChange, StandardBasisTied) {
     const int d = grid::cell_dimension(k.t);
     TwoBodies b = two_bodies(k.t, 0.0);
     if (k.distorted)
-      b.slave = test::block_mesh(k.t, {3, 4, 2}, {0, 0, -0.5}, {1, 1, 0},
-                                 test::rigid_map(0.3, 0.2, {0.1, 0.2, 0.0},
-                                                 test::distortion(0.08, {0, 0, -0.5}, {1, 1, 0})));
+      b.slave =
+          test::block_mesh(k.t, {3, 4, 2}, {0, 0, -0.5}, {1, 1, 0},
+                           test::rigid_map(0.3, 0.2, {0.1, 0.2, 0.0}, test::distortion(0.08, {0, 0, -0.5}, {1, 1, 0})));
     MortarOptions o;
     o.basis = MultiplierBasis::standard;
     o.boundary = k.boundary;
@@ -226,7 +224,8 @@ TEST(TransferBasisChange, StandardBasisTied) {
       const Eigen::VectorXd res = c.D() * us - c.M() * um;
       const Eigen::VectorXd mu = c.M() * um;
       for (int p = 0; p < c.n_slave_nodes(); ++p)
-        if (c.has_multiplier()[p]) worst = std::max(worst, std::fabs(res[p])), scale = std::max(scale, std::fabs(mu[p]));
+        if (c.has_multiplier()[p])
+          worst = std::max(worst, std::fabs(res[p])), scale = std::max(scale, std::fabs(mu[p]));
     }
     EXPECT_GT(scale, 0.0) << what;
     EXPECT_LT(worst, 1e-13 * scale) << what;

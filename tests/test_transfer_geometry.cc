@@ -2,10 +2,9 @@
 // functions against grid/, projections, triangle clipping (CGAL), the box
 // search (CGAL) against brute force, dual basis coefficients against their
 // closed forms, the boundary modification, surfaces from meshes.
-#include <gtest/gtest.h>
-
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Intersections_2/Triangle_2_Triangle_2.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
@@ -81,8 +80,7 @@ TEST(TransferGeometry, TriangleIntersection) {
   // of 2/3 of a triangle's area.
   auto tri = [](double phase) {
     PlaneTriangle t;
-    for (int k = 0; k < 3; ++k)
-      t[k] = {std::cos(phase + 2 * M_PI * k / 3), std::sin(phase + 2 * M_PI * k / 3)};
+    for (int k = 0; k < 3; ++k) t[k] = {std::cos(phase + 2 * M_PI * k / 3), std::sin(phase + 2 * M_PI * k / 3)};
     return t;
   };
   const PlaneTriangle a = tri(0), b = tri(M_PI);
@@ -205,7 +203,8 @@ TEST(TransferGeometry, TriangleIntersectionAgreesWithExactCgal) {
         for (int l = 0; l < 12; ++l)
           for (int ua = 0; ua < 2; ++ua)
             for (int ub = 0; ub < 2; ++ub) check(grid_triangle(7, i, j, ua), grid_triangle(12, k, l, ub));
-  std::printf("clip vs exact CGAL: %d overlapping pairs, worst area difference %.2e (relative to the squared size)\n", overlapping, worst);
+  std::printf("clip vs exact CGAL: %d overlapping pairs, worst area difference %.2e (relative to the squared size)\n",
+              overlapping, worst);
   EXPECT_GT(overlapping, 1000);
   EXPECT_LT(worst, 1e-13);
 }

@@ -49,14 +49,12 @@ inline grid::Mesh block_mesh(grid::CellType type, std::array<int, 3> n, grid::Po
     const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     const double v[3] = {e[0] - a[0], e[1] - a[1], e[2] - a[2]};
     const double w[3] = {f[0] - a[0], f[1] - a[1], f[2] - a[2]};
-    return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
-           u[2] * (v[0] * w[1] - v[1] * w[0]);
+    return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
   };
   for (int k = 0; k < (d == 3 ? n[2] : 1); ++k)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
-        const int v0 = id(i, j, k), v1 = id(i + 1, j, k), v2 = id(i + 1, j + 1, k),
-                  v3 = id(i, j + 1, k);
+        const int v0 = id(i, j, k), v1 = id(i + 1, j, k), v2 = id(i + 1, j + 1, k), v3 = id(i, j + 1, k);
         if (type == CellType::quad4) {
           m.cells.insert(m.cells.end(), {v0, v1, v2, v3});
         } else if (type == CellType::tri3) {
@@ -66,8 +64,8 @@ inline grid::Mesh block_mesh(grid::CellType type, std::array<int, 3> n, grid::Po
           m.cells.insert(m.cells.end(), a, a + 3);
           m.cells.insert(m.cells.end(), b, b + 3);
         } else if (type == CellType::hex8) {
-          m.cells.insert(m.cells.end(), {v0, v1, v2, v3, id(i, j, k + 1), id(i + 1, j, k + 1),
-                                         id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)});
+          m.cells.insert(m.cells.end(), {v0, v1, v2, v3, id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1),
+                                         id(i, j + 1, k + 1)});
         } else {
           int axes[3] = {0, 1, 2};
           do {  // Kuhn: one tet per axis order along (0,0,0) -> (1,1,1)
@@ -105,9 +103,7 @@ inline grid::Mesh block_mesh(grid::CellType type, std::array<int, 3> n, grid::Po
 }
 
 /// (r, θ, z) -> (r cos θ, r sin θ, z): a block in (r, θ) becomes a sector.
-inline grid::Point cylinder_map(const grid::Point& p) {
-  return {p[0] * std::cos(p[1]), p[0] * std::sin(p[1]), p[2]};
-}
+inline grid::Point cylinder_map(const grid::Point& p) { return {p[0] * std::cos(p[1]), p[0] * std::sin(p[1]), p[2]}; }
 
 /// Rigid rotation about the z axis by `angle` (then about x by `tilt`), then shift.
 inline MapFn rigid_map(double angle, double tilt, grid::Point shift, MapFn inner = nullptr) {
@@ -132,8 +128,8 @@ inline MapFn distortion(double eps, grid::Point lo, grid::Point hi) {
 
 /// A flat n×n surface of quad4 (or 2n² tri3) faces on [x0,x1]×[y0,y1] at
 /// height z, normal +z (up = true) or −z.
-inline Surface flat_surface(grid::FacetType type, int nx, int ny, double x0, double x1, double y0,
-                            double y1, double z, bool up) {
+inline Surface flat_surface(grid::FacetType type, int nx, int ny, double x0, double x1, double y0, double y1, double z,
+                            bool up) {
   Surface s;
   s.dim = 3;
   s.face_type = type;

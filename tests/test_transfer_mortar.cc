@@ -18,8 +18,8 @@
 #include "grid/gmsh_reader.hh"
 #include "grid/grid_hierarchy.hh"
 #include "test_transfer_meshes.hh"
-#include "transfer/detail/face_geometry.hh"
 #include "transfer/detail/contact_search.hh"
+#include "transfer/detail/face_geometry.hh"
 #include "transfer/mortar_coupling.hh"
 
 using namespace cmg;
@@ -52,11 +52,11 @@ Eigen::MatrixXd nodal(const Surface& s, Vec3 (*f)(const grid::Point&)) {
 Vec3 coordinates(const grid::Point& x) { return Vec3(x[0], x[1], x[2]); }
 
 struct Checks {
-  double row_sum = 0;   ///< max |Σ_k M_pk − Σ_q D_pq| over multiplier nodes
-  double diag_sum = 0;  ///< max |Σ_k M_pk − D_pp| over fully covered nodes (dual)
-  double patch = 0;     ///< max |(M u_m − D u_s)_p| for the linear field
+  double row_sum = 0;       ///< max |Σ_k M_pk − Σ_q D_pq| over multiplier nodes
+  double diag_sum = 0;      ///< max |Σ_k M_pk − D_pp| over fully covered nodes (dual)
+  double patch = 0;         ///< max |(M u_m − D u_s)_p| for the linear field
   double gap_identity = 0;  ///< max |g̃_p − n_p·(M x_m − D x_s)_p|
-  int covered = 0;      ///< fully covered slave nodes
+  int covered = 0;          ///< fully covered slave nodes
 };
 
 Checks check(const MortarCoupling& c) {
@@ -72,8 +72,8 @@ Checks check(const MortarCoupling& c) {
     r.patch = std::max(r.patch, (mu.row(p) - du.row(p)).cwiseAbs().maxCoeff());
     const auto& n = c.normals()[p];
     const Eigen::RowVector3d g = mx.row(p) - dx.row(p);
-    r.gap_identity = std::max(r.gap_identity,
-                              std::fabs(c.weighted_gap()[p] - (n[0] * g[0] + n[1] * g[1] + n[2] * g[2])));
+    r.gap_identity =
+        std::max(r.gap_identity, std::fabs(c.weighted_gap()[p] - (n[0] * g[0] + n[1] * g[1] + n[2] * g[2])));
     if (c.coverage()[p] >= 1 - 1e-12) {
       ++r.covered;
       if (c.options().basis == MultiplierBasis::dual)
@@ -99,8 +99,8 @@ struct Flat {
   std::vector<std::string> slave_side, master_side;
 };
 
-Flat flat_interface(CellType ts, CellType tm, int ns, int nm, grid::Point lo, grid::Point hi,
-                    double gap, bool distort = false) {
+Flat flat_interface(CellType ts, CellType tm, int ns, int nm, grid::Point lo, grid::Point hi, double gap,
+                    bool distort = false) {
   Flat f;
   const int d = grid::cell_dimension(ts);
   const auto rigid = test::rigid_map(0.47, d == 3 ? 0.31 : 0.0, {0.2, -0.1, 0.05});
@@ -110,12 +110,9 @@ Flat flat_interface(CellType ts, CellType tm, int ns, int nm, grid::Point lo, gr
     f.slave_side = {"ymax"}, f.master_side = {"ymin"};
     f.overlap = std::max(0.0, std::min(1.0, hi[0]) - std::max(0.0, lo[0]));
   } else {
-    const auto ds = distort ? test::rigid_map(0.47, 0.31, {0.2, -0.1, 0.05},
-                                              test::distortion(0.08, {0, 0, 0}, {1, 1, 0}))
-                            : rigid;
-    const auto dm = distort ? test::rigid_map(0.47, 0.31, {0.2, -0.1, 0.05},
-                                              test::distortion(-0.06, lo, hi))
-                            : rigid;
+    const auto ds =
+        distort ? test::rigid_map(0.47, 0.31, {0.2, -0.1, 0.05}, test::distortion(0.08, {0, 0, 0}, {1, 1, 0})) : rigid;
+    const auto dm = distort ? test::rigid_map(0.47, 0.31, {0.2, -0.1, 0.05}, test::distortion(-0.06, lo, hi)) : rigid;
     f.slave = test::block_mesh(ts, {ns, ns + 1, 1}, {0, 0, -0.3}, {1, 1, 0}, ds);
     f.master = test::block_mesh(tm, {nm, nm - 1, 1}, {lo[0], lo[1], gap}, {hi[0], hi[1], gap + 0.4}, dm);
     f.slave_side = {"zmax"}, f.master_side = {"zmin"};
@@ -132,8 +129,8 @@ struct FlatCase {
 };
 
 std::string label(const FlatCase& c) {
-  return std::string(grid::name(c.slave)) + "/" + grid::name(c.master) + " " + std::to_string(c.ns) +
-         ":" + std::to_string(c.nm) + (c.distort ? " distorted" : "");
+  return std::string(grid::name(c.slave)) + "/" + grid::name(c.master) + " " + std::to_string(c.ns) + ":" +
+         std::to_string(c.nm) + (c.distort ? " distorted" : "");
 }
 
 const FlatCase flat_cases[] = {
@@ -150,15 +147,15 @@ TEST(TransferMortar, FlatInterfaceFullyCovered) {
   // gap = 0: the patch test; gap > 0: parallel surfaces, g̃_p = gap · Σ_q D_pq.
   for (const FlatCase& fc : flat_cases)
     for (double gap : {0.0, 0.013}) {
-      const Flat f = flat_interface(fc.slave, fc.master, fc.ns, fc.nm, {-0.07, -0.11, 0}, {1.09, 1.05, 0},
-                                    gap, fc.distort);
+      const Flat f =
+          flat_interface(fc.slave, fc.master, fc.ns, fc.nm, {-0.07, -0.11, 0}, {1.09, 1.05, 0}, gap, fc.distort);
       for (MultiplierBasis basis : {MultiplierBasis::dual, MultiplierBasis::standard}) {
         MortarOptions o;
         o.basis = basis;
         o.search_distance = 0.05;
         const MortarCoupling c(f.slave, f.slave_side, f.master, f.master_side, o);
-        const std::string what = label(fc) + (basis == MultiplierBasis::dual ? " dual" : " standard") +
-                                 " gap " + std::to_string(gap);
+        const std::string what =
+            label(fc) + (basis == MultiplierBasis::dual ? " dual" : " standard") + " gap " + std::to_string(gap);
         const Checks r = check(c);
         EXPECT_EQ(r.covered, c.n_slave_nodes()) << what;
         EXPECT_LT(r.diag_sum, 1e-12) << what;
@@ -190,8 +187,8 @@ TEST(TransferMortar, FlatInterfacePartiallyCovered) {
   // the slave rim is partially covered, so the dual basis is built on the
   // covered part of those faces (Popp et al. 2013) and D stays diagonal.
   for (const FlatCase& fc : flat_cases) {
-    const Flat f = flat_interface(fc.slave, fc.master, fc.ns, fc.nm, {0.37, -0.23, 0}, {1.41, 0.71, 0}, 0.0,
-                                  fc.distort);
+    const Flat f =
+        flat_interface(fc.slave, fc.master, fc.ns, fc.nm, {0.37, -0.23, 0}, {1.41, 0.71, 0}, 0.0, fc.distort);
     for (MultiplierBasis basis : {MultiplierBasis::dual, MultiplierBasis::standard}) {
       MortarOptions o;
       o.basis = basis;
@@ -222,8 +219,8 @@ TEST(TransferMortar, SurfaceBoundaryRemoved) {
   // tri3 slaves have corner triangles with only rim nodes: they are given
   // to the nearest interior multipliers, so Σ D is still the overlap.
   for (const FlatCase& fc : flat_cases) {
-    const Flat f = flat_interface(fc.slave, fc.master, fc.ns, fc.nm, {-0.07, -0.11, 0}, {1.09, 1.05, 0}, 0.0,
-                                  fc.distort);
+    const Flat f =
+        flat_interface(fc.slave, fc.master, fc.ns, fc.nm, {-0.07, -0.11, 0}, {1.09, 1.05, 0}, 0.0, fc.distort);
     for (MultiplierBasis basis : {MultiplierBasis::dual, MultiplierBasis::standard}) {
       MortarOptions o;
       o.basis = basis;
@@ -298,9 +295,9 @@ TEST(TransferMortar, FlatInterfaceWithCoincidingGridLines) {
       grid::LoadedMesh loaded = grid::load_mesh(std::string(CONTACTMG_DATA_DIR) + "/glued_blocks_3d.geo", ro);
       const grid::GridHierarchy h(std::move(loaded.mesh), level, loaded.projector.get());
       const MortarCoupling c(h.finest(), {"upper_interface"}, h.finest(), {"lower_interface"}, o);
-      expect_exact_flat_overlap(c, 1.0, std::string("glued_blocks_3d ") + (recombine ? "hex" : "tet") + " N=" +
-                                            std::to_string(n) + " M=" + std::to_string(m) + " level " +
-                                            std::to_string(level));
+      expect_exact_flat_overlap(c, 1.0,
+                                std::string("glued_blocks_3d ") + (recombine ? "hex" : "tet") + " N=" +
+                                    std::to_string(n) + " M=" + std::to_string(m) + " level " + std::to_string(level));
     }
   const auto rigid = test::rigid_map(0.47, 0.31, {0.2, -0.1, 0.05});
   for (CellType t : {CellType::hex8, CellType::tet4})
@@ -308,8 +305,8 @@ TEST(TransferMortar, FlatInterfaceWithCoincidingGridLines) {
       const grid::Mesh slave = test::block_mesh(t, {ns, ns, 1}, {0, 0, -0.3}, {1, 1, 0}, rigid);
       const grid::Mesh master = test::block_mesh(t, {nm, nm, 1}, {0, 0, 0}, {1, 1, 0.4}, rigid);
       const MortarCoupling c(slave, {"zmax"}, master, {"zmin"}, o);
-      expect_exact_flat_overlap(c, 1.0, std::string("rotated blocks ") + grid::name(t) + " " + std::to_string(ns) +
-                                            ":" + std::to_string(nm));
+      expect_exact_flat_overlap(
+          c, 1.0, std::string("rotated blocks ") + grid::name(t) + " " + std::to_string(ns) + ":" + std::to_string(nm));
     }
 }
 
@@ -324,10 +321,10 @@ MortarCoupling cylinder_coupling(CellType ts, int ns, int nm, double gap, double
   const auto slave_map = [twist](const grid::Point& p) {
     return test::cylinder_map({p[0], p[1] + twist * p[2] * (p[1] - 0.1) * (1.5 - p[1]), p[2]});
   };
-  const grid::Mesh slave = test::block_mesh(ts, {1, ns, d == 3 ? ns / 2 + 1 : 0}, {0.8, 0, 0},
-                                            {1.0, M_PI / 2, 1.0}, slave_map);
-  const grid::Mesh master = test::block_mesh(ts, {1, nm, d == 3 ? nm / 2 : 0}, {1 + gap, 0.3, 0.1},
-                                             {1.2, 1.2, 0.8}, test::cylinder_map);
+  const grid::Mesh slave =
+      test::block_mesh(ts, {1, ns, d == 3 ? ns / 2 + 1 : 0}, {0.8, 0, 0}, {1.0, M_PI / 2, 1.0}, slave_map);
+  const grid::Mesh master =
+      test::block_mesh(ts, {1, nm, d == 3 ? nm / 2 : 0}, {1 + gap, 0.3, 0.1}, {1.2, 1.2, 0.8}, test::cylinder_map);
   MortarOptions o;
   o.search_distance = 0.05;
   return MortarCoupling(slave, {"xmax"}, master, {"xmin"}, o);
@@ -361,13 +358,12 @@ TEST(TransferMortar, CurvedInterfaceConverges) {
       area_error.push_back(std::fabs(sum_all(c.D()) - exact));
       double ge = 0;  // on covered nodes (warped faces: coverage carries quadrature error)
       for (int p = 0; p < c.n_slave_nodes(); ++p)
-        if (c.coverage()[p] >= 1 - 1e-6)
-          ge = std::max(ge, std::fabs(c.weighted_gap()[p] / c.d_diagonal()[p] - gap));
+        if (c.coverage()[p] >= 1 - 1e-6) ge = std::max(ge, std::fabs(c.weighted_gap()[p] / c.d_diagonal()[p] - gap));
       gap_error.push_back(ge);
     }
     for (std::size_t k = 0; k < cs.ns.size(); ++k) {
-      std::printf("[curved %s twist %.1f] n_s = %3d: |sum D - area| = %.3e", grid::name(cs.type), cs.twist,
-                  cs.ns[k], area_error[k]);
+      std::printf("[curved %s twist %.1f] n_s = %3d: |sum D - area| = %.3e", grid::name(cs.type), cs.twist, cs.ns[k],
+                  area_error[k]);
       if (k > 0) std::printf(" (rate %.2f)", std::log2(area_error[k - 1] / area_error[k]));
       std::printf(", max |g/D - gap| = %.3e", gap_error[k]);
       if (k > 0) std::printf(" (rate %.2f)", std::log2(gap_error[k - 1] / gap_error[k]));
@@ -434,10 +430,11 @@ TEST(TransferMortar, TimingGrowsLinearly) {
     const MortarCoupling c(s, t, o);
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto& st = c.statistics();
-    std::printf("[timing] slave %6d quads, master %6d tris: %7ld pairs, %7ld segments, build %.3f s "
-                "(search %.3f s, integration %.3f s), %.2f us per slave face\n",
-                s.n_faces(), t.n_faces(), st.candidate_pairs, st.segments, sec, st.search_seconds,
-                st.integration_seconds, 1e6 * sec / s.n_faces());
+    std::printf(
+        "[timing] slave %6d quads, master %6d tris: %7ld pairs, %7ld segments, build %.3f s "
+        "(search %.3f s, integration %.3f s), %.2f us per slave face\n",
+        s.n_faces(), t.n_faces(), st.candidate_pairs, st.segments, sec, st.search_seconds, st.integration_seconds,
+        1e6 * sec / s.n_faces());
     EXPECT_NEAR(sum_all(c.D()), 1.0, 1e-11);
     if (n == 192) std::printf("%s\n", c.summary().c_str());
     seconds.push_back(sec);
@@ -456,10 +453,10 @@ TEST(TransferMortar, NoMultiplierBeyondSearchDistance) {
   // no multiplier (their gap exceeds the search distance), and every row
   // that does stay must be a bounded combination of master values.
   const grid::Mesh slave = test::block_mesh(CellType::tet4, {8, 8, 2}, {-1, -1, -0.5}, {1, 1, 0});
-  const grid::Mesh master = test::block_mesh(CellType::tet4, {19, 19, 2}, {-1, -1, 0}, {1, 1, 0.5},
-                                             [](const grid::Point& p) {
-                                               return grid::Point{p[0], p[1], p[2] + 0.5 * (p[0] * p[0] + p[1] * p[1])};
-                                             });
+  const grid::Mesh master =
+      test::block_mesh(CellType::tet4, {19, 19, 2}, {-1, -1, 0}, {1, 1, 0.5}, [](const grid::Point& p) {
+        return grid::Point{p[0], p[1], p[2] + 0.5 * (p[0] * p[0] + p[1] * p[1])};
+      });
   MortarOptions o;
   o.search_distance = 0.1;
   const MortarCoupling c(slave, {"zmax"}, master, {"zmin"}, o);
@@ -479,9 +476,10 @@ TEST(TransferMortar, NoMultiplierBeyondSearchDistance) {
       EXPECT_GT(c.weighted_gap()[p] / c.d_diagonal()[p], o.search_distance) << "slave node " << p;
     }
   }
-  std::printf("flat slave, curved master: %d rows kept (max sum|M|/D %.2f), %ld beyond the search distance "
-              "(max sum|M|/D %.2f)\n",
-              kept, worst_kept, c.statistics().distant_nodes, worst_dropped);
+  std::printf(
+      "flat slave, curved master: %d rows kept (max sum|M|/D %.2f), %ld beyond the search distance "
+      "(max sum|M|/D %.2f)\n",
+      kept, worst_kept, c.statistics().distant_nodes, worst_dropped);
   EXPECT_GT(kept, 0);
   EXPECT_GT(c.statistics().distant_nodes, 0);
   // Dual basis on a fully covered tri3 face: ∫|φ_p| / ∫φ_p N_p ≈ 1.6; a

@@ -1,13 +1,12 @@
 #include "transfer/basis_change.hh"
 
-#include <algorithm>
-#include <limits>
-#include <cmath>
-#include <stdexcept>
-#include <string>
-
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace cmg::transfer {
 
@@ -20,8 +19,7 @@ DofLayout same_mesh_layout(const MortarCoupling& c, int n_mesh_nodes, int block_
   return l;
 }
 
-DofLayout stacked_layout(const MortarCoupling& c, int n_slave_mesh_nodes, int n_master_mesh_nodes,
-                         int block_size) {
+DofLayout stacked_layout(const MortarCoupling& c, int n_slave_mesh_nodes, int n_master_mesh_nodes, int block_size) {
   DofLayout l;
   l.n_nodes = n_slave_mesh_nodes + n_master_mesh_nodes;
   l.block_size = block_size;
@@ -57,8 +55,7 @@ class SlaveMassSolver {
       lu_.analyzePattern(Dss);
       lu_.factorize(Dss);
       if (lu_.info() != Eigen::Success)
-        throw std::invalid_argument("MortarBasisChange: D_SS (standard basis) is singular: " +
-                                    lu_.lastErrorMessage());
+        throw std::invalid_argument("MortarBasisChange: D_SS (standard basis) is singular: " + lu_.lastErrorMessage());
     }
   }
 
@@ -99,16 +96,14 @@ MortarBasisChange::MortarBasisChange(const MortarCoupling& c, const DofLayout& l
   if (d_ < 1 || d_ > 3) throw std::invalid_argument("MortarBasisChange: block size not in 1..3");
   if (static_cast<int>(layout.slave_node.size()) != c.n_slave_nodes() ||
       static_cast<int>(layout.master_node.size()) != c.n_master_nodes())
-    throw std::invalid_argument("MortarBasisChange: layout has " +
-                                std::to_string(layout.slave_node.size()) + " slave / " +
-                                std::to_string(layout.master_node.size()) +
-                                " master nodes, the coupling " +
-                                std::to_string(c.n_slave_nodes()) + " / " +
+    throw std::invalid_argument("MortarBasisChange: layout has " + std::to_string(layout.slave_node.size()) +
+                                " slave / " + std::to_string(layout.master_node.size()) +
+                                " master nodes, the coupling " + std::to_string(c.n_slave_nodes()) + " / " +
                                 std::to_string(c.n_master_nodes()));
   auto check = [&](int node) {
     if (node < 0 || node >= layout.n_nodes)
-      throw std::invalid_argument("MortarBasisChange: system node " + std::to_string(node) +
-                                  " out of range [0, " + std::to_string(layout.n_nodes) + ")");
+      throw std::invalid_argument("MortarBasisChange: system node " + std::to_string(node) + " out of range [0, " +
+                                  std::to_string(layout.n_nodes) + ")");
     return node;
   };
   const auto& has = c.has_multiplier();
@@ -121,11 +116,10 @@ MortarBasisChange::MortarBasisChange(const MortarCoupling& c, const DofLayout& l
   std::vector<Eigen::Triplet<double>> e;
   auto add = [&](int p, int col_node, double w) {
     if (row[col_node])
-      throw std::invalid_argument(
-          "MortarBasisChange: system node " + std::to_string(col_node) +
-          " is a constrained slave node and coupled to slave node " +
-          std::to_string(c.slave().mesh_node.empty() ? p : c.slave().mesh_node[p]) +
-          " (do the slave and master surfaces share nodes?)");
+      throw std::invalid_argument("MortarBasisChange: system node " + std::to_string(col_node) +
+                                  " is a constrained slave node and coupled to slave node " +
+                                  std::to_string(c.slave().mesh_node.empty() ? p : c.slave().mesh_node[p]) +
+                                  " (do the slave and master surfaces share nodes?)");
     const int r = layout.slave_node[p];
     for (int j = 0; j < d_; ++j) e.emplace_back(d_ * r + j, d_ * col_node + j, w);
   };
@@ -342,8 +336,7 @@ Matrix MortarBasisChange::transform_matrix(const Matrix& A_in) const {
 }
 
 Matrix MortarBasisChange::transform_prolongation(const Matrix& P_in) const {
-  if (P_in.rows() != T_.rows())
-    throw std::invalid_argument("MortarBasisChange::transform_prolongation: size mismatch");
+  if (P_in.rows() != T_.rows()) throw std::invalid_argument("MortarBasisChange::transform_prolongation: size mismatch");
   Matrix compressed;
   if (!P_in.isCompressed()) compressed = P_in, compressed.makeCompressed();
   const Matrix& P = P_in.isCompressed() ? P_in : compressed;

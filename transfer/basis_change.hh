@@ -68,18 +68,17 @@
 namespace cmg::transfer {
 
 struct DofLayout {
-  int n_nodes = 0;                ///< nodes of the whole system
-  int block_size = 1;             ///< d: dofs per node (node-major)
-  std::vector<int> slave_node;    ///< system node per slave surface node
-  std::vector<int> master_node;   ///< system node per master surface node
+  int n_nodes = 0;               ///< nodes of the whole system
+  int block_size = 1;            ///< d: dofs per node (node-major)
+  std::vector<int> slave_node;   ///< system node per slave surface node
+  std::vector<int> master_node;  ///< system node per master surface node
 };
 
 /// Both surfaces from one mesh (system node = mesh node).
 DofLayout same_mesh_layout(const MortarCoupling& c, int n_mesh_nodes, int block_size);
 /// Two meshes numbered one after the other: slave mesh nodes first, then the
 /// master mesh's (system node = n_slave_mesh_nodes + master mesh node).
-DofLayout stacked_layout(const MortarCoupling& c, int n_slave_mesh_nodes, int n_master_mesh_nodes,
-                         int block_size);
+DofLayout stacked_layout(const MortarCoupling& c, int n_slave_mesh_nodes, int n_master_mesh_nodes, int block_size);
 
 /// What the constraint at the slave nodes will be: the non-penetration
 /// inequality (contact) or ũ_p = 0 (tied / glued).
@@ -91,8 +90,7 @@ class MortarBasisChange {
   /// Interface::contact (see top), if the layout's sizes do not fit the
   /// coupling, or if a system node is both a constrained slave node and a
   /// coupled (master / removed) node.
-  MortarBasisChange(const MortarCoupling& coupling, const DofLayout& layout,
-                    Interface interface = Interface::contact);
+  MortarBasisChange(const MortarCoupling& coupling, const DofLayout& layout, Interface interface = Interface::contact);
 
   int block_size() const { return d_; }
   /// Stored entries of W (per node pair, before the ⊗ I_d): for the standard

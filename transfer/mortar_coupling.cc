@@ -20,9 +20,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// A quadrature point of a segment: where it sits on the slave and on the
 /// master face, its weight (including the slave area element) and the gap
@@ -39,17 +37,16 @@ struct IntegrationPoint {
 /// faces (steps 2–3 of the algorithm in the header).
 class SegmentIntegrator {
  public:
-  SegmentIntegrator(const Surface& slave, const Surface& master,
-                    const std::vector<grid::Point>& normals, const MortarOptions& options,
-                    double search_distance, MortarStatistics& stats)
+  SegmentIntegrator(const Surface& slave, const Surface& master, const std::vector<grid::Point>& normals,
+                    const MortarOptions& options, double search_distance, MortarStatistics& stats)
       : search_distance_(search_distance),
         slave_(slave),
         master_(master),
         normals_(normals),
         options_(options),
         stats_(stats),
-        rule_(grid::quadrature_rule(slave.dim == 2 ? grid::Shape::line2 : grid::Shape::tri3,
-                                    options.quadrature_order)) {
+        rule_(
+            grid::quadrature_rule(slave.dim == 2 ? grid::Shape::line2 : grid::Shape::tri3, options.quadrature_order)) {
     geometry_.reserve(master.n_faces());
     centre_normal_.reserve(master.n_faces());
     for (int f = 0; f < master.n_faces(); ++f) {
@@ -77,8 +74,7 @@ class SegmentIntegrator {
   }
 
   // Maps a slave point x_s(ξ) along the normal field onto master face m.
-  bool add_point(const FaceGeometry& g, const Vec2& xi, double w, int m,
-                 std::vector<IntegrationPoint>& out) const {
+  bool add_point(const FaceGeometry& g, const Vec2& xi, double w, int m, std::vector<IntegrationPoint>& out) const {
     const Vec3 xs = g.point(xi);
     const Vec3 nh = g.field_normal(xi);
     const FaceProjection pm = intersect_ray(geometry_[m], xs, nh);
@@ -90,8 +86,7 @@ class SegmentIntegrator {
     return true;
   }
 
-  void integrate_2d(const FaceGeometry& g, const int* masters, int n_masters,
-                    std::vector<IntegrationPoint>& out) {
+  void integrate_2d(const FaceGeometry& g, const int* masters, int n_masters, std::vector<IntegrationPoint>& out) {
     const Vec3 n0 = g.normal(g.centre());
     const double jac = (g.X[1] - g.X[0]).norm() / 2;  // dΓ/dξ
     for (int i = 0; i < n_masters; ++i) {
@@ -117,13 +112,11 @@ class SegmentIntegrator {
       ++stats_.segments;
       const double half = (hi - lo) / 2, mid = (hi + lo) / 2;
       for (std::size_t q = 0; q < rule_.points.size(); ++q)
-        add_point(g, Vec2(mid + half * rule_.points[q][0], 0.0), rule_.weights[q] * half * jac, m,
-                  out);
+        add_point(g, Vec2(mid + half * rule_.points[q][0], 0.0), rule_.weights[q] * half * jac, m, out);
     }
   }
 
-  void integrate_3d(const FaceGeometry& g, const int* masters, int n_masters,
-                    std::vector<IntegrationPoint>& out) {
+  void integrate_3d(const FaceGeometry& g, const int* masters, int n_masters, std::vector<IntegrationPoint>& out) {
     // The auxiliary plane: through the face centre, normal to the face there.
     const Vec3 c = g.point(g.centre());
     const Vec3 n0 = g.normal(g.centre()).normalized();
@@ -140,8 +133,7 @@ class SegmentIntegrator {
     if (g.n == 3) {
       slave_tris[0] = {to_plane(g.X[0]), to_plane(g.X[1]), to_plane(g.X[2])};
     } else {
-      const std::array<PlanePoint, 4> q = {to_plane(g.X[0]), to_plane(g.X[1]), to_plane(g.X[2]),
-                                           to_plane(g.X[3])};
+      const std::array<PlanePoint, 4> q = {to_plane(g.X[0]), to_plane(g.X[1]), to_plane(g.X[2]), to_plane(g.X[3])};
       if (!split_quadrilateral(q, slave_tris)) return;  // folded in its own plane: no area
       n_slave_tris = 2;
     }
@@ -195,9 +187,8 @@ class SegmentIntegrator {
 
   // The Gauss rule on one integration triangle of the plane, mapped to the
   // slave face along n0 (weight × dΓ/dA = 1/|n̂_s·n0|) and on to master m.
-  void integrate_triangle(const FaceGeometry& g, const PlaneTriangle& tri, double area2,
-                          const Vec3& c, const Vec3& t1, const Vec3& t2, const Vec3& n0, int m,
-                          std::vector<IntegrationPoint>& out) const {
+  void integrate_triangle(const FaceGeometry& g, const PlaneTriangle& tri, double area2, const Vec3& c, const Vec3& t1,
+                          const Vec3& t2, const Vec3& n0, int m, std::vector<IntegrationPoint>& out) const {
     for (std::size_t q = 0; q < rule_.points.size(); ++q) {
       const double r = rule_.points[q][0], s = rule_.points[q][1];
       const double y0 = tri[0][0] + r * (tri[1][0] - tri[0][0]) + s * (tri[2][0] - tri[0][0]);
@@ -322,8 +313,8 @@ struct MortarSums {
 /// D, M, the weighted gaps and the coverage.
 class FaceAssembly {
  public:
-  FaceAssembly(const Surface& slave, const Surface& master, const MortarOptions& options,
-               SegmentIntegrator& integrator, std::size_t n_pairs)
+  FaceAssembly(const Surface& slave, const Surface& master, const MortarOptions& options, SegmentIntegrator& integrator,
+               std::size_t n_pairs)
       : slave_(slave),
         master_(master),
         dual_(options.basis == MultiplierBasis::dual),
@@ -394,8 +385,7 @@ class FaceAssembly {
     const double omega = de_.sum();
     const double full = std::accumulate(face_nodal_, face_nodal_ + npf_, 0.0);
     const bool whole = omega >= (1 - 1e-10) * full;
-    for (int a = 0; a < npf_; ++a)
-      sums_.covered[slave_.face_node(s, a)] += whole ? face_nodal_[a] : de_[a];
+    for (int a = 0; a < npf_; ++a) sums_.covered[slave_.face_node(s, a)] += whole ? face_nodal_[a] : de_[a];
     sums_.overlap_area += omega;
   }
 
@@ -422,8 +412,7 @@ class FaceAssembly {
       }
       for (int r = 0; r < A.rows(); ++r)
         for (int b = 0; b < mpf_; ++b)
-          if (block_(r, b) != 0.0)
-            sums_.mt.emplace_back(row_node[r], master_.face_node(m, b), block_(r, b));
+          if (block_(r, b) != 0.0) sums_.mt.emplace_back(row_node[r], master_.face_node(m, b), block_(r, b));
     }
   }
 
@@ -449,10 +438,9 @@ using RimFace = std::pair<int, std::vector<int>>;
 /// face with a node that can carry a multiplier is assembled with its own
 /// multiplier basis; the rim-only faces (boundary = remove) are returned
 /// for assemble_rim_faces, which needs the multiplier nodes first.
-std::vector<RimFace> assemble_faces(const std::vector<std::array<int, 2>>& pairs,
-                                    const Surface& slave, const MortarOptions& options,
-                                    const std::vector<char>& on_boundary, FaceAssembly& assembly,
-                                    MortarStatistics& stats) {
+std::vector<RimFace> assemble_faces(const std::vector<std::array<int, 2>>& pairs, const Surface& slave,
+                                    const MortarOptions& options, const std::vector<char>& on_boundary,
+                                    FaceAssembly& assembly, MortarStatistics& stats) {
   const int npf = slave.nodes_per_face();
   const bool dual = options.basis == MultiplierBasis::dual;
   const bool remove = options.boundary == SurfaceBoundary::remove;
@@ -497,8 +485,7 @@ std::vector<RimFace> assemble_faces(const std::vector<std::array<int, 2>>& pairs
 /// multiplier (dual_basis.hh, boundary modification), so that the
 /// multiplier space still contains the constants on every covered face.
 void assemble_rim_faces(const std::vector<RimFace>& rim_only, const Surface& slave,
-                        const std::vector<char>& on_boundary, FaceAssembly& assembly,
-                        MortarStatistics& stats) {
+                        const std::vector<char>& on_boundary, FaceAssembly& assembly, MortarStatistics& stats) {
   const int ns = slave.n_nodes(), npf = slave.nodes_per_face();
   std::vector<double> diagonal(ns, 0.0);
   for (const auto& t : assembly.sums().dt)
@@ -529,23 +516,19 @@ MortarCoupling::MortarCoupling(Surface slave, Surface master, const MortarOption
   validate_surface(slave_);
   validate_surface(master_);
   if (slave_.dim != master_.dim)
-    throw std::invalid_argument("MortarCoupling: slave (" + slave_.source + ") is " +
-                                std::to_string(slave_.dim) + "D, master (" + master_.source +
-                                ") is " + std::to_string(master_.dim) + "D");
+    throw std::invalid_argument("MortarCoupling: slave (" + slave_.source + ") is " + std::to_string(slave_.dim) +
+                                "D, master (" + master_.source + ") is " + std::to_string(master_.dim) + "D");
   if (options_.quadrature_order < 1 || options_.quadrature_order > grid::max_quadrature_order)
-    throw std::invalid_argument("MortarCoupling: quadrature order " +
-                                std::to_string(options_.quadrature_order) + " not in [1, " +
-                                std::to_string(grid::max_quadrature_order) + "]");
+    throw std::invalid_argument("MortarCoupling: quadrature order " + std::to_string(options_.quadrature_order) +
+                                " not in [1, " + std::to_string(grid::max_quadrature_order) + "]");
   build();
 }
 
-MortarCoupling::MortarCoupling(const grid::Mesh& slave_mesh,
-                               const std::vector<std::string>& slave_boundaries,
-                               const grid::Mesh& master_mesh,
-                               const std::vector<std::string>& master_boundaries,
+MortarCoupling::MortarCoupling(const grid::Mesh& slave_mesh, const std::vector<std::string>& slave_boundaries,
+                               const grid::Mesh& master_mesh, const std::vector<std::string>& master_boundaries,
                                const MortarOptions& options)
-    : MortarCoupling(make_surface(slave_mesh, slave_boundaries),
-                     make_surface(master_mesh, master_boundaries), options) {}
+    : MortarCoupling(make_surface(slave_mesh, slave_boundaries), make_surface(master_mesh, master_boundaries),
+                     options) {}
 
 void MortarCoupling::build() {
   const int ns = slave_.n_nodes(), nm = master_.n_nodes();
@@ -555,18 +538,15 @@ void MortarCoupling::build() {
   on_boundary_ = boundary_nodes(slave_);
 
   auto t0 = Clock::now();
-  search_distance_ =
-      options_.search_distance > 0 ? options_.search_distance : largest_face_diameter(slave_);
-  const std::vector<std::array<int, 2>> pairs =
-      candidate_pairs(slave_, master_, search_distance_, &normals_);
+  search_distance_ = options_.search_distance > 0 ? options_.search_distance : largest_face_diameter(slave_);
+  const std::vector<std::array<int, 2>> pairs = candidate_pairs(slave_, master_, search_distance_, &normals_);
   stats_.candidate_pairs = static_cast<long>(pairs.size());
   stats_.search_seconds = seconds_since(t0);
 
   t0 = Clock::now();
   SegmentIntegrator integrator(slave_, master_, normals_, options_, search_distance_, stats_);
   FaceAssembly assembly(slave_, master_, options_, integrator, pairs.size());
-  const std::vector<RimFace> rim_only =
-      assemble_faces(pairs, slave_, options_, on_boundary_, assembly, stats_);
+  const std::vector<RimFace> rim_only = assemble_faces(pairs, slave_, options_, on_boundary_, assembly, stats_);
   if (!rim_only.empty()) assemble_rim_faces(rim_only, slave_, on_boundary_, assembly, stats_);
   const MortarSums& sums = assembly.sums();
   overlap_area_ = sums.overlap_area;
@@ -601,20 +581,18 @@ void MortarCoupling::build() {
 std::string MortarCoupling::summary() const {
   const auto& st = stats_;
   char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "mortar coupling: slave %s (%d %s faces, %d nodes), master %s (%d faces, %d nodes); "
-                "%s basis, surface boundary %s, quadrature order %d; %ld candidate pairs, %ld "
-                "overlapping, %ld segments, overlap area %.6g; %ld projection failures, %ld lost "
-                "points, %ld sliver faces, %ld rim faces, %ld dropped faces, %ld nodes beyond the "
-                "search distance %.4g; search %.3f s, integration %.3f s",
-                slave_.source.c_str(), slave_.n_faces(), grid::name(slave_.face_type),
-                slave_.n_nodes(), master_.source.c_str(), master_.n_faces(), master_.n_nodes(),
-                options_.basis == MultiplierBasis::dual ? "dual" : "standard",
-                options_.boundary == SurfaceBoundary::keep ? "kept" : "removed",
-                options_.quadrature_order, st.candidate_pairs, st.overlapping_pairs, st.segments,
-                overlap_area_, st.projection_failures, st.lost_points, st.sliver_faces,
-                st.rim_faces, st.dropped_faces, st.distant_nodes, search_distance_, st.search_seconds,
-                st.integration_seconds);
+  std::snprintf(
+      buf, sizeof buf,
+      "mortar coupling: slave %s (%d %s faces, %d nodes), master %s (%d faces, %d nodes); "
+      "%s basis, surface boundary %s, quadrature order %d; %ld candidate pairs, %ld "
+      "overlapping, %ld segments, overlap area %.6g; %ld projection failures, %ld lost "
+      "points, %ld sliver faces, %ld rim faces, %ld dropped faces, %ld nodes beyond the "
+      "search distance %.4g; search %.3f s, integration %.3f s",
+      slave_.source.c_str(), slave_.n_faces(), grid::name(slave_.face_type), slave_.n_nodes(), master_.source.c_str(),
+      master_.n_faces(), master_.n_nodes(), options_.basis == MultiplierBasis::dual ? "dual" : "standard",
+      options_.boundary == SurfaceBoundary::keep ? "kept" : "removed", options_.quadrature_order, st.candidate_pairs,
+      st.overlapping_pairs, st.segments, overlap_area_, st.projection_failures, st.lost_points, st.sliver_faces,
+      st.rim_faces, st.dropped_faces, st.distant_nodes, search_distance_, st.search_seconds, st.integration_seconds);
   return buf;
 }
 

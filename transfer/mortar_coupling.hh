@@ -92,16 +92,16 @@ struct MortarOptions {
 };
 
 struct MortarStatistics {
-  long candidate_pairs = 0;     ///< from the box search
-  long overlapping_pairs = 0;   ///< pairs with a segment of positive area
-  long segments = 0;            ///< integration triangles (2D: intervals)
-  long projection_failures = 0; ///< pairs skipped: a master vertex did not project
-  long lost_points = 0;         ///< quadrature points whose projection failed (left out)
-  long sliver_faces = 0;        ///< dual: ω too thin for biorthogonality, lumped φ = N used
-  long rim_faces = 0;           ///< remove: covered faces with only rim nodes, given to neighbours
-  long dropped_faces = 0;       ///< remove: covered rim-only faces left out (no multiplier node
-                                ///< anywhere on their connected part of the surface)
-  long distant_nodes = 0;       ///< covered slave nodes without a multiplier: gap beyond the search distance
+  long candidate_pairs = 0;      ///< from the box search
+  long overlapping_pairs = 0;    ///< pairs with a segment of positive area
+  long segments = 0;             ///< integration triangles (2D: intervals)
+  long projection_failures = 0;  ///< pairs skipped: a master vertex did not project
+  long lost_points = 0;          ///< quadrature points whose projection failed (left out)
+  long sliver_faces = 0;         ///< dual: ω too thin for biorthogonality, lumped φ = N used
+  long rim_faces = 0;            ///< remove: covered faces with only rim nodes, given to neighbours
+  long dropped_faces = 0;        ///< remove: covered rim-only faces left out (no multiplier node
+                                 ///< anywhere on their connected part of the surface)
+  long distant_nodes = 0;        ///< covered slave nodes without a multiplier: gap beyond the search distance
   double search_seconds = 0;
   double integration_seconds = 0;  ///< segments, bases, assembly
 };

@@ -15,9 +15,7 @@ namespace cmg::transfer {
 
 namespace {
 
-std::string source_of(const grid::Mesh& mesh) {
-  return mesh.source.empty() ? std::string("mesh") : mesh.source;
-}
+std::string source_of(const grid::Mesh& mesh) { return mesh.source.empty() ? std::string("mesh") : mesh.source; }
 
 std::string describe_facet(const grid::Mesh& mesh, int f) {
   const int npf = grid::nodes_per_facet(grid::facet_type(mesh.cell_type));
@@ -67,22 +65,19 @@ void check_manifold(const grid::Mesh& mesh, const Surface& s) {
     const bool same_way = j - i == 2 && edges[i].forward == edges[i + 1].forward;
     if (too_many || same_way) {
       const std::string a = std::to_string(s.mesh_node[edges[i].a]);
-      const std::string where = s.dim == 2 ? "node " + a
-                                           : "edge " + a + "-" + std::to_string(s.mesh_node[edges[i].b]);
-      throw std::runtime_error(
-          s.source + ": the " + describe_facet(mesh, s.mesh_facet[edges[i].face]) + " and the " +
-          describe_facet(mesh, s.mesh_facet[edges[i + 1].face]) + " meet at " + where + " " +
-          (too_many ? "with " + std::to_string(j - i) + " facets (not a surface)"
-                    : "with opposite orientations (their outward normals fold onto each other)") +
-          ": a contact surface must be a consistently oriented part of one body's boundary");
+      const std::string where = s.dim == 2 ? "node " + a : "edge " + a + "-" + std::to_string(s.mesh_node[edges[i].b]);
+      throw std::runtime_error(s.source + ": the " + describe_facet(mesh, s.mesh_facet[edges[i].face]) + " and the " +
+                               describe_facet(mesh, s.mesh_facet[edges[i + 1].face]) + " meet at " + where + " " +
+                               (too_many ? "with " + std::to_string(j - i) + " facets (not a surface)"
+                                         : "with opposite orientations (their outward normals fold onto each other)") +
+                               ": a contact surface must be a consistently oriented part of one body's boundary");
     }
     i = j;
   }
 }
 
 // `source` names the surface in messages and in Surface::source.
-Surface build_surface(const grid::Mesh& mesh, const std::vector<int>& tags,
-                      const std::string& source) {
+Surface build_surface(const grid::Mesh& mesh, const std::vector<int>& tags, const std::string& source) {
   const std::set<int> wanted(tags.begin(), tags.end());
   Surface s;
   s.dim = mesh.dim;
@@ -154,21 +149,17 @@ Surface make_surface(const grid::Mesh& mesh, const std::vector<std::string>& bou
     if (it == mesh.boundary_names.end()) {
       // A name of the wrong dimension is a common slip: say what it is.
       const char* what_it_is = nullptr;
-      if (mesh.material_names.count(n))
-        what_it_is = mesh.dim == 3 ? "a volume" : "a surface (a 2D body)";
+      if (mesh.material_names.count(n)) what_it_is = mesh.dim == 3 ? "a volume" : "a surface (a 2D body)";
       const auto low = mesh.lower_dimensional_names.find(n);
-      if (low != mesh.lower_dimensional_names.end())
-        what_it_is = low->second == 0 ? "a point group" : "a curve";
+      if (low != mesh.lower_dimensional_names.end()) what_it_is = low->second == 0 ? "a point group" : "a curve";
       if (what_it_is)
-        throw std::runtime_error(source_of(mesh) + ": '" + n + "' is " + what_it_is +
-                                 ", a contact surface must be " +
+        throw std::runtime_error(source_of(mesh) + ": '" + n + "' is " + what_it_is + ", a contact surface must be " +
                                  (mesh.dim == 3 ? "a boundary surface" : "a boundary curve") +
-                                 " (a physical group of dimension " +
-                                 std::to_string(mesh.dim - 1) + ")");
+                                 " (a physical group of dimension " + std::to_string(mesh.dim - 1) + ")");
       std::string have;
       for (const auto& [k, v] : mesh.boundary_names) have += (have.empty() ? "" : ", ") + k;
-      throw std::runtime_error(source_of(mesh) + ": no boundary named '" + n + "' (the mesh has: " +
-                               (have.empty() ? std::string("none") : have) + ")");
+      throw std::runtime_error(source_of(mesh) + ": no boundary named '" + n +
+                               "' (the mesh has: " + (have.empty() ? std::string("none") : have) + ")");
     }
     tags.push_back(it->second);
     names += (names.empty() ? "" : ", ") + n;
@@ -180,14 +171,13 @@ Surface make_surface_by_tags(const grid::Mesh& mesh, const std::vector<int>& tag
   return build_surface(mesh, tags, source_of(mesh));
 }
 
-
 void validate_surface(const Surface& s) {
   const std::string where = (s.source.empty() ? std::string("surface") : s.source) + ": ";
-  const bool ok_dim = (s.dim == 2 && s.face_type == grid::FacetType::line2) ||
-                      (s.dim == 3 && s.face_type != grid::FacetType::line2);
+  const bool ok_dim =
+      (s.dim == 2 && s.face_type == grid::FacetType::line2) || (s.dim == 3 && s.face_type != grid::FacetType::line2);
   if (!ok_dim)
-    throw std::invalid_argument(where + "face type " + grid::name(s.face_type) +
-                                " does not fit dimension " + std::to_string(s.dim));
+    throw std::invalid_argument(where + "face type " + grid::name(s.face_type) + " does not fit dimension " +
+                                std::to_string(s.dim));
   if (s.faces.size() % s.nodes_per_face() != 0)
     throw std::invalid_argument(where + "face array size is no multiple of the nodes per face");
   if (s.n_faces() == 0) throw std::invalid_argument(where + "no faces");
@@ -197,8 +187,8 @@ void validate_surface(const Surface& s) {
     for (int k = 0; k < s.nodes_per_face(); ++k) {
       const int p = s.face_node(f, k);
       if (p < 0 || p >= s.n_nodes())
-        throw std::invalid_argument(where + "face " + std::to_string(f) + " has node index " +
-                                    std::to_string(p) + " out of range");
+        throw std::invalid_argument(where + "face " + std::to_string(f) + " has node index " + std::to_string(p) +
+                                    " out of range");
     }
 }
 

@@ -26,11 +26,11 @@ namespace cmg::transfer {
 struct Surface {
   int dim = 0;  ///< spatial dimension 2 or 3 (faces have dimension dim − 1)
   grid::FacetType face_type = grid::FacetType::line2;
-  std::vector<int> mesh_node;     ///< surface node -> mesh node (sorted ascending)
-  std::vector<grid::Point> x;     ///< coordinates per surface node
-  std::vector<int> faces;         ///< n_faces * nodes_per_face surface node indices, outward
-  std::vector<int> mesh_facet;    ///< face -> facet index in the mesh (-1 if built by hand)
-  std::string source;             ///< for messages: mesh source and boundary names
+  std::vector<int> mesh_node;   ///< surface node -> mesh node (sorted ascending)
+  std::vector<grid::Point> x;   ///< coordinates per surface node
+  std::vector<int> faces;       ///< n_faces * nodes_per_face surface node indices, outward
+  std::vector<int> mesh_facet;  ///< face -> facet index in the mesh (-1 if built by hand)
+  std::string source;           ///< for messages: mesh source and boundary names
 
   int nodes_per_face() const { return grid::nodes_per_facet(face_type); }
   int n_nodes() const { return static_cast<int>(x.size()); }

@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
 
   const double E = 1.0, nu = 0.3, R = 1.0;
   const std::map<int, contact::LinearElasticMaterial> materials{{mesh.material_names.at("body"), {E, nu}}};
-  contact::BoundaryCondition top{"top", contact::BoundaryCondition::Kind::dirichlet,
+  contact::BoundaryCondition top{"top",
+                                 contact::BoundaryCondition::Kind::dirichlet,
                                  {contact::Expression(0.0), contact::Expression(-0.02), std::nullopt}};
   contact::ContactProblem problem(hierarchy, level, contact::assemble_elasticity(mesh, materials, {}, {top}));
   contact::ObstacleContactOptions on_plane{{"contact"}, {}};

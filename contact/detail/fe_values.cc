@@ -41,8 +41,8 @@ double invert_small(int dim, const double* J, double* Jinv) {
 
 namespace {
 
-void reference_data(grid::Shape s, int order, int& n_q, std::vector<double>& w,
-                    std::vector<double>& N, std::vector<double>& dN) {
+void reference_data(grid::Shape s, int order, int& n_q, std::vector<double>& w, std::vector<double>& N,
+                    std::vector<double>& dN) {
   const auto& rule = grid::quadrature_rule(s, order);
   const int nn = grid::shape_nodes(s), dim = grid::shape_dimension(s);
   n_q = static_cast<int>(rule.points.size());
@@ -81,8 +81,7 @@ void CellValues::reinit(const grid::Mesh& mesh, int cell) {
     }
     const double det = invert_small(d, J, Jinv);
     if (!(std::abs(det) > 0.0) || !std::isfinite(det))
-      throw std::runtime_error(mesh_label(mesh) + ": cell " + std::to_string(cell) +
-                               " is degenerate (zero Jacobian)");
+      throw std::runtime_error(mesh_label(mesh) + ": cell " + std::to_string(cell) + " is degenerate (zero Jacobian)");
     x_[q] = x;
     jxw_[q] = weights_[q] * std::abs(det);
     // ∇N_a = J^{-T} ∇̂N_a.

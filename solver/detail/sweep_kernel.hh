@@ -12,8 +12,7 @@ struct Csr {
   const int* outer;
   const int* inner;
   const double* value;
-  explicit Csr(const Matrix& A)
-      : outer(A.outerIndexPtr()), inner(A.innerIndexPtr()), value(A.valuePtr()) {}
+  explicit Csr(const Matrix& A) : outer(A.outerIndexPtr()), inner(A.innerIndexPtr()), value(A.valuePtr()) {}
 };
 
 /// r = b_i − Σ_j A_ij x_j for dof row `row` (all columns, diagonal included).

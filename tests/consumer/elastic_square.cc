@@ -24,8 +24,7 @@ int main() {
   mesh.boundary_names = {{"left", 1}, {"right", 2}};
 
   using Kind = cmg::contact::BoundaryCondition::Kind;
-  cmg::contact::BoundaryCondition left{"left", Kind::dirichlet, {}},
-      right{"right", Kind::neumann, {}};
+  cmg::contact::BoundaryCondition left{"left", Kind::dirichlet, {}}, right{"right", Kind::neumann, {}};
   left.value[0] = left.value[1] = cmg::contact::Expression(0.0);
   right.value[0] = cmg::contact::Expression(0.01);
   const auto sys = cmg::contact::assemble_elasticity(mesh, {{1, {1.0, 0.3}}}, {}, {left, right});
@@ -40,8 +39,7 @@ int main() {
   const double e_star = cmg::contact::effective_modulus(1.0, 0.3), F = 0.01, R = 1.0;
   const auto h = cmg::contact::hertz_solution(3, F, R, e_star);
   const double a = std::cbrt(3 * F * R / (4 * e_star));
-  const bool hertz_ok = std::fabs(h.a - a) < 1e-14 &&
-                        std::fabs(h.p0 - 3 * F / (2 * std::numbers::pi * a * a)) < 1e-12;
+  const bool hertz_ok = std::fabs(h.a - a) < 1e-14 && std::fabs(h.p0 - 3 * F / (2 * std::numbers::pi * a * a)) < 1e-12;
   std::printf("elastic_square: Hertz a = %.6f, p0 = %.6f\n", h.a, h.p0);
   return u[2] > 0 && u[4] > 0 && energy < 0 && hertz_ok ? 0 : 1;
 }

@@ -75,7 +75,7 @@ int main() {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const double x = (i + 1) * h, y = (j + 1) * h;
-      b[i + n * j] = 20.0;                                        // load f
+      b[i + n * j] = 20.0;  // load f
       lo[i + n * j] = -INFINITY;
       hi[i + n * j] = 0.05 + 0.2 * ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5));  // obstacle ψ
     }
@@ -87,8 +87,8 @@ int main() {
   Vector x = Vector::Zero(n * n);
   const auto result = cmg::solver::solve_box_loop(tnnmg, problem, x, options);
   std::printf("obstacle_fd: %d unknowns, %d iterations, rate %.3f, %s, active %ld, energy increases %ld\n", n * n,
-              result.iterations, result.rate, result.converged ? "converged" : "NOT converged",
-              problem.count_active(x), result.energy_increases);
+              result.iterations, result.rate, result.converged ? "converged" : "NOT converged", problem.count_active(x),
+              result.energy_increases);
   // KKT: r = b − A x ≥ 0 ... with u ≤ ψ: r ≥ 0 everywhere up to tolerance, r = 0 where inactive.
   Vector r;
   problem.residual(x, r);

@@ -60,8 +60,7 @@ std::vector<Box> face_boxes(const Surface& s, double grow, const std::vector<gri
 
 }  // namespace
 
-std::vector<std::array<int, 2>> candidate_pairs(const Surface& slave, const Surface& master,
-                                                double search_distance,
+std::vector<std::array<int, 2>> candidate_pairs(const Surface& slave, const Surface& master, double search_distance,
                                                 const std::vector<grid::Point>* slave_normals) {
   if (!(search_distance >= 0)) throw std::invalid_argument("candidate_pairs: search distance < 0");
   if (slave_normals && static_cast<int>(slave_normals->size()) != slave.n_nodes())

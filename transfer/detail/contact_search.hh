@@ -27,8 +27,7 @@ namespace cmg::transfer {
 /// per overlapping pair. Faces whose normals spread too much (min_i n_i·ē <
 /// 0.2) keep the isotropic box. All boxes also grow by a relative 1e-10 of
 /// their size, so touching faces are found.
-std::vector<std::array<int, 2>> candidate_pairs(const Surface& slave, const Surface& master,
-                                                double search_distance,
+std::vector<std::array<int, 2>> candidate_pairs(const Surface& slave, const Surface& master, double search_distance,
                                                 const std::vector<grid::Point>* slave_normals = nullptr);
 
 }  // namespace cmg::transfer

@@ -46,8 +46,7 @@ using LocalVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
 /// d = (∫_ω N_i). Returns false (A untouched) if M is not positive definite
 /// or its reciprocal condition number (Cholesky estimate) is below
 /// min_rcond — ω a sliver, on which A would be inaccurate.
-bool dual_coefficients(const LocalMatrix& M, const LocalVector& d, LocalMatrix& A,
-                       double min_rcond = 1e-14);
+bool dual_coefficients(const LocalMatrix& M, const LocalVector& d, LocalMatrix& A, double min_rcond = 1e-14);
 
 /// The closed forms above on a whole affine face (line2, tri3,
 /// parallelogram quad4), for checks.

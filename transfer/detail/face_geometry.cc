@@ -88,9 +88,7 @@ Vec3 FaceGeometry::field_normal(const Vec2& xi) const {
   return v;
 }
 
-Vec2 FaceGeometry::centre() const {
-  return shape == grid::Shape::tri3 ? Vec2(1.0 / 3, 1.0 / 3) : Vec2(0.0, 0.0);
-}
+Vec2 FaceGeometry::centre() const { return shape == grid::Shape::tri3 ? Vec2(1.0 / 3, 1.0 / 3) : Vec2(0.0, 0.0); }
 
 double FaceGeometry::size() const {
   Vec3 c = Vec3::Zero();

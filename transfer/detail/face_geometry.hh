@@ -36,8 +36,8 @@ void face_shape(grid::Shape s, const Vec2& xi, double* N, Vec2* dN = nullptr);
 
 struct FaceGeometry {
   grid::Shape shape = grid::Shape::line2;
-  int dim = 2;    ///< spatial dimension
-  int n = 2;      ///< nodes
+  int dim = 2;             ///< spatial dimension
+  int n = 2;               ///< nodes
   std::array<Vec3, 4> X;   ///< node coordinates
   std::array<Vec3, 4> nn;  ///< nodal normals (only for the normal-field projection)
   double h = 1.0;          ///< size(), cached by of()
@@ -62,7 +62,7 @@ struct FaceGeometry {
 
 struct FaceProjection {
   Vec2 xi = Vec2::Zero();
-  double t = 0.0;          ///< the line parameter (a signed distance if |d| = 1)
+  double t = 0.0;  ///< the line parameter (a signed distance if |d| = 1)
   bool converged = false;
 };
 

@@ -23,8 +23,7 @@ double polygon_area2(const std::vector<PlanePoint>& p) {
 // point: the point lies on the edge pq whatever the rounding. That makes the
 // clip backward stable when edges of the two triangles are (nearly)
 // collinear, which non-matching structured meshes produce all the time.
-void clip(const std::vector<PlanePoint>& in, const PlanePoint& e0, const PlanePoint& e1,
-          std::vector<PlanePoint>& out) {
+void clip(const std::vector<PlanePoint>& in, const PlanePoint& e0, const PlanePoint& e1, std::vector<PlanePoint>& out) {
   out.clear();
   const double dx = e1[0] - e0[0], dy = e1[1] - e0[1];
   auto side = [&](const PlanePoint& p) { return dx * (p[1] - e0[1]) - dy * (p[0] - e0[0]); };
@@ -47,8 +46,7 @@ double signed_area2(const PlaneTriangle& t) {
   return (t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]);
 }
 
-void intersect_triangles(const PlaneTriangle& a, const PlaneTriangle& b,
-                         std::vector<PlanePoint>& out) {
+void intersect_triangles(const PlaneTriangle& a, const PlaneTriangle& b, std::vector<PlanePoint>& out) {
   out.clear();
   // Cheap rejection by bounding boxes.
   for (int j = 0; j < 2; ++j) {
@@ -80,8 +78,8 @@ bool split_quadrilateral(const std::array<PlanePoint, 4>& q, std::array<PlaneTri
   // (non-zero) orientation; prefer the better shaped split.
   const bool d02 = s[0] * s[1] > 0, d13 = s[2] * s[3] > 0;
   if (!d02 && !d13) return false;
-  const bool use02 = d02 && (!d13 || std::min(std::fabs(s[0]), std::fabs(s[1])) >=
-                                         std::min(std::fabs(s[2]), std::fabs(s[3])));
+  const bool use02 =
+      d02 && (!d13 || std::min(std::fabs(s[0]), std::fabs(s[1])) >= std::min(std::fabs(s[2]), std::fabs(s[3])));
   out = use02 ? std::array<PlaneTriangle, 2>{t[0], t[1]} : std::array<PlaneTriangle, 2>{t[2], t[3]};
   return true;
 }
