@@ -56,7 +56,18 @@ int main(int argc, char** argv) {
   auto* help_cmd = app.add_subcommand("help", "list the parameter file's keys with type, default and help");
   help_cmd->add_option("key", help_key, "a key (solver.tolerance) or a prefix (solver); none: all keys");
 
-  CLI11_PARSE(app, argc, argv);
+  // Usage errors are bad input: exit status 2, as every other input error
+  // (CLI11's own codes, 106 and up, are not the contract of the README).
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
   try {
     if (*run_cmd) return cmg::apps::run_command(run);
     if (*help_cmd) {

@@ -207,7 +207,7 @@ std::vector<KeyDecl> contact_keys() {
   return {
       array_key("contact.boundaries", 64, std::nullopt, "the boundaries that may touch the rigid [obstacle] (names)"),
       number_key("contact.search_distance", 1e300,
-                 "only nodes of those boundaries within this distance of the obstacle are constrained"),
+                 "only nodes of those boundaries within this distance of the obstacle are constrained", above(0)),
       string_key("contact.pair.N.slave", std::nullopt,
                  "the slave boundary of two bodies in contact (the finer side: it carries the constraints)"),
       string_key("contact.pair.N.master", std::nullopt, "the master boundary"),
@@ -220,7 +220,8 @@ std::vector<KeyDecl> contact_keys() {
                  "remove: Wohlmuth's modification of the multipliers at the ends of the slave surface",
                  {"keep", "remove"}),
       number_key("contact.pair.N.search_distance", 0.0,
-                 "how far along the slave normals the contact search looks (0: the largest slave face diameter)"),
+                 "how far along the slave normals the contact search looks (0: the largest slave face diameter)",
+                 at_least(0)),
   };
 }
 
@@ -330,13 +331,13 @@ std::vector<KeyDecl> solver_keys() {
                  "pgs); mg-cg: relative residual; pdas: |F(x)| relative to the load",
                  open_interval(0, 1)),
       integer_key("solver.max_iterations", contact::ContactSolveOptions{}.max_iterations,
-                  "the most iterations (pdas: active-set steps)", at_least(1)),
+                  "the most iterations (pdas: active-set steps)", closed_interval(1, 1e6)),
       integer_key("solver.pre_smoothing", solver::MultigridOptions{}.pre_smoothing,
                   "Gauss-Seidel sweeps before the coarse correction, every level (the linear cycle, also inside "
                   "tnnmg and pdas-mg; mmg: projected sweeps); not both 0",
-                  at_least(0)),
+                  closed_interval(0, 100)),
       integer_key("solver.post_smoothing", solver::MultigridOptions{}.post_smoothing,
-                  "sweeps after the coarse correction (as pre_smoothing)", at_least(0)),
+                  "sweeps after the coarse correction (as pre_smoothing)", closed_interval(0, 100)),
       string_key("solver.cycle", "V", "the linear cycle (mg, mg-cg, inside tnnmg and pdas-mg)", {"V", "W"}),
       string_key("solver.smoother", "symmetric",
                  "the sweep direction of the linear cycle of mg and mg-cg (constrained solvers: only checked for "
@@ -344,7 +345,7 @@ std::vector<KeyDecl> solver_keys() {
                  {"symmetric", "forward", "backward"}),
       string_key("solver.levels", "finest", "solve on the finest level only, or on every level from first_level",
                  {"finest", "all"}),
-      integer_key("solver.first_level", 1, "with levels = \"all\": the first level solved", at_least(0)),
+      integer_key("solver.first_level", 1, "with levels = \"all\": the first level solved", closed_interval(0, 12)),
       boolean_key("solver.nested", false, "start each solved level from the previous level's solution, prolongated"),
       boolean_key("solver.verbose", true, "print the iteration tables (--quiet also turns them off)"),
       boolean_key("solver.compare_linear", false,
@@ -354,15 +355,15 @@ std::vector<KeyDecl> solver_keys() {
       integer_key("solver.nonlinear_pre_smoothing", solver::TnnmgOptions{}.pre_smoothing,
                   "tnnmg: projected Gauss-Seidel sweeps before the truncated linear correction (read for every "
                   "constrained solver, so that one file serves `contactmg compare`)",
-                  at_least(0)),
+                  closed_interval(0, 100)),
       integer_key("solver.nonlinear_post_smoothing", solver::TnnmgOptions{}.post_smoothing,
-                  "tnnmg: projected sweeps after the line search", at_least(0)),
+                  "tnnmg: projected sweeps after the line search", closed_interval(0, 100)),
       string_key("solver.linear_correction", "cycle",
                  "tnnmg: the truncated linear problem by linear_steps cycles, or by as many CG iterations "
                  "preconditioned by one cycle each (pcg: needs smoother = \"symmetric\", pre = post smoothing)",
                  {"cycle", "pcg"}),
       integer_key("solver.linear_steps", solver::TnnmgOptions{}.linear_cycles,
-                  "tnnmg: cycles (or CG iterations) per iteration", at_least(1)),
+                  "tnnmg: cycles (or CG iterations) per iteration", closed_interval(1, 100)),
   };
 }
 

@@ -82,6 +82,9 @@ SignoriniContact::SignoriniContact(const grid::Mesh& mesh, const std::vector<std
     : d_(block_size) {
   if (d_ != mesh.dim)
     throw std::runtime_error("Signorini contact needs an elasticity problem (block size = dimension)");
+  // A distance ≤ 0 would leave every node out: contact silently off.
+  if (!(options.search_distance > 0))
+    throw std::invalid_argument(fmt::format("the search distance must be positive, got {}", options.search_distance));
   const BoundaryNodes bn = boundary_nodes(mesh, contact_boundaries);
   int n_penetrating = 0;
   int deepest = -1;

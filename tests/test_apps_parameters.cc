@@ -150,3 +150,25 @@ TEST(Json, DumpsNestedObjects) {
   const std::string s = j.dump(0);
   EXPECT_EQ(s, "{\"a\":1,\"b\":{\"c\":\"x\\\"y\"},\"h\":[1, 0.5],\"l\":[true]}\n");
 }
+
+// Values that would switch something off or run away silently are refused
+// with the key (issue: negative search distances, 64-bit counts cut to int).
+TEST(Parameters, SearchDistancesAndCountsAreBounded) {
+  const std::string hertz = std::string(CONTACTMG_DATA_DIR) + "/hertz_cylinder.toml";
+  const std::string pairs = std::string(CONTACTMG_DATA_DIR) + "/hertz_two_cylinders.toml";
+  auto expect_refused = [](const std::string& file, const std::string& set, const std::string& key) {
+    const std::string e = error_of(file, {set});
+    EXPECT_NE(e.find(key), std::string::npos) << set << ": " << e;
+    EXPECT_NE(e.find("must"), std::string::npos) << set << ": " << e;
+  };
+  expect_refused(hertz, "contact.search_distance=-0.3", "search_distance");
+  expect_refused(hertz, "contact.search_distance=0", "search_distance");
+  expect_refused(pairs, "contact.pair.0.search_distance=-0.3", "search_distance");
+  expect_refused(hertz, "solver.pre_smoothing=4294967298", "pre_smoothing");
+  expect_refused(hertz, "solver.post_smoothing=101", "post_smoothing");
+  expect_refused(hertz, "solver.nonlinear_pre_smoothing=4294967297", "nonlinear_pre_smoothing");
+  expect_refused(hertz, "solver.linear_steps=4294967297", "linear_steps");
+  expect_refused(hertz, "solver.max_iterations=4294967297", "max_iterations");
+  expect_refused(hertz, "mesh.levels=4294967297", "levels");
+  EXPECT_EQ(error_of(hertz, {"contact.search_distance=0.5", "solver.pre_smoothing=100"}), "");
+}

@@ -145,5 +145,31 @@ TEST(ContactProblem, DataErrorsNameThePair) {
   EXPECT_THROW(q.add_pair(standard), ProblemDataError);
 }
 
+TEST(ContactProblem, NegativeSearchDistancesAreErrorsNotContactSwitchedOff) {
+  const TiltedPlane tp(1);
+  ContactProblem p(tp.hierarchy, 1, tp.assemble(1));
+  ObstacleContactOptions o{{"bottom"}, {}};
+  o.signorini.search_distance = -0.3;
+  p.add_obstacle(tp.obstacle, o);
+  try {
+    p.system();
+    FAIL() << "no error";
+  } catch (const ProblemDataError& e) {
+    EXPECT_EQ(e.part(), ProblemPart::obstacle);
+    EXPECT_NE(e.message().find("search distance"), std::string::npos) << e.message();
+  }
+  ContactProblem q(tp.hierarchy, 1, tp.assemble(1));
+  PairOptions pair{"left", "right"};
+  pair.mortar.search_distance = -0.3;
+  q.add_pair(pair);
+  try {
+    q.system();
+    FAIL() << "no error";
+  } catch (const ProblemDataError& e) {
+    EXPECT_EQ(e.part(), ProblemPart::pair);
+    EXPECT_NE(e.message().find("search distance"), std::string::npos) << e.message();
+  }
+}
+
 }  // namespace
 }  // namespace cmg::contact

@@ -518,6 +518,11 @@ MortarCoupling::MortarCoupling(Surface slave, Surface master, const MortarOption
   if (slave_.dim != master_.dim)
     throw std::invalid_argument("MortarCoupling: slave (" + slave_.source + ") is " + std::to_string(slave_.dim) +
                                 "D, master (" + master_.source + ") is " + std::to_string(master_.dim) + "D");
+  if (!(options_.search_distance >= 0))  // 0: the default; negative or NaN is a mistake
+    throw std::invalid_argument(
+        "MortarCoupling: the search distance must be >= 0 (0: the largest slave face "
+        "diameter), got " +
+        std::to_string(options_.search_distance));
   if (options_.quadrature_order < 1 || options_.quadrature_order > grid::max_quadrature_order)
     throw std::invalid_argument("MortarCoupling: quadrature order " + std::to_string(options_.quadrature_order) +
                                 " not in [1, " + std::to_string(grid::max_quadrature_order) + "]");
