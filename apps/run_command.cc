@@ -26,7 +26,6 @@
 #include "solver/block_structure.hh"
 #include "solver/linear_solver.hh"
 #include "solver/timer.hh"
-#include "transfer/surface.hh"
 
 namespace cmg::apps {
 namespace {
@@ -62,24 +61,6 @@ void print_row(const solver::IterationRecord& r, const char* what, bool constrai
     std::printf("   %4d   %12.6e   %5.3f\n", r.iteration, r.norm, r.rate);
   }
   std::fflush(stdout);
-}
-
-/// The pairs of bodies joined by glued [[contact.pair]]s (for the rigid-mode
-/// check); names that do not resolve are reported later by the pair setup.
-std::vector<std::pair<int, int>> glued_bodies(const RunConfig& cfg, const grid::Mesh& mesh) {
-  std::vector<std::pair<int, int>> out;
-  if (mesh.node_body.size() != mesh.nodes.size()) return out;
-  for (const auto& pin : cfg.contact.pairs) {
-    if (pin.type != "glued") continue;
-    try {
-      const transfer::Surface s = transfer::make_surface(mesh, {pin.slave});
-      const transfer::Surface m = transfer::make_surface(mesh, {pin.master});
-      if (!s.mesh_node.empty() && !m.mesh_node.empty())
-        out.emplace_back(mesh.node_body[s.mesh_node[0]], mesh.node_body[m.mesh_node[0]]);
-    } catch (const std::exception&) {
-    }
-  }
-  return out;
 }
 
 std::vector<int> levels_to_solve(const RunConfig& cfg, const grid::GridHierarchy& hierarchy) {
@@ -260,7 +241,8 @@ contact::LinearSystem assemble_level(const RunState& st, const grid::Mesh& mesh)
         st.data.elastic
             ? contact::assemble_elasticity(mesh, st.data.elastic_materials, st.data.body_force, st.data.conditions)
             : contact::assemble_laplace(mesh, st.data.conductivity, st.data.source, st.data.conditions);
-    contact::check_rigid_modes_fixed(mesh, sys.fixed, st.data.block_size, glued_bodies(st.cfg, mesh));
+    // Constrained problems: ContactProblem checks, with the glued pairs.
+    if (!st.cfg.constrained()) contact::check_rigid_modes_fixed(mesh, sys.fixed, st.data.block_size);
     return sys;
   } catch (const std::exception& e) {
     throw InputError(fmt::format("{}: {}", st.cfg.file, e.what()));

@@ -91,9 +91,11 @@ void ContactProblem::build() {
     ts.prolongations_.push_back(solver::expand_blocks(hierarchy_.prolongation(k), block_size_));
   if (!pairs_.empty()) {
     const auto tm = Clock::now();
-    build_pairs();
+    build_pairs();  // checks the rigid modes with the glued pairs
     build_coarse_glued_changes();
     info_.mortar_seconds = seconds_since(tm);
+  } else {
+    check_rigid_modes({});
   }
   build_obstacle();
   // Rotations after all basis changes: x̂ = R x̃ (pairs, then the obstacle).

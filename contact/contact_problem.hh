@@ -18,6 +18,7 @@
 // (the pair, the obstacle) so that a caller can point at its own input.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -33,6 +34,7 @@
 #include "grid/grid_hierarchy.hh"
 #include "solver/box_solver.hh"
 #include "transfer/mortar_coupling.hh"
+#include "transfer/surface.hh"
 
 namespace cmg::contact {
 
@@ -170,6 +172,7 @@ class ContactProblem {
  private:
   void build();
   void build_pairs();
+  void check_rigid_modes(const std::vector<std::array<transfer::Surface, 2>>& surfaces) const;
   void build_coarse_glued_changes();
   void build_obstacle();
   void build_bounds();

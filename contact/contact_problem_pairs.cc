@@ -7,6 +7,7 @@
 
 #include "contact/contact_problem.hh"
 #include "contact/mortar_pairs.hh"
+#include "contact/rigid_modes.hh"
 #include "solver/timer.hh"
 #include "transfer/surface.hh"
 
@@ -29,6 +30,22 @@ std::vector<double> constrained_areas(const transfer::MortarCoupling& coupling, 
 
 }  // namespace
 
+// Whether the Dirichlet data hold every body, bodies joined by glued pairs
+// counting as one (contact alone does not hold a body: it can slide).
+void ContactProblem::check_rigid_modes(const std::vector<std::array<transfer::Surface, 2>>& surfaces) const {
+  const grid::Mesh& m = mesh();
+  std::vector<std::pair<int, int>> glued;
+  if (m.node_body.size() == m.nodes.size())
+    for (std::size_t k = 0; k < surfaces.size(); ++k)
+      if (pairs_[k].glued && !surfaces[k][0].mesh_node.empty() && !surfaces[k][1].mesh_node.empty())
+        glued.emplace_back(m.node_body[surfaces[k][0].mesh_node[0]], m.node_body[surfaces[k][1].mesh_node[0]]);
+  try {
+    check_rigid_modes_fixed(m, system_ ? system_->sys_.fixed : input_.fixed, block_size_, glued);
+  } catch (const std::exception& e) {
+    throw ProblemDataError(ProblemPart::data, -1, "", e.what());
+  }
+}
+
 void ContactProblem::build_pairs() {
   TransformedSystem& ts = *system_;
   const grid::Mesh& m = mesh();
@@ -43,6 +60,7 @@ void ContactProblem::build_pairs() {
     }
     pair_nodes.push_back({surfaces.back()[0].mesh_node, surfaces.back()[1].mesh_node, pair_name(k)});
   }
+  check_rigid_modes(surfaces);
   try {
     ts.pair_order_ = mortar_pair_order(pair_nodes, m.n_nodes());
   } catch (const std::exception& e) {

@@ -171,5 +171,19 @@ TEST(ContactProblem, NegativeSearchDistancesAreErrorsNotContactSwitchedOff) {
   }
 }
 
+TEST(ContactProblem, AFloatingBodyIsAnErrorNotASingularSolve) {
+  const TiltedPlane tp(1);
+  // Contact alone does not hold a body: without Dirichlet data it can slide.
+  ContactProblem p(tp.hierarchy, 1, assemble_elasticity(tp.hierarchy.level(1), materials, {}, {}));
+  p.add_obstacle(tp.obstacle, {{"bottom"}, {}});
+  try {
+    p.system();
+    FAIL() << "no error";
+  } catch (const ProblemDataError& e) {
+    EXPECT_EQ(e.part(), ProblemPart::data);
+    EXPECT_NE(e.message().find("floating"), std::string::npos) << e.message();
+  }
+}
+
 }  // namespace
 }  // namespace cmg::contact
