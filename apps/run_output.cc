@@ -27,14 +27,6 @@ std::vector<contact::Expression> expressions(const RunConfig& cfg, const std::ve
 Json verification(const RunConfig& cfg, const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x) {
   const int d = data.block_size, dim = mesh.dim;
   const std::vector<contact::Expression> ex = expressions(cfg, cfg.exact_solution);
-  double err = 0, ref = 0;
-  for (int i = 0; i < mesh.n_nodes(); ++i)
-    for (int k = 0; k < d && k < static_cast<int>(ex.size()); ++k) {
-      const auto& p = mesh.nodes[i];
-      const double v = ex[k](p[0], p[1], p[2]);
-      err = std::max(err, std::fabs(x[i * d + k] - v));
-      ref = std::max(ref, std::fabs(v));
-    }
   Json vj = Json::object();
   auto exact_value = [&](const grid::Point& p) {
     std::array<double, 3> v{0, 0, 0};
@@ -56,16 +48,10 @@ Json verification(const RunConfig& cfg, const ProblemData& data, const grid::Mes
     vj["energy_error"] = data.elastic ? contact::energy_error(mesh, data.elastic_materials, x, exact_grad)
                                       : contact::h1_seminorm_error(mesh, x, d, exact_grad);
   }
-  vj["max_nodal_error"] = err;
-  vj["relative_nodal_error"] = ref > 0 ? err / ref : err;
-  if (data.elastic) {
-    const auto stress = contact::cell_stress(mesh, data.elastic_materials, x);
-    double spread = 0, scale = 0;
-    for (int k = 0; k < 6; ++k) scale = std::max(scale, std::fabs(stress[0][k]));
-    for (int c = 0; c < mesh.n_cells(); ++c)
-      for (int k = 0; k < 6; ++k) spread = std::max(spread, std::fabs(stress[c][k] - stress[0][k]));
-    vj["relative_stress_spread"] = scale > 0 ? spread / scale : spread;
-  }
+  const contact::NodalError nodal = contact::nodal_error(mesh, x, d, exact_value, static_cast<int>(ex.size()));
+  vj["max_nodal_error"] = nodal.max_error;
+  vj["relative_nodal_error"] = nodal.relative();
+  if (data.elastic) vj["relative_stress_spread"] = contact::relative_stress_spread(mesh, data.elastic_materials, x);
   return vj;
 }
 

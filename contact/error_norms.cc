@@ -1,11 +1,13 @@
 #include "contact/error_norms.hh"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "contact/detail/dof_map.hh"
 #include "contact/detail/fe_values.hh"
+#include "contact/postprocess.hh"
 #include "contact/stiffness.hh"
 
 namespace cmg::contact {
@@ -89,6 +91,31 @@ double energy_error(const grid::Mesh& mesh, const std::map<int, LinearElasticMat
     }
   }
   return std::sqrt(sum);
+}
+
+NodalError nodal_error(const grid::Mesh& mesh, const solver::Vector& u_h, int block_size, const ExactValue& exact,
+                       int components) {
+  const int d = block_size, nc = std::min(components, block_size);
+  double err = 0, ref = 0;
+  for (int i = 0; i < mesh.n_nodes(); ++i) {
+    const std::array<double, 3> v = exact(mesh.nodes[i]);
+    for (int k = 0; k < nc; ++k) {
+      err = std::max(err, std::fabs(u_h[i * d + k] - v[k]));
+      ref = std::max(ref, std::fabs(v[k]));
+    }
+  }
+  return {err, ref};
+}
+
+double relative_stress_spread(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
+                              const solver::Vector& u_h) {
+  const auto stress = cell_stress(mesh, per_material_id, u_h);
+  double spread = 0, scale = 0;
+  if (stress.empty()) return 0.0;
+  for (int k = 0; k < 6; ++k) scale = std::max(scale, std::fabs(stress[0][k]));
+  for (const auto& s : stress)
+    for (int k = 0; k < 6; ++k) spread = std::max(spread, std::fabs(s[k] - stress[0][k]));
+  return scale > 0 ? spread / scale : spread;
 }
 
 }  // namespace cmg::contact

@@ -34,4 +34,18 @@ double h1_seminorm_error(const grid::Mesh& mesh, const solver::Vector& u_h, int 
 double energy_error(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
                     const solver::Vector& u_h, const ExactGradient& exact_gradient, int order = 6);
 
+/// The nodal error of a patch test over the nodes and the first
+/// `components` components: max |u_h(x_p) − u(x_p)| and max |u(x_p)|.
+struct NodalError {
+  double max_error = 0.0, max_exact = 0.0;
+  double relative() const { return max_exact > 0 ? max_error / max_exact : max_error; }
+};
+NodalError nodal_error(const grid::Mesh& mesh, const solver::Vector& u_h, int block_size, const ExactValue& exact,
+                       int components);
+/// max |σ_c − σ_0| over the cells c and the stress components, relative to
+/// max |σ_0| (absolute if σ_0 = 0): 0 for a constant stress state, the other
+/// half of a patch test.
+double relative_stress_spread(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
+                              const solver::Vector& u_h);
+
 }  // namespace cmg::contact

@@ -23,6 +23,7 @@
 
 #include "contact/assembly.hh"
 #include "contact/contact_problem.hh"
+#include "contact/error_norms.hh"
 #include "contact/postprocess.hh"
 #include "grid/gmsh_reader.hh"
 #include "grid/grid_hierarchy.hh"
@@ -74,29 +75,15 @@ Solution solve_level(const grid::GridHierarchy& h, int level, const TwoBodySetup
 
 // ---- Patch tests -------------------------------------------------------------------------------------------------
 
-/// max |u_h(x_p) − u(x_p)| / max |u(x_p)| over the nodes and components.
+/// The patch test's two figures through the library (contact/error_norms.hh).
 double relative_nodal_error(const grid::Mesh& mesh, const solver::Vector& u, const VectorExpression& exact) {
-  const int d = mesh.dim;
-  double err = 0, ref = 0;
-  for (int i = 0; i < mesh.n_nodes(); ++i) {
-    const auto& p = mesh.nodes[i];
-    const std::array<double, 3> v = exact(p[0], p[1], p[2]);
-    for (int k = 0; k < d; ++k) {
-      err = std::max(err, std::fabs(u[i * d + k] - v[k]));
-      ref = std::max(ref, std::fabs(v[k]));
-    }
-  }
-  return ref > 0 ? err / ref : err;
+  return nodal_error(
+             mesh, u, mesh.dim, [&](const grid::Point& p) { return exact(p[0], p[1], p[2]); }, mesh.dim)
+      .relative();
 }
 
-/// max |σ_c − σ_0| over the cells and components, relative to max |σ_0|: 0 for a constant stress state.
 double relative_stress_spread(const grid::Mesh& mesh, const solver::Vector& u) {
-  const std::vector<Stress> stress = cell_stress(mesh, unit_materials(mesh), u);
-  double spread = 0, scale = 0;
-  for (int k = 0; k < 6; ++k) scale = std::max(scale, std::fabs(stress[0][k]));
-  for (const Stress& s : stress)
-    for (int k = 0; k < 6; ++k) spread = std::max(spread, std::fabs(s[k] - stress[0][k]));
-  return scale > 0 ? spread / scale : spread;
+  return contact::relative_stress_spread(mesh, unit_materials(mesh), u);
 }
 
 /// The glued blocks of data/glued_blocks_<dim>d.geo (lower: n_lower divisions per unit length, the master; upper:
