@@ -76,13 +76,19 @@ namespace {
 std::pair<int, int> level_range(const CompareOptions& options, const RunConfig& cfg) {
   int first = 1, last = cfg.levels;
   if (options.levels.empty()) return {first, last};
+  // The whole argument must be N or N:M (std::stoi alone would read "1:2:9" as 1:2).
+  std::size_t end_first = 0, end_last = 0;
   const auto colon = options.levels.find(':');
+  const std::string a = options.levels.substr(0, colon);
+  const std::string b = colon == std::string::npos ? a : options.levels.substr(colon + 1);
   try {
-    first = std::stoi(options.levels.substr(0, colon));
-    last = colon == std::string::npos ? first : std::stoi(options.levels.substr(colon + 1));
+    first = std::stoi(a, &end_first);
+    last = std::stoi(b, &end_last);
   } catch (const std::exception&) {
     throw InputError("--levels '" + options.levels + "': expected first:last");
   }
+  if (end_first != a.size() || end_last != b.size())
+    throw InputError("--levels '" + options.levels + "': expected first:last (two whole numbers)");
   if (first < 0 || last < first || last > 12) throw InputError("--levels '" + options.levels + "': bad range");
   return {first, last};
 }

@@ -294,7 +294,10 @@ Json run_level(RunState& st, int level) {
   } else {
     run = solve_linear_level(cfg, st.hierarchy, level, sys, sys.dirichlet_values, st.last ? &*st.last : nullptr,
                              st.last_level, printer);
-    if (ref && ref->size() == run.x.size()) {
+    if (ref && ref->size() != run.x.size())
+      throw InputError(fmt::format("{}: the reference solution of level {} has {} values, the level {} dofs", cfg.file,
+                                   level, ref->size(), run.x.size()));
+    if (ref) {
       const solver::Vector e = run.x - *ref;
       const double rn = std::sqrt(std::max(ref->dot(sys.A * *ref), 0.0));
       lj["reference_error"] = std::sqrt(std::max(e.dot(sys.A * e), 0.0)) / (rn > 0 ? rn : 1.0);

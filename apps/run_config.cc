@@ -182,6 +182,13 @@ void read_boundaries(ParameterSection& top, RunConfig& c) {
       for (auto& v : b.scalar_array("traction")) in.components.push_back(v);
     }
     b.check_all_used();
+    // A second entry of one kind for the same boundary would silently win
+    // over the first (or be ignored): refuse it, naming both entries.
+    for (const BoundaryInput& other : c.boundaries)
+      if (other.name == in.name && other.type == in.type)
+        b.fail("name", fmt::format("a second {} entry for the boundary '{}' (the first is [{}]): give all its "
+                                   "components in one entry",
+                                   in.type, in.name, other.where));
     c.boundaries.push_back(in);
   }
 }
@@ -462,6 +469,10 @@ void read_output(ParameterSection& top, RunConfig& c) {
   auto s = top.section_or_empty("output");
   const std::string stem = fs::path(c.file).stem().string();
   c.output_name = s.string("name", stem);
+  // A file name in the output directory, never a path out of it.
+  if (c.output_name.find('/') != std::string::npos || c.output_name == "." || c.output_name == "..")
+    s.fail("name",
+           fmt::format("'{}' is a path: give a file name (the files go into the --output directory)", c.output_name));
   c.write_output = s.boolean("write");
   c.output_per_level = s.boolean("per_level");
   s.check_all_used();

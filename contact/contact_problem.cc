@@ -144,8 +144,17 @@ void ContactProblem::build_bounds() {
     throw ProblemDataError(ProblemPart::bounds, -1, "the obstacle bounds", "bounds need a scalar problem");
   try {
     for (long i = 0; i < n; ++i) {
-      if (ts.sys_.fixed[i]) continue;
       const auto& p = mesh().nodes[i];
+      if (ts.sys_.fixed[i]) {  // the Dirichlet value must lie within the obstacles: else no solution exists
+        const double g = ts.sys_.dirichlet_values[i], slack = 1e-12 * std::max(1.0, std::fabs(g));
+        const double lo = lower_ ? (*lower_)(p[0], p[1], p[2]) : -inf, hi = upper_ ? (*upper_)(p[0], p[1], p[2]) : inf;
+        if (g < lo - slack || g > hi + slack)
+          throw std::runtime_error(
+              fmt::format("the Dirichlet value {} at node {} ({}, {}, {}) lies {} obstacle {}: "
+                          "the problem has no solution",
+                          g, i, p[0], p[1], p[2], g < lo ? "below the lower" : "above the upper", g < lo ? lo : hi));
+        continue;
+      }
       if (upper_) ts.hi_[i] = (*upper_)(p[0], p[1], p[2]);
       if (lower_) ts.lo_[i] = (*lower_)(p[0], p[1], p[2]);
       if (ts.lo_[i] > ts.hi_[i])

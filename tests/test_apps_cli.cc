@@ -3,6 +3,7 @@
 // an unknown option or subcommand), 3 other errors; --help is success.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <string>
@@ -22,6 +23,27 @@ TEST(CommandLine, UsageErrorsExitWithStatus2) {
   EXPECT_EQ(status_of(std::string("run ") + CONTACTMG_DATA_DIR + "/hertz_cylinder.toml --bogus"), 2);
   EXPECT_EQ(status_of("compare"), 2);
   EXPECT_EQ(status_of(std::string("run ") + CONTACTMG_DATA_DIR + "/no_such_file.toml"), 2);
+}
+
+TEST(CommandLine, CompareLevelsAndSolversAreCheckedFirst) {
+  const std::string params =
+      std::string(CONTACTMG_DATA_DIR) + "/hertz_cylinder.toml --output /tmp/contactmg_cli_" + std::to_string(getpid());
+  EXPECT_EQ(status_of("compare " + params + " --levels 1:2:9"), 2);
+  EXPECT_EQ(status_of("compare " + params + " --levels 1:x"), 2);
+  EXPECT_EQ(status_of("compare " + params + " --solvers tnnmg,mg-cg"), 2);  // linear solver, constrained problem
+  EXPECT_EQ(status_of("compare " + params + " --solvers ../../evil"), 2);
+}
+
+TEST(CommandLine, AReferenceOfTheWrongSizeIsAnInputError) {
+  const std::string dir = "/tmp/contactmg_cli_ref_" + std::to_string(getpid());
+  const std::string square = std::string(CONTACTMG_DATA_DIR) + "/square.toml --quiet --set output.write=false";
+  ASSERT_EQ(status_of("run " + square + " --set mesh.levels=1 --set solver.levels=all --solutions-out " + dir + ".bin"),
+            0);
+  EXPECT_EQ(status_of("run " + square + " --set mesh.levels=1 --set solver.levels=all --reference " + dir + ".bin"), 0);
+  // The same level of a finer mesh: other sizes, which must not be ignored.
+  EXPECT_EQ(status_of("run " + square + " --set mesh.levels=1 --set mesh.size=0.05 --set solver.levels=all " +
+                      "--reference " + dir + ".bin"),
+            2);
 }
 
 TEST(CommandLine, HelpIsSuccess) {

@@ -172,3 +172,19 @@ TEST(Parameters, SearchDistancesAndCountsAreBounded) {
   expect_refused(hertz, "mesh.levels=4294967297", "levels");
   EXPECT_EQ(error_of(hertz, {"contact.search_distance=0.5", "solver.pre_smoothing=100"}), "");
 }
+
+TEST(Parameters, RepeatedBoundaryEntriesAndPathsAsOutputNamesAreRefused) {
+  std::string twice = kValid;
+  twice += "[[boundary]]\nname = \"left\"\ntype = \"dirichlet\"\ny = 0.0\n";
+  const std::string e = error_of(write_file("twice.toml", twice));
+  EXPECT_NE(e.find("a second dirichlet entry for the boundary 'left'"), std::string::npos) << e;
+  EXPECT_NE(e.find("boundary[0]"), std::string::npos) << e;  // names the first entry
+  std::string mixed = kValid;                                // dirichlet x and a traction on one boundary: allowed
+  mixed += "[[boundary]]\nname = \"left\"\ntype = \"neumann\"\ntraction = [0.0, 1.0, 0.0]\n";
+  EXPECT_EQ(error_of(write_file("mixed.toml", mixed)), "");
+  const auto f = write_file("valid.toml", kValid);
+  for (const char* name : {"../../x", "a/b", ".."}) {
+    const std::string o = error_of(f, {std::string("output.name=") + name});
+    EXPECT_NE(o.find("is a path"), std::string::npos) << name << ": " << o;
+  }
+}

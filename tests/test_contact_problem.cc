@@ -185,5 +185,27 @@ TEST(ContactProblem, AFloatingBodyIsAnErrorNotASingularSolve) {
   }
 }
 
+TEST(ContactProblem, DirichletDataOutsideTheObstaclesIsAnError) {
+  // −Δu = −10 on the unit square, u = 0 on the boundary, u ≥ lower: with
+  // lower > 0 somewhere on the boundary the constraint cannot hold there.
+  const grid::GridHierarchy h(test::structured_mesh(grid::CellType::tri3, 8), 1);
+  BoundaryCondition zero;
+  zero.boundary = "bottom";
+  zero.value[0] = Expression(0.0);
+  const std::map<int, double> k{{1, 1.0}};
+  ContactProblem ok(h, 1, assemble_laplace(h.level(1), k, Expression(-10.0), {zero}));
+  ok.set_bounds(Expression("-0.01"), std::nullopt);
+  EXPECT_NO_THROW(ok.system());
+  ContactProblem bad(h, 1, assemble_laplace(h.level(1), k, Expression(-10.0), {zero}));
+  bad.set_bounds(Expression("0.05 * x - 0.01"), std::nullopt);  // above 0 for x > 0.2
+  try {
+    bad.system();
+    FAIL() << "no error";
+  } catch (const ProblemDataError& e) {
+    EXPECT_EQ(e.part(), ProblemPart::bounds);
+    EXPECT_NE(e.message().find("below the lower obstacle"), std::string::npos) << e.message();
+  }
+}
+
 }  // namespace
 }  // namespace cmg::contact
