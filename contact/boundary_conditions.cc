@@ -1,5 +1,8 @@
 #include "contact/boundary_conditions.hh"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <stdexcept>
 
 #include "contact/detail/dof_map.hh"
@@ -9,6 +12,16 @@
 namespace cmg::contact {
 
 namespace {
+
+/// A load or Dirichlet value that is NaN or infinite would spread through
+/// the solution silently: refuse it where it is evaluated, with the place.
+void check_finite(double v, const char* what, const std::string& where, int component, const Expression& e,
+                  const grid::Point& x) {
+  if (std::isfinite(v)) return;
+  throw std::runtime_error(fmt::format(
+      "{}{}, component {}: the expression '{}' is {} at ({}, {}, {})", what, where.empty() ? "" : " " + where,
+      "xyz"[component], e.text().empty() ? fmt::format("{}", e.constant_value()) : e.text(), v, x[0], x[1], x[2]));
+}
 
 const char* component_name(int c) { return c == 0 ? "x" : (c == 1 ? "y" : "z"); }
 
@@ -61,6 +74,8 @@ DirichletData dirichlet_data(const grid::Mesh& mesh, const std::vector<BoundaryC
           if (bc.value[c]) {
             d.fixed[dofs.dof(node, c)] = 1;
             d.values[dofs.dof(node, c)] = (*bc.value[c])(p[0], p[1], p[2]);
+            check_finite(d.values[dofs.dof(node, c)], "the Dirichlet data of", "'" + bc.boundary + "'", c, *bc.value[c],
+                         p);
           }
       }
     }
@@ -88,7 +103,9 @@ void add_neumann_load(const grid::Mesh& mesh, const std::vector<BoundaryConditio
         const grid::Point& x = fv.point(q);
         for (int c = 0; c < block_size; ++c) {
           if (!bc.value[c]) continue;
-          const double t = (*bc.value[c])(x[0], x[1], x[2]) * fv.JxW(q);
+          const double tc = (*bc.value[c])(x[0], x[1], x[2]);
+          check_finite(tc, "the Neumann data of", "'" + bc.boundary + "'", c, *bc.value[c], x);
+          const double t = tc * fv.JxW(q);
           for (int a = 0; a < fv.n_nodes(); ++a) b[dofs.dof(fv.node(a), c)] += t * fv.N(q, a);
         }
       }
@@ -112,7 +129,9 @@ void add_volume_load(const grid::Mesh& mesh, const VectorExpression& f, int bloc
     for (int q = 0; q < cv.n_points(); ++q) {
       const grid::Point& x = cv.point(q);
       for (int k = 0; k < block_size; ++k) {
-        const double v = (constant ? fc[k] : f[k](x[0], x[1], x[2])) * cv.JxW(q);
+        const double fk = constant ? fc[k] : f[k](x[0], x[1], x[2]);
+        check_finite(fk, "the body force", "", k, f[k], x);
+        const double v = fk * cv.JxW(q);
         if (v == 0.0) continue;
         for (int a = 0; a < cv.n_nodes(); ++a) b[dofs.dof(cv.node(a), k)] += v * cv.N(q, a);
       }

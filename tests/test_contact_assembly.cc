@@ -355,3 +355,35 @@ TEST(ContactExpression, ConstantsFormulasCopies) {
 
 }  // namespace
 }  // namespace cmg::contact
+
+namespace cmg::contact {
+namespace {
+
+// Data that evaluate to NaN or inf are refused where they are evaluated,
+// with the expression and the place (they would spread through the solution).
+TEST(ContactLoads, NonFiniteDataNameTheExpression) {
+  const grid::Mesh m = test::structured_mesh(grid::CellType::tri3, 2);
+  const std::map<int, LinearElasticMaterial> mat{{1, {1.0, 0.3}}};
+  BoundaryCondition left{"left", BoundaryCondition::Kind::dirichlet, {Expression(0.0), Expression(0.0), std::nullopt}};
+  auto message = [&](const VectorExpression& f, const std::vector<BoundaryCondition>& bcs) {
+    try {
+      assemble_elasticity(m, mat, f, bcs);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(VectorExpression{Expression(0.0), Expression("1/0")}, {left}).find("'1/0' is inf"),
+            std::string::npos);
+  BoundaryCondition nan_value = left;
+  nan_value.value[0] = Expression("sqrt(x - 2)");
+  EXPECT_NE(message({}, {nan_value}).find("Dirichlet data of 'left', component x: the expression 'sqrt(x - 2)'"),
+            std::string::npos);
+  BoundaryCondition traction{
+      "right", BoundaryCondition::Kind::neumann, {Expression("log(0)"), std::nullopt, std::nullopt}};
+  EXPECT_NE(message({}, {left, traction}).find("Neumann data of 'right'"), std::string::npos);
+  EXPECT_EQ(message(VectorExpression{Expression(0.0), Expression("-1")}, {left}), "");
+}
+
+}  // namespace
+}  // namespace cmg::contact
