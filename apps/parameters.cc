@@ -433,6 +433,12 @@ std::optional<T> ParameterSection::fallback_of(const KeyDecl* decl, const std::s
 }
 
 void ParameterSection::check_limits(const KeyDecl* decl, const std::string& key, double value) const {
+  // inf only where the key's own default is infinite (e.g. a flat counter-body's
+  // radius): elsewhere it is a runaway (mesh size, moduli) or a typo.
+  if (decl && std::isinf(value)) {
+    const double* d = decl->fallback ? std::get_if<double>(&*decl->fallback) : nullptr;
+    if (!d || !std::isinf(*d)) fail(key, fmt::format("must be finite, got {}", value));
+  }
   if (!decl || decl->limits.contains(value)) return;
   const Limits& l = decl->limits;
   fail(key, fmt::format("must {} {}, got {}", l.min && l.max ? "lie in" : "be", l.text(), value));
@@ -725,6 +731,8 @@ std::vector<std::string> apply_override(toml::value& root, const std::string& o)
 
 ParameterFile parse_parameter_file(const std::string& file, const std::vector<std::string>& overrides) {
   if (!std::filesystem::exists(file)) throw InputError(fmt::format("{}: parameter file not found", file));
+  if (!std::filesystem::is_regular_file(file))
+    throw InputError(fmt::format("{}: not a parameter file (a directory or a special file)", file));
   ParameterFile parsed;
   parsed.file = file;
   try {

@@ -47,7 +47,11 @@ void resolve_materials(const RunConfig& c, const grid::Mesh& mesh, const std::ma
                       c.file, id, c.mesh_file));
     if (p.elastic) {
       contact::LinearElasticMaterial mat{m->young, m->poisson};
-      mat.validate(m->name);
+      try {
+        mat.validate(m->name);
+      } catch (const std::exception& e) {
+        throw InputError(fmt::format("{}: [materials.{}]: {}", c.file, m->name, e.what()));
+      }
       p.elastic_materials[id] = mat;
     } else {
       p.conductivity[id] = m->conductivity;

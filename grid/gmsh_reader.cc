@@ -8,7 +8,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
+#include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -185,11 +188,52 @@ void open_named_model(const std::string& path, const std::string& name) {
   fs::remove(dummy, ec);
 }
 
+// The names a .geo file's DefineConstant[...] statements declare (the
+// variable names and their ONELAB `Name "..."`): gmsh ignores a parameter
+// value it has no constant for, so a misspelt parameter would silently
+// leave the default in place. Files with Include statements may declare
+// constants elsewhere: empty optional, no check.
+std::optional<std::set<std::string>> declared_geo_constants(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (text.find("Include") != std::string::npos) return std::nullopt;
+  std::set<std::string> names;
+  const std::regex block(R"(DefineConstant\s*\[([\s\S]*?)\]\s*;)");
+  const std::regex variable(R"(([A-Za-z_][A-Za-z0-9_]*)\s*=\s*\{)"), label(R"re(Name\s*"([^"]+)")re");
+  for (auto b = std::sregex_iterator(text.begin(), text.end(), block); b != std::sregex_iterator(); ++b) {
+    const std::string body = (*b)[1].str();
+    for (const std::regex* r : {&variable, &label})
+      for (auto m = std::sregex_iterator(body.begin(), body.end(), *r); m != std::sregex_iterator(); ++m)
+        names.insert((*m)[1].str());
+  }
+  return names;
+}
+
+void check_geo_parameters(const std::string& path, const std::map<std::string, double>& parameters) {
+  if (parameters.empty() || !has_extension(path, ".geo")) return;
+  const auto names = declared_geo_constants(path);
+  if (!names) return;
+  for (const auto& [k, v] : parameters) {
+    if (!names->count(k)) {
+      std::string known;
+      for (const auto& n : *names) known += (known.empty() ? "" : ", ") + n;
+      fail(path, "the parameter '" + k + "' is not a DefineConstant of this file (it has: " +
+                     (known.empty() ? std::string("none") : known) + ")");
+    }
+    if (!std::isfinite(v)) fail(path, "the parameter '" + k + "' is " + std::to_string(v));
+  }
+}
+
 // Open `path` in a fresh gmsh model and mesh it if it is not a .msh and has no
 // top-dimensional elements yet. Mutex held. On error the model is removed.
 void open_model(const std::string& path, const MeshReadOptions& options) {
   if (!std::filesystem::exists(path)) fail(path, "file does not exist");
   if (!std::filesystem::is_regular_file(path)) fail(path, "not a regular file");
+  check_geo_parameters(path, options.parameters);
+  if (!(options.mesh_size >= 0.0) || !std::isfinite(options.mesh_size))
+    fail(path, "mesh size " + std::to_string(options.mesh_size) + " (must be finite and >= 0)");
   Session& s = session();
   gmsh::option::setNumber("General.Terminal", options.verbosity > 0 ? 1 : 0);
   // Verbosity >= 1 is needed for errors to reach the logger at all.

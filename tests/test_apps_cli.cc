@@ -23,6 +23,7 @@ TEST(CommandLine, UsageErrorsExitWithStatus2) {
   EXPECT_EQ(status_of(std::string("run ") + CONTACTMG_DATA_DIR + "/hertz_cylinder.toml --bogus"), 2);
   EXPECT_EQ(status_of("compare"), 2);
   EXPECT_EQ(status_of(std::string("run ") + CONTACTMG_DATA_DIR + "/no_such_file.toml"), 2);
+  EXPECT_EQ(status_of(std::string("run ") + CONTACTMG_DATA_DIR), 2);  // a directory
 }
 
 TEST(CommandLine, CompareLevelsAndSolversAreCheckedFirst) {

@@ -188,3 +188,11 @@ TEST(Parameters, RepeatedBoundaryEntriesAndPathsAsOutputNamesAreRefused) {
     EXPECT_NE(o.find("is a path"), std::string::npos) << name << ": " << o;
   }
 }
+
+TEST(Parameters, InfiniteValuesOnlyWhereTheDefaultIsInfinite) {
+  const auto f = write_file("valid.toml", kValid);
+  for (const char* set : {"mesh.size=inf", "materials.body.young=inf", "solver.tolerance=inf"})
+    EXPECT_NE(error_of(f, {set}).find("must"), std::string::npos) << set;
+  const std::string hertz = std::string(CONTACTMG_DATA_DIR) + "/hertz_sphere.toml";
+  EXPECT_EQ(error_of(hertz, {"verification.hertz.counter_radius=inf"}), "");  // a flat counter-body
+}

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "grid/gmsh_reader.hh"
@@ -128,6 +129,21 @@ TEST(GmshReader, CubeIsStructuredAndFacetsPointOutward) {
   }
   // Default N = 4 again: ONELAB parameters of earlier loads must not persist.
   EXPECT_EQ(load_mesh(data("cube.geo")).mesh.n_cells(), 6 * 64);
+}
+
+// gmsh ignores a value for a constant the file does not declare: a typo
+// would leave the default mesh in place, so the reader refuses it.
+TEST(GmshReader, ParametersMustBeDeclaredAndSizesFinite) {
+  EXPECT_EQ(load_mesh(data("cube.geo"), {.parameters = {{"N", 1}}}).mesh.n_cells(), 6);
+  try {
+    load_mesh(data("cube.geo"), {.parameters = {{"n", 2}}});
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'n' is not a DefineConstant of this file (it has: N)"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(load_mesh(data("cube.geo"), {.parameters = {{"N", std::nan("")}}}), std::runtime_error);
+  EXPECT_THROW(load_mesh(data("cube.geo"), {.mesh_size = std::numeric_limits<double>::infinity()}), std::runtime_error);
 }
 
 TEST(GmshReader, MeshSizeOption) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "grid/gmsh_reader.hh"
 #include "grid/grid_hierarchy.hh"
@@ -11,6 +12,13 @@
 using namespace cmg::grid;
 
 namespace {
+
+/// The cube files' DefineConstant N (the other files declare only h: the
+/// reader refuses parameters a file does not declare).
+std::map<std::string, double> n_parameter(const std::string& file, double n) {
+  if (file.rfind("cube", 0) == 0) return {{"N", n}};
+  return {};
+}
 std::string data(const std::string& f) { return std::string(CONTACTMG_DATA_DIR) + "/" + f; }
 double linear(const Point& x) { return 0.5 - x[0] + 4.0 * x[1] + 2.0 * x[2]; }
 Eigen::VectorXd sample(const Mesh& m) {
@@ -23,7 +31,7 @@ Eigen::VectorXd sample(const Mesh& m) {
 TEST(GridHierarchy, LevelsAndProlongations) {
   for (const char* file : {"square.geo", "square_quad.geo", "cube.geo", "cube_hex.geo"}) {
     SCOPED_TRACE(file);
-    LoadedMesh lm = load_mesh(data(file), {.parameters = {{"N", 2}}});
+    LoadedMesh lm = load_mesh(data(file), {.parameters = n_parameter(file, 2)});
     const int n_cells0 = lm.mesh.n_cells(), children = lm.mesh.dim == 2 ? 4 : 8;
     GridHierarchy h(lm.mesh, 3, lm.projector.get());
     lm.projector.reset();  // lent only during construction

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <set>
 
 #include "grid/gmsh_reader.hh"
@@ -17,6 +18,13 @@
 using namespace cmg::grid;
 
 namespace {
+
+/// The cube files' DefineConstant N (the other files declare only h: the
+/// reader refuses parameters a file does not declare).
+std::map<std::string, double> n_parameter(const std::string& file, double n) {
+  if (file.rfind("cube", 0) == 0) return {{"N", n}};
+  return {};
+}
 
 std::string data(const std::string& f) { return std::string(CONTACTMG_DATA_DIR) + "/" + f; }
 
@@ -139,7 +147,7 @@ class RefineFlat : public ::testing::TestWithParam<std::tuple<const char*, int>>
 
 TEST_P(RefineFlat, CountsLinearReproductionVolumeOrientation) {
   const auto [file, children] = GetParam();
-  LoadedMesh lm = load_mesh(data(file), {.mesh_size = 0.0, .verbosity = 0, .parameters = {{"N", 3}}});
+  LoadedMesh lm = load_mesh(data(file), {.mesh_size = 0.0, .verbosity = 0, .parameters = n_parameter(file, 3)});
   Mesh m = lm.mesh;
   for (int level = 1; level <= 3; ++level) {
     // Flat geometry: projecting must not move anything off the planes/lines.
@@ -291,7 +299,7 @@ TEST(Refinement, DISABLED_TimingLargeTetMesh) {
 // positively oriented.
 TEST(Refinement, ShortestDiagonalKeepsShapesBounded) {
   for (const char* file : {"cube.geo", "eighth_sphere.geo"}) {
-    LoadedMesh lm = load_mesh(data(file), {.mesh_size = 0.5, .parameters = {{"N", 1}}});
+    LoadedMesh lm = load_mesh(data(file), {.mesh_size = 0.5, .parameters = n_parameter(file, 1)});
     Mesh m = lm.mesh;
     double angle1 = 0, aspect1 = 0;
     for (int level = 1; level <= (std::string(file) == "cube.geo" ? 5 : 3); ++level) {
