@@ -11,6 +11,7 @@
 
 #include "apps/compare_command.hh"
 #include "apps/json.hh"
+#include "apps/output_paths.hh"
 
 namespace cmg::apps {
 namespace {
@@ -86,6 +87,7 @@ int bench_command(const BenchOptions& options, const char* self) {
       {"cube_hex8_mg_cg", "cube_hex.toml", {fmt::format("mesh.levels={}", q ? 2 : 4)}},
   };
   const fs::path out_file = options.output_file;
+  check_output_file(out_file.string(), "--output");
   const fs::path work = out_file.parent_path().empty() ? fs::path("bench_runs") : out_file.parent_path() / "bench_runs";
   fs::create_directories(work);
 
@@ -134,8 +136,7 @@ int bench_command(const BenchOptions& options, const char* self) {
     ok = ok && code == 0;
     report["cases"].push_back(std::move(entry));
   }
-  if (!out_file.parent_path().empty()) fs::create_directories(out_file.parent_path());
-  std::ofstream(out_file) << report.dump();
+  write_text_file(out_file.string(), report.dump());
   std::printf("bench: wrote %s\n", out_file.c_str());
   return ok ? 0 : 1;
 }

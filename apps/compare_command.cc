@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "apps/json.hh"
+#include "apps/output_paths.hh"
 #include "apps/parameters.hh"
 #include "apps/run_config.hh"
 #include "solver/box_solver.hh"
@@ -175,7 +176,8 @@ int compare_command(const CompareOptions& options, const char* self) {
   const auto [first, last] = level_range(options, cfg);
   const std::vector<std::string> solvers = solvers_to_compare(options, cfg);
   const fs::path dir = options.output_directory;
-  fs::create_directories(dir);
+  check_output_directory(dir.string(), "--output");
+  fs::create_directories(dir);  // the children's logs go there
 
   std::vector<std::string> base = options.overrides;
   base.push_back(fmt::format("mesh.levels={}", last));
@@ -217,8 +219,8 @@ int compare_command(const CompareOptions& options, const char* self) {
     std::printf("      (%s: %.1f s wall for all levels, exit status %d)\n", s.c_str(), wall, status);
   }
   out["rows"] = std::move(rows);
-  std::ofstream(dir / "compare.json") << out.dump();
-  std::ofstream(dir / "compare.csv") << csv;
+  write_text_file((dir / "compare.json").string(), out.dump());
+  write_text_file((dir / "compare.csv").string(), csv);
 
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string plot = python + " " + quote((fs::path(scripts_directory()) / "plot_compare.py").string()) + " " +

@@ -12,6 +12,7 @@
 #include "apps/json.hh"
 #include "apps/memory.hh"
 #include "apps/mesh_input.hh"
+#include "apps/output_paths.hh"
 #include "apps/parameters.hh"
 #include "apps/problem_data.hh"
 #include "apps/run_config.hh"
@@ -213,13 +214,7 @@ void report_history(const solver::SolveResult& result, Json& lj) {
   }
 }
 
-void write_report(const std::string& file, const Json& report) {
-  const auto dir = std::filesystem::path(file).parent_path();
-  if (!dir.empty()) std::filesystem::create_directories(dir);
-  std::ofstream out(file);
-  out << report.dump();
-  if (!out) throw std::runtime_error("cannot write the report '" + file + "'");
-}
+void write_report(const std::string& file, const Json& report) { write_text_file(file, report.dump()); }
 
 /// Everything a run carries from level to level.
 struct RunState {
@@ -357,6 +352,9 @@ int run_command(const RunOptions& options, Json* report_out) {
   }
   const auto t_start = Clock::now();
   const RunConfig cfg = read_run_config(options.parameter_file, options.overrides);
+  if (cfg.write_output) check_output_directory(options.output_directory, "--output");
+  if (!options.json_report.empty()) check_output_file(options.json_report, "--json");
+  if (!options.solutions_out.empty()) check_output_file(options.solutions_out, "--solutions-out");
   grid::LoadedMesh loaded = load_run_mesh(cfg);
   check_ambiguous_names(cfg, loaded.mesh);
   const ProblemData data = resolve_problem(cfg, loaded.mesh, body_materials(cfg, loaded.mesh));

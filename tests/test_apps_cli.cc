@@ -47,6 +47,19 @@ TEST(CommandLine, AReferenceOfTheWrongSizeIsAnInputError) {
             2);
 }
 
+TEST(CommandLine, OutputPathsAreCheckedBeforeAnyWork) {
+  const std::string file = "/tmp/contactmg_cli_file_" + std::to_string(getpid());
+  const std::string dir = file + "_dir";
+  ASSERT_EQ(std::system(("touch " + file + " && mkdir -p " + dir).c_str()), 0);
+  const std::string square = std::string("run ") + CONTACTMG_DATA_DIR + "/square.toml --quiet";
+  EXPECT_EQ(status_of(square + " --output " + file), 2);                    // a file as output directory
+  EXPECT_EQ(status_of(square + " --output " + dir + " --json " + dir), 2);  // a directory as report
+  EXPECT_EQ(status_of(square + " --output " + dir + " --json " + file + "/report.json"), 2);  // under a file
+  EXPECT_EQ(status_of("bench --quick --output " + dir), 2);
+  EXPECT_EQ(status_of(std::string("compare ") + CONTACTMG_DATA_DIR + "/square.toml --output " + file), 2);
+  EXPECT_EQ(status_of(square + " --output " + dir + " --json " + dir + "/report.json"), 0);
+}
+
 TEST(CommandLine, HelpIsSuccess) {
   EXPECT_EQ(status_of("--help"), 0);
   EXPECT_EQ(status_of("run --help"), 0);
