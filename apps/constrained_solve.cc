@@ -47,11 +47,8 @@ std::string key_of(const RunConfig& cfg, contact::ProblemPart part, int index) {
 
 [[noreturn]] void rethrow_with_key(const RunConfig& cfg, const contact::ProblemDataError& e) {
   const std::string key = key_of(cfg, e.part(), e.index());
-  std::string message = e.message();
-  if (message.find("crosspoint modification") != std::string::npos)  // the key that turns it on
-    message += " (crosspoints = \"remove\")";
-  throw InputError(key.empty() ? fmt::format("{}: {}", cfg.file, message)
-                               : fmt::format("{}: [{}]: {}", cfg.file, key, message));
+  throw InputError(key.empty() ? fmt::format("{}: {}", cfg.file, e.message())
+                               : fmt::format("{}: [{}]: {}", cfg.file, key, e.message()));
 }
 
 void print_warnings(const RunConfig& cfg, const std::vector<contact::ProblemWarning>& warnings) {

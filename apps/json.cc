@@ -1,5 +1,7 @@
 #include "apps/json.hh"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -31,10 +33,10 @@ void Json::push_back(Json v) {
   arr->push_back(std::move(v));
 }
 
-static void escape_to(std::string& out, const std::string& s) {
-  out += '"';
-  for (char c : s) {
-    switch (c) {
+std::string quoted_string(const std::string& s) {
+  std::string out = "\"";
+  for (const unsigned char ch : s) {
+    switch (ch) {
       case '"':
         out += "\\\"";
         break;
@@ -47,18 +49,26 @@ static void escape_to(std::string& out, const std::string& s) {
       case '\t':
         out += "\\t";
         break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
+        if (ch < 0x20 || ch == 0x7f)
+          out += fmt::format("\\u{:04X}", static_cast<unsigned>(ch));
+        else
+          out += static_cast<char>(ch);
     }
   }
-  out += '"';
+  return out + "\"";
 }
+
+static void escape_to(std::string& out, const std::string& s) { out += quoted_string(s); }
 
 void Json::dump_to(std::string& out, int indent, int depth) const {
   auto newline = [&](int d) {

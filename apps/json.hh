@@ -12,6 +12,10 @@
 
 namespace cmg::apps {
 
+/// `s` as a double-quoted string literal with \" \\ \b \f \n \r \t and
+/// \uXXXX escapes: valid in JSON and as a TOML basic string alike.
+std::string quoted_string(const std::string& s);
+
 class Json {
  public:
   using Object = std::vector<std::pair<std::string, Json>>;

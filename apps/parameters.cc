@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "apps/json.hh"
+
 namespace cmg::apps {
 
 // ---- declarations ----------------------------------------------------------
@@ -118,40 +120,8 @@ bool path_matches(const std::vector<std::string>& pattern, const std::vector<std
 
 // ---- TOML text ---------------------------------------------------------------
 
-std::string toml_string(const std::string& s) {
-  std::string out = "\"";
-  for (const unsigned char ch : s) {
-    switch (ch) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\b':
-        out += "\\b";
-        break;
-      case '\f':
-        out += "\\f";
-        break;
-      default:
-        if (ch < 0x20 || ch == 0x7f)
-          out += fmt::format("\\u{:04X}", static_cast<unsigned>(ch));
-        else
-          out += static_cast<char>(ch);
-    }
-  }
-  return out + "\"";
-}
+/// TOML basic strings take the escapes of JSON strings (apps/json.hh).
+std::string toml_string(const std::string& s) { return quoted_string(s); }
 
 /// fmt's shortest form reads back to the same double; ".0" keeps an
 /// integral value a TOML float.

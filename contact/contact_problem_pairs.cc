@@ -40,7 +40,7 @@ void ContactProblem::check_rigid_modes(const std::vector<std::array<transfer::Su
       if (pairs_[k].glued && !surfaces[k][0].mesh_node.empty() && !surfaces[k][1].mesh_node.empty())
         glued.emplace_back(m.node_body[surfaces[k][0].mesh_node[0]], m.node_body[surfaces[k][1].mesh_node[0]]);
   try {
-    check_rigid_modes_fixed(m, system_ ? system_->sys_.fixed : input_.fixed, block_size_, glued);
+    check_rigid_modes_fixed(m, system_->sys_.fixed, block_size_, glued);  // called from build()
   } catch (const std::exception& e) {
     throw ProblemDataError(ProblemPart::data, -1, "", e.what());
   }

@@ -1,6 +1,7 @@
 // Parameter files: unknown keys, wrong types and missing keys are errors
 // that name the file, the line and the key; --set overrides work.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,7 +15,8 @@ using namespace cmg::apps;
 namespace {
 
 std::string write_file(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "contactmg_test_parameters";
+  // One per process: CTest runs the test cases of this file in parallel, and they share file names.
+  const auto dir = std::filesystem::temp_directory_path() / ("contactmg_test_parameters_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto path = dir / name;
   std::ofstream(path) << text;
