@@ -38,8 +38,10 @@ std::string quote(const std::string& s) {
 
 /// Runs `contactmg run` in a child process; returns its exit status.
 int run_child(const std::string& exe, const std::string& params, const std::vector<std::string>& sets,
-              const std::string& json, const std::string& extra, const std::string& log) {
+              const std::string& json, const std::string& extra, const std::string& log,
+              const std::string& max_memory) {
   std::string cmd = quote(exe) + " run " + quote(params) + " --quiet --json " + quote(json);
+  if (!max_memory.empty()) cmd += " --max-memory " + quote(max_memory);
   for (const auto& s : sets) cmd += " --set " + quote(s);
   cmd += " " + extra + " > " + quote(log) + " 2>&1";
   const int status = std::system(cmd.c_str());
@@ -123,8 +125,9 @@ int run_reference(const std::string& exe, const CompareOptions& options, const R
     sets.push_back("solver.type=direct");
   }
   const std::string ref_bin = (dir / "reference.bin").string();
-  const int status = run_child(exe, options.parameter_file, sets, (dir / "reference.json").string(),
-                               "--solutions-out " + quote(ref_bin), (dir / "reference.log").string());
+  const int status =
+      run_child(exe, options.parameter_file, sets, (dir / "reference.json").string(),
+                "--solutions-out " + quote(ref_bin), (dir / "reference.log").string(), options.max_memory);
   if (status == 1)
     std::fprintf(stderr, "compare: warning: the reference run stopped before 1e-13 (round-off?), see %s\n",
                  (dir / "reference.log").c_str());
@@ -204,7 +207,7 @@ int compare_command(const CompareOptions& options, const char* self) {
     const std::string json = (dir / (s + ".json")).string();
     const auto t0 = std::chrono::steady_clock::now();
     const int status = run_child(exe, options.parameter_file, sets, json, "--reference " + quote(ref_bin),
-                                 (dir / (s + ".log")).string());
+                                 (dir / (s + ".log")).string(), options.max_memory);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Json report = read_json(json);
     if (report.is_null() || !report.has("levels")) {

@@ -23,6 +23,7 @@ struct CompareOptions {
   std::vector<std::string> overrides;  ///< --set, passed to every run
   std::string output_directory = "out/compare";
   std::string executable;  ///< the contactmg program for the runs; empty: this program
+  std::string max_memory;  ///< --max-memory, passed to every run; empty: the runs' default
 };
 
 struct BenchOptions {

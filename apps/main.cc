@@ -12,9 +12,12 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <new>
 
 #include "apps/compare_command.hh"
+#include "apps/memory.hh"
 #include "apps/parameters.hh"
+#include "apps/resource_limits.hh"
 #include "apps/run_command.hh"
 #include "apps/run_config.hh"
 
@@ -33,6 +36,8 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--quiet,-q", run.quiet, "no iteration tables");
   run_cmd->add_option("--reference", run.reference_in, "solutions per level to measure the error against");
   run_cmd->add_option("--solutions-out", run.solutions_out, "write the solutions per level (binary)");
+  run_cmd->add_option("--max-memory", run.max_memory,
+                      "refuse runs whose estimated size exceeds this (16G, 800M; default 3/4 of the memory)");
   run_cmd->add_flag("--print-config", run.print_config,
                     "print the effective configuration (every key, its value and source) as TOML and exit");
 
@@ -45,6 +50,7 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   compare_cmd->add_option("--output", compare.output_directory, "directory for the table, JSON and plots");
+  compare_cmd->add_option("--max-memory", compare.max_memory, "passed to every run (see run --help)");
 
   cmg::apps::BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "run the fixed benchmark set and write one JSON file");
@@ -79,6 +85,14 @@ int main(int argc, char** argv) {
   } catch (const cmg::apps::InputError& e) {
     std::fprintf(stderr, "contactmg: error: %s\n", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    // Past the size estimate (resource_limits.hh), which is a lower bound.
+    std::fprintf(stderr,
+                 "contactmg: error: out of memory (peak %s of %s); the problem is too large for this machine: "
+                 "lower mesh.levels or coarsen the mesh\n",
+                 cmg::apps::format_bytes(static_cast<double>(cmg::apps::peak_memory_bytes())).c_str(),
+                 cmg::apps::format_bytes(static_cast<double>(cmg::apps::machine_memory_bytes())).c_str());
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "contactmg: error: %s\n", e.what());
     return 3;

@@ -7,14 +7,28 @@
 
 namespace cmg::apps {
 
-grid::LoadedMesh load_run_mesh(const RunConfig& c) {
+namespace {
+
+std::string too_large_hint(const RunConfig& c) {
+  return fmt::format(
+      " by the memory limit (--max-memory) once refined mesh.levels = {} times; use a larger mesh "
+      "size or fewer levels",
+      c.levels);
+}
+
+}  // namespace
+
+grid::LoadedMesh load_run_mesh(const RunConfig& c, std::function<long(int dim)> max_cells) {
   if (c.bodies.empty()) {
     grid::LoadedMesh loaded;
     try {
       grid::MeshReadOptions mro;
       mro.mesh_size = c.mesh_size;
       mro.parameters = c.geo_parameters;
+      mro.max_cells = max_cells;
       loaded = grid::load_mesh(c.mesh_file, mro);
+    } catch (const grid::MeshTooLargeError& e) {
+      throw InputError(fmt::format("{}: [mesh]: {}{}", c.file, e.what(), too_large_hint(c)));
     } catch (const std::exception& e) {
       throw InputError(fmt::format("{}: [mesh]: {}", c.file, e.what()));
     }
@@ -27,8 +41,11 @@ grid::LoadedMesh load_run_mesh(const RunConfig& c) {
       grid::MeshReadOptions mro;
       mro.mesh_size = b.mesh_size;
       mro.parameters = b.parameters;
+      mro.max_cells = max_cells;
       grid::LoadedMesh m = grid::load_mesh(b.file, mro);
       bodies.push_back({b.name, std::move(m.mesh), std::move(m.projector)});
+    } catch (const grid::MeshTooLargeError& e) {
+      throw InputError(fmt::format("{}: [{}] (body '{}'): {}{}", c.file, b.where, b.name, e.what(), too_large_hint(c)));
     } catch (const std::exception& e) {
       throw InputError(fmt::format("{}: [{}] (body '{}'): {}", c.file, b.where, b.name, e.what()));
     }

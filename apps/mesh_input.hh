@@ -15,8 +15,10 @@ namespace cmg::apps {
 /// Loads the mesh(es); a single file with several connected components is
 /// labelled by grid::label_connected_bodies (for per-body output). Throws
 /// InputError naming the parameter file, the [[body]] entry and the mesh
-/// file (missing file, gmsh errors, different cell types).
-grid::LoadedMesh load_run_mesh(const RunConfig& c);
+/// file (missing file, gmsh errors, different cell types). `max_cells` set:
+/// a .geo meshed with mesh.size is refused before meshing if its cell count
+/// would exceed it (grid::MeshReadOptions::max_cells).
+grid::LoadedMesh load_run_mesh(const RunConfig& c, std::function<long(int dim)> max_cells = {});
 
 /// Throws InputError (file, entry, candidates) for a physical name of the
 /// parameter file that several bodies have, written without "body/".

@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <set>
 #include <sstream>
 
 #include "apps/json.hh"
+#include "contact/expression.hh"
 
 namespace cmg::apps {
 
@@ -240,6 +243,35 @@ const char* type_text(KeyType t) {
 
 }  // namespace
 
+namespace {
+
+/// The name in `names` closest to `word` by edit distance, if it is close
+/// (at most 2 edits, and fewer than a third of the word's letters); else "".
+std::string nearest_name(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const std::string& n : names) {
+    std::vector<std::size_t> row(n.size() + 1);
+    for (std::size_t j = 0; j <= n.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= word.size(); ++i) {
+      std::size_t diag = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= n.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (word[i - 1] == n[j - 1] ? 0 : 1)});
+        diag = up;
+      }
+    }
+    if (row[n.size()] < best_d) {
+      best_d = row[n.size()];
+      best = n;
+    }
+  }
+  return best_d <= 2 && 3 * best_d < word.size() ? best : std::string();
+}
+
+}  // namespace
+
 std::vector<const KeyDecl*> matching_keys(const std::vector<KeyDecl>& keys, const std::string& query) {
   const auto q = split_dotted(query);
   std::vector<const KeyDecl*> out;
@@ -333,7 +365,12 @@ const ConfigRecord& ParameterSection::record() const {
 
 std::string ParameterSection::where(const toml::value& v) const {
   const auto loc = v.location();
-  if (loc.line() > 0 && loc.file_name() != "unknown file") return fmt::format("{}:{}", loc.file_name(), loc.line());
+  if (loc.line() > 0 && loc.file_name() != "unknown file") {
+    // An override is parsed as a one-line document named "--set key=value":
+    // its line number says nothing.
+    if (loc.file_name().rfind("--set ", 0) == 0) return loc.file_name();
+    return fmt::format("{}:{}", loc.file_name(), loc.line());
+  }
   return file_;
 }
 
@@ -547,6 +584,7 @@ ScalarInput ParameterSection::scalar(const std::string& key, std::optional<Scala
   const auto& v = get(key);
   const auto s = to_scalar(v);
   if (!s) fail(key, fmt::format("expected a number or an expression string, got {}", type_name(v)));
+  check_expression(key, *s);
   record(key, scalar_value(*s), true);
   return *s;
 }
@@ -573,10 +611,23 @@ std::vector<ScalarInput> ParameterSection::scalar_array(const std::string& key, 
   for (const auto& e : a) {
     auto s = to_scalar(e);
     if (!s) fail(key, fmt::format("array entries must be numbers or expression strings, got {}", type_name(e)));
+    if (!decl || !decl->names) check_expression(key, *s);
     out.push_back(*s);
   }
   record(key, out, true);
   return out;
+}
+
+// An expression is parsed where it is read, so that its error names the
+// file and line (or the --set) of the key, not only the section.
+void ParameterSection::check_expression(const std::string& key, const ScalarInput& value) const {
+  const auto* text = std::get_if<std::string>(&value);
+  if (!text) return;
+  try {
+    contact::Expression e(*text);
+  } catch (const std::exception& err) {
+    fail(key, err.what());
+  }
 }
 
 std::string ParameterSection::file_path(const std::string& key) {
@@ -633,12 +684,34 @@ void ParameterSection::check_all_used() const {
   if (!table_->is_table()) return;
   for (const auto& [key, v] : table_->as_table()) {
     if (used_.count(key)) continue;
-    std::vector<std::string> known;
-    for (const auto& k : used_) known.push_back(k);
-    throw InputError(
-        fmt::format("{}: unknown key '{}'{}", where(v), display(key),
-                    known.empty() ? std::string() : fmt::format(" (keys read here: {})", fmt::join(known, ", "))));
+    const std::vector<std::string> valid = declared_keys_here();
+    std::string hint;
+    if (const std::string near = nearest_name(key, valid); !near.empty())
+      hint = fmt::format("; did you mean '{}'?", near);
+    if (!valid.empty())
+      hint +=
+          fmt::format(" (the keys of {}: {})", path_.empty() ? std::string("the file's top level") : "[" + path_ + "]",
+                      fmt::join(valid, ", "));
+    throw InputError(fmt::format("{}: unknown key '{}'{}", where(v), display(key), hint));
   }
+}
+
+// The names declared one level below this table ("solver" -> tolerance,
+// type, ...; "boundary.0" -> name, type, x, ...), sorted; without
+// declarations, the keys read here.
+std::vector<std::string> ParameterSection::declared_keys_here() const {
+  std::set<std::string> names;
+  if (declarations_) {
+    std::string query;
+    for (const auto& part : record_path_) query += (query.empty() ? "" : ".") + part.name;
+    const std::size_t depth = record_path_.size();
+    for (const KeyDecl* k : matching_keys(*declarations_, query)) {
+      const auto parts = split_dotted(k->path);
+      if (parts.size() > depth && parts[depth] != "N" && parts[depth] != "NAME") names.insert(parts[depth]);
+    }
+  }
+  if (names.empty()) names.insert(used_.begin(), used_.end());
+  return {names.begin(), names.end()};
 }
 
 // ---- parsing -----------------------------------------------------------------------

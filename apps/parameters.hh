@@ -67,8 +67,16 @@ struct KeyDecl {
   /// reader then passes its fallback itself.
   std::string default_note;
 
+  /// scalar_array: the entries are names, not numbers or expressions (they
+  /// are not parsed as expressions when read).
+  bool names = false;
+
   KeyDecl note(std::string text) && {
     default_note = std::move(text);
+    return std::move(*this);
+  }
+  KeyDecl of_names() && {
+    names = true;
     return std::move(*this);
   }
 };
@@ -177,6 +185,8 @@ class ParameterSection {
   std::string where(const toml::value& v) const;
   std::string display(const std::string& key) const;
   const KeyDecl* declared(const std::string& key, KeyType type) const;
+  std::vector<std::string> declared_keys_here() const;
+  void check_expression(const std::string& key, const ScalarInput& value) const;
   template <class T>
   std::optional<T> fallback_of(const KeyDecl* decl, const std::string& key, std::optional<T> given) const;
   void check_limits(const KeyDecl* decl, const std::string& key, double value) const;

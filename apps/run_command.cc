@@ -15,6 +15,7 @@
 #include "apps/output_paths.hh"
 #include "apps/parameters.hh"
 #include "apps/problem_data.hh"
+#include "apps/resource_limits.hh"
 #include "apps/run_config.hh"
 #include "apps/run_output.hh"
 #include "apps/solution_file.hh"
@@ -355,9 +356,14 @@ int run_command(const RunOptions& options, Json* report_out) {
   if (cfg.write_output) check_output_directory(options.output_directory, "--output");
   if (!options.json_report.empty()) check_output_file(options.json_report, "--json");
   if (!options.solutions_out.empty()) check_output_file(options.solutions_out, "--solutions-out");
-  grid::LoadedMesh loaded = load_run_mesh(cfg);
+  const std::size_t memory_limit =
+      options.max_memory.empty() ? default_memory_limit() : parse_memory_size(options.max_memory, "--max-memory");
+  const bool scalar = cfg.problem == "laplace" || cfg.problem == "obstacle";
+  grid::LoadedMesh loaded =
+      load_run_mesh(cfg, [&](int dim) { return max_coarse_cells(memory_limit, dim, cfg.levels, scalar ? 1 : dim); });
   check_ambiguous_names(cfg, loaded.mesh);
   const ProblemData data = resolve_problem(cfg, loaded.mesh, body_materials(cfg, loaded.mesh));
+  check_run_size(estimate_run_size(loaded.mesh, cfg.levels, data.block_size), memory_limit, cfg.file);
   const auto obstacle = make_obstacle(cfg);
 
   auto t0 = Clock::now();

@@ -19,6 +19,7 @@ struct RunOptions {
   std::string reference_in;   ///< solutions per level to measure against (solution_file.hh)
   std::string solutions_out;  ///< write the solutions per level here
   bool print_config = false;  ///< --print-config: print the effective configuration to stdout, do not solve
+  std::string max_memory;     ///< --max-memory (resource_limits.hh); empty: 3/4 of the machine's memory
 };
 
 class Json;

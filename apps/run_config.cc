@@ -189,6 +189,21 @@ void read_boundaries(ParameterSection& top, RunConfig& c) {
         b.fail("name", fmt::format("a second {} entry for the boundary '{}' (the first is [{}]): give all its "
                                    "components in one entry",
                                    in.type, in.name, other.where));
+    // Neumann data on a component the Dirichlet data of the same boundary fix
+    // act on fixed dofs only: they would be ignored without a word.
+    for (const BoundaryInput& other : c.boundaries) {
+      if (other.name != in.name) continue;
+      const BoundaryInput& dir = in.type == "dirichlet" ? in : other;
+      const BoundaryInput& neu = in.type == "dirichlet" ? other : in;
+      for (std::size_t k = 0; k < neu.components.size() && k < dir.components.size(); ++k) {
+        const auto* zero = neu.components[k] ? std::get_if<double>(&*neu.components[k]) : nullptr;
+        if (!dir.components[k] || !neu.components[k] || (zero && *zero == 0.0)) continue;
+        b.fail("type", fmt::format("the neumann data of '{}' ({}) act on what its dirichlet data fix ({}){}: they "
+                                   "would be ignored; drop one of them",
+                                   in.name, neu.where, dir.where,
+                                   scalar ? std::string() : fmt::format(" in component {}", "xyz"[k])));
+      }
+    }
     c.boundaries.push_back(in);
   }
 }
@@ -212,7 +227,8 @@ void read_load(ParameterSection& top, RunConfig& c) {
 
 std::vector<KeyDecl> contact_keys() {
   return {
-      array_key("contact.boundaries", 64, std::nullopt, "the boundaries that may touch the rigid [obstacle] (names)"),
+      array_key("contact.boundaries", 64, std::nullopt, "the boundaries that may touch the rigid [obstacle] (names)")
+          .of_names(),
       number_key("contact.search_distance", 1e300,
                  "only nodes of those boundaries within this distance of the obstacle are constrained", above(0)),
       string_key("contact.pair.N.slave", std::nullopt,

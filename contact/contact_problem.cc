@@ -51,6 +51,11 @@ void ContactProblem::add_obstacle(std::shared_ptr<const Obstacle> obstacle, Obst
 void ContactProblem::add_pair(PairOptions pair) {
   require_unbuilt("add_pair");
   const int k = static_cast<int>(pairs_.size());
+  if (pair.slave == pair.master)
+    throw ProblemDataError(ProblemPart::pair, k, fmt::format("pair {} ({} / {})", k, pair.slave, pair.master),
+                           fmt::format("the slave and master surfaces are the same boundary '{}'; a pair couples "
+                                       "two different surfaces",
+                                       pair.slave));
   if (pair.mortar.basis == transfer::MultiplierBasis::standard && !pair.glued)
     throw ProblemDataError(ProblemPart::pair, k, fmt::format("pair {} ({} / {})", k, pair.slave, pair.master),
                            "basis = \"standard\" is for glued pairs only (the weak non-penetration condition does "

@@ -3,7 +3,9 @@
 // on every coarse level (transfer/basis_change.hh, "Coarse levels").
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "contact/contact_problem.hh"
 #include "contact/mortar_pairs.hh"
@@ -26,6 +28,26 @@ std::vector<double> constrained_areas(const transfer::MortarCoupling& coupling, 
   std::vector<double> areas;
   for (int p : ch.constrained_nodes()) areas.push_back(dpp[p]);
   return areas;
+}
+
+/// The largest diameter (longest edge) of the slave faces at mesh node `node`.
+double slave_face_size_at(const transfer::Surface& s, int node) {
+  const auto it = std::lower_bound(s.mesh_node.begin(), s.mesh_node.end(), node);
+  const int p = static_cast<int>(it - s.mesh_node.begin());
+  const int npf = s.nodes_per_face();
+  double h = 0.0;
+  for (int f = 0; f < s.n_faces(); ++f) {
+    bool has = false;
+    for (int a = 0; a < npf; ++a) has = has || s.face_node(f, a) == p;
+    if (!has) continue;
+    for (int a = 0; a < npf; ++a) {
+      const auto& x = s.x[s.face_node(f, a)];
+      const auto& y = s.x[s.face_node(f, (a + 1) % npf)];
+      h = std::max(
+          h, std::sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2])));
+    }
+  }
+  return h;
 }
 
 }  // namespace
@@ -73,11 +95,14 @@ void ContactProblem::build_pairs() {
       transfer::MortarCoupling coupling(std::move(surfaces[k][0]), std::move(surfaces[k][1]), pair.mortar);
       info_.coupling_seconds += seconds_since(tc);
       info_.mortar_summaries.push_back(coupling.summary());
+      // A pair that never meets constrains nothing: solving without it would
+      // let the bodies pass through each other unnoticed.
       if (coupling.overlap_area() <= 0)
-        warn(ProblemPart::pair, k,
-             fmt::format("the surfaces '{}' and '{}' never meet within the search distance; "
-                         "the pair is left out",
-                         pair.slave, pair.master));
+        throw std::runtime_error(
+            fmt::format("the surfaces '{}' and '{}' never come within the search distance {:g} of each other along the "
+                        "slave normals, so the pair would constrain nothing; check the surface names or raise the "
+                        "search distance",
+                        pair.slave, pair.master, pair.mortar.search_distance));
       const transfer::DofLayout layout = transfer::same_mesh_layout(coupling, m.n_nodes(), d);
       ts.changes_.emplace_back(coupling, layout, pair.glued ? transfer::Interface::tied : transfer::Interface::contact);
       const auto& ch = ts.changes_.back();
@@ -95,20 +120,32 @@ void ContactProblem::build_pairs() {
       ts.pair_constraints_.emplace_back(m.n_nodes(), ch.constrained_nodes(), ch.constraint_normals(), ch.normal_bound(),
                                         constrained_areas(coupling, layout, ch, m.n_nodes()), ts.sys_.fixed, d,
                                         pair.glued);
+      // Contact pairs: an overlap below the slave mesh size is an interference fit the
+      // linearised constraint resolves (it pushes the bodies apart); one of
+      // the size of the elements means bodies placed into each other, where
+      // the gap along the slave normals no longer measures the overlap.
+      // (Curved surfaces discretised independently overlap by O(h²); only
+      // what is more than round-off of the geometry is reported.)
+      const auto& pc = ts.pair_constraints_.back();
+      if (!pair.glued && pc.max_penetration() > 1e-6 * extent_) {
+        const auto& q = m.nodes[pc.deepest_node()];
+        const double h = slave_face_size_at(coupling.slave(), pc.deepest_node());
+        const std::string where = fmt::format("by up to {:.4g}, deepest at slave node {} ({:.6g}, {:.6g}, {:.6g})",
+                                              pc.max_penetration(), pc.deepest_node(), q[0], q[1], q[2]);
+        if (pc.max_penetration() > 0.5 * h)
+          throw ProblemDataError(
+              ProblemPart::pair, k, pair_name(k),
+              fmt::format("the bodies overlap initially {}, more than half the slave face size {:.4g} there: the "
+                          "bodies are placed into each other, not in contact; move them apart",
+                          where, h));
+        warn(ProblemPart::pair, k,
+             fmt::format("the bodies overlap initially {} (an interference fit); the constraint pushes them apart",
+                         where));
+      }
     } catch (const ProblemDataError&) {
       throw;
     } catch (const std::exception& e) {
       throw ProblemDataError(ProblemPart::pair, k, pair_name(k), e.what());
-    }
-    // Curved surfaces discretised independently overlap by O(h^2) at most;
-    // only report what is more than round-off of the geometry.
-    const auto& pc = ts.pair_constraints_.back();
-    if (pc.max_penetration() > 1e-6 * extent_) {
-      const auto& q = m.nodes[pc.deepest_node()];
-      warn(ProblemPart::pair, k,
-           fmt::format("the bodies overlap initially by up to {:.4g}, deepest at slave node {} ({:.6g}, {:.6g}, "
-                       "{:.6g}); the constraint pushes them apart",
-                       pc.max_penetration(), pc.deepest_node(), q[0], q[1], q[2]));
     }
   }
 }

@@ -228,6 +228,54 @@ void check_geo_parameters(const std::string& path, const std::map<std::string, d
 
 // Open `path` in a fresh gmsh model and mesh it if it is not a .msh and has no
 // top-dimensional elements yet. Mutex held. On error the model is removed.
+// The measure (area, volume) of the current model's top-dimensional
+// entities, from a trial mesh of uniform size extent/12 that ignores the
+// file's point sizes; the file's meshing options are restored and the trial
+// mesh cleared. Returns 0 if the trial mesh fails (then no estimate).
+double domain_measure(int dim) {
+  double x0, y0, z0, x1, y1, z1;
+  gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
+  const double extent = std::max({x1 - x0, y1 - y0, z1 - z0});
+  if (!(extent > 0) || !std::isfinite(extent)) return 0.0;
+  const char* keys[] = {"Mesh.MeshSizeMin", "Mesh.MeshSizeMax", "Mesh.MeshSizeFromPoints", "Mesh.MeshSizeFromCurvature",
+                        "Mesh.MeshSizeExtendFromBoundary"};
+  double saved[5];
+  for (int k = 0; k < 5; ++k) gmsh::option::getNumber(keys[k], saved[k]);
+  const double trial[5] = {extent / 12, extent / 12, 0, 0, 0};
+  for (int k = 0; k < 5; ++k) gmsh::option::setNumber(keys[k], trial[k]);
+  double measure = 0.0;
+  try {
+    gmsh::model::mesh::generate(dim);
+    std::vector<int> types;
+    gmsh::model::mesh::getElementTypes(types, dim);
+    for (int type : types) {
+      std::vector<double> local, weights, jac, det, coord;
+      gmsh::model::mesh::getIntegrationPoints(type, "Gauss2", local, weights);
+      gmsh::model::mesh::getJacobians(type, local, jac, det, coord);
+      const std::size_t nq = weights.size();
+      for (std::size_t i = 0; i < det.size(); ++i) measure += weights[i % nq] * std::fabs(det[i]);
+    }
+  } catch (...) {
+    measure = 0.0;
+  }
+  std::string ignored;
+  gmsh::logger::getLastError(ignored);
+  gmsh::model::mesh::clear();
+  for (int k = 0; k < 5; ++k) gmsh::option::setNumber(keys[k], saved[k]);
+  return std::isfinite(measure) ? measure : 0.0;
+}
+
+// A lower bound on the cells of a mesh of largest cell size h: no cell
+// (simplex, quadrilateral, hexahedron) is larger than h^dim.
+double cells_lower_bound(int dim, double measure, double h) { return measure / std::pow(h, dim); }
+
+std::string cells_refusal(double cells, double measure, int dim, long limit, const MeshReadOptions& options) {
+  std::ostringstream m;
+  m << "mesh size " << options.mesh_size << " on a domain of " << (dim == 2 ? "area " : "volume ") << measure
+    << " gives at least " << std::llround(cells) << " cells, more than the " << limit << " allowed";
+  return m.str();
+}
+
 void open_model(const std::string& path, const MeshReadOptions& options) {
   if (!std::filesystem::exists(path)) fail(path, "file does not exist");
   if (!std::filesystem::is_regular_file(path)) fail(path, "not a regular file");
@@ -259,6 +307,14 @@ void open_model(const std::string& path, const MeshReadOptions& options) {
       std::vector<int> types;
       if (dim >= 0) gmsh::model::mesh::getElementTypes(types, dim);
       if (dim > 0 && types.empty()) {
+        if (options.mesh_size > 0.0 && options.max_cells) {
+          const long limit = options.max_cells(dim);
+          const double measure = domain_measure(dim);
+          const double cells = cells_lower_bound(dim, measure, options.mesh_size);
+          if (cells > static_cast<double>(limit))
+            throw MeshTooLargeError("gmsh reader: '" + path +
+                                    "': " + cells_refusal(cells, measure, dim, limit, options));
+        }
         if (options.mesh_size > 0.0) {
           gmsh::option::setNumber("Mesh.MeshSizeMax", options.mesh_size);
           gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);

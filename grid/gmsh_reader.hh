@@ -18,8 +18,10 @@
 // persist into later loads, except those load_mesh sets itself.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,18 @@ struct MeshReadOptions {
   /// ONELAB numbers set before parsing: they override the defaults of a
   /// .geo's DefineConstant[...] (e.g. {"N", 2} for data/cube.geo).
   std::map<std::string, double> parameters = {};
+  /// Set (with mesh_size > 0): before meshing a .geo, estimate its cell count
+  /// from the domain's measure and mesh_size (a lower bound: mesh_size is the
+  /// largest cell size) and refuse with the estimate if it exceeds
+  /// max_cells(dim) (a resource guard: a mistyped size must not run the
+  /// machine out of memory).
+  std::function<long(int dim)> max_cells = {};
+};
+
+/// A .geo whose mesh would exceed MeshReadOptions::max_cells (not meshed).
+class MeshTooLargeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// Moves points onto the CAD entities boundary facets lie on.

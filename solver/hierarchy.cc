@@ -41,6 +41,16 @@ void single_level_values(const Matrix& fine, const DofMask& mask, Matrix& M) {
     }
 }
 
+double max_abs_row_sum(const Matrix& P) {
+  double m = 0.0;
+  for (int i = 0; i < P.rows(); ++i) {
+    double s = 0.0;
+    for (int k = P.outerIndexPtr()[i]; k < P.outerIndexPtr()[i + 1]; ++k) s += std::fabs(P.valuePtr()[k]);
+    m = std::max(m, s);
+  }
+  return m;
+}
+
 }  // namespace
 
 const char* name(TruncationUpdate u) { return u == TruncationUpdate::dirty_rows ? "dirty_rows" : "full"; }
@@ -131,34 +141,64 @@ void GalerkinHierarchy::fix_dead_rows(int l, std::span<const int> rows) {
 void GalerkinHierarchy::refactorize() {
   const Matrix& A0 = finest() == 0 ? single_level_ : matrix(0);
   if (coarse_.factorize(A0)) return;
-  // Truncation can leave coarse basis functions that are linearly dependent
-  // on the few fine dofs still free (almost everything frozen): the truncated
-  // coarse matrix is then only semidefinite. Its correction is a search
-  // direction (TNNMG line-searches it; pdas-mg only preconditions with it),
-  // so a small relative diagonal shift is harmless and keeps it defined.
-  // Without truncation a singular coarse matrix means a floating body.
-  bool truncated = false;
-  const DofMask& m = mask_[finest()];
-  for (std::size_t j = 0; j < m.size() && !truncated; ++j) truncated = m[j] && !fixed_[j];
-  if (truncated) {
-    Matrix shifted = A0;
-    double max_diag = 0.0;
-    for (int i = 0; i < shifted.rows(); ++i) max_diag = std::max(max_diag, std::fabs(shifted.coeff(i, i)));
-    for (int i = 0; i < shifted.rows(); ++i) {
-      double& d = shifted.coeffRef(i, i);
-      d += 1e-8 * (d > 0 ? d : max_diag);
-    }
-    if (coarse_.factorize(shifted)) {
-      ++timings_.regularized_coarse_factorizations;
-      return;
-    }
+  // A singular A_0 = P̂ᵀ A P̂ (P̂ the composite prolongation with the fixed
+  // and frozen rows cut) has two causes. Either the coarse basis functions
+  // are linearly dependent on the few fine dofs still free — truncation
+  // leaving almost everything frozen, or a coarse level with more dofs than
+  // the finest has free ones (a coarse mesh that is all Dirichlet boundary):
+  // then P̂c = 0 for the null vectors c, the coarse correction P̂ A_0⁺ r is
+  // still well defined, and a small relative diagonal shift computes it up
+  // to O(shift). Or the fine matrix itself is singular on the free dofs (a
+  // floating body): then P̂c ≠ 0, and that is an error.
+  Matrix shifted = A0;
+  double max_diag = 0.0;
+  for (int i = 0; i < shifted.rows(); ++i) max_diag = std::max(max_diag, std::fabs(shifted.coeff(i, i)));
+  for (int i = 0; i < shifted.rows(); ++i) {
+    double& d = shifted.coeffRef(i, i);
+    d += 1e-8 * (d > 0 ? d : max_diag);
   }
-  {
-    throw std::runtime_error("coarse grid matrix (" + std::to_string(A0.rows()) +
-                             " dofs) is singular or not positive definite; most likely the Dirichlet data do not fix "
-                             "the body (a floating body, or rigid-body modes left free) [" +
-                             coarse_.error() + "]");
+  const std::string singular_error = coarse_.error();
+  if (coarse_.factorize(shifted) && coarse_functions_dependent()) {
+    ++timings_.regularized_coarse_factorizations;
+    return;
   }
+  throw std::runtime_error("coarse grid matrix (" + std::to_string(A0.rows()) +
+                           " dofs) is singular or not positive definite; most likely the Dirichlet data do not fix "
+                           "the body (a floating body, or rigid-body modes left free) [" +
+                           singular_error + "]");
+}
+
+// Whether the near-null vectors of the coarsest matrix (found by inverse
+// iteration with the shifted factorisation) vanish under the composite
+// truncated prolongation, i.e. whether A_0 is singular only because the
+// truncated coarse functions are linearly dependent.
+bool GalerkinHierarchy::coarse_functions_dependent() const {
+  const Matrix& A0 = finest() == 0 ? single_level_ : matrix(0);
+  const long n = A0.rows();
+  Vector c = Vector::Ones(n), next;
+  for (long i = 0; i < n; ++i) c[i] += 0.37 * std::sin(1.0 + 7.0 * static_cast<double>(i));  // no special symmetry
+  for (int it = 0; it < 3; ++it) {
+    coarse_.solve(c, next);
+    const double norm = next.lpNorm<Eigen::Infinity>();
+    if (!(norm > 0) || !std::isfinite(norm)) return false;
+    c = next / norm;
+  }
+  // The Rayleigh quotient tells whether c is a null vector at all: if A_0 c
+  // is not small, the smallest eigenvalue is not zero and the factorisation
+  // failed for another reason (indefinite data).
+  const double a_norm = A0.cwiseAbs().sum() / static_cast<double>(n);
+  if ((A0 * c).lpNorm<Eigen::Infinity>() > 1e-6 * a_norm) return false;
+  Vector v = c, w;
+  double p_norm = 1.0;  // ‖P̂‖∞ bound of the composite: the product of the levels'
+  for (int l = 1; l <= finest(); ++l) {
+    const Matrix& P = prolongation(l);
+    w = P * v;
+    p_norm *= std::max(1.0, max_abs_row_sum(P));
+    for (long j = 0; j < w.size(); ++j)
+      if (mask_[l][j]) w[j] = 0.0;  // rows of P̂_l that count as zero
+    v.swap(w);
+  }
+  return v.lpNorm<Eigen::Infinity>() <= 1e-6 * p_norm;
 }
 
 void GalerkinHierarchy::support(int l, std::span<const int> fine_rows, std::vector<int>& coarse_rows) {

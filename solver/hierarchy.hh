@@ -47,7 +47,7 @@ struct HierarchyTimings {
   double truncation_seconds = 0.0;             ///< all set_truncation() calls so far
   long truncation_updates = 0;                 ///< number of set_truncation() calls that changed something
   long rows_recomputed = 0;                    ///< coarse rows recomputed by those calls (all levels)
-  long regularized_coarse_factorizations = 0;  ///< truncated coarse matrices that needed a diagonal shift
+  long regularized_coarse_factorizations = 0;  ///< coarse matrices with dependent truncated functions (shifted)
 };
 
 /// Levels are numbered 0 (coarsest) .. L (finest); P_l maps level l−1 to l.
@@ -100,6 +100,7 @@ class GalerkinHierarchy {
   Matrix& coarse_result(int l);  // writable matrix of coarse level l < L
   void fix_dead_rows(int l, std::span<const int> rows);
   void refactorize();
+  bool coarse_functions_dependent() const;
   void recompute_all();
   void dirty_update(const std::vector<int>& changed);
   void support(int l, std::span<const int> fine_rows, std::vector<int>& coarse_rows);

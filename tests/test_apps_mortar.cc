@@ -2,7 +2,7 @@
 // parameter files. Asserted: the shipped two-body Hertz file runs and meets its header's check (p_max within 3 % of
 // p0); bad [[contact.pair]] input (unknown or wrong-dimension surfaces, interior or folded facets, the standard
 // basis for contact, a body held by contact only) is an InputError naming the file, the line or the key; surfaces
-// that never meet are solved without the pair; a three-beam leaf spring converges with multigrid rates; a glued
+// that never meet are an input error; a three-beam leaf spring converges with multigrid rates; a glued
 // non-matching interface converges with optimal L2 and energy orders (dual and standard basis, 2D and 3D); with a
 // rigid obstacle beside a mortar pair TNNMG and the active-set method agree on the energy, which the obstacle raises.
 // The patch tests, two-body Hertz on every level and the glued V-cycle rate study run through the library
@@ -89,10 +89,14 @@ TEST(MortarBadInput, StandardBasisForContactIsRefusedWithTheLine) {
   EXPECT_NE(unknown.find("'lagrange' is not one of: dual, standard"), std::string::npos) << unknown;
 }
 
-TEST(MortarBadInput, SurfacesThatNeverMeetAreSolvedWithoutThePair) {
-  Json r = run_file(variant_of_two_cylinders("master = \"lower_contact\"", "master = \"lower_bottom\"", "apart.toml"),
-                    {"mesh.levels=1"});
-  EXPECT_EQ(r.at("result").at("contact").at("active_nodes").number(), 0);
+// Surfaces that never meet would constrain nothing (the bodies would pass through each other with exit 0): an
+// input error naming the file, the pair and the search distance.
+TEST(MortarBadInput, SurfacesThatNeverMeetAreAnInputError) {
+  const std::string message = test::input_error_of(
+      variant_of_two_cylinders("master = \"lower_contact\"", "master = \"lower_bottom\"", "apart.toml"),
+      {"mesh.levels=1"});
+  EXPECT_NE(message.find("apart.toml"), std::string::npos) << message;
+  EXPECT_NE(message.find("never come within the search distance 0.2"), std::string::npos) << message;
 }
 
 // A stack of three bodies in contact (two mortar pairs): monotone and

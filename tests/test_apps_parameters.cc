@@ -96,6 +96,30 @@ TEST(Parameters, UnknownKeyNamesFileLineAndKey) {
   const std::string e = error_of(f);
   EXPECT_NE(e.find("unknown.toml:18"), std::string::npos) << e;
   EXPECT_NE(e.find("solver.tolerence"), std::string::npos) << e;
+  // The hint is the declared keys of the section (not those the file happens to have) and the nearest of them.
+  EXPECT_NE(e.find("did you mean 'tolerance'?"), std::string::npos) << e;
+  EXPECT_NE(e.find("max_iterations"), std::string::npos) << e;
+  EXPECT_NE(e.find("pre_smoothing"), std::string::npos) << e;
+  // An entry of a [[...]] list gets the keys of its entries; a word far from all gets no guess.
+  const std::string b = error_of(f, {"boundary.0.tracton=[1, 0]"});
+  EXPECT_NE(b.find("did you mean 'traction'?"), std::string::npos) << b;
+  EXPECT_NE(b.find("the keys of [boundary[0]]: flux, name, traction, type, value, x, y, z"), std::string::npos) << b;
+  const std::string far = error_of(f, {"solver.zzzzzz=1"});
+  EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;
+  EXPECT_NE(far.find("--set solver.zzzzzz=1: unknown key"), std::string::npos) << far;
+}
+
+// An expression that does not parse is refused where it is read: the message names the file and line of the key
+// (or the --set that gave it), the key and the parser's reason.
+TEST(Parameters, ExpressionErrorsNameTheLineOrTheOverride) {
+  std::string text = kValid;
+  text += "[load]\nbody_force = [0.0, \"x+*2\", 1.0]\n";  // lines 18-19
+  auto f = write_file("bad_expression.toml", text);
+  const std::string e = error_of(f);
+  EXPECT_NE(e.find("bad_expression.toml:19: 'load.body_force'"), std::string::npos) << e;
+  EXPECT_NE(e.find("x+*2"), std::string::npos) << e;
+  const std::string o = error_of(write_file("ok_expression.toml", kValid), {"boundary.0.z=\"sin(\""});
+  EXPECT_NE(o.find("--set boundary.0.z=\"sin(\": 'boundary[0].z'"), std::string::npos) << o;
 }
 
 TEST(Parameters, WrongTypeNamesFileLineAndKey) {
@@ -184,6 +208,16 @@ TEST(Parameters, RepeatedBoundaryEntriesAndPathsAsOutputNamesAreRefused) {
   std::string mixed = kValid;                                // dirichlet x and a traction on one boundary: allowed
   mixed += "[[boundary]]\nname = \"left\"\ntype = \"neumann\"\ntraction = [0.0, 1.0, 0.0]\n";
   EXPECT_EQ(error_of(write_file("mixed.toml", mixed)), "");
+  // A traction on a component the same boundary's Dirichlet data fix (x and z of 'left') would act on fixed dofs
+  // only: refused, naming the component and both entries.
+  for (const char* traction : {"[0.0, 1.0, 2.0]", "[1.0]"}) {
+    std::string ignored = kValid;
+    ignored += std::string("[[boundary]]\nname = \"left\"\ntype = \"neumann\"\ntraction = ") + traction + "\n";
+    const std::string n = error_of(write_file("ignored.toml", ignored));
+    EXPECT_NE(n.find("would be ignored"), std::string::npos) << n;
+    EXPECT_NE(n.find(traction[1] == '1' ? "component x" : "component z"), std::string::npos) << n;
+    EXPECT_NE(n.find("boundary[0]"), std::string::npos) << n;
+  }
   const auto f = write_file("valid.toml", kValid);
   for (const char* name : {"../../x", "a/b", ".."}) {
     const std::string o = error_of(f, {std::string("output.name=") + name});

@@ -12,11 +12,14 @@
 //    by at most 0.1 per level, no energy increase; either side of the hemisphere / block pair may be the slave;
 //  - the glued V-cycle rate study: the rate stays level independent on levels 2, 4, 6 (basis change on every level).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -159,6 +162,96 @@ TEST(MortarPatch, Glued3DTetrahedraStandardBasis) { expect_patch_both_ways(3, tr
 // collinear edges made CGAL's inexact triangle intersection count some slave faces up to 1.9 times (nodal error
 // 8.2e-5; polygon_clipping.hh).
 TEST(MortarPatch, Glued3DHexahedraFinerLevel) { expect_patch(3, true, 1, 2, 3, 7); }
+
+// ---- Pairs that cannot work --------------------------------------------------------------------------------------
+
+/// Two unit-wide blocks meshed independently (built-in kernel, h = 0.125 below, 0.1 above): the lower one
+/// [0,1]x[0,0.5] clamped at its bottom, the upper one starting at y = 0.5 − overlap + gap, its top pushed down by
+/// 0.01; the pair: upper_interface (slave) / lower_interface.
+grid::GridHierarchy two_blocks(double overlap, double gap) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("contactmg_pairs_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string geo = (dir / "blocks.geo").string();
+  std::ofstream(geo) << "Point(1) = {0, 0, 0, 0.125}; Point(2) = {1, 0, 0, 0.125};\n"
+                        "Point(3) = {1, 0.5, 0, 0.125}; Point(4) = {0, 0.5, 0, 0.125};\n"
+                        "Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};\n"
+                        "Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};\n"
+                     << "y0 = " << 0.5 - overlap + gap << ";\n"
+                     << "Point(5) = {0, y0, 0, 0.1}; Point(6) = {1, y0, 0, 0.1};\n"
+                        "Point(7) = {1, y0 + 0.5, 0, 0.1}; Point(8) = {0, y0 + 0.5, 0, 0.1};\n"
+                        "Line(5) = {5, 6}; Line(6) = {6, 7}; Line(7) = {7, 8}; Line(8) = {8, 5};\n"
+                        "Curve Loop(2) = {5, 6, 7, 8}; Plane Surface(2) = {2};\n"
+                        "Physical Curve(\"bottom\") = {1}; Physical Curve(\"lower_interface\") = {3};\n"
+                        "Physical Curve(\"upper_interface\") = {5}; Physical Curve(\"top\") = {7};\n"
+                        "Physical Surface(\"lower\") = {1}; Physical Surface(\"upper\") = {2};\n";
+  grid::LoadedMesh loaded = grid::load_mesh(geo, {});
+  std::filesystem::remove_all(dir);
+  return grid::GridHierarchy(std::move(loaded.mesh), 1, loaded.projector.get());
+}
+
+TwoBodySetup two_blocks_setup(const std::string& slave = "upper_interface") {
+  TwoBodySetup setup;
+  setup.conditions = {dirichlet("top", {Expression(0.0), Expression(-0.01)}),
+                      dirichlet("bottom", {Expression(0.0), Expression(0.0)})};
+  PairOptions pair{slave, "lower_interface", false, {}};
+  pair.mortar.search_distance = 0.05;
+  setup.pairs = {pair};
+  setup.stop.tolerance = 1e-10;
+  setup.stop.max_iterations = 100;
+  return setup;
+}
+
+/// The ProblemDataError message of solving the two blocks (empty if none).
+std::string pair_error_of(const grid::GridHierarchy& h, const TwoBodySetup& setup) {
+  try {
+    solve_level(h, 1, setup);
+  } catch (const ProblemDataError& e) {
+    EXPECT_EQ(e.part(), ProblemPart::pair);
+    return e.what();
+  }
+  return "";
+}
+
+// A pair that cannot work is an error, never a run without it (which would let the bodies pass through each other
+// with exit 0): the same boundary on both sides, surfaces that never meet within the search distance, bodies placed
+// into each other. A small initial overlap is an interference fit: a warning, and the constraint holds.
+TEST(MortarPairs, PairsThatCannotWorkAreErrors) {
+  const grid::GridHierarchy touching = two_blocks(0.0, 0.0);
+  const std::string same = pair_error_of(touching, two_blocks_setup("lower_interface"));
+  EXPECT_NE(same.find("are the same boundary"), std::string::npos) << same;
+
+  const grid::GridHierarchy apart = two_blocks(0.0, 0.2);
+  const std::string never = pair_error_of(apart, two_blocks_setup());
+  EXPECT_NE(never.find("never come within the search distance 0.05"), std::string::npos) << never;
+  EXPECT_NE(never.find("pair 0 (upper_interface / lower_interface)"), std::string::npos) << never;
+
+  const grid::GridHierarchy inside = two_blocks(0.2, 0.0);
+  TwoBodySetup deep = two_blocks_setup();
+  deep.pairs[0].mortar.search_distance = 0.5;
+  const std::string placed = pair_error_of(inside, deep);
+  EXPECT_NE(placed.find("placed into each other"), std::string::npos) << placed;
+
+  const grid::GridHierarchy fit = two_blocks(0.004, 0.0);
+  const grid::Mesh& mesh = fit.level(1);
+  const TwoBodySetup setup = two_blocks_setup();
+  ContactProblem p(fit, 1, assemble_elasticity(mesh, unit_materials(mesh), {}, setup.conditions));
+  p.add_pair(setup.pairs[0]);
+  const Solution s = p.solve("tnnmg", setup.tnnmg, setup.stop);
+  EXPECT_TRUE(s.result.converged) << s.result.reason;
+  ASSERT_EQ(p.setup_info().warnings.size(), 1u);
+  EXPECT_NE(p.setup_info().warnings[0].message.find("interference fit"), std::string::npos)
+      << p.setup_info().warnings[0].message;
+  ASSERT_TRUE(s.contact.has_value());
+  EXPECT_GT(s.contact->n_active, 0);
+  // The overlap went into the bounds: the slave nodes must move out by at least it (a positive lower bound on
+  // their normal displacement), and the solution keeps them.
+  const TransformedSystem& ts = p.system();
+  EXPECT_NEAR(ts.pair_constraints()[0].max_penetration(), 0.004, 1e-6);
+  EXPECT_GT(ts.lower().maxCoeff(), 0.003);
+  const solver::Vector x = ts.to_solver(s.u);
+  EXPECT_GE((x - ts.lower()).minCoeff(), -1e-10);
+}
 
 // ---- Two-body Hertz ----------------------------------------------------------------------------------------------
 

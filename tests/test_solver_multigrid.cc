@@ -173,6 +173,33 @@ TEST(LinearMultigrid, NoProlongationsMeansExactSolve) {
   EXPECT_LT((p.A * x - b).norm(), 1e-12 * b.norm());
 }
 
+// A coarse mesh that is all Dirichlet boundary (one cell, every node fixed): on level 1 the one free dof carries
+// 2^d coarse functions, so the coarse matrix is singular though the problem is not. The hierarchy tells this from a
+// floating body (the coarse null vectors vanish under the truncated prolongation) and the cycle still converges
+// like multigrid on every level; the floating bodies below still throw.
+TEST(LinearMultigrid, CoarseLevelWithoutFreeDofs) {
+  for (Pde pde : {Pde::laplace, Pde::elasticity})
+    for (int dim : {2, 3})
+      for (int L = 1; L <= (dim == 2 ? 6 : 4); ++L) {
+        const auto p = make_problem(dim, pde, 2, L);
+        MultigridOptions o;
+        o.block_size = p.bs;
+        LinearMultigrid mg(p.A, p.fixed, p.P, o);
+        Vector b = random_vector(p.A.rows(), 5);
+        zero_masked(b, p.fixed);
+        Vector x = Vector::Zero(p.A.rows());
+        LinearMultigridStep step(mg, b);
+        LoopOptions lo;
+        lo.tolerance = 1e-10;
+        const SolveResult res = solve_loop(step, x, EnergyNorm(p.A), lo);
+        SCOPED_TRACE(std::to_string(dim) + "D, level " + std::to_string(L));
+        EXPECT_TRUE(res.converged) << res.reason;
+        EXPECT_LE(res.rate, 0.6);
+        EXPECT_LT((p.A * x - b).norm(), 1e-8 * b.norm());
+        EXPECT_GE(mg.hierarchy().timings().regularized_coarse_factorizations, L == 1 ? 1 : 0);
+      }
+}
+
 TEST(LinearMultigrid, SingularCoarseMatrixThrows) {
   // Pure Neumann Laplacian and an elastic body without any Dirichlet data.
   for (Pde pde : {Pde::laplace, Pde::elasticity}) {
