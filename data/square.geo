@@ -2,9 +2,8 @@
 // Physical curves: "bottom" (y=0), "right" (x=1), "top" (y=1), "left" (x=0).
 // Physical surface: "body". Mesh size h (default 0.25; MeshReadOptions::mesh_size
 // overrides it through Mesh.MeshSizeMax).
-// OpenCASCADE kernel: its closest-point projection is exact on lines (the
-// built-in kernel's is iterative, ~1e-10), which keeps refined boundary nodes
-// exactly on straight edges.
+// OpenCASCADE kernel (either kernel keeps refined nodes exactly on the
+// straight edges: refinement does not project onto straight curves).
 SetFactory("OpenCASCADE");
 DefineConstant[ h = {0.25, Name "h"} ];
 

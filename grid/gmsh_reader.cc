@@ -35,6 +35,23 @@ std::atomic<bool> gmsh_finalized{false};
   throw std::runtime_error("gmsh reader: '" + path + "': " + what);
 }
 
+// A straight curve (dim 1: a point and the unit direction) or a planar
+// surface (dim 2: a point and the unit normal); flat = false for curved ones.
+struct FlatEntity {
+  bool flat = false;
+  int dim = 0;
+  double point[3] = {0, 0, 0}, axis[3] = {0, 0, 0};
+  double size = 0.0;  // extent of the samples
+
+  double distance(const double* x) const {
+    double r[3], t = 0.0;
+    for (int j = 0; j < 3; ++j) r[j] = x[j] - point[j], t += r[j] * axis[j];
+    if (dim == 2) return std::abs(t);
+    for (int j = 0; j < 3; ++j) r[j] -= t * axis[j];
+    return std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+  }
+};
+
 // One gmsh model kept alive for projection, shared by the projectors of all
 // meshes loaded from it. Removes its gmsh model when the last user goes away.
 struct ModelRecord {
@@ -42,6 +59,7 @@ struct ModelRecord {
   std::string path;                                // for error messages
   std::string signature;                           // canonical path + parameters: identical CAD?
   std::map<int, std::vector<int>> surface_curves;  // cache for common_boundary
+  std::map<std::pair<int, int>, FlatEntity> flat;  // cache for flat_entity
 
   // Make this model gmsh's current one; the caller holds the mutex.
   void select() const {
@@ -79,25 +97,105 @@ Session& session() {  // call with the mutex held
   return s;
 }
 
+double distance3(const double* a, const double* b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+// Is the curve (dim 1) straight or the surface (dim 2) planar? From samples
+// of the parametrisation, whatever gmsh calls the entity (a Line or Plane of
+// either kernel, but also a straight spline or a planar ruled surface of the
+// built-in kernel): every sample within 1e-12 of the entity's size of the
+// line / plane through the first sample and the ones farthest from it.
+// Mutex held.
+FlatEntity sample_flat(int dim, int tag) {
+  FlatEntity out;
+  out.dim = dim;
+  std::vector<double> lo, hi, par, xyz;
+  gmsh::model::getParametrizationBounds(dim, tag, lo, hi);
+  if (int(lo.size()) != dim || int(hi.size()) != dim) return out;
+  constexpr int n = 17;
+  if (dim == 1)
+    for (int i = 0; i < n; ++i) par.push_back(lo[0] + (hi[0] - lo[0]) * i / (n - 1));
+  else
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        par.push_back(lo[0] + (hi[0] - lo[0]) * i / (n - 1)), par.push_back(lo[1] + (hi[1] - lo[1]) * j / (n - 1));
+  gmsh::model::getValue(dim, tag, par, xyz);
+  const size_t m = xyz.size() / 3;
+  if (m < 3 || xyz.size() != 3 * par.size() / size_t(dim)) return out;
+  for (double v : xyz)
+    if (!std::isfinite(v)) return out;
+  const double* x0 = xyz.data();
+  size_t far = 1;
+  for (size_t k = 1; k < m; ++k)
+    if (distance3(x0, &xyz[3 * k]) > distance3(x0, &xyz[3 * far])) far = k;
+  const double size = distance3(x0, &xyz[3 * far]);
+  if (!(size > 0.0)) return out;  // a closed curve sampled at one point only
+  const double tol = 1e-12 * size;
+  out.size = size;
+  std::copy(x0, x0 + 3, out.point);
+  for (int j = 0; j < 3; ++j) out.axis[j] = (xyz[3 * far + j] - x0[j]) / size;
+  // The sample farthest from the line.
+  double best[3] = {0, 0, 0}, best_len = 0.0;
+  for (size_t k = 1; k < m; ++k) {
+    double r[3], t = 0.0;
+    for (int j = 0; j < 3; ++j) t += (xyz[3 * k + j] - x0[j]) * out.axis[j];
+    for (int j = 0; j < 3; ++j) r[j] = xyz[3 * k + j] - x0[j] - t * out.axis[j];
+    const double l = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    if (l > best_len) best_len = l, std::copy(r, r + 3, best);
+  }
+  if (dim == 1) {
+    out.flat = best_len <= tol;
+    return out;
+  }
+  if (best_len <= tol) return out;  // a surface squeezed onto a line: not a plane
+  const double* d = out.axis;
+  double nrm[3] = {d[1] * best[2] - d[2] * best[1], d[2] * best[0] - d[0] * best[2], d[0] * best[1] - d[1] * best[0]};
+  const double nl = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+  for (int j = 0; j < 3; ++j) out.axis[j] = nrm[j] / nl;
+  out.flat = true;
+  for (size_t k = 1; k < m && out.flat; ++k) out.flat = out.distance(&xyz[3 * k]) <= tol;
+  return out;
+}
+
 class GmshProjector final : public BoundaryProjector {
  public:
   explicit GmshProjector(std::shared_ptr<ModelRecord> r) : record_(std::move(r)) {}
 
+  // Straight curves and planar surfaces: points on them (to 1e-10 of the
+  // entity's size, e.g. every midpoint of a refined straight edge) are left
+  // exactly where they are. The built-in kernel's closest point is iterative
+  // and ~1e-10 off: projected, the node at x = 0 of a refined square sat at
+  // x = -2.4e-10, and interior nodes inherit such errors. On curved entities
+  // a projected point is kept only if it is measurably closer to the entity
+  // than the point it came from (projecting it again moves it by less than
+  // half of what the first projection did): a point already on the entity (a
+  // midpoint on a cylinder's generator, say) stays exactly where it is.
   void project(const GeometricEntity& e, std::vector<Point>& points) const override {
     if (points.empty()) return;
     if (e.dim != 1 && e.dim != 2)
       throw std::invalid_argument("BoundaryProjector::project: entity dimension must be 1 or 2");
     std::lock_guard lock(gmsh_mutex());
     record_->select();
-    std::vector<double> xyz(3 * points.size()), out, par;
-    for (size_t i = 0; i < points.size(); ++i)
-      for (int j = 0; j < 3; ++j) xyz[3 * i + j] = points[i][j];
+    const FlatEntity& flat = flat_entity(e);
+    std::vector<double> xyz, out, again, par;
+    std::vector<size_t> moving;  // the points to project
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (flat.flat && flat.distance(points[i].data()) <= 1e-10 * flat.size) continue;
+      moving.push_back(i);
+      xyz.insert(xyz.end(), points[i].begin(), points[i].end());
+    }
+    if (moving.empty()) return;
     gmsh::model::getClosestPoint(e.dim, e.tag, xyz, out, par);
-    if (out.size() != xyz.size())
+    if (out.size() == xyz.size()) gmsh::model::getClosestPoint(e.dim, e.tag, out, again, par);
+    if (out.size() != xyz.size() || again.size() != xyz.size())
       throw std::runtime_error("BoundaryProjector of '" + record_->path + "': gmsh cannot project onto entity (" +
                                std::to_string(e.dim) + ", " + std::to_string(e.tag) + ")");
-    for (size_t i = 0; i < points.size(); ++i)
-      for (int j = 0; j < 3; ++j) points[i][j] = out[3 * i + j];
+    for (size_t i = 0; i < moving.size(); ++i) {
+      const double moved = distance3(&xyz[3 * i], &out[3 * i]), left = distance3(&out[3 * i], &again[3 * i]);
+      if (std::isfinite(moved) && (flat.flat || left < 0.5 * moved))
+        for (int j = 0; j < 3; ++j) points[moving[i]][j] = out[3 * i + j];
+    }
   }
 
   GeometricEntity common_boundary(const GeometricEntity& a, const GeometricEntity& b, const Point& p) const override {
@@ -124,6 +222,12 @@ class GmshProjector final : public BoundaryProjector {
   }
 
  private:
+  const FlatEntity& flat_entity(const GeometricEntity& e) const {  // mutex held
+    auto it = record_->flat.find({e.dim, e.tag});
+    if (it != record_->flat.end()) return it->second;
+    return record_->flat[{e.dim, e.tag}] = sample_flat(e.dim, e.tag);
+  }
+
   const std::vector<int>& curves_of(int surface) const {  // mutex held
     auto it = record_->surface_curves.find(surface);
     if (it != record_->surface_curves.end()) return it->second;

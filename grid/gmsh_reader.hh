@@ -46,7 +46,11 @@ class BoundaryProjector {
  public:
   virtual ~BoundaryProjector() = default;
   /// Move points onto the geometric entity (dim 1 curve or dim 2 surface):
-  /// orthogonal projection, in place, one batch.
+  /// orthogonal projection, in place, one batch. The gmsh projector leaves
+  /// points on straight curves and planar surfaces where they are (midpoint
+  /// refinement already puts them there exactly; the built-in kernel's
+  /// closest point is only ~1e-10 accurate), and on curved entities keeps a
+  /// projected point only if it is closer to the entity than the original.
   virtual void project(const GeometricEntity& e, std::vector<Point>& points) const = 0;
   /// The curve shared by two surfaces (dim-2 entities) closest to point p, or
   /// {-1,-1} if none. Needed for nodes created on edges between two boundary

@@ -24,7 +24,10 @@
 // facet whose entity is known is moved onto that CAD entity; a node on an
 // edge shared by facets of two different surfaces goes onto their common
 // curve (BoundaryProjector::common_boundary), else onto the first facet's
-// entity. Limitation: only facets in physical groups are known to the mesh,
+// entity. Nodes on straight curves and planar surfaces stay exactly at the
+// midpoints (the gmsh projector does not move them, whatever the kernel), so
+// a square's nodes stay on the lines x = k 2^-L and data that jumps there is
+// evaluated on the intended side. Limitation: only facets in physical groups are known to the mesh,
 // so new nodes on boundary faces without a physical group stay where linear
 // interpolation put them. The prolongation stays the P1/Q1 interpolation
 // (the usual choice: moved nodes receive the interpolated coarse value).

@@ -9,12 +9,17 @@
 // iterations; data errors name the pair; and the lending constructors
 // refuse temporaries at compile time.
 #include <gtest/gtest.h>
+#include <unistd.h>  // getpid
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <type_traits>
 
 #include "contact/contact_problem.hh"
 #include "contact/postprocess.hh"
+#include "grid/gmsh_reader.hh"
 #include "solver/loop_solver.hh"
 #include "solver/operator.hh"
 #include "test_contact_meshes.hh"
@@ -183,6 +188,55 @@ TEST(ContactProblem, AFloatingBodyIsAnErrorNotASingularSolve) {
     EXPECT_EQ(e.part(), ProblemPart::data);
     EXPECT_NE(e.message().find("floating"), std::string::npos) << e.message();
   }
+}
+
+// The obstacle problem -Δu = -10 on (-1,1)^2, u = 0 on the boundary, with
+// a staircase obstacle u ≥ -0.4 (x < 0), -0.2 (x ≥ 0) that jumps on the grid
+// line x = 0, on level 7 of one quad. The membrane lies on the obstacle
+// across x = 0, so a node there on the wrong side by 1e-10 changes its
+// bound by 0.2. The mesh from gmsh's built-in kernel (no SetFactory) and from
+// OpenCASCADE must give the same discrete solution: refinement used to
+// project midpoints of straight edges with the built-in kernel's iterative
+// closest point and moved the node at x = 0 to x = -2.4e-10.
+TEST(ContactProblem, DataJumpingOnAGridLineGivesTheSameSolutionWithEitherGmshKernel) {
+  const auto dir = std::filesystem::temp_directory_path() / ("contactmg_test_problem_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string square =
+      "Point(1) = {-1, -1, 0}; Point(2) = {1, -1, 0}; Point(3) = {1, 1, 0}; Point(4) = {-1, 1, 0};\n"
+      "Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};\n"
+      "Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};\n"
+      "Transfinite Curve{1, 2, 3, 4} = 2; Transfinite Surface{1}; Recombine Surface{1};\n"
+      "Physical Curve(\"boundary\", 1) = {1, 2, 3, 4}; Physical Surface(\"body\", 1) = {1};\n";
+  std::map<std::pair<double, double>, double> solution[2];
+  double energy[2];
+  long active[2];
+  for (int occ = 0; occ < 2; ++occ) {
+    const auto file = dir / (occ ? "staircase_occ.geo" : "staircase_builtin.geo");
+    std::ofstream(file) << (occ ? "SetFactory(\"OpenCASCADE\");\n" : "") << square;
+    grid::LoadedMesh lm = grid::load_mesh(file.string());
+    const grid::GridHierarchy h(lm.mesh, 7, lm.projector.get());
+    BoundaryCondition zero;
+    zero.boundary = "boundary";
+    zero.value[0] = Expression(0.0);
+    ContactProblem p(h, 7, assemble_laplace(h.level(7), {{1, 1.0}}, Expression(-10.0), {zero}));
+    p.set_bounds(Expression("x < 0 ? -0.4 : -0.2"), std::nullopt);
+    const Solution s = p.solve("tnnmg", {}, tight());
+    ASSERT_TRUE(s.result.converged) << s.result.reason;
+    energy[occ] = s.energy, active[occ] = s.n_active;
+    const grid::Mesh& m = h.level(7);
+    for (int v = 0; v < m.n_nodes(); ++v) solution[occ][{m.nodes[v][0], m.nodes[v][1]}] = s.u[v];
+    // The membrane rests on the step at x = 0 (the bound of x ≥ 0).
+    EXPECT_NEAR(solution[occ].at({0.0, 0.0}), -0.2, 1e-12) << (occ ? "OpenCASCADE" : "built-in kernel");
+  }
+  EXPECT_EQ(active[0], active[1]);
+  EXPECT_NEAR(energy[0], energy[1], 1e-12 * std::abs(energy[1]));
+  ASSERT_EQ(solution[0].size(), solution[1].size());
+  int differ = 0;
+  for (const auto& [x, u] : solution[1]) {
+    const auto it = solution[0].find(x);
+    if (it == solution[0].end() || std::abs(it->second - u) > 1e-9) ++differ;
+  }
+  EXPECT_EQ(differ, 0) << "nodes where the two kernels' solutions differ (or the node is missing)";
 }
 
 TEST(ContactProblem, DirichletDataOutsideTheObstaclesIsAnError) {

@@ -2,10 +2,13 @@
 // volume conservation, orientation, Bey's shape classes for tetrahedra over
 // five levels, consistent facet refinement, and projection onto curved CAD.
 #include <gtest/gtest.h>
+#include <unistd.h>  // getpid
 
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -265,6 +268,104 @@ TEST(Refinement, HalfDiscArcStaysOnCircle) {
       }
     EXPECT_LT(max_dev, 1e-8);
     expect_positive(m, "halfdisc");
+  }
+}
+
+namespace {
+
+// A .geo in this process's own scratch directory (parallel CTest runs).
+std::string scratch_geo(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / ("contactmg_test_refinement_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / name;
+  std::ofstream(file) << text;
+  return file.string();
+}
+
+// (-1,1)^2 as one quad (recombine) or two triangles, in gmsh's built-in
+// kernel (no SetFactory: what most users' files are) or OpenCASCADE.
+std::string square_geo(bool occ, bool quads) {
+  std::string s = occ ? "SetFactory(\"OpenCASCADE\");\n" : "";
+  s += "Point(1) = {-1, -1, 0}; Point(2) = {1, -1, 0}; Point(3) = {1, 1, 0}; Point(4) = {-1, 1, 0};\n"
+       "Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};\n"
+       "Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};\n"
+       "Transfinite Curve{1, 2, 3, 4} = 2; Transfinite Surface{1};\n";
+  if (quads) s += "Recombine Surface{1};\n";
+  s += "Physical Curve(\"boundary\", 1) = {1, 2, 3, 4};\nPhysical Surface(\"body\", 1) = {1};\n";
+  return scratch_geo(std::string("square_") + (occ ? "occ" : "builtin") + (quads ? "_quad" : "_tri") + ".geo", s);
+}
+
+// Every coordinate of every node is k * 2^(1-level) exactly (the grid lines of
+// (-1,1)^2 after `level` halvings).
+void expect_on_grid_lines(const Mesh& m, int level) {
+  const double scale = std::ldexp(1.0, level - 1);
+  int off = 0;
+  for (const Point& x : m.nodes)
+    for (int j = 0; j < 2; ++j)
+      if (std::nearbyint(x[j] * scale) != x[j] * scale && off++ < 5)
+        ADD_FAILURE() << "level " << level << ": coordinate " << j << " = " << x[j] << " is off the grid line by "
+                      << x[j] - std::nearbyint(x[j] * scale) / scale;
+  EXPECT_EQ(off, 0) << "level " << level << ": coordinates off the grid lines";
+}
+
+}  // namespace
+
+// The built-in kernel's closest point on a line is iterative (~1e-10 off):
+// projected, the node at x = 0 of the refined square sat at x = -2.4e-10 and
+// interior nodes inherited such errors. Straight edges are not projected, so
+// every node stays exactly where midpoint refinement puts it, on every level
+// up to 10 (1,048,576 quads).
+TEST(Refinement, BuiltInKernelSquareKeepsEveryNodeOnTheGridLines) {
+  LoadedMesh lm = load_mesh(square_geo(false, true));
+  ASSERT_TRUE(lm.projector);
+  ASSERT_EQ(lm.mesh.n_cells(), 1);
+  Mesh m = lm.mesh;
+  for (int level = 1; level <= 10; ++level) {
+    m = refine_uniformly(m, lm.projector.get()).mesh;
+    expect_on_grid_lines(m, level);
+  }
+  EXPECT_EQ(m.n_nodes(), 1025 * 1025);
+}
+
+// Both kernels, triangles: identical fine meshes (node for node).
+TEST(Refinement, BuiltInAndOpenCascadeKernelsGiveTheSameRefinedSquare) {
+  LoadedMesh a = load_mesh(square_geo(false, false)), b = load_mesh(square_geo(true, false));
+  Mesh ma = a.mesh, mb = b.mesh;
+  ASSERT_EQ(ma.nodes, mb.nodes);
+  ASSERT_EQ(ma.cells, mb.cells);
+  for (int level = 1; level <= 6; ++level) {
+    ma = refine_uniformly(ma, a.projector.get()).mesh;
+    mb = refine_uniformly(mb, b.projector.get()).mesh;
+    expect_on_grid_lines(ma, level);
+    EXPECT_EQ(ma.nodes, mb.nodes) << "level " << level;
+  }
+}
+
+// A curved built-in entity is still projected (onto the circle), while the
+// straight edge y = 1 and the plane keep the midpoints exactly.
+TEST(Refinement, BuiltInKernelHalfDiscArcProjectedFlatEdgeExact) {
+  const std::string geo =
+      scratch_geo("halfdisc_builtin.geo",
+                  "Point(1) = {0, 1, 0, 0.3}; Point(2) = {-1, 1, 0, 0.3}; Point(3) = {0, 0, 0, 0.3};"
+                  "Point(4) = {1, 1, 0, 0.3};\nCircle(1) = {2, 1, 3}; Circle(2) = {3, 1, 4};"
+                  "Line(3) = {4, 2};\nCurve Loop(1) = {1, 2, 3}; Plane Surface(1) = {1};\n"
+                  "Physical Curve(\"curved\", 1) = {1, 2}; Physical Curve(\"flat\", 2) = {3};\n"
+                  "Physical Surface(\"body\", 1) = {1};\n");
+  LoadedMesh lm = load_mesh(geo);
+  const int curved = lm.mesh.boundary_names.at("curved"), flat = lm.mesh.boundary_names.at("flat");
+  Mesh m = lm.mesh;
+  for (int level = 1; level <= 3; ++level) {
+    m = refine_uniformly(m, lm.projector.get()).mesh;
+    double max_dev = 0.0, max_flat = 0.0;
+    for (int f = 0; f < m.n_facets(); ++f)
+      for (int k = 0; k < 2; ++k) {
+        const Point& x = m.nodes[m.facet_node(f, k)];
+        if (m.facet_tag[f] == curved) max_dev = std::max(max_dev, std::abs(norm(sub(x, {0, 1, 0})) - 1.0));
+        if (m.facet_tag[f] == flat) max_flat = std::max(max_flat, std::abs(x[1] - 1.0));
+      }
+    EXPECT_LT(max_dev, 1e-8) << "level " << level;
+    EXPECT_EQ(max_flat, 0.0) << "level " << level;
+    expect_positive(m, "halfdisc_builtin");
   }
 }
 
