@@ -2,10 +2,61 @@
 
 #include <fmt/format.h>
 
+#include <map>
+#include <set>
+#include <utility>
+#include <vector>
+
 #include "apps/parameters.hh"
 #include "grid/bodies.hh"
+#include "grid/mesh_geometry.hh"
 
 namespace cmg::apps {
+
+namespace {
+
+// Coincident nodes of two bodies of one file are legitimate only where the
+// problem couples them: on the two sides of a [[contact.pair]] (a mortar
+// interface, glued or in contact, has matching points on both sides).
+// Elsewhere the bodies touch without any coupling: usually a body split by
+// duplicate nodes along a whole cut (one volume meshed as two pieces), which
+// silently changes the answer. Copies inside one body are refused earlier
+// (grid::validate_mesh). Pair names the mesh does not have are reported
+// later, where they are used: then nothing is checked here.
+void check_touching_bodies(const RunConfig& c, const grid::Mesh& mesh) {
+  if (mesh.node_body.empty()) return;
+  const auto coincident = grid::find_coincident_nodes(mesh, grid::coincidence_tolerance(mesh));
+  if (coincident.empty()) return;
+  std::vector<std::pair<int, int>> coupled;  // boundary tags of the two sides of each pair
+  for (const PairInput& p : c.contact.pairs) {
+    const int s = grid::find_name(mesh.boundary_names, p.slave).id,
+              m = grid::find_name(mesh.boundary_names, p.master).id;
+    if (s < 0 || m < 0) return;
+    coupled.push_back({s, m});
+  }
+  std::map<int, std::set<int>> tags;  // boundary tags at the coincident nodes
+  for (auto [a, b] : coincident) tags[a], tags[b];
+  for (int f = 0; f < mesh.n_facets(); ++f)
+    for (int k = 0; k < grid::nodes_per_facet(grid::facet_type(mesh.cell_type)); ++k)
+      if (auto it = tags.find(mesh.facet_node(f, k)); it != tags.end()) it->second.insert(mesh.facet_tag[f]);
+  for (auto [a, b] : coincident) {
+    const int ba = mesh.node_body[a], bb = mesh.node_body[b];
+    if (ba == bb) continue;
+    bool ok = false;
+    for (auto [s, m] : coupled)
+      ok = ok || (tags[a].count(s) && tags[b].count(m)) || (tags[a].count(m) && tags[b].count(s));
+    if (ok) continue;
+    const grid::Point& x = mesh.nodes[a];
+    throw InputError(fmt::format(
+        "{}: [mesh]: '{}': {} and {} coincide at ({}, {}, {}) but belong to two bodies ('{}' and '{}') that no "
+        "[[contact.pair]] couples there: the mesh is cut open between them; if they are one body, merge the "
+        "duplicate nodes (gmsh: Coherence), else couple the two sides by a [[contact.pair]]",
+        c.file, mesh.source, grid::node_label(mesh, a), grid::node_label(mesh, b), x[0], x[1], x[2],
+        mesh.bodies[ba].name, mesh.bodies[bb].name));
+  }
+}
+
+}  // namespace
 
 grid::LoadedMesh load_run_mesh(const RunConfig& c) {
   if (c.bodies.empty()) {
@@ -19,6 +70,7 @@ grid::LoadedMesh load_run_mesh(const RunConfig& c) {
       throw InputError(fmt::format("{}: [mesh]: {}", c.file, e.what()));
     }
     grid::label_connected_bodies(loaded.mesh);
+    check_touching_bodies(c, loaded.mesh);
     return loaded;
   }
   std::vector<grid::Body> bodies;

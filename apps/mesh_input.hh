@@ -15,7 +15,9 @@ namespace cmg::apps {
 /// Loads the mesh(es); a single file with several connected components is
 /// labelled by grid::label_connected_bodies (for per-body output). Throws
 /// InputError naming the parameter file, the [[body]] entry and the mesh
-/// file (missing file, gmsh errors, different cell types).
+/// file (missing file, gmsh errors, different cell types, invalid meshes),
+/// and for two bodies of one file with coincident nodes (distinct node tags
+/// at one point) that no [[contact.pair]] couples there (a slit).
 grid::LoadedMesh load_run_mesh(const RunConfig& c);
 
 /// Throws InputError (file, entry, candidates) for a physical name of the

@@ -103,8 +103,13 @@ LoadedMesh merge_bodies(std::vector<Body> bodies) {
 
   // Entity information is kept only if every body has it: refinement needs
   // it for all facets or none.
-  bool entities = true;
-  for (const Body& b : bodies) entities = entities && b.mesh.facet_entity.size() == b.mesh.facet_tag.size();
+  bool entities = true, tags = true;
+  for (const Body& b : bodies) {
+    entities = entities && b.mesh.facet_entity.size() == b.mesh.facet_tag.size();
+    tags = tags && int(b.mesh.node_file_tag.size()) == b.mesh.n_nodes() &&
+           int(b.mesh.cell_file_tag.size()) == b.mesh.n_cells() &&
+           int(b.mesh.facet_file_tag.size()) == b.mesh.n_facets();
+  }
   std::vector<std::unique_ptr<BoundaryProjector>> projectors;
   bool any_projector = false;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
@@ -129,6 +134,11 @@ LoadedMesh merge_bodies(std::vector<Body> bodies) {
         }
         m.facet_entity.push_back(e);
       }
+    if (tags) {  // the file tags of each body (so tags of different bodies may repeat)
+      m.node_file_tag.insert(m.node_file_tag.end(), s.node_file_tag.begin(), s.node_file_tag.end());
+      m.cell_file_tag.insert(m.cell_file_tag.end(), s.cell_file_tag.begin(), s.cell_file_tag.end());
+      m.facet_file_tag.insert(m.facet_file_tag.end(), s.facet_file_tag.begin(), s.facet_file_tag.end());
+    }
     any_projector = any_projector || bodies[b].projector;
     projectors.push_back(std::move(bodies[b].projector));
   }

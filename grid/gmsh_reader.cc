@@ -416,7 +416,7 @@ Mesh read_current_model(const std::string& path) {
   struct Block {
     int material;
     std::vector<int> types;
-    std::vector<std::vector<std::size_t>> nodes;
+    std::vector<std::vector<std::size_t>> elements, nodes;  // per type: element tags, node tags
   };
   std::vector<Block> blocks;
   gmsh::vectorpair groups;
@@ -433,16 +433,14 @@ Mesh read_current_model(const std::string& path) {
         fail(path, "entity (" + std::to_string(dim) + ", " + std::to_string(e) +
                        ") is in two physical groups of the top dimension (" + std::to_string(it->second) + " and " +
                        std::to_string(g) + "): its material would be ambiguous");
-      Block b{g, {}, {}};
-      std::vector<std::vector<std::size_t>> etags;
-      gmsh::model::mesh::getElements(b.types, etags, b.nodes, dim, e);
+      Block b{g, {}, {}, {}};
+      gmsh::model::mesh::getElements(b.types, b.elements, b.nodes, dim, e);
       blocks.push_back(std::move(b));
     }
   }
   if (groups.empty()) {
-    Block b{0, {}, {}};
-    std::vector<std::vector<std::size_t>> etags;
-    gmsh::model::mesh::getElements(b.types, etags, b.nodes, dim, -1);
+    Block b{0, {}, {}, {}};
+    gmsh::model::mesh::getElements(b.types, b.elements, b.nodes, dim, -1);
     blocks.push_back(std::move(b));
   }
   std::set<int> types_found;
@@ -487,9 +485,13 @@ Mesh read_current_model(const std::string& path) {
   std::vector<char> used(tags.size(), 0);
   for (const Block& b : blocks)
     for (size_t i = 0; i < b.types.size(); ++i)
-      for (std::size_t t : b.nodes[i]) {
-        const int s = slot_of(t);
-        if (s < 0) fail(path, "element refers to unknown node " + std::to_string(t));
+      for (size_t k = 0; k < b.nodes[i].size(); ++k) {
+        const int s = slot_of(b.nodes[i][k]);
+        if (s < 0) {
+          const size_t npe = b.nodes[i].size() / std::max<size_t>(b.elements[i].size(), 1);
+          fail(path, "element " + std::to_string(b.elements[i][k / npe]) + " refers to the unknown node " +
+                         std::to_string(b.nodes[i][k]));
+        }
         used[s] = 1;
       }
   std::vector<int> order;  // slots of used nodes by ascending tag
@@ -498,13 +500,16 @@ Mesh read_current_model(const std::string& path) {
   std::sort(order.begin(), order.end(), [&](int a, int b) { return tags[a] < tags[b]; });
   std::vector<int> index(tags.size(), -1);
   mesh.nodes.resize(order.size());
+  mesh.node_file_tag.resize(order.size());
   for (size_t k = 0; k < order.size(); ++k) {
     index[order[k]] = int(k);
+    mesh.node_file_tag[k] = tags[order[k]];
     for (int j = 0; j < 3; ++j) mesh.nodes[k][j] = coords[3 * size_t(order[k]) + j];
   }
   for (const Block& b : blocks)
     for (size_t i = 0; i < b.types.size(); ++i) {
       for (std::size_t t : b.nodes[i]) mesh.cells.push_back(index[slot_of(t)]);
+      mesh.cell_file_tag.insert(mesh.cell_file_tag.end(), b.elements[i].begin(), b.elements[i].end());
       const size_t n = b.nodes[i].size() / nodes_per_cell(mesh.cell_type);
       mesh.cell_material.insert(mesh.cell_material.end(), n, b.material);
     }
@@ -549,6 +554,7 @@ Mesh read_current_model(const std::string& path) {
           mesh.facets.insert(mesh.facets.end(), v, v + npf);
           mesh.facet_tag.push_back(g);
           mesh.facet_entity.push_back({d, e});
+          mesh.facet_file_tag.push_back(etags[i][f]);
         }
       }
     }

@@ -8,7 +8,8 @@
 // hex8); cells of the top-dimensional physical groups (all cells, material 0,
 // if there are none); facets of the (dim-1)-dimensional physical groups,
 // with the gmsh entity they lie on; nodes renumbered 0..n-1 in increasing gmsh
-// tag order, only those used by cells. After reading, 2D meshes that are
+// tag order, only those used by cells, their gmsh tags kept for messages
+// (Mesh::node_file_tag, cell_file_tag, facet_file_tag). After reading, 2D meshes that are
 // clockwise throughout are flipped, the mesh is validated (validate_mesh),
 // and the facets are oriented outward (orient_facets_outward).
 //
@@ -73,7 +74,9 @@ struct LoadedMesh {
 /// Throws std::runtime_error naming the file for: missing file, gmsh errors
 /// (syntax errors, failed meshing), no 2D/3D elements, unsupported or mixed
 /// element types, an entity in two top-dimensional physical groups, and
-/// invalid cells (see validate_mesh).
+/// invalid meshes (see validate_mesh: non-finite coordinates, inverted or
+/// degenerate cells, coincident nodes inside one connected body). Nodes,
+/// cells and facets are named by the file's tags (Mesh::node_file_tag, ...).
 LoadedMesh load_mesh(const std::string& path, const MeshReadOptions& options = {});
 
 /// Mesh `input` (.geo, or read a .msh) with gmsh and write it as an ASCII

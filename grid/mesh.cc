@@ -84,4 +84,15 @@ int Mesh::n_cells() const { return static_cast<int>(cells.size()) / nodes_per_ce
 
 int Mesh::n_facets() const { return static_cast<int>(facets.size()) / nodes_per_facet(facet_type(cell_type)); }
 
+namespace {
+std::string label(const std::vector<std::size_t>& tags, int i, const char* tagged, const char* untagged) {
+  if (i >= 0 && std::size_t(i) < tags.size()) return std::string(tagged) + " " + std::to_string(tags[i]);
+  return std::string(untagged) + " index " + std::to_string(i);
+}
+}  // namespace
+
+std::string node_label(const Mesh& mesh, int v) { return label(mesh.node_file_tag, v, "node", "node"); }
+std::string cell_label(const Mesh& mesh, int c) { return label(mesh.cell_file_tag, c, "element", "cell"); }
+std::string facet_label(const Mesh& mesh, int f) { return label(mesh.facet_file_tag, f, "element", "facet"); }
+
 }  // namespace cmg::grid

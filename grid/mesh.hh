@@ -64,6 +64,13 @@ struct Mesh {
   std::vector<BodyInfo> bodies;
   std::vector<int> node_body;
   std::vector<int> cell_body;
+  /// The file's gmsh node and element tags of the nodes, cells and facets,
+  /// for messages (a user finds tag 1207 in the .msh, not internal index 5).
+  /// Empty when the mesh was not read from a file; refinement drops them
+  /// (new nodes have no tag). See node_label / cell_label / facet_label.
+  std::vector<std::size_t> node_file_tag;
+  std::vector<std::size_t> cell_file_tag;
+  std::vector<std::size_t> facet_file_tag;
 
   int n_nodes() const { return static_cast<int>(nodes.size()); }
   int n_cells() const;
@@ -72,5 +79,12 @@ struct Mesh {
   int cell_node(int c, int k) const { return cells[c * nodes_per_cell(cell_type) + k]; }
   int facet_node(int f, int k) const { return facets[f * nodes_per_facet(facet_type(cell_type)) + k]; }
 };
+
+/// "node 1207" (the file's tag) if the mesh has node tags, else "node index 5".
+std::string node_label(const Mesh& mesh, int v);
+/// "element 88" (the file's tag) if the mesh has cell tags, else "cell index 3".
+std::string cell_label(const Mesh& mesh, int c);
+/// "element 12" (the file's tag) if the mesh has facet tags, else "facet index 3".
+std::string facet_label(const Mesh& mesh, int f);
 
 }  // namespace cmg::grid

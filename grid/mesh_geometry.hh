@@ -8,6 +8,9 @@
 // (2001)). In 2D only the x,y coordinates enter.
 #pragma once
 
+#include <utility>
+#include <vector>
+
 #include "grid/mesh.hh"
 
 namespace cmg::grid {
@@ -27,10 +30,27 @@ double typical_cell_size(const Mesh& mesh);
 /// left for validate_mesh to report.
 bool orient_cells_counterclockwise(Mesh& mesh);
 
+/// The shortest edge of any cell (0 without cells).
+double shortest_cell_edge(const Mesh& mesh);
+
+/// Nodes closer than this are one point: 1e-8 * shortest_cell_edge (no two
+/// nodes of a valid cell are that close).
+double coincidence_tolerance(const Mesh& mesh);
+
+/// All pairs (a, b), a < b, of distinct nodes within `tolerance` of each
+/// other, sorted; O(n log n) (a sort on cells of width `tolerance`).
+std::vector<std::pair<int, int>> find_coincident_nodes(const Mesh& mesh, double tolerance);
+
 /// Throws std::runtime_error naming mesh.source if the arrays are
-/// inconsistent (sizes, node indices), or a cell is inverted or degenerate:
-/// det J <= 1e-12 * typical_cell_size^dim at a corner. The message names the
-/// cell index, the corner and the node coordinates.
+/// inconsistent (sizes, node indices), a coordinate is NaN or infinite
+/// (naming the node), a cell is inverted or degenerate: det J <= 1e-12 *
+/// typical_cell_size^dim at a corner (naming the cell, the corner and the
+/// nodes with their coordinates), or two distinct nodes of one connected
+/// component of the cells coincide (find_coincident_nodes with
+/// coincidence_tolerance: a slit; naming both nodes and the point).
+/// Coincident nodes of different components (two bodies touching, the sides
+/// of a mortar interface) are accepted. Cells and nodes are named by the
+/// file's tags where the mesh has them (node_label, cell_label).
 void validate_mesh(const Mesh& mesh);
 
 }  // namespace cmg::grid

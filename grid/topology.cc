@@ -204,8 +204,9 @@ FacetCells match_facets_to_cells(const Mesh& mesh) {
   for (int f = 0; f < nf; ++f)
     if (fc.cell[f] < 0) {
       std::ostringstream msg;
-      msg << "mesh '" << mesh.source << "': boundary facet " << f << " (tag " << mesh.facet_tag[f] << ", nodes";
-      for (int i = 0; i < npf; ++i) msg << " " << mesh.facets[size_t(f) * npf + i];
+      msg << "mesh '" << mesh.source << "': boundary " << facet_label(mesh, f) << " (physical tag " << mesh.facet_tag[f]
+          << ", ";
+      for (int i = 0; i < npf; ++i) msg << (i ? ", " : "") << node_label(mesh, mesh.facets[size_t(f) * npf + i]);
       msg << ") is not a face of any cell";
       throw std::runtime_error(msg.str());
     }

@@ -4,6 +4,7 @@
 // materials, the errors (a body's missing file, different cell types, [mesh]
 // file beside [[body]]), the report's bodies and one XDMF grid per body.
 #include <gtest/gtest.h>
+#include <unistd.h>  // getpid
 
 #include <cmath>
 #include <filesystem>
@@ -172,4 +173,44 @@ TEST(AppsBodies, XdmfHasOneGridPerBody) {
   const std::string z = read_text(dir / "square.xdmf");
   EXPECT_EQ(count(z, "GridType=\"Uniform\""), 1u);
   EXPECT_EQ(count(z, "Collection"), 0u);
+}
+
+// One volume ("body") meshed as two pieces that do not share their nodes on
+// x = 1 (two surfaces, Geometry.AutoCoherence = 0): the run used to solve two
+// decoupled halves silently. No [[contact.pair]] couples the coincident nodes
+// there, so it is an input error naming both node tags and the point; with
+// the two sides glued by a pair the same mesh is accepted.
+TEST(AppsBodies, CoincidentNodesOfUncoupledBodiesAreAnInputError) {
+  const auto dir = fs::temp_directory_path() / ("contactmg_test_bodies_slit_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const auto geo = dir / "split_square.geo";
+  std::ofstream(geo) << "Geometry.AutoCoherence = 0;\n"
+                        "Point(1) = {0, 0, 0}; Point(2) = {1, 0, 0}; Point(3) = {1, 1, 0}; Point(4) = {0, 1, 0};\n"
+                        "Point(5) = {1, 0, 0}; Point(6) = {2, 0, 0}; Point(7) = {2, 1, 0}; Point(8) = {1, 1, 0};\n"
+                        "Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};\n"
+                        "Line(5) = {5, 6}; Line(6) = {6, 7}; Line(7) = {7, 8}; Line(8) = {8, 5};\n"
+                        "Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};\n"
+                        "Curve Loop(2) = {5, 6, 7, 8}; Plane Surface(2) = {2};\n"
+                        "Transfinite Curve{1:8} = 3; Transfinite Surface{1, 2};\n"
+                        "Physical Curve(\"left\", 1) = {4}; Physical Curve(\"right\", 2) = {6};\n"
+                        "Physical Curve(\"cut_left\", 3) = {2}; Physical Curve(\"cut_right\", 4) = {8};\n"
+                        "Physical Surface(\"body\", 1) = {1, 2};\n";
+  const std::string problem = "[problem]\ntype = \"elasticity\"\n[mesh]\nfile = \"" + geo.string() +
+                              "\"\nlevels = 1\n[materials.default]\nyoung = 1.0\npoisson = 0.3\n"
+                              "[[boundary]]\nname = \"left\"\ntype = \"dirichlet\"\nx = 0.0\ny = 0.0\n"
+                              "[[boundary]]\nname = \"right\"\ntype = \"dirichlet\"\nx = 0.1\ny = 0.0\n";
+  const auto split = dir / "split.toml";
+  std::ofstream(split) << problem;
+  const std::string e = test::input_error_of(split.string(), {});
+  EXPECT_NE(e.find("split_square.geo"), std::string::npos) << e;
+  EXPECT_NE(e.find("coincide at (1, "), std::string::npos) << e;
+  EXPECT_NE(e.find("no [[contact.pair]] couples"), std::string::npos) << e;
+  EXPECT_NE(e.find("node "), std::string::npos) << e;
+
+  const auto glued = dir / "glued.toml";
+  std::string coupled = problem;  // pairs are read by the contact problem types
+  coupled.replace(coupled.find("elasticity"), 10, "signorini");
+  std::ofstream(glued) << coupled
+                       << "[[contact.pair]]\nslave = \"cut_right\"\nmaster = \"cut_left\"\ntype = \"glued\"\n";
+  test::run_parameters(glued.string(), {});  // exit status 0
 }

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "grid/gmsh_reader.hh"
 #include "grid/mesh_geometry.hh"
@@ -239,7 +240,7 @@ TEST(GmshReader, SameFileWithOtherParametersKeepsBothModels) {
 TEST(GmshReader, Errors) {
   expect_load_error(data("does_not_exist.geo"), "does not exist");
   expect_load_error(data("bad/syntax_error.geo"), "syntax error");
-  expect_load_error(data("bad/inverted.msh"), "cell 1 is inverted");
+  expect_load_error(data("bad/inverted.msh"), "element 2 is inverted");
   // gmsh still works after an error.
   EXPECT_EQ(load_mesh(data("square_quad.geo")).mesh.n_cells(), 16);
 
@@ -264,6 +265,119 @@ TEST(GmshReader, Errors) {
   const std::string degenerate = scratch("degenerate.msh");
   write_file(degenerate, msh_2d(2, {{1, 2, 3}, {1, 2, 5}}));
   expect_load_error(degenerate, "degenerate");
+}
+
+namespace {
+
+// A .msh 4.1 file of triangles on the given nodes (tag, x, y): one surface
+// entity, node and element tags as given (not 1..n).
+std::string msh_triangles(const std::vector<std::tuple<int, std::string, std::string>>& nodes,
+                          const std::vector<std::pair<int, std::array<int, 3>>>& triangles) {
+  std::ostringstream s;
+  s << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n0 0 1 0\n1 -10 -10 0 10 10 0 0 0\n$EndEntities\n";
+  int lo = 1 << 30, hi = 0;
+  for (const auto& [t, x, y] : nodes) lo = std::min(lo, t), hi = std::max(hi, t);
+  s << "$Nodes\n1 " << nodes.size() << " " << lo << " " << hi << "\n2 1 0 " << nodes.size() << "\n";
+  for (const auto& n : nodes) s << std::get<0>(n) << "\n";
+  for (const auto& [t, x, y] : nodes) s << x << " " << y << " 0\n";
+  lo = 1 << 30, hi = 0;
+  for (const auto& [t, v] : triangles) lo = std::min(lo, t), hi = std::max(hi, t);
+  s << "$EndNodes\n$Elements\n1 " << triangles.size() << " " << lo << " " << hi << "\n2 1 2 " << triangles.size()
+    << "\n";
+  for (const auto& [t, v] : triangles) s << t << " " << v[0] << " " << v[1] << " " << v[2] << "\n";
+  s << "$EndElements\n";
+  return s.str();
+}
+
+}  // namespace
+
+// Errors name the file's tags, not internal 0-based indices: the second
+// triangle (element tag 102, node tags 11..15) is inverted.
+TEST(GmshReader, ErrorsNameTheFilesElementAndNodeTags) {
+  const std::string file = scratch("tagged_inverted.msh");
+  write_file(file, msh_triangles({{11, "0", "0"}, {12, "1", "0"}, {13, "1", "1"}, {14, "0", "1"}, {15, "2", "0"}},
+                                 {{101, {11, 12, 13}}, {102, {12, 13, 15}}}));
+  expect_load_error(file, "element 102 is inverted");
+  expect_load_error(file, "node 15 (2, 0, 0)");
+}
+
+// NaN or infinite coordinates are their own error, naming the node's tag
+// (they used to be reported as an "inverted" cell).
+TEST(GmshReader, NonFiniteCoordinatesNameTheNode) {
+  for (const char* bad : {"nan", "inf", "-inf"}) {
+    const std::string file = scratch(std::string("non_finite_") + (bad[0] == '-' ? "minf" : bad) + ".msh");
+    write_file(file, msh_triangles({{21, "0", "0"}, {22, "1", "0"}, {23, bad, "1"}, {24, "0", "1"}},
+                                   {{7, {21, 22, 23}}, {8, {21, 23, 24}}}));
+    try {
+      load_mesh(file);
+      ADD_FAILURE() << "no exception for " << bad;
+    } catch (const std::runtime_error& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(file), std::string::npos) << msg;
+      EXPECT_NE(msg.find("node 23 has a non-finite coordinate"), std::string::npos) << msg;
+      EXPECT_EQ(msg.find("inverted"), std::string::npos) << msg;
+    }
+  }
+}
+
+// [0,2]x[0,1] in four triangles; the cells right of x = 1 use a copy (tag
+// 7) of the node (1,0) (tag 2): the body stays connected through (1,1), but
+// the edge x = 1, 0 < y < 1 is cut open. Refused, naming both tags and the
+// point.
+TEST(GmshReader, CoincidentNodesInsideOneBodyAreASlit) {
+  const std::string file = scratch("slit.msh");
+  write_file(
+      file,
+      msh_triangles(
+          {{1, "0", "0"}, {2, "1", "0"}, {3, "2", "0"}, {4, "0", "1"}, {5, "1", "1"}, {6, "2", "1"}, {7, "1", "0"}},
+          {{1, {1, 2, 5}}, {2, {1, 5, 4}}, {3, {7, 3, 6}}, {4, {7, 6, 5}}}));
+  expect_load_error(file, "node 2 and node 7 coincide at (1, 0, 0)");
+  expect_load_error(file, "slit");
+  // Up to a tolerance relative to the mesh size.
+  const std::string near = scratch("slit_near.msh");
+  write_file(near, msh_triangles({{1, "0", "0"},
+                                  {2, "1", "0"},
+                                  {3, "2", "0"},
+                                  {4, "0", "1"},
+                                  {5, "1", "1"},
+                                  {6, "2", "1"},
+                                  {7, "1.000000000001", "0"}},
+                                 {{1, {1, 2, 5}}, {2, {1, 5, 4}}, {3, {7, 3, 6}}, {4, {7, 6, 5}}}));
+  expect_load_error(near, "node 2 and node 7 coincide");
+}
+
+// Two bodies touching along x = 1 with their own nodes (the two sides of a
+// mortar interface): accepted, they are two connected components.
+TEST(GmshReader, CoincidentNodesOfTwoBodiesAreAccepted) {
+  const std::string file = scratch("two_touching_bodies.msh");
+  write_file(file, msh_triangles({{1, "0", "0"},
+                                  {2, "1", "0"},
+                                  {3, "2", "0"},
+                                  {4, "0", "1"},
+                                  {5, "1", "1"},
+                                  {6, "2", "1"},
+                                  {7, "1", "0"},
+                                  {8, "1", "1"}},
+                                 {{1, {1, 2, 5}}, {2, {1, 5, 4}}, {3, {7, 3, 6}}, {4, {7, 6, 8}}}));
+  const LoadedMesh lm = load_mesh(file);
+  EXPECT_EQ(lm.mesh.n_nodes(), 8);
+  EXPECT_EQ(find_coincident_nodes(lm.mesh, coincidence_tolerance(lm.mesh)).size(), 2u);
+  EXPECT_EQ(lm.mesh.node_file_tag, std::vector<std::size_t>({1, 2, 3, 4, 5, 6, 7, 8}));
+  EXPECT_EQ(lm.mesh.cell_file_tag, std::vector<std::size_t>({1, 2, 3, 4}));
+}
+
+// The search is a sort, not a double loop: 250,000 nodes on a lattice (none
+// coincident) plus one copy take well under a second.
+TEST(GmshReader, CoincidentNodeSearchIsFast) {
+  Mesh m;
+  m.dim = 2;
+  const int n = 500;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) m.nodes.push_back({i * 1e-3, j * 1e-3, 0.0});
+  m.nodes.push_back(m.nodes[123456]);
+  const auto pairs = find_coincident_nodes(m, 1e-9);
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs[0], std::make_pair(123456, n * n));
 }
 
 TEST(GmshReader, ClockwiseMeshIsFlipped) {
