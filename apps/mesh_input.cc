@@ -15,12 +15,12 @@ namespace cmg::apps {
 
 namespace {
 
-// Coincident nodes of two bodies of one file are legitimate only where the
-// problem couples them: on the two sides of a [[contact.pair]] (a mortar
-// interface, glued or in contact, has matching points on both sides).
-// Elsewhere the bodies touch without any coupling: usually a body split by
-// duplicate nodes along a whole cut (one volume meshed as two pieces), which
-// silently changes the answer. Copies inside one body are refused earlier
+// Coincident nodes of two pieces (connected components) of one physical
+// volume: the volume is split by duplicate nodes along a whole cut (meshed as
+// two pieces), which silently changes the answer, unless the problem couples
+// the two sides there by a [[contact.pair]] (a mortar interface, glued or in
+// contact, has matching points on both sides). Distinct physical volumes
+// may touch anywhere: they are distinct bodies. Copies inside one body are refused earlier
 // (grid::validate_mesh). Pair names the mesh does not have are reported
 // later, where they are used: then nothing is checked here.
 void check_touching_bodies(const RunConfig& c, const grid::Mesh& mesh) {
@@ -34,6 +34,13 @@ void check_touching_bodies(const RunConfig& c, const grid::Mesh& mesh) {
     if (s < 0 || m < 0) return;
     coupled.push_back({s, m});
   }
+  std::vector<std::set<int>> volumes(mesh.bodies.size());  // material ids of each body
+  for (int k = 0; k < mesh.n_cells(); ++k) volumes[mesh.cell_body[k]].insert(mesh.cell_material[k]);
+  auto share_a_volume = [&](int a, int b) {
+    for (int id : volumes[a])
+      if (volumes[b].count(id)) return true;
+    return false;
+  };
   std::map<int, std::set<int>> tags;  // boundary tags at the coincident nodes
   for (auto [a, b] : coincident) tags[a], tags[b];
   for (int f = 0; f < mesh.n_facets(); ++f)
@@ -41,16 +48,16 @@ void check_touching_bodies(const RunConfig& c, const grid::Mesh& mesh) {
       if (auto it = tags.find(mesh.facet_node(f, k)); it != tags.end()) it->second.insert(mesh.facet_tag[f]);
   for (auto [a, b] : coincident) {
     const int ba = mesh.node_body[a], bb = mesh.node_body[b];
-    if (ba == bb) continue;
+    if (ba == bb || !share_a_volume(ba, bb)) continue;
     bool ok = false;
     for (auto [s, m] : coupled)
       ok = ok || (tags[a].count(s) && tags[b].count(m)) || (tags[a].count(m) && tags[b].count(s));
     if (ok) continue;
     const grid::Point& x = mesh.nodes[a];
     throw InputError(fmt::format(
-        "{}: [mesh]: '{}': {} and {} coincide at ({}, {}, {}) but belong to two bodies ('{}' and '{}') that no "
-        "[[contact.pair]] couples there: the mesh is cut open between them; if they are one body, merge the "
-        "duplicate nodes (gmsh: Coherence), else couple the two sides by a [[contact.pair]]",
+        "{}: [mesh]: '{}': {} and {} coincide at ({}, {}, {}) but belong to two pieces ('{}' and '{}') of one "
+        "physical volume that no [[contact.pair]] couples there: the volume is cut open between them; if it is one "
+        "body, merge the duplicate nodes (gmsh: Coherence), else couple the two sides by a [[contact.pair]]",
         c.file, mesh.source, grid::node_label(mesh, a), grid::node_label(mesh, b), x[0], x[1], x[2],
         mesh.bodies[ba].name, mesh.bodies[bb].name));
   }

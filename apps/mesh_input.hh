@@ -16,8 +16,8 @@ namespace cmg::apps {
 /// labelled by grid::label_connected_bodies (for per-body output). Throws
 /// InputError naming the parameter file, the [[body]] entry and the mesh
 /// file (missing file, gmsh errors, different cell types, invalid meshes),
-/// and for two bodies of one file with coincident nodes (distinct node tags
-/// at one point) that no [[contact.pair]] couples there (a slit).
+/// and for coincident nodes (distinct node tags at one point) of two pieces
+/// of one physical volume that no [[contact.pair]] couples there (a slit).
 grid::LoadedMesh load_run_mesh(const RunConfig& c);
 
 /// Throws InputError (file, entry, candidates) for a physical name of the
