@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "apps/output_paths.hh"
 #include "apps/parameters.hh"
 
 namespace cmg::apps {
@@ -11,17 +12,17 @@ namespace cmg::apps {
 static const char kMagic[8] = {'C', 'M', 'G', 'S', 'O', 'L', '1', '\0'};
 
 void write_solutions(const std::string& file, const std::map<int, solver::Vector>& solutions) {
-  std::ofstream out(file, std::ios::binary);
-  out.write(kMagic, 8);
+  std::string bytes(kMagic, 8);
+  auto put = [&](const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); };
   const std::int64_t count = static_cast<std::int64_t>(solutions.size());
-  out.write(reinterpret_cast<const char*>(&count), sizeof count);
+  put(&count, sizeof count);
   for (const auto& [level, x] : solutions) {
     const std::int64_t l = level, n = x.size();
-    out.write(reinterpret_cast<const char*>(&l), sizeof l);
-    out.write(reinterpret_cast<const char*>(&n), sizeof n);
-    out.write(reinterpret_cast<const char*>(x.data()), static_cast<std::streamsize>(n * sizeof(double)));
+    put(&l, sizeof l);
+    put(&n, sizeof n);
+    put(x.data(), static_cast<std::size_t>(n) * sizeof(double));
   }
-  if (!out) throw std::runtime_error("cannot write the solution file '" + file + "'");
+  write_text_file(file, bytes);  // atomic: a reader never finds a partial file
 }
 
 std::map<int, solver::Vector> read_solutions(const std::string& file) {
