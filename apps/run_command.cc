@@ -13,6 +13,7 @@
 #include "apps/memory.hh"
 #include "apps/mesh_input.hh"
 #include "apps/output_paths.hh"
+#include "apps/output_set.hh"
 #include "apps/parameters.hh"
 #include "apps/problem_data.hh"
 #include "apps/run_config.hh"
@@ -214,8 +215,6 @@ void report_history(const solver::SolveResult& result, Json& lj) {
   }
 }
 
-void write_report(const std::string& file, const Json& report) { write_text_file(file, report.dump()); }
-
 /// Everything a run carries from level to level.
 struct RunState {
   const RunConfig& cfg;
@@ -228,6 +227,21 @@ struct RunState {
   std::optional<LevelRun> last;
   int last_level = -1;
   std::optional<ConstrainedLevel> last_constrained;
+  std::string run_id;
+  std::optional<OutputSet> output;  ///< created at the first file written
+
+  /// The run folder of the output set (created on first use).
+  OutputSet& output_set() {
+    if (!output) output.emplace(options.output_directory, cfg.output_name, run_id);
+    return *output;
+  }
+  /// Writes one XDMF/HDF5 pair into the output set.
+  void write_pair(const std::string& name, const grid::Mesh& mesh, const std::vector<Field>& fields, bool converged) {
+    OutputSet& set = output_set();
+    write_xdmf(set.folder(), name, mesh, fields, OutputMark{run_id, converged});
+    set.add(name + ".h5");
+    set.add(name + ".xdmf");
+  }
 };
 
 contact::LinearSystem assemble_level(const RunState& st, const grid::Mesh& mesh) {
@@ -305,6 +319,10 @@ Json run_level(RunState& st, int level) {
         "energy %.10e\n",
         level, cfg.solver.type.c_str(), run.result.converged ? "converged" : "DID NOT CONVERGE", run.result.iterations,
         run.result.rate, run.t_setup, run.t_solve, t_matvec, run.energy);
+  if (run.result.converged && !run.x.allFinite()) {  // a solver that missed a NaN must not pass it off as a result
+    run.result.converged = false;
+    run.result.reason = "the solution has non-finite values (NaN or inf)";
+  }
   if (!run.result.converged) std::fprintf(stderr, "contactmg: level %d: %s\n", level, run.result.reason.c_str());
   report_history(run.result, lj);
   Json& tj = lj["time"];
@@ -322,7 +340,7 @@ Json run_level(RunState& st, int level) {
 }
 
 /// The output files and the result summary of the finest solved level.
-Json finish_run(RunState& st, int level) {
+Json finish_run(RunState& st, int level, bool converged) {
   const RunConfig& cfg = st.cfg;
   const grid::Mesh& mesh = st.hierarchy.level(level);
   const solver::Vector& x = st.last->x;
@@ -331,8 +349,7 @@ Json finish_run(RunState& st, int level) {
   if (cfg.write_output) {
     const std::vector<Field> fields = solution_fields(st.data, mesh, x, constrained, result);
     const std::string name = cfg.output_per_level ? fmt::format("{}_level{}", cfg.output_name, level) : cfg.output_name;
-    write_xdmf(st.options.output_directory, name, mesh, fields);
-    if (!st.options.quiet) std::printf("output: %s/%s.xdmf\n", st.options.output_directory.c_str(), name.c_str());
+    st.write_pair(name, mesh, fields, converged);
   }
   if (constrained) add_contact_summary(*constrained, result);
   if (cfg.hertz && constrained && constrained->solution.contact) {
@@ -341,6 +358,40 @@ Json finish_run(RunState& st, int level) {
     if (cfg.write_output && !st.options.quiet) print_paraview_hint(st.options.output_directory, stem);
   }
   return result;
+}
+
+/// The report's file name if it belongs to the output set (--json names a
+/// file in the output directory), else empty: then it is written alone.
+std::string report_in_output_set(const RunConfig& cfg, const RunOptions& options) {
+  if (!cfg.write_output || options.json_report.empty()) return {};
+  namespace fs = std::filesystem;
+  const fs::path report(options.json_report);
+  const fs::path folder = report.parent_path().empty() ? fs::path(".") : report.parent_path();
+  std::error_code ec1, ec2;
+  const fs::path a = fs::weakly_canonical(fs::absolute(folder), ec1);
+  const fs::path b = fs::weakly_canonical(fs::absolute(options.output_directory), ec2);
+  if (ec1 || ec2 || a != b) return {};
+  const std::string file = report.filename().string(), ext = report.extension().string();
+  if ((ext == ".h5" || ext == ".xdmf") && report.stem().string().rfind(cfg.output_name, 0) == 0)
+    throw InputError(fmt::format("--json '{}': the name of an output file of the run", options.json_report));
+  return file;
+}
+
+/// Every output path, before any work: the folder, the report, the solution
+/// file, and the visible names of the set (not directories).
+void check_output_paths(const RunConfig& cfg, const RunOptions& options) {
+  if (cfg.write_output) {
+    check_output_directory(options.output_directory, "--output");
+    for (const char* ext : {".xdmf", ".h5"}) {
+      const std::string f = (std::filesystem::path(options.output_directory) / (cfg.output_name + ext)).string();
+      std::error_code ec;
+      if (std::filesystem::is_directory(std::filesystem::symlink_status(f, ec)))
+        throw InputError(fmt::format("--output '{}': '{}' is a directory", options.output_directory, f));
+    }
+  }
+  if (!options.json_report.empty()) check_output_file(options.json_report, "--json");
+  if (!options.solutions_out.empty()) check_output_file(options.solutions_out, "--solutions-out");
+  report_in_output_set(cfg, options);
 }
 
 }  // namespace
@@ -352,9 +403,7 @@ int run_command(const RunOptions& options, Json* report_out) {
   }
   const auto t_start = Clock::now();
   const RunConfig cfg = read_run_config(options.parameter_file, options.overrides);
-  if (cfg.write_output) check_output_directory(options.output_directory, "--output");
-  if (!options.json_report.empty()) check_output_file(options.json_report, "--json");
-  if (!options.solutions_out.empty()) check_output_file(options.solutions_out, "--solutions-out");
+  check_output_paths(cfg, options);
   grid::LoadedMesh loaded = load_run_mesh(cfg);
   check_ambiguous_names(cfg, loaded.mesh);
   const ProblemData data = resolve_problem(cfg, loaded.mesh, body_materials(cfg, loaded.mesh));
@@ -370,7 +419,8 @@ int run_command(const RunOptions& options, Json* report_out) {
                 hierarchy.finest().n_nodes(), seconds_since(t0));
   const std::vector<int> solve_levels = levels_to_solve(cfg, hierarchy);
   Json report = report_header(cfg, hierarchy, solve_levels.back());
-  RunState st{cfg, options, data, hierarchy, obstacle, true, {}, {}, {}, -1, {}};
+  RunState st{cfg, options, data, hierarchy, obstacle, true, {}, {}, {}, -1, {}, make_run_id(), {}};
+  report["run_id"] = st.run_id;
   st.verbose = cfg.solver.verbose && !options.quiet;
   if (!options.reference_in.empty()) st.references = read_solutions(options.reference_in);
 
@@ -379,14 +429,32 @@ int run_command(const RunOptions& options, Json* report_out) {
     report["levels"].push_back(run_level(st, level));
     all_converged = all_converged && st.last->result.converged;
     if (cfg.write_output && cfg.output_per_level && level != solve_levels.back())  // the finest: below
-      write_xdmf(options.output_directory, fmt::format("{}_level{}", cfg.output_name, level), hierarchy.level(level),
-                 displacement_field(data, hierarchy.level(level), st.last->x));
+      st.write_pair(fmt::format("{}_level{}", cfg.output_name, level), hierarchy.level(level),
+                    displacement_field(data, hierarchy.level(level), st.last->x), st.last->result.converged);
   }
-  report["result"] = finish_run(st, solve_levels.back());
+  report["result"] = finish_run(st, solve_levels.back(), all_converged);
   report["converged"] = all_converged;
+  report["status"] = all_converged ? "converged" : "not converged";
   report["peak_memory_bytes"] = peak_memory_bytes();
   report["time_total"] = seconds_since(t_start);
-  if (!options.json_report.empty()) write_report(options.json_report, report);
+  // The report joins the set when it lies in the output folder; the set is
+  // published by one atomic switch (apps/output_set.hh), the report alone
+  // (outside the folder) and the solution file by one rename each.
+  const std::string report_name = report_in_output_set(cfg, options);
+  if (!report_name.empty()) {
+    write_text_file((std::filesystem::path(st.output_set().folder()) / report_name).string(), report.dump());
+    st.output_set().add(report_name);
+  }
+  if (st.output) {
+    st.output->publish();
+    if (!options.quiet)
+      std::printf(
+          "output: %s/%s.xdmf (run %s%s)\n", options.output_directory.c_str(),
+          (cfg.output_per_level ? fmt::format("{}_level{}", cfg.output_name, solve_levels.back()) : cfg.output_name)
+              .c_str(),
+          st.run_id.c_str(), all_converged ? "" : ", NOT CONVERGED");
+  }
+  if (!options.json_report.empty() && report_name.empty()) write_text_file(options.json_report, report.dump());
   if (!options.solutions_out.empty()) write_solutions(options.solutions_out, st.solutions);
   if (report_out) *report_out = std::move(report);
   return all_converged ? 0 : 1;

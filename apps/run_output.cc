@@ -3,12 +3,16 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
 #include "apps/parameters.hh"
 #include "contact/error_norms.hh"
 #include "contact/postprocess.hh"
 
 namespace cmg::apps {
+
+double max_propagating_nan(double a, double b) { return std::isnan(a) || std::isnan(b) ? NAN : std::max(a, b); }
+
 namespace {
 
 std::vector<contact::Expression> expressions(const RunConfig& cfg, const std::vector<ScalarInput>& in) {
@@ -66,7 +70,7 @@ void add_stress_fields(const ProblemData& data, const grid::Mesh& mesh, const so
   for (int c = 0; c < mesh.n_cells(); ++c) {
     for (int k = 0; k < 6; ++k) s.values[c * 6 + k] = stress[c][k];
     vm.values[c] = contact::von_mises(stress[c]);
-    vm_max = std::max(vm_max, vm.values[c]);
+    vm_max = max_propagating_nan(vm_max, vm.values[c]);
   }
   result["max_von_mises"] = vm_max;
   fields.push_back(std::move(s));
@@ -103,16 +107,13 @@ Json result_summary(const RunConfig& cfg, const ProblemData& data, const grid::M
   Json result = Json::object();
   result["energy"] = energy;
   if (data.elastic) {
-    double umax = 0;
-    for (int i = 0; i < mesh.n_nodes(); ++i) {
-      double s = 0;
-      for (int k = 0; k < d; ++k) s += x[i * d + k] * x[i * d + k];
-      umax = std::max(umax, std::sqrt(s));
-    }
+    double umax = 0;  // hypot: no overflow (or underflow to 0) of the squares
+    for (int i = 0; i < mesh.n_nodes(); ++i)
+      umax = max_propagating_nan(umax, std::hypot(x[i * d], d > 1 ? x[i * d + 1] : 0.0, d > 2 ? x[i * d + 2] : 0.0));
     result["max_displacement"] = umax;
   } else {
-    result["max_solution"] = x.maxCoeff();
-    result["min_solution"] = x.minCoeff();
+    result["max_solution"] = x.size() ? x.maxCoeff<Eigen::PropagateNaN>() : 0.0;
+    result["min_solution"] = x.size() ? x.minCoeff<Eigen::PropagateNaN>() : 0.0;
   }
   if (!cfg.exact_solution.empty()) result["verification"] = verification(cfg, data, mesh, x);
   return result;
@@ -122,13 +123,20 @@ void add_contact_summary(const ConstrainedLevel& c, Json& result) {
   result["active_dofs"] = c.solution.n_active;
   if (!c.solution.contact) return;
   const auto& cs = *c.solution.contact;
+  // A NaN gap makes a node inactive with pressure 0 in the library's
+  // figures: a non-finite solution has no contact figures (null), never 0.
+  bool finite = c.solution.u.allFinite();
+  for (std::size_t i = 0; i < cs.gap.size(); ++i) finite = finite && std::isfinite(cs.gap[i]);
+  for (std::size_t i = 0; i < cs.pressure.size(); ++i) finite = finite && std::isfinite(cs.pressure[i]);
+  const double unknown = std::numeric_limits<double>::quiet_NaN();
   Json& cj = result["contact"];
   cj["contact_nodes"] = cs.n_contact_nodes;
-  cj["active_nodes"] = cs.n_active;
-  cj["max_pressure"] = cs.max_pressure;
-  cj["contact_radius"] = cs.contact_radius;
-  cj["contact_area"] = cs.contact_area;
-  cj["total_force"] = Json(std::vector<double>{cs.total_force[0], cs.total_force[1], cs.total_force[2]});
+  cj["active_nodes"] = finite ? Json(cs.n_active) : Json();
+  cj["max_pressure"] = finite ? cs.max_pressure : unknown;
+  cj["contact_radius"] = finite ? cs.contact_radius : unknown;
+  cj["contact_area"] = finite ? cs.contact_area : unknown;
+  cj["total_force"] = finite ? Json(std::vector<double>{cs.total_force[0], cs.total_force[1], cs.total_force[2]})
+                             : Json(std::vector<double>{unknown, unknown, unknown});
 }
 
 std::vector<Field> displacement_field(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x) {

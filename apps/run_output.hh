@@ -14,7 +14,11 @@
 
 namespace cmg::apps {
 
-/// The "result" object of the report (without the contact figures).
+/// max(a, b), NaN if either is (std::max(a, NaN) is a, std::max(NaN, b) NaN):
+/// a NaN result must show as null in the report, never as a number.
+double max_propagating_nan(double a, double b);
+/// The "result" object of the report (without the contact figures); a
+/// non-finite extremum is written as null (Json).
 Json result_summary(const RunConfig& cfg, const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
                     double energy);
 /// result.contact and result.active_dofs of a constrained run.

@@ -39,6 +39,19 @@ class H5File {
   H5File(const H5File&) = delete;
   H5File& operator=(const H5File&) = delete;
 
+  void attribute(const std::string& name, const std::string& value) {
+    hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, value.size() + 1);
+    H5Tset_strpad(type, H5T_STR_NULLTERM);
+    hid_t space = H5Screate(H5S_SCALAR);
+    hid_t attr = H5Acreate2(id_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+    herr_t status = attr >= 0 ? H5Awrite(attr, type, value.c_str()) : -1;
+    if (attr >= 0) H5Aclose(attr);
+    H5Sclose(space);
+    H5Tclose(type);
+    if (status < 0) throw std::runtime_error("cannot write attribute '" + name + "' to '" + path_ + "'");
+  }
+
   template <class T>
   void write(const std::string& name, const T* data, hsize_t rows, hsize_t cols, hid_t type) {
     hsize_t dims[2] = {rows, cols};
@@ -61,14 +74,14 @@ class H5File {
 }  // namespace
 
 void write_xdmf(const std::string& directory, const std::string& name, const grid::Mesh& mesh,
-                const std::vector<Field>& fields) {
+                const std::vector<Field>& fields, const OutputMark& mark) {
   namespace fs = std::filesystem;
   fs::create_directories(directory);
   const std::string h5_name = name + ".h5";
   const fs::path h5_path = fs::path(directory) / h5_name;
   const fs::path xdmf_path = fs::path(directory) / (name + ".xdmf");
-  const fs::path h5_tmp = h5_path.string() + ".tmp";
-  const fs::path xdmf_tmp = xdmf_path.string() + ".tmp";
+  const std::string status = mark.converged ? "converged" : "not converged";
+  const std::string grid_suffix = mark.converged ? "" : " (NOT CONVERGED)";
 
   // One Uniform grid for a mesh without bodies (the file layout of earlier
   // versions); with bodies, a spatial collection of one grid per body, each
@@ -77,7 +90,9 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
   const int npc = grid::nodes_per_cell(mesh.cell_type);
   std::string grids;
   try {
-    H5File file(h5_tmp.string());
+    H5File file(h5_path.string());
+    file.attribute("run_id", mark.run_id);
+    file.attribute("status", status);
     for (int b = 0; b < mesh.n_bodies(); ++b) {
       const grid::BodyPart part = grid::body_part(mesh, b);
       const std::string prefix = split ? fmt::format("/bodies/{}", b) : std::string();
@@ -96,7 +111,8 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
       file.write(prefix + "/mesh/geometry", xyz->data(), n_nodes, 3, H5T_NATIVE_DOUBLE);
       file.write(prefix + "/mesh/topology", topo, n_cells, npc, H5T_NATIVE_INT);
       const std::string indent = split ? "  " : "";
-      grids += fmt::format("{}  <Grid Name=\"{}\" GridType=\"Uniform\">\n", indent, split ? mesh.bodies[b].name : name);
+      grids += fmt::format("{}  <Grid Name=\"{}\" GridType=\"Uniform\">\n", indent,
+                           (split ? mesh.bodies[b].name : name) + grid_suffix);
       grids += fmt::format(
           "{0}   <Topology TopologyType=\"{1}\" NumberOfElements=\"{2}\">\n{0}    <DataItem Dimensions=\"{2} {3}\" "
           "NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{4}:{5}/mesh/topology</DataItem>\n{0}   </Topology>\n",
@@ -134,28 +150,24 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
     }
   } catch (...) {
     std::error_code ec;
-    fs::remove(h5_tmp, ec);
+    fs::remove(h5_path, ec);
     throw;
   }
 
   std::string x;
   x += "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
-  if (split) x += fmt::format("  <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n", name);
+  x += fmt::format("  <Information Name=\"run_id\" Value=\"{}\"/>\n  <Information Name=\"status\" Value=\"{}\"/>\n",
+                   mark.run_id, status);
+  if (split)
+    x += fmt::format("  <Grid Name=\"{}{}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n", name, grid_suffix);
   x += grids;
   if (split) x += "  </Grid>\n";
   x += " </Domain>\n</Xdmf>\n";
 
-  {
-    std::ofstream out(xdmf_tmp);
-    out << x;
-    if (!out) {
-      std::error_code ec;
-      fs::remove(h5_tmp, ec);
-      throw std::runtime_error("cannot write '" + xdmf_tmp.string() + "'");
-    }
-  }
-  fs::rename(h5_tmp, h5_path);
-  fs::rename(xdmf_tmp, xdmf_path);
+  std::ofstream out(xdmf_path);
+  out << x;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write '" + xdmf_path.string() + "'");
 }
 
 }  // namespace cmg::apps

@@ -6,9 +6,12 @@
 // and fields (datasets /bodies/<index>/...); a mesh without bodies is one
 // Uniform grid (datasets /mesh/..., /fields/...).
 //
-// One call writes a complete pair name.h5 / name.xdmf; the files are first
-// written under temporary names and renamed at the end, so a failure never
-// leaves a half-written pair behind.
+// Both files carry the run id and the status of the run ("converged" or
+// "not converged": HDF5 root attributes `run_id`, `status`; XDMF
+// <Information> entries, and the grid names of a non-converged run end in
+// "(NOT CONVERGED)", visible in ParaView's pipeline browser). The files are
+// written in place: consistency under failure comes from the run folder of
+// apps/output_set.hh they are written into.
 #pragma once
 
 #include <string>
@@ -25,9 +28,15 @@ struct Field {
   std::vector<double> values;  ///< entity-major: values[entity * components + c]
 };
 
+/// What the files say about the run that wrote them.
+struct OutputMark {
+  std::string run_id;
+  bool converged = true;  ///< false: the fields are not a result (stopped solver, NaN)
+};
+
 /// Write mesh and fields to directory/name.h5 and directory/name.xdmf.
 /// Throws std::runtime_error naming the file on any HDF5 failure.
 void write_xdmf(const std::string& directory, const std::string& name, const grid::Mesh& mesh,
-                const std::vector<Field>& fields);
+                const std::vector<Field>& fields, const OutputMark& mark);
 
 }  // namespace cmg::apps

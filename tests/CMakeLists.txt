@@ -33,3 +33,13 @@ set_tests_properties(install_consumer install_consumer_solver PROPERTIES TIMEOUT
 if(TARGET example_signorini_one_body)
   add_dependencies(test_library_examples example_signorini_one_body example_mortar_two_bodies)
 endif()
+
+# `contactmg run` killed (SIGKILL) at random moments and at every file
+# operation on its output (strace fault injection) never leaves a mixed or
+# partial set (apps/output_set.hh). Status 77: strace missing or not allowed.
+find_package(Python3 COMPONENTS Interpreter)
+if(TARGET contactmg AND Python3_Interpreter_FOUND)
+  add_test(NAME output_kill COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kill_output_test.py
+    $<TARGET_FILE:contactmg> ${PROJECT_SOURCE_DIR}/data)
+  set_tests_properties(output_kill PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()

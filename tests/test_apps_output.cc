@@ -1,0 +1,183 @@
+// The output of `contactmg run` under failure: paths checked before any
+// work, non-converged and NaN runs marked as such (exit status 1, report
+// status, HDF5/XDMF marks, null summaries, never 0), and the set of files
+// published as one (apps/output_set.hh; the kill test is CTest output_kill).
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "apps/output_set.hh"
+#include "apps/run_output.hh"
+#include "test_apps_run.hh"
+
+namespace cmg::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch_dir(const std::string& name) {
+  return fs::temp_directory_path() / ("contactmg_test_output_" + std::to_string(getpid())) / name;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A string attribute of the root group of an HDF5 file ("" if missing).
+std::string h5_attribute(const fs::path& file, const char* name) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return "";
+  std::string value;
+  if (H5Aexists(f, name) > 0) {
+    const hid_t a = H5Aopen(f, name, H5P_DEFAULT);
+    const hid_t t = H5Aget_type(a);
+    value.resize(H5Tget_size(t));
+    H5Aread(a, t, value.data());
+    value = value.c_str();
+    H5Tclose(t);
+    H5Aclose(a);
+  }
+  H5Fclose(f);
+  return value;
+}
+
+int status_of(const std::string& args) {
+  const std::string cmd = std::string(CONTACTMG_BINARY_DIR) + "/apps/contactmg " + args + " > /dev/null 2>&1";
+  const int s = std::system(cmd.c_str());
+  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+}
+
+TEST(AppsOutput, MaximaPropagateNaN) {
+  EXPECT_TRUE(std::isnan(max_propagating_nan(0.0, NAN)));
+  EXPECT_TRUE(std::isnan(max_propagating_nan(NAN, 1.0)));
+  EXPECT_EQ(max_propagating_nan(1.0, 2.0), 2.0);
+}
+
+// A NaN after the first node (std::max(0, NaN) is 0): null in the report.
+TEST(AppsOutput, NaNSummariesAreNullNotZero) {
+  RunConfig cfg;
+  ProblemData data;
+  data.block_size = 2;
+  grid::Mesh mesh;
+  mesh.dim = 2;
+  mesh.nodes.resize(3);
+  solver::Vector x(6);
+  x << 1e-3, 0.0, NAN, 0.0, 2e-3, 0.0;
+  Json r = result_summary(cfg, data, mesh, x, 0.0);
+  EXPECT_TRUE(std::isnan(r.at("max_displacement").number()));
+  EXPECT_NE(r.dump().find("\"max_displacement\": null"), std::string::npos) << r.dump();
+  data.elastic = false;
+  data.block_size = 1;
+  solver::Vector y(3);
+  y << 1.0, NAN, -1.0;
+  r = result_summary(cfg, data, mesh, y, 0.0);
+  EXPECT_TRUE(std::isnan(r.at("max_solution").number()));
+  EXPECT_TRUE(std::isnan(r.at("min_solution").number()));
+  // Tiny and huge displacements: the squares must not underflow/overflow.
+  data.elastic = true;
+  data.block_size = 2;
+  x << 3e-200, 4e-200, 0, 0, 0, 0;
+  EXPECT_NEAR(result_summary(cfg, data, mesh, x, 0.0).at("max_displacement").number() / 5e-200, 1.0, 1e-12);
+}
+
+// One iteration to a tolerance it cannot reach: exit status 1, the report
+// says so, and the written fields are marked in the .h5 and the .xdmf.
+TEST(AppsOutput, NonConvergedRunIsMarkedEverywhere) {
+  const fs::path dir = scratch_dir("nonconverged");
+  fs::remove_all(dir);
+  RunOptions o;
+  o.parameter_file = test::kData + "/square.toml";
+  o.overrides = {"mesh.levels=1", "solver.max_iterations=1", "solver.tolerance=1e-14"};
+  o.output_directory = dir.string();
+  o.json_report = (dir / "report.json").string();
+  o.quiet = true;
+  Json report;
+  EXPECT_EQ(run_command(o, &report), 1);
+  EXPECT_FALSE(report.at("converged").boolean());
+  EXPECT_EQ(report.at("status").string(), "not converged");
+  const Json file_report = Json::parse(read_text(dir / "report.json"));
+  EXPECT_EQ(file_report.at("status").string(), "not converged");
+  EXPECT_FALSE(file_report.at("levels").at(0).at("history").size() == 0);
+  EXPECT_EQ(h5_attribute(dir / "square.h5", "status"), "not converged");
+  EXPECT_EQ(h5_attribute(dir / "square.h5", "run_id"), file_report.at("run_id").string());
+  const std::string x = read_text(dir / "square.xdmf");
+  EXPECT_NE(x.find("Name=\"status\" Value=\"not converged\""), std::string::npos) << x;
+  EXPECT_NE(x.find("(NOT CONVERGED)\""), std::string::npos) << x;
+  EXPECT_NE(x.find(file_report.at("run_id").string()), std::string::npos) << x;
+  // The same run converged: marked so.
+  o.overrides = {"mesh.levels=1"};
+  EXPECT_EQ(run_command(o, &report), 0);
+  EXPECT_EQ(h5_attribute(dir / "square.h5", "status"), "converged");
+  EXPECT_EQ(report.at("status").string(), "converged");
+  EXPECT_EQ(read_text(dir / "square.xdmf").find("NOT CONVERGED"), std::string::npos);
+}
+
+// A diverging solve (a traction of 1e300: the energy overflows, the solver
+// stops at a NaN norm): exit status 1, null summaries, never 0.
+TEST(AppsOutput, NaNRunExitsOneWithNullSummaries) {
+  const fs::path dir = scratch_dir("nan");
+  fs::remove_all(dir);
+  Json r =
+      test::run_parameters("square.toml", {"mesh.levels=1", "boundary.1.traction=[1e300, 1e300]"}, 1, dir.string());
+  EXPECT_FALSE(r.at("converged").boolean());
+  const std::string text = r.dump();
+  EXPECT_NE(text.find("\"energy\": null"), std::string::npos) << text;
+  EXPECT_EQ(text.find("\"max_displacement\": 0,"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"max_von_mises\": null"), std::string::npos) << text;
+  EXPECT_EQ(h5_attribute(dir / "square.h5", "status"), "not converged");
+}
+
+// As root, access() passes every path: the report path must be tried.
+TEST(AppsOutput, UnwritableReportIsFoundBeforeAnyWork) {
+  const fs::path dir = scratch_dir("unwritable");
+  fs::remove_all(dir);
+  const std::string run = "run " + test::kData + "/square.toml --quiet --set mesh.levels=1 --output " + dir.string();
+  EXPECT_EQ(status_of(run + " --json /proc/contactmg_report.json"), 2);
+  EXPECT_FALSE(fs::exists(dir)) << "output written before the report path was found unwritable";
+  EXPECT_EQ(status_of(run + " --json " + (dir / "square.h5").string()), 2);  // a file of the set
+}
+
+// The visible names are links into the published run folder; a second run
+// replaces the whole set and removes the first run's folder.
+TEST(AppsOutput, SetIsPublishedAsOne) {
+  const fs::path dir = scratch_dir("set");
+  fs::remove_all(dir);
+  RunOptions o;
+  o.parameter_file = test::kData + "/square.toml";
+  o.overrides = {"mesh.levels=1", "output.per_level=true", "solver.levels=all", "solver.first_level=0"};
+  o.output_directory = dir.string();
+  o.json_report = (dir / "square.json").string();
+  o.quiet = true;
+  Json first, second;
+  ASSERT_EQ(run_command(o, &first), 0);
+  for (const char* f : {"square.json", "square_level0.xdmf", "square_level0.h5", "square_level1.xdmf"}) {
+    EXPECT_TRUE(fs::is_symlink(dir / f)) << f;
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  o.overrides = {"mesh.levels=1"};
+  ASSERT_EQ(run_command(o, &second), 0);
+  EXPECT_NE(first.at("run_id").string(), second.at("run_id").string());
+  EXPECT_EQ(Json::parse(read_text(dir / "square.json")).at("run_id").string(), second.at("run_id").string());
+  EXPECT_EQ(h5_attribute(dir / "square.h5", "run_id"), second.at("run_id").string());
+  EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "square_level0.xdmf"))) << "a link of the old set was kept";
+  int folders = 0;
+  for (const auto& e : fs::directory_iterator(dir)) folders += e.is_directory() && !e.is_symlink();
+  EXPECT_EQ(folders, 1);
+  // A report outside the output folder is written alone (atomically).
+  o.json_report = (dir.parent_path() / "set_report.json").string();
+  ASSERT_EQ(run_command(o, &second), 0);
+  EXPECT_FALSE(fs::is_symlink(o.json_report));
+  EXPECT_EQ(Json::parse(read_text(o.json_report)).at("run_id").string(), second.at("run_id").string());
+}
+
+}  // namespace
+}  // namespace cmg::apps
