@@ -2,6 +2,7 @@
 #include <sys/utsname.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -102,7 +103,7 @@ int bench_command(const BenchOptions& options, const char* self) {
   m["blas"] = blas_in_use();
   report["quick"] = q;
   report["cases"] = Json::array();
-  bool ok = true;
+  int exit_status = 0;  // the most severe of the cases': 3 > 2 > 1 > 0
   for (const auto& c : cases) {
     std::string cmd = quote(exe) + " run " + quote((fs::path(data) / c.file).string()) + " --quiet --json " +
                       quote((work / (c.name + ".json")).string()) + " --set output.write=false";
@@ -133,12 +134,13 @@ int bench_command(const BenchOptions& options, const char* self) {
     } catch (const std::exception&) {
       std::printf("bench: %-32s FAILED (status %d, no report)\n", c.name.c_str(), code);
     }
-    ok = ok && code == 0;
+    const int rank = code == 0 ? 0 : code == 1 ? 1 : code == 2 ? 2 : 3;
+    exit_status = std::max(exit_status, rank);
     report["cases"].push_back(std::move(entry));
   }
   write_text_file(out_file.string(), report.dump());
   std::printf("bench: wrote %s\n", out_file.c_str());
-  return ok ? 0 : 1;
+  return exit_status;
 }
 
 }  // namespace cmg::apps

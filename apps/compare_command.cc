@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -56,6 +57,13 @@ Json read_json(const std::string& file) {
   } catch (const std::exception&) {
     return Json();
   }
+}
+
+/// The exit status of several runs: the most severe one (3 other error >
+/// 2 bad input > 1 not converged > 0), as README's contract orders them.
+int worst_status(int a, int b) {
+  auto rank = [](int s) { return s == 0 ? 0 : s == 1 ? 1 : s == 2 ? 2 : 3; };
+  return rank(a) >= rank(b) ? rank(a) : rank(b);
 }
 
 double number_or(const Json& j, const char* key, double fallback) {
@@ -131,7 +139,7 @@ int run_reference(const std::string& exe, const CompareOptions& options, const R
   if (status != 0 && status != 1) {
     std::fprintf(stderr, "compare: the reference run failed (status %d), see %s\n", status,
                  (dir / "reference.log").c_str());
-    return status == 2 ? 2 : 1;
+    return status == 2 ? 2 : 3;  // bad input, or an error of another kind (README: exit status)
   }
   return 0;
 }
@@ -146,7 +154,7 @@ Json level_row(const Json& report, const Json& l, const std::string& s, std::str
   row["converged"] = l.at("converged").boolean();
   row["iterations"] = l.at("iterations").number();
   row["inner_iterations"] = number_or(l, "inner_iterations", 0);
-  row["rate"] = l.at("rate").number();
+  row["rate"] = number_or(l, "rate", NAN);  // null: non-finite (a diverged solver)
   row["time_setup"] = l.at("time").at("setup").number();
   row["time_solve"] = l.at("time").at("solve").number();
   row["peak_memory_bytes"] = number_or(report, "peak_memory_bytes", 0);
@@ -196,7 +204,7 @@ int compare_command(const CompareOptions& options, const char* self) {
       "active_dofs,energy_norm_difference\n";
   std::printf("\n%5s %10s %-13s %5s %6s %6s %7s %9s %9s %10s %8s %10s\n", "level", "dofs", "solver", "conv", "iter",
               "inner", "rate", "setup[s]", "solve[s]", "peak[MB]", "active", "|x-x*|_A");
-  bool all_ok = true;
+  int exit_status = 0;
   for (const auto& s : solvers) {
     std::vector<std::string> sets = base;
     sets.push_back("solver.type=" + s);
@@ -210,10 +218,10 @@ int compare_command(const CompareOptions& options, const char* self) {
     if (report.is_null() || !report.has("levels")) {
       std::fprintf(stderr, "compare: %s failed (status %d) without a report, see %s\n", s.c_str(), status,
                    (dir / (s + ".log")).c_str());
-      all_ok = false;
+      exit_status = worst_status(exit_status, status == 0 || status == 1 ? 3 : status);
       continue;
     }
-    if (status != 0) all_ok = false;
+    exit_status = worst_status(exit_status, status);
     const Json& levels = report.at("levels");
     for (std::size_t i = 0; i < levels.size(); ++i) rows.push_back(level_row(report, levels.at(i), s, csv));
     std::printf("      (%s: %.1f s wall for all levels, exit status %d)\n", s.c_str(), wall, status);
@@ -228,7 +236,7 @@ int compare_command(const CompareOptions& options, const char* self) {
   const int ps = std::system(plot.c_str());
   if (ps != 0) std::fprintf(stderr, "compare: plotting failed (is python3-matplotlib installed?)\n");
   std::printf("\ncompare: wrote %s/compare.csv, compare.json and the plots\n", dir.c_str());
-  return all_ok && ps == 0 ? 0 : 1;
+  return worst_status(exit_status, ps == 0 ? 0 : 3);
 }
 
 }  // namespace cmg::apps
