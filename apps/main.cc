@@ -64,6 +64,16 @@ int main(int argc, char** argv) {
 
   // Usage errors are bad input: exit status 2, as every other input error
   // (CLI11's own codes, 106 and up, are not the contract of the README).
+  // An unknown command word: CLI11 would only say that one is required.
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : {run_cmd, compare_cmd, bench_cmd, help_cmd}) known = known || sub->check_name(argv[1]);
+    if (!known) {
+      std::fprintf(stderr, "contactmg: error: unknown command '%s' (commands: run, compare, bench, help; see --help)\n",
+                   argv[1]);
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

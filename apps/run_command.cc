@@ -428,7 +428,13 @@ int run_command(const RunOptions& options, Json* report_out) {
   RunState st{cfg, options, data, hierarchy, obstacle, true, {}, {}, {}, -1, {}, make_run_id(), {}};
   report["run_id"] = st.run_id;
   st.verbose = cfg.solver.verbose && !options.quiet;
-  if (!options.reference_in.empty()) st.references = read_solutions(options.reference_in);
+  if (!options.reference_in.empty()) {
+    try {
+      st.references = read_solutions(options.reference_in);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("--reference: {}", e.what()));
+    }
+  }
 
   bool all_converged = true;
   for (int level : solve_levels) {

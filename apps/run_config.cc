@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -34,6 +35,7 @@ std::vector<KeyDecl> problem_keys() {
 
 void read_problem(ParameterSection& top, RunConfig& c) {
   auto s = top.section("problem");
+  c.problem_defaulted = !s.has("type");
   c.problem = s.string("type");
   s.check_all_used();
 }
@@ -296,6 +298,7 @@ void read_rigid_obstacle(ParameterSection& top, ParameterSection& k, RunConfig& 
     std::vector<double> v;
     for (auto& e : s.scalar_array(key)) {
       if (!std::holds_alternative<double>(e)) s.fail(key, "expected numbers");
+      if (!std::isfinite(std::get<double>(e))) s.fail(key, "expected finite numbers");
       v.push_back(std::get<double>(e));
     }
     while (v.size() < 3) v.push_back(0.0);
@@ -404,7 +407,15 @@ void read_tnnmg_keys(ParameterSection& s, SolverInput& v) {
 void read_solver(ParameterSection& top, RunConfig& c) {
   auto s = top.section_or_empty("solver");
   auto& v = c.solver;
-  v.type = c.constrained() ? s.string("type", "tnnmg", kConstrainedSolvers) : s.string("type", "mg-cg", kLinearSolvers);
+  // Read against both kinds (the declared choices), then checked against the
+  // problem's: a solver of the other kind names the problem type, which may
+  // be the default (elasticity) of a file that does not set it.
+  v.type = s.string("type", c.constrained() ? "tnnmg" : "mg-cg");
+  const auto& mine = c.constrained() ? kConstrainedSolvers : kLinearSolvers;
+  if (std::find(mine.begin(), mine.end(), v.type) == mine.end())
+    s.fail("type", fmt::format("'{}' is not one of: {} (the solvers of a {} problem; problem.type = \"{}\"{})", v.type,
+                               fmt::join(mine, ", "), c.constrained() ? "constrained" : "linear", c.problem,
+                               c.problem_defaulted ? ", the default: the file does not set it" : ""));
   v.tolerance = s.number("tolerance");
   v.max_iterations = static_cast<int>(s.integer("max_iterations"));
   v.pre_smoothing = static_cast<int>(s.integer("pre_smoothing"));

@@ -140,8 +140,9 @@ struct HertzInput {
 struct RunConfig {
   std::string file;  ///< the parameter file
   std::string problem = "elasticity";
-  std::string mesh_file;          ///< resolved path ([[body]]: the files joined by " + ")
-  std::vector<BodyInput> bodies;  ///< [[body]] entries; empty: [mesh] file
+  bool problem_defaulted = false;  ///< problem.type not in the file
+  std::string mesh_file;           ///< resolved path ([[body]]: the files joined by " + ")
+  std::vector<BodyInput> bodies;   ///< [[body]] entries; empty: [mesh] file
   double mesh_size = 0.0;
   int levels = 0;                                    ///< refinements of the gmsh mesh
   std::map<std::string, double> geo_parameters;      ///< overrides of a .geo's DefineConstant values

@@ -15,12 +15,14 @@ namespace {
 
 /// A load or Dirichlet value that is NaN or infinite would spread through
 /// the solution silently: refuse it where it is evaluated, with the place.
+/// `component` < 0: a scalar datum (no component named).
 void check_finite(double v, const char* what, const std::string& where, int component, const Expression& e,
                   const grid::Point& x) {
   if (std::isfinite(v)) return;
-  throw std::runtime_error(fmt::format(
-      "{}{}, component {}: the expression '{}' is {} at ({}, {}, {})", what, where.empty() ? "" : " " + where,
-      "xyz"[component], e.text().empty() ? fmt::format("{}", e.constant_value()) : e.text(), v, x[0], x[1], x[2]));
+  throw std::runtime_error(
+      fmt::format("{}{}{}: the expression '{}' is {} at ({}, {}, {})", what, where.empty() ? "" : " " + where,
+                  component < 0 ? std::string() : fmt::format(", component {}", "xyz"[component]),
+                  e.text().empty() ? fmt::format("{}", e.constant_value()) : e.text(), v, x[0], x[1], x[2]));
 }
 
 const char* component_name(int c) { return c == 0 ? "x" : (c == 1 ? "y" : "z"); }
@@ -74,8 +76,8 @@ DirichletData dirichlet_data(const grid::Mesh& mesh, const std::vector<BoundaryC
           if (bc.value[c]) {
             d.fixed[dofs.dof(node, c)] = 1;
             d.values[dofs.dof(node, c)] = (*bc.value[c])(p[0], p[1], p[2]);
-            check_finite(d.values[dofs.dof(node, c)], "the Dirichlet data of", "'" + bc.boundary + "'", c, *bc.value[c],
-                         p);
+            check_finite(d.values[dofs.dof(node, c)], "the Dirichlet data of", "'" + bc.boundary + "'",
+                         block_size == 1 ? -1 : c, *bc.value[c], p);
           }
       }
     }
@@ -104,7 +106,7 @@ void add_neumann_load(const grid::Mesh& mesh, const std::vector<BoundaryConditio
         for (int c = 0; c < block_size; ++c) {
           if (!bc.value[c]) continue;
           const double tc = (*bc.value[c])(x[0], x[1], x[2]);
-          check_finite(tc, "the Neumann data of", "'" + bc.boundary + "'", c, *bc.value[c], x);
+          check_finite(tc, "the Neumann data of", "'" + bc.boundary + "'", block_size == 1 ? -1 : c, *bc.value[c], x);
           const double t = tc * fv.JxW(q);
           for (int a = 0; a < fv.n_nodes(); ++a) b[dofs.dof(fv.node(a), c)] += t * fv.N(q, a);
         }
@@ -130,7 +132,7 @@ void add_volume_load(const grid::Mesh& mesh, const VectorExpression& f, int bloc
       const grid::Point& x = cv.point(q);
       for (int k = 0; k < block_size; ++k) {
         const double fk = constant ? fc[k] : f[k](x[0], x[1], x[2]);
-        check_finite(fk, "the body force", "", k, f[k], x);
+        check_finite(fk, block_size == 1 ? "the source" : "the body force", "", block_size == 1 ? -1 : k, f[k], x);
         const double v = fk * cv.JxW(q);
         if (v == 0.0) continue;
         for (int a = 0; a < cv.n_nodes(); ++a) b[dofs.dof(cv.node(a), k)] += v * cv.N(q, a);

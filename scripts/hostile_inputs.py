@@ -103,7 +103,8 @@ def cases():
     # ---- 5/6: output paths
     add(Case("--output is a file", SQUARE, args=["--output", "{scratch}/afile"], files={"afile": "x"}, tokens=["--output"]))
     add(Case("--json is a directory", SQUARE, args=["--json", "{scratch}/adir"], files={"adir/": ""}, tokens=["--json"]))
-    add(Case("--json in a missing folder", SQUARE, args=["--json", "{scratch}/no/such/r.json"], tokens=["--json"]))
+    add(Case("--json in a missing folder (created, as --output)", SQUARE, args=["--json", "{scratch}/no/such/r.json"],
+             expect=0))
     add(Case("--json under /proc", SQUARE, args=["--json", "/proc/contactmg/r.json"], tokens=["--json"]))
     add(Case("--solutions-out is a directory", SQUARE, args=["--solutions-out", "{scratch}/adir"], files={"adir/": ""},
              tokens=["--solutions-out"]))
@@ -114,8 +115,8 @@ def cases():
     # ---- 7: NaN / inf data
     for key, v in [("load.body_force", "[0.0, \"1/0\"]"), ("load.body_force", "[\"sqrt(-1)\", 0]"),
                    ("boundary.0.x", "\"log(-1)\""), ("boundary.1.traction", "[\"1/0\", 0]")]:
-        add(Case(f"{key}={v}", SQUARE, [f"{key}={v}"], tokens=[key.split(".")[0]]))
-    add(Case("source 1/0", MEMBRANE, ["load.source=\"1/0\""], tokens=["source"]))
+        add(Case(f"{key}={v}", SQUARE, [f"{key}={v}"], tokens=["the expression", v.split('"')[1]]))
+    add(Case("source 1/0", MEMBRANE, ["load.source=\"1/0\""], tokens=["source", "1/0"]))
     add(Case("obstacle lower nan", MEMBRANE, ["obstacle.lower=\"0/0\""], tokens=["obstacle"]))
     # ---- 8: constraints the data violate
     add(Case("lower obstacle above the Dirichlet data", MEMBRANE, ["obstacle.lower=0.5"], tokens=["obstacle"]))
@@ -150,7 +151,8 @@ def cases():
                       (["--solvers", "../x"], "../x"), (["--solvers", "--levels"], "--levels"), (["--solvers", ""], "solver")]:
         add(Case(f"compare {' '.join(args)}", MEMBRANE, command="compare", args=args + ["--output", "{scratch}/cmp"], tokens=[tok]))
     # ---- 13: output names
-    for v in ["\"../../x\"", "\"a/b\"", "\"\"", "\"/tmp/x\""]:
+    add(Case("output.name empty (the parameter file's name)", SQUARE, ["output.name=\"\""], expect=0))
+    for v in ["\"../../x\"", "\"a/b\"", "\"/tmp/x\"", "\"..\""]:
         add(Case(f"output.name={v}", SQUARE, [f"output.name={v}"], tokens=["output.name"]))
     add(Case("output.write string", SQUARE, ["output.write=\"yes\""], tokens=["output.write"]))
     # ---- 14: .msh defects
@@ -194,7 +196,8 @@ def cases():
     add(Case("unknown key suggests", SQUARE, ["solver.tolerence=1e-8"], tokens=["did you mean 'tolerance'"]))
     add(Case("unknown section", SQUARE, ["solvr.type=\"mg\""], tokens=["solvr"]))
     add(Case("problem type unknown", SQUARE, ["problem.type=\"plasticity\""], tokens=["plasticity"]))
-    add(Case("problem type missing", SQUARE, text=("type = \"elasticity\"", ""), tokens=["problem.type"]))
+    add(Case("problem type missing (documented default: elasticity)", SQUARE, text=("type = \"elasticity\"", ""), expect=0))
+    add(Case("problem type missing on a constrained file", CYLINDER, text=("type = \"signorini\"", ""), tokens=["problem.type", "the default"]))
     add(Case("solver type unknown", SQUARE, ["solver.type=\"amg\""], tokens=["amg"]))
     add(Case("constrained solver on linear problem", SQUARE, ["solver.type=\"tnnmg\""], tokens=["tnnmg"]))
     add(Case("linear solver on constrained problem", MEMBRANE, ["solver.type=\"mg\""], tokens=["mg"]))

@@ -383,6 +383,15 @@ TEST(ContactLoads, NonFiniteDataNameTheExpression) {
       "right", BoundaryCondition::Kind::neumann, {Expression("log(0)"), std::nullopt, std::nullopt}};
   EXPECT_NE(message({}, {left, traction}).find("Neumann data of 'right'"), std::string::npos);
   EXPECT_EQ(message(VectorExpression{Expression(0.0), Expression("-1")}, {left}), "");
+  // The scalar problem's datum is the source, without a component.
+  BoundaryCondition zero{"left", BoundaryCondition::Kind::dirichlet, {Expression(0.0), std::nullopt, std::nullopt}};
+  std::string scalar;
+  try {
+    assemble_laplace(m, {{1, 1.0}}, Expression("1/0"), {zero});
+  } catch (const std::runtime_error& e) {
+    scalar = e.what();
+  }
+  EXPECT_NE(scalar.find("the source: the expression '1/0' is inf"), std::string::npos) << scalar;
 }
 
 }  // namespace
