@@ -22,8 +22,15 @@ option(CONTACTMG_BUILD_TESTS "Build the tests" ON)
 if(CONTACTMG_BUILD_TESTS)
   enable_testing()  # before the subdirectories: apps/examples registers tests too
 endif()
+# Every UBSan finding aborts (no recovery), so a test cannot pass over one.
+# The libraries carry the flags as usage requirements: a program built against
+# a sanitized ContactMG (also from an install prefix) is compiled and linked
+# with them too; mixing instrumented and plain code of libstdc++'s annotated
+# containers can report false container overflows. The optimisation and debug
+# level come from the build type (scripts/run_sanitized_tests.sh: -O1 -g1).
+set(CONTACTMG_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 if(CONTACTMG_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_compile_options(${CONTACTMG_SANITIZE_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(CONTACTMG_NATIVE)
@@ -58,6 +65,10 @@ function(contactmg_library name)
     $<INSTALL_INTERFACE:${CONTACTMG_INSTALL_INCLUDEDIR}>)
   target_link_libraries(contactmg_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_features(contactmg_${name} PUBLIC cxx_std_20)
+  if(CONTACTMG_SANITIZE)
+    target_compile_options(contactmg_${name} INTERFACE ${CONTACTMG_SANITIZE_FLAGS})
+    target_link_options(contactmg_${name} INTERFACE -fsanitize=address,undefined)
+  endif()
   # One export set per library, so that find_package(ContactMG COMPONENTS
   # solver) loads (and needs the dependencies of) that library alone.
   install(TARGETS contactmg_${name} EXPORT ContactMG-${name}

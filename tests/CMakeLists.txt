@@ -9,13 +9,23 @@ endif()
 if(TARGET contactmg_apps)
   list(APPEND TEST_LIBS contactmg_apps)
 endif()
+# Sanitized builds run several times slower: CONTACTMG_TEST_TIMEOUT_SCALE
+# multiplies every test's timeout (CTest 3.25 has no --timeout-multiplier).
+if(CONTACTMG_SANITIZE)
+  set(default_scale 4)
+else()
+  set(default_scale 1)
+endif()
+set(CONTACTMG_TEST_TIMEOUT_SCALE ${default_scale} CACHE STRING "Factor on the timeouts of the tests")
+math(EXPR test_timeout "600 * ${CONTACTMG_TEST_TIMEOUT_SCALE}")
+math(EXPR discovery_timeout "60 * ${CONTACTMG_TEST_TIMEOUT_SCALE}")
 foreach(src ${TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE ${TEST_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE CONTACTMG_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     CONTACTMG_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT ${discovery_timeout} PROPERTIES TIMEOUT ${test_timeout})
 endforeach()
 # CGAL's exact kernel is the oracle of the polygon clipping test.
 find_package(CGAL REQUIRED)
@@ -27,7 +37,7 @@ add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBIN=${PROJECT_BINARY_D
   -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 add_test(NAME install_consumer_solver COMMAND ${CMAKE_COMMAND} -DBIN=${PROJECT_BINARY_DIR} -DVARIANT=solver
   -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-set_tests_properties(install_consumer install_consumer_solver PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(install_consumer install_consumer_solver PROPERTIES TIMEOUT ${test_timeout} RUN_SERIAL TRUE)
 
 # The library examples must exist before their comparison with `contactmg run`.
 if(TARGET example_signorini_one_body)
