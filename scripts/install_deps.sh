@@ -4,7 +4,8 @@ set -euo pipefail
 PACKAGES=(build-essential cmake ninja-build pkg-config
   libeigen3-dev libsuitesparse-dev libopenblas-dev libcgal-dev libhdf5-dev
   gmsh libgmsh-dev libtoml11-dev libcli11-dev libmuparser-dev libfmt-dev
-  libgtest-dev libmetis-dev python3-matplotlib clang-format)
+  libgtest-dev libmetis-dev python3-matplotlib clang-format
+  clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
