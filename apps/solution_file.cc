@@ -1,8 +1,11 @@
 #include "apps/solution_file.hh"
 
+#include <fmt/format.h>
+
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 
 #include "apps/parameters.hh"
 
@@ -25,24 +28,45 @@ void write_solutions(const std::string& file, const std::map<int, solver::Vector
 }
 
 std::map<int, solver::Vector> read_solutions(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(file + ": cannot open the solution file");
+  // Every count and size is checked against the bytes the file has before
+  // anything is allocated: a corrupt header must not ask for 2^33 doubles.
+  const std::streamoff file_size = in.tellg();
+  in.seekg(0);
   char magic[8];
   in.read(magic, 8);
   if (!in || std::memcmp(magic, kMagic, 8) != 0) throw InputError(file + ": not a ContactMG solution file");
   std::int64_t count = 0;
   in.read(reinterpret_cast<char*>(&count), sizeof count);
+  if (!in) throw InputError(file + ": truncated solution file (no level count)");
+  constexpr std::int64_t header = 8 + sizeof count, level_header = 2 * sizeof(std::int64_t);
+  std::int64_t left = file_size - header;
+  if (count < 0 || count > left / level_header)
+    throw InputError(
+        fmt::format("{}: malformed solution file: {} levels in a file of {} bytes", file, count, file_size));
   std::map<int, solver::Vector> out;
-  for (std::int64_t k = 0; k < count && in; ++k) {
+  for (std::int64_t k = 0; k < count; ++k) {
     std::int64_t l = 0, n = 0;
     in.read(reinterpret_cast<char*>(&l), sizeof l);
     in.read(reinterpret_cast<char*>(&n), sizeof n);
-    if (!in || n < 0 || n > (std::int64_t(1) << 34)) throw InputError(file + ": malformed solution file");
+    if (!in) throw InputError(fmt::format("{}: truncated solution file (entry {} of {})", file, k, count));
+    left -= level_header;
+    if (l < 0 || l > std::numeric_limits<int>::max())
+      throw InputError(fmt::format("{}: malformed solution file: level {} (entry {})", file, l, k));
+    if (n < 0 || n > left / std::int64_t(sizeof(double)))
+      throw InputError(fmt::format("{}: malformed solution file: level {} claims {} values, the file has {} bytes left",
+                                   file, l, n, left));
+    if (out.count(static_cast<int>(l)))
+      throw InputError(fmt::format("{}: malformed solution file: level {} twice", file, l));
     solver::Vector x(n);
     in.read(reinterpret_cast<char*>(x.data()), static_cast<std::streamsize>(n * sizeof(double)));
+    if (!in) throw InputError(fmt::format("{}: truncated solution file (level {})", file, l));
+    left -= n * std::int64_t(sizeof(double));
     out[static_cast<int>(l)] = std::move(x);
   }
-  if (!in) throw InputError(file + ": truncated solution file");
+  if (left != 0)
+    throw InputError(fmt::format("{}: malformed solution file: {} bytes after the last level", file, left));
   return out;
 }
 
