@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -675,8 +676,9 @@ std::vector<std::string> apply_override(toml::value& root, const std::string& o)
             fmt::format("--set '{}': '{}' is a list of [[{}]] entries: address one by its index, "
                         "e.g. {}.0.{}",
                         o, parent, parent, path.substr(0, path.size() - rest.size() - 1), part));
-      const std::size_t k = std::stoul(part);
-      if (k >= entries.size())
+      std::size_t k = 0;  // from_chars: an index beyond size_t is out of range too, not std::stoul's throw
+      const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), k);
+      if (error != std::errc() || k >= entries.size())
         throw InputError(fmt::format("--set '{}': '{}' has {} entries (indices from 0)", o, parent, entries.size()));
       normalised.push_back(std::to_string(k));
       next = &entries[k];

@@ -87,6 +87,9 @@ TEST(Parameters, OverridesAddressListEntriesByIndex) {
   EXPECT_NE(not_indexed.find("boundary.0.type"), std::string::npos) << not_indexed;
   const std::string out_of_range = error_of(f, {"boundary.1.type=neumann"});
   EXPECT_NE(out_of_range.find("has 1 entries"), std::string::npos) << out_of_range;
+  // An index beyond size_t was std::stoul's std::out_of_range (exit 3), now the same input error.
+  const std::string huge = error_of(f, {"boundary.99999999999999999999999.type=neumann"});
+  EXPECT_NE(huge.find("has 1 entries"), std::string::npos) << huge;
 }
 
 TEST(Parameters, UnknownKeyNamesFileLineAndKey) {
