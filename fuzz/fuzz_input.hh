@@ -54,11 +54,14 @@ inline std::string scratch_file(std::string_view bytes, const std::string& exten
 }
 
 /// Run `f`; an exception of type `Accepted` (non-empty message) is fine, anything else is a finding.
+/// CONTACTMG_FUZZ_VERBOSE set in the environment: print the accepted errors (to see where inputs stop).
 template <class Accepted, class F>
 void expect_clean(const char* target, F&& f) {
   try {
     f();
   } catch (const Accepted& e) {
+    static const bool verbose = std::getenv("CONTACTMG_FUZZ_VERBOSE") != nullptr;
+    if (verbose) std::fprintf(stderr, "fuzz %s: rejected: %s\n", target, e.what());
     if (std::string_view(e.what()).empty()) {
       std::fprintf(stderr, "fuzz %s: error without a message\n", target);
       std::abort();
