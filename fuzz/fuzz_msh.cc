@@ -4,14 +4,18 @@
 // (cell type, physical groups, node renumbering, facets), the orientation of
 // the cells, validate_mesh and the outward orientation of the facets.
 //
-// Input: bytes starting with '$' are the .msh file itself (the seeds). Other
-// bytes describe a mesh that is written as a well-formed .msh 4.1 file: gmsh
-// reads it without trouble, so the fuzzing reaches ContactMG's checks
-// (degenerate, inverted, duplicated, mixed, dangling and unused entities)
-// instead of spending itself on gmsh's parser, which it cannot see.
+// Input: bytes that describe a mesh, written as a well-formed .msh 4.1 file
+// (structured grids of every cell type with a few damages, or random cells;
+// node tags, coordinates, facets, physical groups): gmsh reads such files
+// without trouble, so the fuzzing reaches ContactMG's checks (degenerate,
+// inverted, duplicated, mixed, dangling and unused entities) instead of
+// spending itself on gmsh's parser, which it cannot see.
+// With CONTACTMG_FUZZ_MSH_RAW set, inputs starting with '$' are the .msh file
+// itself (fuzz/corpus/msh/*.msh): that fuzzes gmsh's own parser, whose bugs
+// (heap corruption on a malformed $Nodes section in gmsh 4.8) crash the
+// process and are third-party findings (fuzz/README.md).
 //
-// A crash whose stack lies inside libgmsh is gmsh's, not ContactMG's: see
-// fuzz/README.md. Accepted failure: std::runtime_error (load_mesh's errors).
+// Accepted failure: std::runtime_error (load_mesh's errors).
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <algorithm>
@@ -188,7 +192,8 @@ std::string generated_msh(FuzzedDataProvider& in) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string text;
-  if (size > 0 && data[0] == '$') {
+  static const bool raw = std::getenv("CONTACTMG_FUZZ_MSH_RAW") != nullptr;
+  if (raw && size > 0 && data[0] == '$') {
     text.assign(reinterpret_cast<const char*>(data), size);
   } else {
     FuzzedDataProvider in(data, size);
