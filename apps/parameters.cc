@@ -6,7 +6,9 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "apps/json.hh"
 
@@ -648,7 +650,49 @@ namespace {
 
 /// Merges one "a.b=value" into the tree; returns its path with list indices
 /// normalised, the key of the record's "--set" source.
+// The offset of the first byte of `text` that is not part of well-formed
+// UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF), or npos.
+// Checked before toml11 sees a text: toml11 3.7 (Debian 12) reads out of its
+// buffer when it reports an invalid sequence inside a string (its
+// parse_*_string reset a location by an iterator of another buffer).
+std::size_t invalid_utf8_at(std::string_view text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+    const unsigned char c = byte(i);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    int n = 0;                              // continuation bytes
+    unsigned char low = 0x80, high = 0xBF;  // allowed range of the first of them
+    if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 2;
+      if (c == 0xE0) low = 0xA0;   // overlong
+      if (c == 0xED) high = 0x9F;  // surrogates
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 3;
+      if (c == 0xF0) low = 0x90;   // overlong
+      if (c == 0xF4) high = 0x8F;  // beyond U+10FFFF
+    } else {
+      return i;
+    }
+    for (int k = 1; k <= n; ++k) {
+      if (i + k >= text.size()) return i;
+      const unsigned char b = byte(i + k);
+      if (b < (k == 1 ? low : 0x80) || b > (k == 1 ? high : 0xBF)) return i;
+    }
+    i += n + 1;
+  }
+  return std::string_view::npos;
+}
+
 std::vector<std::string> apply_override(toml::value& root, const std::string& o) {
+  if (const std::size_t bad = invalid_utf8_at(o); bad != std::string_view::npos)
+    throw InputError(fmt::format("--set: the argument is not UTF-8 (byte 0x{:02X} at offset {})",
+                                 static_cast<unsigned char>(o[bad]), bad));
   const auto eq = o.find('=');
   if (eq == std::string::npos || eq == 0) throw InputError(fmt::format("--set '{}': expected section.key=value", o));
   const std::string path = o.substr(0, eq);
@@ -707,8 +751,25 @@ ParameterFile parse_parameter_file(const std::string& file, const std::vector<st
     throw InputError(fmt::format("{}: not a parameter file (a directory or a special file)", file));
   ParameterFile parsed;
   parsed.file = file;
+  std::string text;
+  {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (!in) throw InputError(fmt::format("{}: cannot read the parameter file", file));
+    text = ss.str();
+  }
+  if (const std::size_t bad = invalid_utf8_at(text); bad != std::string_view::npos) {
+    const std::size_t line = 1 + std::count(text.begin(), text.begin() + bad, '\n');
+    const std::size_t line_begin =
+        text.find_last_of('\n', bad) == std::string::npos ? 0 : text.find_last_of('\n', bad) + 1;
+    const std::size_t column = bad - line_begin + 1;
+    throw InputError(fmt::format("{}:{}: not UTF-8 (byte 0x{:02X} at column {}): a TOML file must be UTF-8", file, line,
+                                 static_cast<unsigned char>(text[bad]), column));
+  }
   try {
-    parsed.root = toml::parse(file);
+    std::istringstream in(text);
+    parsed.root = toml::parse(in, file);
   } catch (const toml::syntax_error& e) {
     throw InputError(fmt::format("{}: TOML syntax error:\n{}", file, e.what()));
   } catch (const std::exception& e) {

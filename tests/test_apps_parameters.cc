@@ -92,6 +92,29 @@ TEST(Parameters, OverridesAddressListEntriesByIndex) {
   EXPECT_NE(huge.find("has 1 entries"), std::string::npos) << huge;
 }
 
+// toml11 3.7 read out of its buffer on invalid UTF-8 inside any kind of string
+// (fuzz_parameters: a heap-buffer-overflow in parse_ml_literal_string); the
+// reader refuses non-UTF-8 files and --set arguments before toml11 sees them.
+TEST(Parameters, InvalidUtf8IsAnInputError) {
+  const std::string bad = "\xE9";  // Latin-1 e-acute
+  for (const std::string& value :
+       {"\"" + bad + "\"", "'" + bad + "'", "\"\"\"" + bad + "\"\"\"", "'''x" + bad + "'''"}) {
+    auto f = write_file("utf8.toml", std::string(kValid) + "[output]\nname = " + value + "\n");
+    const std::string e = error_of(f);
+    EXPECT_NE(e.find("utf8.toml:19: not UTF-8 (byte 0xE9 at column"), std::string::npos) << value << ": " << e;
+  }
+  // Overlong, surrogate, beyond U+10FFFF, truncated: refused anywhere, comments too.
+  for (const char* seq : {"\xC0\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80", "\xE2\x82"}) {
+    auto f = write_file("utf8_comment.toml", std::string("# ") + seq + "\n" + kValid);
+    EXPECT_NE(error_of(f).find("utf8_comment.toml:1: not UTF-8 (byte 0x"), std::string::npos) << error_of(f);
+  }
+  auto ok = write_file("utf8_ok.toml",
+                       std::string(kValid) + "[output]\nname = \"r\xC3\xA9sultat_\xE2\x82\xAC_\xF0\x9F\x98\x80\"\n");
+  EXPECT_EQ(read_run_config(ok, {}).output_name, "r\xC3\xA9sultat_\xE2\x82\xAC_\xF0\x9F\x98\x80");
+  const std::string set = error_of(ok, {"output.name='''" + bad + "'''"});
+  EXPECT_NE(set.find("--set: the argument is not UTF-8 (byte 0xE9 at offset 15)"), std::string::npos) << set;
+}
+
 TEST(Parameters, UnknownKeyNamesFileLineAndKey) {
   std::string text = kValid;
   text += "tolerence = 1e-3\n";  // typo, inside [solver], line 18
