@@ -5,7 +5,8 @@ PACKAGES=(build-essential cmake ninja-build pkg-config
   libeigen3-dev libsuitesparse-dev libopenblas-dev libcgal-dev libhdf5-dev
   gmsh libgmsh-dev libtoml11-dev libcli11-dev libmuparser-dev libfmt-dev
   libgtest-dev libmetis-dev python3-matplotlib clang-format
-  strace)  # strace: the kill test of the output set (CTest output_kill)
+  strace             # the kill test of the output set (CTest output_kill)
+  clang-14 libclang-rt-14-dev)  # the libFuzzer harnesses (scripts/run_fuzz.sh)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
