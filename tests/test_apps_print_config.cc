@@ -168,18 +168,22 @@ TEST(PrintConfig, NumbersAndExpressionsRoundTripExactly) {
   const std::string text = "[problem]\ntype = \"elasticity\"\n[mesh]\nfile = \"" + test::kData +
                            "/cube.geo\"\nsize = 1.7976931348623157e308\nparameters = { h = 0.30000000000000004 }\n"
                            "[materials.body]\nyoung = 2.1e11\npoisson = 0.29999999999999999\n[[boundary]]\n"
-                           "name = \"left\"\ntype = \"dirichlet\"\nx = 'sin(x) + \"q\" \\ (y)'\n"
-                           "y = \"tab\\there \\u00e9 \\\\ \\\"\"\nz = -0.0\n"
+                           "name = \"left\"\ntype = \"dirichlet\"\nx = 'sin(x) + (y)'\n"
+                           "y = \"0.5*y\"\nz = -0.0\n"
                            "[load]\nbody_force = [1e-300, \"x^2\", 123456789]\n"
-                           "[solver]\ntype = \"mg\"\ntolerance = 5e-324\n";
+                           "[solver]\ntype = \"mg\"\ntolerance = 5e-324\n"
+                           "[output]\nname = \"tab\\there \\u00e9 \\\\ \\\"q\\\"\"\n";
   const RunConfig a = read_run_config(write_file("numbers.toml", text), {});
   const RunConfig b = read_run_config(write_file("numbers_back.toml", config_file_text(a)), {});
   expect_same_values(a.effective, b.effective);
   EXPECT_EQ(b.mesh_size, 1.7976931348623157e308);
   EXPECT_EQ(b.geo_parameters.at("h"), 0.1 + 0.2);
   EXPECT_EQ(b.solver.tolerance, 5e-324);
-  EXPECT_EQ(std::get<std::string>(*b.boundaries.at(0).components[0]), "sin(x) + \"q\" \\ (y)");
-  EXPECT_EQ(std::get<std::string>(*b.boundaries.at(0).components[1]), "tab\there \u00e9 \\ \"");
+  EXPECT_EQ(std::get<std::string>(*b.boundaries.at(0).components[0]), "sin(x) + (y)");
+  EXPECT_EQ(std::get<std::string>(*b.boundaries.at(0).components[1]), "0.5*y");
+  // Strings with quotes, backslashes, control characters and non-ASCII round-trip (expressions cannot hold them:
+  // they are parsed where read).
+  EXPECT_EQ(b.output_name, "tab\there \u00e9 \\ \"q\"");
   EXPECT_TRUE(std::signbit(std::get<double>(*b.boundaries.at(0).components[2])));
   EXPECT_EQ(std::get<double>(b.body_force.at(0)), 1e-300);
   EXPECT_EQ(std::get<std::string>(b.body_force.at(1)), "x^2");
