@@ -1,11 +1,17 @@
 #include "grid/gmsh_reader.hh"
 
+#include <fcntl.h>
 #include <gmsh.h>
-#include <unistd.h>  // getpid
+#include <malloc.h>
+#include <sys/wait.h>
+#include <unistd.h>  // getpid, fork
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -380,6 +386,54 @@ std::string cells_refusal(double cells, double measure, int dim, long limit, con
   return m.str();
 }
 
+// gmsh 4.8's .msh parser corrupts its heap on some malformed files (a
+// stray byte in a $Nodes header: fuzz/third_party/), which would crash the
+// whole program instead of giving an input error. A .msh is therefore read
+// once in a forked child first; if the child dies of a signal, the file is
+// refused here and the parent never parses it. (A well-formed file costs a
+// second read; .geo files are meshed by gmsh from its own geometry.) The
+// child frees everything and trims the heap, so that glibc's consistency
+// checks see the damage there: a best effort, not a proof of a sound parse.
+void probe_msh_in_child(const std::string& path) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return;  // no probe possible: read directly
+  if (pid == 0) {
+    // The child's messages (gmsh's, glibc's on a corrupted heap) would
+    // duplicate or confuse the parent's: silence them.
+    gmsh::option::setNumber("General.Terminal", 0);
+    if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, 2);
+    // What the parent does with the model afterwards (read it, drop it), so
+    // that a corrupted heap shows here: glibc finds it when freeing.
+    try {
+      gmsh::open(path);
+    } catch (...) {
+    }
+    try {
+      std::vector<std::pair<int, int>> entities;
+      gmsh::model::getEntities(entities);
+      std::vector<std::size_t> tags;
+      std::vector<double> coords, parametric;
+      gmsh::model::mesh::getNodes(tags, coords, parametric);
+      gmsh::model::remove();
+      gmsh::clear();
+      gmsh::finalize();
+    } catch (...) {
+    }
+    ::malloc_trim(0);  // walks and consolidates the heap: glibc aborts on a corrupted chunk
+    std::_Exit(0);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  // The child exits 0 whatever gmsh throws: a signal, or a sanitizer's exit
+  // status, means gmsh's parser broke on the file.
+  if (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) != 0))
+    fail(path, (WIFSIGNALED(status) ? "gmsh crashed reading the file (signal " + std::to_string(WTERMSIG(status))
+                                    : "gmsh failed reading the file (status " + std::to_string(WEXITSTATUS(status))) +
+                   "): it is not a valid .msh file (check its $Nodes and $Elements sections)");
+}
+
 void open_model(const std::string& path, const MeshReadOptions& options) {
   if (!std::filesystem::exists(path)) fail(path, "file does not exist");
   if (!std::filesystem::is_regular_file(path)) fail(path, "not a regular file");
@@ -401,9 +455,10 @@ void open_model(const std::string& path, const MeshReadOptions& options) {
   for (const auto& [k, v] : options.parameters) gmsh::onelab::setNumber(k, {v});
   gmsh::logger::start();
   try {
-    if (msh)
+    if (msh) {
+      probe_msh_in_child(path);
       gmsh::open(path);  // no projector for .msh: the model name does not matter
-    else
+    } else
       gmsh::merge(path);
     check_gmsh_errors(path, "reading");
     if (!has_extension(path, ".msh")) {

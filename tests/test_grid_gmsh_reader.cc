@@ -241,6 +241,9 @@ TEST(GmshReader, Errors) {
   expect_load_error(data("does_not_exist.geo"), "does not exist");
   expect_load_error(data("bad/syntax_error.geo"), "syntax error");
   expect_load_error(data("bad/inverted.msh"), "element 2 is inverted");
+  // A file on which gmsh 4.8's own parser corrupts its heap (found by fuzzing, fuzz/third_party/): refused from
+  // a forked probe read, the process lives on.
+  expect_load_error(data("bad/gmsh_crash_nodes_header.msh"), "it is not a valid .msh file");
   // gmsh still works after an error.
   EXPECT_EQ(load_mesh(data("square_quad.geo")).mesh.n_cells(), 16);
 
