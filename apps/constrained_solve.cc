@@ -152,6 +152,8 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
   contact::ContactSolveOptions so;
   so.max_iterations = cfg.solver.max_iterations;
   so.tolerance = cfg.solver.tolerance;
+  so.discretization_stop = cfg.solver.discretization_stop;
+  so.discretization_fraction = cfg.solver.discretization_fraction;
   so.on_iteration = printer;
   if (previous) so.initial = cp.prolongate(*previous);
   if (reference) {

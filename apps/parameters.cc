@@ -300,7 +300,9 @@ std::string describe_keys(const std::vector<KeyDecl>& keys, const std::string& q
     if (!k->default_note.empty()) facts.push_back(k->default_note);
     if (!k->fallback && k->default_note.empty()) facts.push_back("required");
     if (!k->limits.text().empty()) facts.push_back("range " + k->limits.text());
-    if (!k->choices.empty()) facts.push_back(fmt::format("one of: {}", fmt::join(k->choices, ", ")));
+    if (!k->choices.empty())
+      facts.push_back(
+          fmt::format("{}one of: {}", k->type == KeyType::number ? "or " : "", fmt::join(k->choices, ", ")));
     out += fmt::format("{}  ({})\n    {}\n", k->path, fmt::join(facts, "; "), k->help);
   }
   return out;
@@ -508,6 +510,20 @@ double ParameterSection::number(const std::string& key, std::optional<double> fa
   check_limits(decl, key, x);
   record(key, KeyValue(std::in_place_type<double>, x), has(key));
   return x;
+}
+
+std::variant<double, std::string> ParameterSection::number_or_choice(const std::string& key) {
+  const KeyDecl* decl = declared(key, KeyType::number);
+  if (!has(key) || !get(key).is_string()) return number(key);
+  const std::string s = get(key).as_string().str;
+  const std::vector<std::string> none;
+  const auto& choices = decl ? decl->choices : none;
+  if (std::find(choices.begin(), choices.end(), s) == choices.end())
+    fail(key,
+         fmt::format("expected a number{}, got '{}'",
+                     choices.empty() ? std::string() : fmt::format(" or one of: {}", fmt::join(choices, ", ")), s));
+  record(key, s, true);
+  return s;
 }
 
 long ParameterSection::integer(const std::string& key, std::optional<long> fallback) {

@@ -149,6 +149,9 @@ class ParameterSection {
   // other keys), checks the declared range or choices, and records the value.
   bool has(const std::string& key) const;
   double number(const std::string& key, std::optional<double> fallback = std::nullopt);
+  /// A number, or one of the declared number key's `choices` (words that
+  /// stand for a rule instead of a value: solver.tolerance = "discretization").
+  std::variant<double, std::string> number_or_choice(const std::string& key);
   long integer(const std::string& key, std::optional<long> fallback = std::nullopt);
   bool boolean(const std::string& key, std::optional<bool> fallback = std::nullopt);
   std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt,

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <set>
+#include <variant>
 
 #include "contact/contact_problem.hh"
 #include "grid/refinement.hh"
@@ -345,6 +346,22 @@ void read_constraints(ParameterSection& top, RunConfig& c) {
 const std::vector<std::string> kLinearSolvers{"mg", "mg-cg", "direct"};
 const std::vector<std::string> kConstrainedSolvers{"tnnmg", "mmg", "pgs", "pdas-cholmod", "pdas-mg"};
 
+/// The coarsest solved level's tolerance under tolerance = "discretization"
+/// (it has no coarser solution to measure a discretization error against).
+constexpr double kDiscretizationCoarseTolerance = 1e-10;
+
+KeyDecl tolerance_key() {
+  KeyDecl k = number_key("solver.tolerance", contact::ContactSolveOptions{}.tolerance,
+                         "stop on this energy-norm correction, relative to the first one (mg) or to the iterate "
+                         "(tnnmg, mmg, pgs); mg-cg: relative residual; pdas: |F(x)| relative to the load; "
+                         "\"discretization\" (nested tnnmg, mmg, pgs): on each level after the first, stop when the "
+                         "algebraic error estimate is below discretization_fraction of the discretization error "
+                         "estimate (the first level: 1e-10)",
+                         open_interval(0, 1));
+  k.choices = {"discretization"};
+  return k;
+}
+
 std::vector<KeyDecl> solver_keys() {
   std::vector<std::string> all = kLinearSolvers;
   all.insert(all.end(), kConstrainedSolvers.begin(), kConstrainedSolvers.end());
@@ -352,9 +369,10 @@ std::vector<KeyDecl> solver_keys() {
       string_key("solver.type", std::nullopt,
                  "linear problems: mg, mg-cg, direct; signorini, obstacle: tnnmg, mmg, pgs, pdas-cholmod, pdas-mg", all)
           .note("default: \"tnnmg\" for signorini and obstacle, \"mg-cg\" otherwise"),
-      number_key("solver.tolerance", contact::ContactSolveOptions{}.tolerance,
-                 "stop on this energy-norm correction, relative to the first one (mg) or to the iterate (tnnmg, mmg, "
-                 "pgs); mg-cg: relative residual; pdas: |F(x)| relative to the load",
+      tolerance_key(),
+      number_key("solver.discretization_fraction", solver::LoopOptions{}.discretization_fraction,
+                 "tolerance = \"discretization\": the algebraic error estimate rate/(1-rate)*|correction|_A must "
+                 "fall below this fraction of the level's discretization error estimate |x_k - P x_(l-1)|_A",
                  open_interval(0, 1)),
       integer_key("solver.max_iterations", contact::ContactSolveOptions{}.max_iterations,
                   "the most iterations (pdas: active-set steps)", closed_interval(1, 1e6)),
@@ -416,7 +434,10 @@ void read_solver(ParameterSection& top, RunConfig& c) {
     s.fail("type", fmt::format("'{}' is not one of: {} (the solvers of a {} problem; problem.type = \"{}\"{})", v.type,
                                fmt::join(mine, ", "), c.constrained() ? "constrained" : "linear", c.problem,
                                c.problem_defaulted ? ", the default: the file does not set it" : ""));
-  v.tolerance = s.number("tolerance");
+  const auto tolerance = s.number_or_choice("tolerance");
+  v.discretization_stop = std::holds_alternative<std::string>(tolerance);
+  v.tolerance = v.discretization_stop ? kDiscretizationCoarseTolerance : std::get<double>(tolerance);
+  v.discretization_fraction = s.number("discretization_fraction");
   v.max_iterations = static_cast<int>(s.integer("max_iterations"));
   v.pre_smoothing = static_cast<int>(s.integer("pre_smoothing"));
   v.post_smoothing = static_cast<int>(s.integer("post_smoothing"));
@@ -427,6 +448,10 @@ void read_solver(ParameterSection& top, RunConfig& c) {
   v.levels = s.string("levels");
   v.first_level = static_cast<int>(s.integer("first_level"));
   v.nested = s.boolean("nested");
+  if (v.discretization_stop && !v.nested)
+    s.fail("tolerance", "\"discretization\" needs solver.nested = true (each level's start is the coarser solution)");
+  if (v.discretization_stop && (!c.constrained() || v.type.rfind("pdas", 0) == 0))
+    s.fail("tolerance", fmt::format("\"discretization\" is for the monotone solvers tnnmg, mmg, pgs, not {}", v.type));
   v.verbose = s.boolean("verbose");
   if (c.constrained()) v.compare_linear = s.boolean("compare_linear");
   if (v.type.rfind("pdas", 0) == 0) v.pdas_c = s.number("pdas_c");

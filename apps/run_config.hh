@@ -105,7 +105,14 @@ struct BodyInput {
 
 struct SolverInput {
   std::string type;  ///< mg | mg-cg | direct (linear); tnnmg | mmg | pgs (contact)
+  /// With discretization_stop: the coarsest solved level's (1e-10).
   double tolerance = 1e-8;
+  /// tolerance = "discretization" (nested tnnmg, mmg, pgs): every level after
+  /// the first stops when its algebraic error estimate is below
+  /// discretization_fraction of its discretization error estimate
+  /// (solver::LoopOptions::discretization_stop).
+  bool discretization_stop = false;
+  double discretization_fraction = 0.1;
   int max_iterations = 100;
   int pre_smoothing = 2, post_smoothing = 2;
   std::string cycle = "V";

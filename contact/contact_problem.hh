@@ -94,6 +94,11 @@ struct ContactSolveOptions {
   /// Stop on ‖x_k − x_{k−1}‖_A ≤ tolerance · ‖x_k‖_A (relative to the
   /// iterate, so that a nested start is not over-solved; PDAS: ‖F‖/s).
   double tolerance = 1e-8;
+  /// With a start (`initial`, the prolongated coarser solution): stop on the
+  /// discretization criterion instead (solver::LoopOptions::discretization_stop);
+  /// without one, `tolerance` applies.
+  bool discretization_stop = false;
+  double discretization_fraction = 0.1;
   /// Start (global coordinates, size n_dofs; fixed dofs are set to their
   /// values); empty: zero.
   solver::Vector initial;

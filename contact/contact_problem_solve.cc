@@ -68,6 +68,8 @@ Solution ContactProblem::solve(solver::BoxSolver& box_solver, const ContactSolve
   bo.loop.tolerance = options.tolerance;
   bo.loop.on_iteration = options.on_iteration;
   bo.loop.relative_to_iterate = true;
+  bo.loop.discretization_stop = options.discretization_stop && options.initial.size() != 0;
+  bo.loop.discretization_fraction = options.discretization_fraction;
   solver::Vector ref;
   if (options.reference.size()) {
     ref = ts.to_solver(options.reference);

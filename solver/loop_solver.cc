@@ -45,6 +45,13 @@ double IncrementalEnergyNorm::diff(const Vector& x_old, const Vector& x) {
   return std::sqrt(std::max(c2, 0.0));
 }
 
+double IncrementalEnergyNorm::distance(const Vector& x, const Vector& y) const {
+  const Vector d = x - y;
+  Vector Ad;
+  multiply(A_, d, Ad);
+  return std::sqrt(std::max(d.dot(Ad), 0.0));
+}
+
 double IncrementalEnergyNorm::norm(const Vector& x) { return std::sqrt(std::max(x.dot(Ax_), 0.0)); }
 
 void LinearMultigridStep::iterate(Vector& x) { mg_.cycle(b_, x); }
@@ -118,16 +125,47 @@ bool LoopSolver::stop(const IterationRecord& rec, const Vector& x, SolveResult& 
     result.reason = "correction is exactly zero at iteration " + std::to_string(k);
     return true;
   }
+  if (options_.discretization_stop) return discretization_converged(rec, x, result);
   const double iterate_norm = options_.relative_to_iterate ? norm_.norm(x) : 0.0;
   result.converged =
       detail::correction_converged(options_, k, rec.norm, result.initial_norm, iterate_norm, result.reason);
   return result.converged;
 }
 
+// ρ/(1−ρ)·‖x_k − x_{k−1}‖ bounds ‖x* − x_k‖ for a contraction of rate ρ;
+// ‖x_k − x_0‖ is measured with the kept A x_0 where the norm keeps A x_k
+// (no extra product), else by the norm's distance().
+bool LoopSolver::discretization_converged(const IterationRecord& rec, const Vector& x, SolveResult& result) {
+  const auto& h = result.history;
+  const int k = rec.iteration;
+  if (k < 2) return false;
+  const double rho = std::max({rec.rate, k >= 3 ? h[h.size() - 2].rate : 0.0, options_.discretization_rate_floor});
+  if (!(rho < 1.0)) return false;
+  double eta = 0.0;
+  if (const Vector* Ax = norm_.product(); Ax && Ax0_.size() == x.size())
+    eta = std::sqrt(std::max((x - x0_).dot(*Ax - Ax0_), 0.0));
+  else
+    eta = norm_.distance(x, x0_);
+  const double algebraic = rho / (1.0 - rho) * rec.norm;
+  if (algebraic > options_.discretization_fraction * eta) return false;
+  result.converged = true;
+  result.reason = "algebraic error estimate " + scientific(algebraic) + " (rate " + scientific(rho) +
+                  ") <= " + scientific(options_.discretization_fraction) + " of the discretization error estimate " +
+                  scientific(eta);
+  return true;
+}
+
 SolveResult LoopSolver::solve(Vector& x) {
   broke_down_ = false;
   SolveResult result;
   norm_.start(x);
+  if (options_.discretization_stop) {
+    x0_ = x;
+    if (const Vector* Ax0 = norm_.product())
+      Ax0_ = *Ax0;
+    else
+      Ax0_.resize(0);
+  }
   const LoopState initial{0, x, nullptr, norm_.product()};
   for (LoopMonitor* m : monitors_) m->start(initial);
   Vector x_old;

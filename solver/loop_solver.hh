@@ -54,6 +54,20 @@ struct LoopOptions {
   /// nested iteration, whose first correction is already small; the same
   /// criterion for every solver compared.
   bool relative_to_iterate = false;
+  /// Nested iteration, full-multigrid style (Bornemann & Deuflhard's cascadic
+  /// stop): instead of `tolerance`, stop as soon as the algebraic error
+  /// estimate ρ/(1−ρ)·‖x_k − x_{k−1}‖ is at most discretization_fraction · η_k,
+  /// where η_k = ‖x_k − x_0‖ (x_0 the prolongated coarser solution) estimates
+  /// the discretization error of the coarser level, hence (up to the factor
+  /// ‖u − u_{l−1}‖/‖u − u_l‖, √3 for first order in 2D) that of this one.
+  /// ρ is the larger of the last two measured rates, at least
+  /// discretization_rate_floor (a lucky small ratio must not stop early); no
+  /// stop before iteration 2 (no rate yet) nor while ρ ≥ 1. Only meaningful
+  /// with a start x_0 from the coarser level: the coarsest level is the
+  /// caller's business (a fixed tolerance).
+  bool discretization_stop = false;
+  double discretization_fraction = 0.1;
+  double discretization_rate_floor = 0.1;
   bool verbose = false;                                      ///< print a table to stdout when no on_iteration is set
   std::function<void(const IterationRecord&)> on_iteration;  ///< table line printer, set by apps
 };
@@ -83,6 +97,8 @@ class LoopNorm {
   virtual double norm(const Vector& x) = 0;
   /// A x of the iterate last passed to start() or diff(), if this norm keeps it.
   virtual const Vector* product() const { return nullptr; }
+  /// ‖x − y‖, without touching the state (the discretization stop's ‖x_k − x_0‖).
+  virtual double distance(const Vector& x, const Vector& y) const = 0;
 };
 
 /// The energy norm of the difference: one product per iteration, for
@@ -94,6 +110,7 @@ class EnergyLoopNorm : public LoopNorm {
   explicit EnergyLoopNorm(EnergyNorm&&) = delete;  // would dangle
   double diff(const Vector& x_old, const Vector& x) override;
   double norm(const Vector& x) override { return norm_(x); }
+  double distance(const Vector& x, const Vector& y) const override { return norm_(x - y); }
 
  private:
   const EnergyNorm& norm_;
@@ -112,6 +129,7 @@ class IncrementalEnergyNorm : public LoopNorm {
   double diff(const Vector& x_old, const Vector& x) override;
   double norm(const Vector& x) override;
   const Vector* product() const override { return &Ax_; }
+  double distance(const Vector& x, const Vector& y) const override;
 
  private:
   const Matrix& A_;
@@ -160,6 +178,7 @@ class LoopSolver {
  private:
   IterationRecord measure(int k, const Vector& x_old, const Vector& x, const SolveResult& result);
   bool stop(const IterationRecord& rec, const Vector& x, SolveResult& result);
+  bool discretization_converged(const IterationRecord& rec, const Vector& x, SolveResult& result);
 
   IterationStep& step_;
   LoopNorm& norm_;
@@ -167,6 +186,7 @@ class LoopSolver {
   std::vector<LoopMonitor*> monitors_;
   BreakdownReason breakdown_reason_;
   bool broke_down_ = false;
+  Vector x0_, Ax0_;  // the start and A x_0 (discretization stop)
 };
 
 /// The loop with the energy norm of the difference and no monitors: history

@@ -173,3 +173,65 @@ TEST(Signorini, HertzSphereMonotoneMultigridThreeLevels) {
   // obstacles), so the per-level growth allowed here is 0.15.
   expect_rates(figures(r, "hertz sphere mmg").rates, 0.6, 0.15);
 }
+
+// Performance issue, item 2 ("stop at the accuracy that matters"): nested
+// iteration with solver.tolerance = "discretization" on the obstacle problem
+// with a closed-form solution (data/membrane_exact.toml, levels 0-6, level 0
+// the coarsest solved). On every level 1-6 the energy error against the exact
+// solution is within 5 % of the converged discrete solution's (tolerance
+// 1e-12), and the finest level takes fewer iterations than a fixed 1e-8.
+// Measured (TNNMG V(3,3)): 2 iterations per level against 4-5 for 1e-8 and
+// 6-8 for 1e-12; energy-error ratio 1.0000, L2 ratio 1.0000-1.0034 (rising
+// with the level: the criterion is in the energy norm; mmg: 1.028 on level 6).
+namespace {
+
+double verification_error(const Json& r, const char* which) {
+  return r.at("result").at("verification").at(which).number();
+}
+
+}  // namespace
+
+TEST(ObstacleProblem, DiscretizationStopReachesTheDiscretizationError) {
+  const std::vector<std::string> base{"solver.levels=all", "solver.first_level=0", "solver.nested=true"};
+  auto with = [&](int levels, const std::string& tolerance) {
+    std::vector<std::string> s = base;
+    s.push_back("mesh.levels=" + std::to_string(levels));
+    s.push_back("solver.tolerance=" + tolerance);
+    return run("membrane_exact.toml", s);
+  };
+  const Json fixed = with(6, "1e-8");
+  const Json disc6 = with(6, "\"discretization\"");
+  const Json& fl = fixed.at("levels");
+  const Json& dl = disc6.at("levels");
+  double previous_energy = 0, previous_l2 = 0;
+  std::printf("%5s %8s %10s %10s %12s %12s %8s %8s %8s\n", "level", "dofs", "it(disc)", "it(1e-8)", "energy err",
+              "L2 err", "ratio E", "ratio L2", "order E");
+  for (int L = 1; L <= 6; ++L) {
+    const Json c = with(L, "1e-12");
+    const Json d = L == 6 ? disc6 : with(L, "\"discretization\"");
+    const double ec = verification_error(c, "energy_error"), ed = verification_error(d, "energy_error");
+    const double lc = verification_error(c, "l2_error"), ld = verification_error(d, "l2_error");
+    const Json& level = dl.at(static_cast<std::size_t>(L));
+    EXPECT_TRUE(level.at("converged").boolean()) << "level " << L;
+    std::printf("%5d %8g %10g %10g %12.5e %12.5e %8.4f %8.4f %8.3f\n", L, level.at("dofs").number(),
+                level.at("iterations").number(), fl.at(static_cast<std::size_t>(L)).at("iterations").number(), ec, lc,
+                ed / ec, ld / lc, L > 1 ? std::log2(previous_energy / ec) : 0.0);
+    EXPECT_LE(ed, 1.05 * ec) << "level " << L;
+    EXPECT_LE(ld, 1.05 * lc) << "level " << L;  // not implied by the energy criterion: measured
+    if (L > 2) {                                // the expected orders (H^{5/2-ε}): energy 1, L2 2
+      EXPECT_GT(std::log2(previous_energy / ec), 0.85) << "level " << L;
+      EXPECT_GT(std::log2(previous_l2 / lc), 1.7) << "level " << L;
+    }
+    previous_energy = ec;
+    previous_l2 = lc;
+  }
+  EXPECT_LT(dl.at(6).at("iterations").number(), fl.at(6).at("iterations").number());
+}
+
+TEST(ObstacleProblem, DiscretizationStopNeedsNestedIteration) {
+  const std::string e =
+      input_error("membrane_exact.toml", {"solver.nested=false", "solver.tolerance=\"discretization\""});
+  EXPECT_NE(e.find("nested"), std::string::npos) << e;
+  const std::string w = input_error("membrane_exact.toml", {"solver.tolerance=\"discrete\""});
+  EXPECT_NE(w.find("discretization"), std::string::npos) << w;
+}
