@@ -277,6 +277,7 @@ TEST(Help, DefaultsShownAreTheReadersAndTheStructs) {
   EXPECT_EQ(std::get<std::string>(declared("solver.linear_correction")), s.linear_correction);
   EXPECT_EQ(std::get<long>(declared("solver.linear_steps")), s.linear_steps);
   EXPECT_EQ(std::get<double>(declared("solver.pdas_c")), s.pdas_c);
+  EXPECT_EQ(std::get<double>(declared("solver.discretization_fraction")), s.discretization_fraction);
   EXPECT_EQ(std::get<std::string>(declared("mesh.tet_refinement")), RunConfig{}.tet_refinement);
   EXPECT_EQ(std::get<double>(declared("contact.search_distance")), ContactInput{}.search_distance);
   EXPECT_EQ(std::get<std::string>(declared("contact.pair.N.basis")), PairInput{}.basis);
