@@ -7,6 +7,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "grid/mesh_geometry.hh"
+
 namespace cmg::grid {
 
 namespace {
@@ -147,24 +149,13 @@ LoadedMesh merge_bodies(std::vector<Body> bodies) {
 }
 
 void label_connected_bodies(Mesh& mesh) {
-  // Union-find over nodes, joined along cell edges (any two nodes of a cell).
-  std::vector<int> parent(mesh.n_nodes());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
+  const std::vector<int> node_component = node_components(mesh);
   const int npc = nodes_per_cell(mesh.cell_type);
-  for (int c = 0; c < mesh.n_cells(); ++c)
-    for (int k = 1; k < npc; ++k) {
-      const int a = root(mesh.cell_node(c, 0)), b = root(mesh.cell_node(c, k));
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
   // Components numbered by their first cell.
   std::map<int, int> component;
   std::vector<int> cell_body(mesh.n_cells());
   for (int c = 0; c < mesh.n_cells(); ++c) {
-    const int r = root(mesh.cell_node(c, 0));
+    const int r = node_component[mesh.cell_node(c, 0)];
     auto it = component.emplace(r, int(component.size())).first;
     cell_body[c] = it->second;
   }

@@ -59,8 +59,12 @@ std::string describe_cell(const Mesh& mesh, int c) {
   return s;
 }
 
-// Connected components of the cells (joined through shared nodes): a
-// component index per node (-1 for nodes of no cell).
+[[noreturn]] void fail(const Mesh& mesh, const std::string& what) {
+  throw std::runtime_error("mesh '" + mesh.source + "': " + what);
+}
+
+}  // namespace
+
 std::vector<int> node_components(const Mesh& mesh) {
   std::vector<int> parent(mesh.n_nodes());
   std::iota(parent.begin(), parent.end(), 0);
@@ -81,12 +85,6 @@ std::vector<int> node_components(const Mesh& mesh) {
     if (used[v]) comp[v] = root(v);
   return comp;
 }
-
-[[noreturn]] void fail(const Mesh& mesh, const std::string& what) {
-  throw std::runtime_error("mesh '" + mesh.source + "': " + what);
-}
-
-}  // namespace
 
 void corner_jacobian_determinants(const Mesh& mesh, int c, double* det) {
   const Shape s = shape_of(mesh.cell_type);

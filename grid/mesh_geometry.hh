@@ -15,6 +15,11 @@
 
 namespace cmg::grid {
 
+/// Connected components of the cells (joined through shared nodes): a
+/// component index per node, the smallest node of the component (-1 for
+/// nodes of no cell).
+std::vector<int> node_components(const Mesh& mesh);
+
 /// det J of the reference map at each corner of cell c (nodes_per_cell values).
 void corner_jacobian_determinants(const Mesh& mesh, int c, double* det);
 
