@@ -106,6 +106,11 @@ class Checker:
 
 
 def main():
+    # LeakSanitizer cannot run in a process under ptrace (strace): in a
+    # sanitized build the traced runs would end in its fatal error. Leaks are
+    # checked by every other test; the kills here do not leak by design.
+    if "ASAN_OPTIONS" in os.environ:
+        os.environ["ASAN_OPTIONS"] += ":detect_leaks=0"
     ap = argparse.ArgumentParser()
     ap.add_argument("contactmg")
     ap.add_argument("data")
