@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "apps/compare_command.hh"
 #include "apps/json.hh"
@@ -49,6 +50,40 @@ std::string blas_in_use() {
   return "unknown";
 }
 
+/// STREAM triad a = b + s c on arrays far larger than the caches: the
+/// bytes a bandwidth-bound kernel can move per second on this machine (best
+/// of five; STREAM's count, 3 arrays of 8-byte words, no write-allocate).
+double triad_bytes_per_second() {
+  const std::size_t n = std::size_t(1) << 24;  // 3 × 128 MB
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  double best = 1e30;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double s = 0.5 + rep;
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + s * c[i];
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    b[rep] = a[n - 1 - rep];  // keep the loop from being elided
+  }
+  return 3.0 * 8.0 * static_cast<double>(n) / best;
+}
+
+/// The finest level's figures in finest-level matvecs (the unit that
+/// survives a noisy machine) and the matvec against the bandwidth limit:
+/// the bytes it must move (CSR values and indices, x read, y written) at
+/// the triad rate, over the measured time.
+std::string matvec_figures(const Json& report, const Json& l, double triad) {
+  const double mv = l.at("time").at("matvec").number();
+  if (!(mv > 0)) return "";
+  const double dofs = l.at("dofs").number();
+  const double bytes = l.has("matrix_memory_bytes") ? l.at("matrix_memory_bytes").number() + 16.0 * dofs : 0.0;
+  const double limit = bytes / triad;
+  return fmt::format(
+      "      whole run {:.0f} matvecs (assembly {:.1f}, setup {:.1f}, solve {:.1f} on the finest level); "
+      "matvec {:.2f} ms = {:.2f} x the bandwidth limit",
+      report.at("time_total").number() / mv, l.at("time").at("assembly").number() / mv,
+      l.at("time").at("setup").number() / mv, l.at("time").at("solve").number() / mv, 1e3 * mv, mv / limit);
+}
+
 std::string quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -72,7 +107,22 @@ int bench_command(const BenchOptions& options, const char* self) {
   // The fixed set. Sizes: quick runs in well under a minute; the full set
   // reaches about 1e6 dofs in 3D (hertz_sphere level 3: 0.88e6, cube level 4:
   // 0.82e6, sphere on block level 3: 1.05e6).
+  // The membrane with an exact solution at 1.4e6 nodes (level 8) is the
+  // performance issue's 2D case: nested iteration to discretization accuracy.
+  // hertz_sphere_uniform at mesh.size 0.5, level 4 (1.2e6 dofs) its 3D case,
+  // TNNMG beside pdas-mg.
   std::vector<BenchCase> cases = {
+      {"membrane_exact_nested_discretization",
+       "membrane_exact.toml",
+       {fmt::format("mesh.levels={}", q ? 4 : 8), "solver.nested=true", "solver.levels=all",
+        "solver.tolerance=discretization"}},
+      {"hertz_sphere_uniform_tnnmg_nested",
+       "hertz_sphere_uniform.toml",
+       {"mesh.size=0.5", fmt::format("mesh.levels={}", q ? 1 : 4), "solver.nested=true", "solver.levels=all"}},
+      {"hertz_sphere_uniform_pdas_mg_nested",
+       "hertz_sphere_uniform.toml",
+       {"mesh.size=0.5", fmt::format("mesh.levels={}", q ? 1 : 4), "solver.nested=true", "solver.levels=all",
+        "solver.type=pdas-mg"}},
       {"membrane_obstacle_tnnmg", "membrane_obstacle.toml", {fmt::format("mesh.levels={}", q ? 4 : 8)}},
       {"membrane_obstacle_tnnmg_nested",
        "membrane_obstacle.toml",
@@ -101,6 +151,10 @@ int bench_command(const BenchOptions& options, const char* self) {
   m["cpu"] = cpu_model();
   m["cores"] = static_cast<long>(sysconf(_SC_NPROCESSORS_ONLN));
   m["blas"] = blas_in_use();
+  const double triad = triad_bytes_per_second();
+  m["stream_triad_bytes_per_second"] = triad;
+  std::printf("bench: %s, %ld cores, STREAM triad %.2f GB/s\n", m.at("cpu").string().c_str(),
+              static_cast<long>(m.at("cores").number()), triad / 1e9);
   report["quick"] = q;
   report["cases"] = Json::array();
   int exit_status = 0;  // the most severe of the cases': 3 > 2 > 1 > 0
@@ -131,6 +185,8 @@ int bench_command(const BenchOptions& options, const char* self) {
       std::printf("bench: %-36s %9.0f dofs  %3.0f iterations  solve %8.3f s%s  (%s, %.1f s wall)\n", c.name.c_str(),
                   l.at("dofs").number(), l.at("iterations").number(), l.at("time").at("solve").number(), extra.c_str(),
                   code == 0 ? "ok" : "FAILED", wall);
+      const std::string figures = matvec_figures(entry.at("report"), l, triad);
+      if (!figures.empty()) std::printf("%s\n", figures.c_str());
     } catch (const std::exception&) {
       std::printf("bench: %-32s FAILED (status %d, no report)\n", c.name.c_str(), code);
     }

@@ -141,6 +141,7 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
     add_constraints(cfg, cp, obstacle);
     cp.system();
     print_warnings(cfg, cp.setup_info().warnings);
+    out.t_problem = solver::seconds_since(t0);
     box_solver = cp.make_solver(cfg.solver.type, box_solver_options(cfg.solver));
   } catch (const contact::ProblemDataError& e) {
     rethrow_with_key(cfg, e);

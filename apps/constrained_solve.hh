@@ -20,8 +20,9 @@ namespace cmg::apps {
 struct ConstrainedLevel {
   contact::Solution solution;
   contact::ContactSetupInfo setup;
-  double t_setup = 0.0;                                      ///< transformation and solver set-up
-  long solver_nonzeros = 0;                                  ///< of the matrix the solver saw (Tᵀ A T, rotated)
+  double t_setup = 0.0;      ///< transformation and solver set-up
+  double t_problem = 0.0;    ///< of which the constraints (bounds, frames, mortar), before make_solver
+  long solver_nonzeros = 0;  ///< of the matrix the solver saw (Tᵀ A T, rotated)
   std::optional<contact::LinearReference> linear_reference;  ///< compare_linear
 };
 

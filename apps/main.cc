@@ -22,6 +22,7 @@
 #include "apps/run_config.hh"
 
 int main(int argc, char** argv) {
+  cmg::apps::keep_freed_memory();
   CLI::App app{"ContactMG: monotone multigrid for contact problems of elastic bodies"};
   app.require_subcommand(1);
 

@@ -1,5 +1,7 @@
 #include "apps/memory.hh"
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstring>
 
@@ -23,5 +25,10 @@ static std::size_t read_status_kb(const char* key) {
 
 std::size_t peak_memory_bytes() { return read_status_kb("VmHWM:"); }
 std::size_t current_memory_bytes() { return read_status_kb("VmRSS:"); }
+
+void keep_freed_memory() {
+  mallopt(M_MMAP_MAX, 0);                 // no mmap per large block: the heap serves them
+  mallopt(M_TRIM_THRESHOLD, 0x7fffffff);  // and freed memory stays mapped for reuse (about 2 GB)
+}
 
 }  // namespace cmg::apps

@@ -11,4 +11,13 @@ std::size_t peak_memory_bytes();
 /// Current resident set size in bytes (VmRSS), 0 if unknown.
 std::size_t current_memory_bytes();
 
+/// Makes glibc serve large blocks from the heap and keep freed memory mapped.
+/// A run allocates and frees matrices of 1e8 bytes level after level; by
+/// default each comes from a fresh mmap whose pages the kernel zero-fills on
+/// first touch, which was a third of a 2D run at 1.4e6 nodes. With this the
+/// next level reuses pages that are already mapped. A process-wide policy,
+/// so the program sets it (main), not the library. No effect under other
+/// allocators (sanitizers).
+void keep_freed_memory();
+
 }  // namespace cmg::apps

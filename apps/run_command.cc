@@ -245,12 +245,13 @@ struct RunState {
   }
 };
 
-contact::LinearSystem assemble_level(const RunState& st, const grid::Mesh& mesh) {
+contact::LinearSystem assemble_level(const RunState& st, const grid::Mesh& mesh, contact::AssemblyTiming& timing) {
   try {
     contact::LinearSystem sys =
         st.data.elastic
-            ? contact::assemble_elasticity(mesh, st.data.elastic_materials, st.data.body_force, st.data.conditions)
-            : contact::assemble_laplace(mesh, st.data.conductivity, st.data.source, st.data.conditions);
+            ? contact::assemble_elasticity(mesh, st.data.elastic_materials, st.data.body_force, st.data.conditions,
+                                           &timing)
+            : contact::assemble_laplace(mesh, st.data.conductivity, st.data.source, st.data.conditions, &timing);
     // Constrained problems: ContactProblem checks, with the glued pairs.
     if (!st.cfg.constrained()) contact::check_rigid_modes_fixed(mesh, sys.fixed, st.data.block_size);
     return sys;
@@ -266,7 +267,8 @@ Json run_level(RunState& st, int level) {
   Json lj = Json::object();
   lj["level"] = level;
   auto t0 = Clock::now();
-  contact::LinearSystem sys = assemble_level(st, mesh);
+  contact::AssemblyTiming assembly_phases;
+  contact::LinearSystem sys = assemble_level(st, mesh, assembly_phases);
   const double t_assembly = seconds_since(t0);
   const long n = sys.A.rows();
   lj["dofs"] = n;
@@ -296,6 +298,8 @@ Json run_level(RunState& st, int level) {
     report_constrained(cfg, st.options, st.verbose, level, cl, lj);
     run.result = cl.solution.result;
     run.t_setup = cl.t_setup;
+    lj["setup_phases"]["constraints"] = cl.t_problem;
+    lj["setup_phases"]["solver"] = cl.t_setup - cl.t_problem;
     run.t_solve = cl.solution.solve_seconds;
     run.x = cl.solution.u;
     run.energy = cl.solution.energy;
@@ -331,6 +335,12 @@ Json run_level(RunState& st, int level) {
   tj["setup"] = run.t_setup;
   tj["solve"] = run.t_solve;
   tj["matvec"] = t_matvec;
+  // (after the writes through tj: a new key may move lj's members)
+  Json& aj = lj["assembly_phases"];
+  aj["pattern"] = assembly_phases.pattern;
+  aj["stiffness"] = assembly_phases.stiffness;
+  aj["loads"] = assembly_phases.loads;
+  aj["dirichlet"] = assembly_phases.dirichlet;
   lj["energy"] = run.energy;
   lj["peak_memory_bytes"] = peak_memory_bytes();
   lj["matrix_memory_bytes"] =
@@ -415,16 +425,20 @@ int run_command(const RunOptions& options, Json* report_out) {
   check_run_size(estimate_run_size(loaded.mesh, cfg.levels, data.block_size), memory_limit, cfg.file);
   const auto obstacle = make_obstacle(cfg);
 
+  const double t_read = seconds_since(t_start);
   auto t0 = Clock::now();
   const grid::GridHierarchy hierarchy(
       std::move(loaded.mesh), cfg.levels, loaded.projector.get(),
       cfg.tet_refinement == "bey" ? grid::TetRefinement::bey : grid::TetRefinement::shortest_diagonal);
+  const double t_refine = seconds_since(t0);
   if (!options.quiet)
     std::printf("contactmg: %s, %dD %s, %d levels, finest %d nodes (refinement %.2f s)\n", cfg.problem.c_str(),
                 hierarchy.finest().dim, grid::name(hierarchy.finest().cell_type), hierarchy.n_levels(),
-                hierarchy.finest().n_nodes(), seconds_since(t0));
+                hierarchy.finest().n_nodes(), t_refine);
   const std::vector<int> solve_levels = levels_to_solve(cfg, hierarchy);
   Json report = report_header(cfg, hierarchy, solve_levels.back());
+  report["time_mesh"]["read"] = t_read;  // parameters, mesh, problem data
+  report["time_mesh"]["refinement"] = t_refine;
   RunState st{cfg, options, data, hierarchy, obstacle, true, {}, {}, {}, -1, {}, make_run_id(), {}};
   report["run_id"] = st.run_id;
   st.verbose = cfg.solver.verbose && !options.quiet;

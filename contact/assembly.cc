@@ -32,31 +32,61 @@ void check_boundaries(const grid::Mesh& mesh, const std::vector<BoundaryConditio
   for (const auto& bc : bcs) boundary_tag(mesh, bc.boundary);
 }
 
+// Records the wall time of each step into `timing` (if given).
+class StepTimer {
+ public:
+  explicit StepTimer(AssemblyTiming* timing) : timing_(timing), t0_(std::chrono::steady_clock::now()) {}
+  void lap(double AssemblyTiming::*step) {
+    if (!timing_) return;
+    timing_->*step = seconds_since(t0_);
+    t0_ = std::chrono::steady_clock::now();
+  }
+
+ private:
+  AssemblyTiming* timing_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
 // Loads, Dirichlet data and elimination: shared by both problems.
-template <class Timer>
 void finish(const grid::Mesh& mesh, const VectorExpression& f, const std::vector<BoundaryCondition>& bcs,
-            LinearSystem& s, Timer&& lap) {
+            LinearSystem& s, StepTimer& timer) {
   s.b = solver::Vector::Zero(s.A.rows());
   add_volume_load(mesh, f, s.block_size, s.b);
   add_neumann_load(mesh, bcs, s.block_size, s.b);
-  lap(2);
+  timer.lap(&AssemblyTiming::loads);
   DirichletData d = dirichlet_data(mesh, bcs, s.block_size);
   s.energy_offset = apply_dirichlet(s.A, s.b, d.fixed, d.values);
   s.fixed = std::move(d.fixed);
   s.dirichlet_values = std::move(d.values);
-  lap(3);
+  timer.lap(&AssemblyTiming::dirichlet);
 }
 
-LinearSystem elasticity(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& materials,
-                        const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs,
-                        AssemblyTiming* timing) {
-  auto t0 = std::chrono::steady_clock::now();
-  auto lap = [&](int step) {
-    if (!timing) return;
-    const double t = seconds_since(t0);
-    (step == 0 ? timing->pattern : step == 1 ? timing->stiffness : step == 2 ? timing->loads : timing->dirichlet) = t;
-    t0 = std::chrono::steady_clock::now();
-  };
+}  // namespace
+
+LinearSystem assemble_laplace(const grid::Mesh& mesh, const std::map<int, double>& conductivity_per_material,
+                              const Expression& source, const std::vector<BoundaryCondition>& bcs,
+                              AssemblyTiming* timing) {
+  const auto t_start = std::chrono::steady_clock::now();
+  StepTimer timer(timing);
+  check_mesh(mesh);
+  check_boundaries(mesh, bcs);
+  LinearSystem s;
+  s.block_size = 1;
+  solver::Matrix pattern = stiffness_pattern(mesh, 1);
+  s.A.swap(pattern);  // no copy (see LinearSystem)
+  timer.lap(&AssemblyTiming::pattern);
+  add_laplace_stiffness(mesh, conductivity_per_material, s.A);
+  timer.lap(&AssemblyTiming::stiffness);
+  finish(mesh, VectorExpression{source}, bcs, s, timer);
+  if (timing) timing->total = seconds_since(t_start), timing->n_dofs = s.A.rows(), timing->nnz = s.A.nonZeros();
+  return s;
+}
+
+LinearSystem assemble_elasticity(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
+                                 const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs,
+                                 AssemblyTiming* timing) {
+  const auto t_start = std::chrono::steady_clock::now();
+  StepTimer timer(timing);
   check_mesh(mesh);
   check_boundaries(mesh, bcs);
   for (int c = mesh.dim; c < 3; ++c)
@@ -66,32 +96,13 @@ LinearSystem elasticity(const grid::Mesh& mesh, const std::map<int, LinearElasti
   LinearSystem s;
   s.block_size = mesh.dim;
   solver::Matrix pattern = stiffness_pattern(mesh, mesh.dim);
-  s.A.swap(pattern);  // no copy (see LinearSystem)
-  lap(0);
-  add_elasticity_stiffness(mesh, materials, s.A);
-  lap(1);
-  finish(mesh, body_force, bcs, s, lap);
-  return s;
-}
-
-}  // namespace
-
-LinearSystem assemble_laplace(const grid::Mesh& mesh, const std::map<int, double>& conductivity_per_material,
-                              const Expression& source, const std::vector<BoundaryCondition>& bcs) {
-  check_mesh(mesh);
-  check_boundaries(mesh, bcs);
-  LinearSystem s;
-  s.block_size = 1;
-  solver::Matrix pattern = stiffness_pattern(mesh, 1);
   s.A.swap(pattern);
-  add_laplace_stiffness(mesh, conductivity_per_material, s.A);
-  finish(mesh, VectorExpression{source}, bcs, s, [](int) {});
+  timer.lap(&AssemblyTiming::pattern);
+  add_elasticity_stiffness(mesh, per_material_id, s.A);
+  timer.lap(&AssemblyTiming::stiffness);
+  finish(mesh, body_force, bcs, s, timer);
+  if (timing) timing->total = seconds_since(t_start), timing->n_dofs = s.A.rows(), timing->nnz = s.A.nonZeros();
   return s;
-}
-
-LinearSystem assemble_elasticity(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
-                                 const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs) {
-  return elasticity(mesh, per_material_id, body_force, bcs, nullptr);
 }
 
 AssemblyTiming time_elasticity_assembly(const grid::Mesh& mesh,
@@ -99,11 +110,7 @@ AssemblyTiming time_elasticity_assembly(const grid::Mesh& mesh,
                                         const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs,
                                         int n_matvecs) {
   AssemblyTiming t;
-  const auto t0 = std::chrono::steady_clock::now();
-  LinearSystem s = elasticity(mesh, per_material_id, body_force, bcs, &t);
-  t.total = seconds_since(t0);
-  t.n_dofs = s.A.rows();
-  t.nnz = s.A.nonZeros();
+  LinearSystem s = assemble_elasticity(mesh, per_material_id, body_force, bcs, &t);
   solver::Vector x = solver::Vector::Ones(s.A.rows()), y(s.A.rows());
   y.noalias() = s.A * x;  // warm-up: page in the matrix
   const auto t1 = std::chrono::steady_clock::now();

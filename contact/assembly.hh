@@ -57,18 +57,24 @@ struct LinearSystem {
 /// −div(k ∇u) = source, k per material id. Neumann values are fluxes k ∂u/∂n.
 /// Throws std::runtime_error for an unknown boundary name, a material id
 /// without conductivity, k ≤ 0, or an expression that fails to evaluate.
+struct AssemblyTiming;
+
 LinearSystem assemble_laplace(const grid::Mesh& mesh, const std::map<int, double>& conductivity_per_material,
-                              const Expression& source, const std::vector<BoundaryCondition>& bcs);
+                              const Expression& source, const std::vector<BoundaryCondition>& bcs,
+                              AssemblyTiming* timing = nullptr);
 
 /// −div σ(u) = body_force with σ = 2μ ε + λ tr ε I (plane strain in 2D),
 /// block size mesh.dim. Neumann values are tractions σn. Throws
 /// std::runtime_error for an unknown boundary name, a material id without
 /// material, or an invalid material (LinearElasticMaterial::validate).
 LinearSystem assemble_elasticity(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
-                                 const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs);
+                                 const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs,
+                                 AssemblyTiming* timing = nullptr);
 
-/// Wall-clock seconds of the steps of assemble_elasticity, and of matrix-vector
-/// products with its matrix, measured in one run — the figure of merit is
+/// Wall-clock seconds of the steps of an assembly (filled when a pointer is
+/// passed to assemble_laplace / assemble_elasticity).
+/// time_elasticity_assembly adds matrix-vector products with its matrix,
+/// measured in the same run — the figure of merit is
 /// total / matvec (DESIGN: assembly should cost at most ~50 matvecs).
 struct AssemblyTiming {
   long n_dofs = 0, nnz = 0;

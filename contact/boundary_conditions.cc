@@ -115,24 +115,62 @@ void add_neumann_load(const grid::Mesh& mesh, const std::vector<BoundaryConditio
   }
 }
 
+namespace {
+
+// |det J| of a simplex (2 × its area, 6 × its volume); NaN-safe checks by the caller.
+double simplex_det(const grid::Mesh& mesh, const int* v) {
+  const grid::Point &p0 = mesh.nodes[v[0]], &p1 = mesh.nodes[v[1]], &p2 = mesh.nodes[v[2]];
+  const double a[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+  const double c[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+  if (mesh.dim == 2) return std::abs(a[0] * c[1] - a[1] * c[0]);
+  const grid::Point& p3 = mesh.nodes[v[3]];
+  const double d[3] = {p3[0] - p0[0], p3[1] - p0[1], p3[2] - p0[2]};
+  return std::abs(a[0] * (c[1] * d[2] - c[2] * d[1]) - a[1] * (c[0] * d[2] - c[2] * d[0]) +
+                  a[2] * (c[0] * d[1] - c[1] * d[0]));
+}
+
+}  // namespace
+
 void add_volume_load(const grid::Mesh& mesh, const VectorExpression& f, int block_size, solver::Vector& b) {
   if (f.is_zero()) return;
   const DofMap dofs(mesh.n_nodes(), block_size);
   const bool simplex = mesh.cell_type == grid::CellType::tri3 || mesh.cell_type == grid::CellType::tet4;
-  // Constant data need only integrals of N_a: exact with 1 point on simplices
-  // and 2 per direction on bilinear/trilinear cells. Variable data: degree 2
-  // on simplices and 3 (2 points per direction) on Q1 keep the P1/Q1 L2 order.
   const bool constant = f.is_constant();
-  const int order = simplex ? (constant ? 1 : 2) : (constant ? 2 : 3);
-  CellValues cv(mesh.cell_type, order);
   double fc[3] = {f[0].constant_value(), f[1].constant_value(), f[2].constant_value()};
-  for (const int c : cells_by_smallest_node(mesh)) {  // cache-friendly order of b
+  if (constant && mesh.n_cells() > 0)  // a constant is the same everywhere: report it at the first node
+    for (int k = 0; k < block_size; ++k)
+      check_finite(fc[k], block_size == 1 ? "the source" : "the body force", "", block_size == 1 ? -1 : k, f[k],
+                   mesh.nodes[mesh.cells[0]]);
+  if (constant && simplex) {
+    // ∫_T N_a = |T| / (d + 1) = |det J| / (d! (d + 1)): no quadrature needed,
+    // and the cells in mesh order (refinement numbers nodes in that order).
+    const int npc = mesh.dim + 1;
+    const double scale = mesh.dim == 2 ? 1.0 / 6.0 : 1.0 / 24.0;
+    for (int c = 0; c < mesh.n_cells(); ++c) {
+      const int* v = mesh.cells.data() + static_cast<size_t>(c) * npc;
+      const double det = simplex_det(mesh, v);
+      if (!(det > 0.0) || !std::isfinite(det))
+        throw std::runtime_error(mesh_label(mesh) + ": cell " + std::to_string(c) + " is degenerate (zero Jacobian)");
+      for (int k = 0; k < block_size; ++k) {
+        const double t = fc[k] * det * scale;
+        for (int a = 0; a < npc; ++a) b[dofs.dof(v[a], k)] += t;
+      }
+    }
+    return;
+  }
+  // Constant data need only integrals of N_a: exact with 2 points per
+  // direction on bilinear/trilinear cells. Variable data: degree 2 on
+  // simplices and 3 (2 points per direction) on Q1 keep the P1/Q1 L2 order.
+  const int order = simplex ? 2 : (constant ? 2 : 3);
+  CellValues cv(mesh.cell_type, order);
+  for (int c = 0; c < mesh.n_cells(); ++c) {
     cv.reinit(mesh, c);
     for (int q = 0; q < cv.n_points(); ++q) {
       const grid::Point& x = cv.point(q);
       for (int k = 0; k < block_size; ++k) {
         const double fk = constant ? fc[k] : f[k](x[0], x[1], x[2]);
-        check_finite(fk, block_size == 1 ? "the source" : "the body force", "", block_size == 1 ? -1 : k, f[k], x);
+        if (!constant)
+          check_finite(fk, block_size == 1 ? "the source" : "the body force", "", block_size == 1 ? -1 : k, f[k], x);
         const double v = fk * cv.JxW(q);
         if (v == 0.0) continue;
         for (int a = 0; a < cv.n_nodes(); ++a) b[dofs.dof(cv.node(a), k)] += v * cv.N(q, a);

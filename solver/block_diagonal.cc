@@ -1,5 +1,6 @@
 #include "solver/block_diagonal.hh"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,17 @@ BlockDiagonal::BlockDiagonal(const Matrix& A, int block_size, const DofMask* fix
   n_blocks_ = static_cast<int>(A.rows() / block_size);
   blocks_.assign(static_cast<size_t>(n_blocks_) * bs_ * bs_, 0.0);
   inverses_.assign(blocks_.size(), 0.0);
+  if (bs_ == 1) {  // scalar problems: the diagonal entry itself, found by bisection in the sorted row
+    const int *outer = A.outerIndexPtr(), *inner = A.innerIndexPtr();
+    const double* val = A.valuePtr();
+    for (int i = 0; i < n_blocks_; ++i) {
+      const int* end = inner + outer[i + 1];
+      const int* it = std::lower_bound(inner + outer[i], end, i);
+      blocks_[i] = (it != end && *it == i) ? val[it - inner] : 0.0;
+      invert_block(i, fixed);
+    }
+    return;
+  }
   for (int i = 0; i < n_blocks_; ++i) {
     read_block(A, i);
     invert_block(i, fixed);
@@ -66,6 +78,15 @@ void BlockDiagonal::read_block(const Matrix& A, int i) {
 
 void BlockDiagonal::invert_block(int i, const DofMask* fixed) {
   const double* B = block(i);
+  if (bs_ == 1) {  // as small_dense::invert_spd(1, ...) computes it, to the last bit
+    const double s = B[0];
+    const bool free = !fixed || !(*fixed)[i];
+    if (free && (!(s > 0.0) || !std::isfinite(s)))
+      throw std::runtime_error("BlockDiagonal: diagonal entry " + std::to_string(i) + " is not positive");
+    const double L = free ? std::sqrt(s) : 0.0;
+    inverses_[i] = free ? (1.0 / L) / L : 0.0;
+    return;
+  }
   double* Inv = &inverses_[static_cast<size_t>(i) * bs_ * bs_];
   std::fill(Inv, Inv + bs_ * bs_, 0.0);
   int idx[3], m = 0;

@@ -11,7 +11,7 @@ Matrix galerkin_product(const Matrix& P, const Matrix& A) {
   return std::move(g.result());
 }
 
-GalerkinProduct::GalerkinProduct(Matrix P, const Matrix& A) : P_(std::move(P)) {
+GalerkinProduct::GalerkinProduct(Matrix P, const Matrix& A, const DofMask* row_mask) : P_(std::move(P)) {
   if (A.rows() != A.cols() || P_.rows() != A.rows())
     throw std::invalid_argument("GalerkinProduct: A is " + std::to_string(A.rows()) + "x" + std::to_string(A.cols()) +
                                 ", P is " + std::to_string(P_.rows()) + "x" + std::to_string(P_.cols()));
@@ -27,6 +27,7 @@ GalerkinProduct::GalerkinProduct(Matrix P, const Matrix& A) : P_(std::move(P)) {
   symbolic(A);
   a_rows_ = A.rows();
   a_nnz_ = A.nonZeros();
+  set_row_mask(row_mask);
   update(A);
 }
 

@@ -43,8 +43,9 @@ Matrix galerkin_product(const Matrix& P, const Matrix& A);
 class GalerkinProduct {
  public:
   GalerkinProduct() = default;
-  /// Symbolic and numeric product. A is lent for the call only.
-  GalerkinProduct(Matrix P, const Matrix& A);
+  /// Symbolic and numeric product. A is lent for the call only; the row
+  /// mask (see set_row_mask) applies from the first numeric product on.
+  GalerkinProduct(Matrix P, const Matrix& A, const DofMask* row_mask = nullptr);
 
   /// Recomputes all values (pattern kept).
   void update(const Matrix& A);

@@ -87,10 +87,9 @@ GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vec
   if (L > 0) prolongations[L - 1] = truncate_rows(prolongations[L - 1], fixed_);
   for (int l = L; l >= 1; --l) {
     const Matrix& Al = matrix(l);
-    products_[l] = GalerkinProduct(std::move(prolongations[l - 1]), Al);
-    products_[l].set_row_mask(&mask_[l]);
-    if (l < L && std::find(mask_[l].begin(), mask_[l].end(), 1) != mask_[l].end())
-      products_[l].update(Al);  // dead dofs on level l: drop their unit diagonal
+    // Masked from the start: the dead dofs of level l (found one level up)
+    // must not carry their artificial unit diagonal into level l − 1.
+    products_[l] = GalerkinProduct(std::move(prolongations[l - 1]), Al, &mask_[l]);
     const Matrix& C = products_[l].result();
     const int nc = static_cast<int>(C.rows());
     mask_[l - 1].assign(nc, 0);
