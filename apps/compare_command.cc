@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "apps/constrained_solve.hh"
 #include "apps/json.hh"
 #include "apps/output_paths.hh"
 #include "apps/parameters.hh"
@@ -107,7 +108,10 @@ std::pair<int, int> level_range(const CompareOptions& options, const RunConfig& 
 /// The solvers of the libraries' registries (projected GS alone is too slow
 /// for a default study: asked for by name only); unknown names are refused.
 std::vector<std::string> solvers_to_compare(const CompareOptions& options, const RunConfig& cfg) {
-  const auto& names = cfg.constrained() ? solver::box_solver_names() : solver::linear_solver_names();
+  std::vector<std::string> names = cfg.constrained() ? solver::box_solver_names() : solver::linear_solver_names();
+  if (cfg.constrained())  // run by contactmg-petsc (asked for by name only)
+    for (const char* p : {"petsc-rsls", "petsc-ssls"})
+      if (std::find(names.begin(), names.end(), p) == names.end()) names.push_back(p);
   std::vector<std::string> solvers = options.solvers;
   if (solvers.empty())
     for (const auto& name : names)
@@ -117,6 +121,21 @@ std::vector<std::string> solvers_to_compare(const CompareOptions& options, const
       throw InputError(fmt::format("--solvers: '{}' is not a solver for a {} problem (known: {})", name, cfg.problem,
                                    fmt::join(names, ", ")));
   return solvers;
+}
+
+/// The executable that runs `solver`: this one, or for the PETSc solvers
+/// (if this one lacks them) contactmg-petsc beside it. Throws InputError if
+/// there is none (a build without PETSc).
+std::string executable_for(const std::string& solver, const RunConfig& cfg, const std::string& self) {
+  std::string why;
+  if (!cfg.constrained() || box_solver_available(solver, &why)) return self;
+#ifdef CONTACTMG_HAVE_PETSC
+  const fs::path petsc = fs::path(self).parent_path() / "contactmg-petsc";
+  if (fs::exists(petsc)) return petsc.string();
+  throw InputError(fmt::format("--solvers: {} needs {}, which is missing", solver, petsc.string()));
+#else
+  throw InputError(fmt::format("--solvers: {}", why));
+#endif
 }
 
 /// The reference: TNNMG to round-off (constrained) or CHOLMOD (linear).
@@ -186,6 +205,8 @@ int compare_command(const CompareOptions& options, const char* self) {
   const RunConfig cfg = read_run_config(options.parameter_file, options.overrides);
   const auto [first, last] = level_range(options, cfg);
   const std::vector<std::string> solvers = solvers_to_compare(options, cfg);
+  std::vector<std::string> executables;  // per solver; before any run, so that a missing one fails fast
+  for (const auto& s : solvers) executables.push_back(executable_for(s, cfg, exe));
   const fs::path dir = options.output_directory;
   check_output_directory(dir.string(), "--output");
   fs::create_directories(dir);  // the children's logs go there
@@ -208,13 +229,14 @@ int compare_command(const CompareOptions& options, const char* self) {
   std::printf("\n%5s %10s %-13s %5s %6s %6s %7s %9s %9s %10s %8s %10s\n", "level", "dofs", "solver", "conv", "iter",
               "inner", "rate", "setup[s]", "solve[s]", "peak[MB]", "active", "|x-x*|_A");
   int exit_status = 0;
-  for (const auto& s : solvers) {
+  for (std::size_t k = 0; k < solvers.size(); ++k) {
+    const std::string& s = solvers[k];
     std::vector<std::string> sets = base;
     sets.push_back("solver.type=" + s);
     if (s == "pgs") sets.push_back("solver.max_iterations=20000");
     const std::string json = (dir / (s + ".json")).string();
     const auto t0 = std::chrono::steady_clock::now();
-    const int status = run_child(exe, options.parameter_file, sets, json, "--reference " + quote(ref_bin),
+    const int status = run_child(executables[k], options.parameter_file, sets, json, "--reference " + quote(ref_bin),
                                  (dir / (s + ".log")).string(), options.max_memory);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Json report = read_json(json);

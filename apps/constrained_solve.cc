@@ -128,6 +128,28 @@ solver::BoxSolverOptions box_solver_options(const SolverInput& s) {
   return o;
 }
 
+bool box_solver_available(const std::string& name, std::string* why) {
+  if (solver::is_box_solver(name)) return true;
+  if (why) {
+#ifdef CONTACTMG_HAVE_PETSC
+    *why = fmt::format(
+        "solver.type = \"{}\" runs in contactmg-petsc (beside contactmg; contactmg compare starts it by itself)", name);
+#else
+    *why = fmt::format(
+        "solver.type = \"{}\": this build of ContactMG has no PETSc (libpetsc-real-dev, pkg-config PETSc, was not "
+        "found when it was configured; scripts/install_deps.sh installs it)",
+        name);
+#endif
+  }
+  return false;
+}
+
+void check_solver_available(const RunConfig& cfg) {
+  std::string why;
+  if (cfg.constrained() && !box_solver_available(cfg.solver.type, &why))
+    throw InputError(fmt::format("{}: {}", cfg.file, why));
+}
+
 ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridHierarchy& hierarchy, int level,
                                          contact::LinearSystem sys,
                                          const std::shared_ptr<const contact::Obstacle>& obstacle,

@@ -31,6 +31,13 @@ std::shared_ptr<const contact::Obstacle> make_obstacle(const RunConfig& cfg);
 /// The box solvers' options from [solver].
 solver::BoxSolverOptions box_solver_options(const SolverInput& s);
 
+/// Whether solver `name` (of a constrained problem) runs in this executable;
+/// if not, the reason ("this build has no PETSc", or "run by contactmg-petsc").
+bool box_solver_available(const std::string& name, std::string* why = nullptr);
+
+/// Throws InputError (exit status 2) if cfg's constrained solver does not run here.
+void check_solver_available(const RunConfig& cfg);
+
 /// Solves one level; `previous` (may be null) is the solution of a coarser
 /// level to start from (nested iteration), `reference` (global coordinates,
 /// may be null) a solution to measure the error against. Throws InputError

@@ -7,6 +7,10 @@
 //   contactmg bench [--quick] [--output bench.json]
 //
 // Exit status: 0 success, 1 a solver did not converge, 2 bad input, 3 other errors.
+//
+// Built twice: contactmg, and (with PETSc) contactmg-petsc — the same
+// commands with the PETSc solvers petsc-rsls, petsc-ssls registered and
+// without the XDMF/HDF5 writer (apps/CMakeLists.txt says why).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -20,8 +24,14 @@
 #include "apps/resource_limits.hh"
 #include "apps/run_command.hh"
 #include "apps/run_config.hh"
+#ifdef CONTACTMG_WITH_PETSC
+#include "petsc/petsc_vi.hh"
+#endif
 
 int main(int argc, char** argv) {
+#ifdef CONTACTMG_WITH_PETSC
+  cmg::petsc::register_solvers();  // PETSc itself is initialised by the first solver built
+#endif
   CLI::App app{"ContactMG: monotone multigrid for contact problems of elastic bodies"};
   app.require_subcommand(1);
 

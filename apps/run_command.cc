@@ -381,6 +381,12 @@ std::string report_in_output_set(const RunConfig& cfg, const RunOptions& options
 /// Every output path, before any work: the folder, the report, the solution
 /// file, and the visible names of the set (not directories).
 void check_output_paths(const RunConfig& cfg, const RunOptions& options) {
+  if (cfg.write_output && !xdmf_output_available())
+    throw InputError(fmt::format(
+        "{}: output.write = true, but this executable (contactmg-petsc) writes no XDMF/HDF5 output (PETSc links the "
+        "MPI flavour of HDF5, which cannot share a process with the serial one): add --set output.write=false, or "
+        "write the output with contactmg",
+        cfg.file));
   if (cfg.write_output) {
     check_output_directory(options.output_directory, "--output");
     for (const char* ext : {".xdmf", ".h5"}) {
@@ -404,6 +410,7 @@ int run_command(const RunOptions& options, Json* report_out) {
   }
   const auto t_start = Clock::now();
   const RunConfig cfg = read_run_config(options.parameter_file, options.overrides);
+  check_solver_available(cfg);
   check_output_paths(cfg, options);
   const std::size_t memory_limit =
       options.max_memory.empty() ? default_memory_limit() : parse_memory_size(options.max_memory, "--max-memory");

@@ -344,7 +344,10 @@ void read_constraints(ParameterSection& top, RunConfig& c) {
 }
 
 const std::vector<std::string> kLinearSolvers{"mg", "mg-cg", "direct"};
-const std::vector<std::string> kConstrainedSolvers{"tnnmg", "mmg", "pgs", "pdas-cholmod", "pdas-mg"};
+// petsc-*: PETSc's VI Newton methods, run by contactmg-petsc (petsc/petsc_vi.hh);
+// contactmg itself refuses them with a pointer there (check_solver_available).
+const std::vector<std::string> kConstrainedSolvers{"tnnmg",   "mmg",        "pgs",       "pdas-cholmod",
+                                                   "pdas-mg", "petsc-rsls", "petsc-ssls"};
 
 /// The coarsest solved level's tolerance under tolerance = "discretization"
 /// (it has no coarser solution to measure a discretization error against).
@@ -367,7 +370,9 @@ std::vector<KeyDecl> solver_keys() {
   all.insert(all.end(), kConstrainedSolvers.begin(), kConstrainedSolvers.end());
   return {
       string_key("solver.type", std::nullopt,
-                 "linear problems: mg, mg-cg, direct; signorini, obstacle: tnnmg, mmg, pgs, pdas-cholmod, pdas-mg", all)
+                 "linear problems: mg, mg-cg, direct; signorini, obstacle: tnnmg, mmg, pgs, pdas-cholmod, pdas-mg, "
+                 "petsc-rsls, petsc-ssls (PETSc, in contactmg-petsc)",
+                 all)
           .note("default: \"tnnmg\" for signorini and obstacle, \"mg-cg\" otherwise"),
       tolerance_key(),
       number_key("solver.discretization_fraction", solver::LoopOptions{}.discretization_fraction,
@@ -450,7 +455,7 @@ void read_solver(ParameterSection& top, RunConfig& c) {
   v.nested = s.boolean("nested");
   if (v.discretization_stop && !v.nested)
     s.fail("tolerance", "\"discretization\" needs solver.nested = true (each level's start is the coarser solution)");
-  if (v.discretization_stop && (!c.constrained() || v.type.rfind("pdas", 0) == 0))
+  if (v.discretization_stop && (!c.constrained() || v.type.rfind("pdas", 0) == 0 || v.type.rfind("petsc", 0) == 0))
     s.fail("tolerance", fmt::format("\"discretization\" is for the monotone solvers tnnmg, mmg, pgs, not {}", v.type));
   v.verbose = s.boolean("verbose");
   if (c.constrained()) v.compare_linear = s.boolean("compare_linear");

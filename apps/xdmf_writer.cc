@@ -73,6 +73,8 @@ class H5File {
 
 }  // namespace
 
+bool xdmf_output_available() { return true; }
+
 void write_xdmf(const std::string& directory, const std::string& name, const grid::Mesh& mesh,
                 const std::vector<Field>& fields, const OutputMark& mark) {
   namespace fs = std::filesystem;

@@ -34,6 +34,11 @@ struct OutputMark {
   bool converged = true;  ///< false: the fields are not a result (stopped solver, NaN)
 };
 
+/// Whether this executable writes XDMF/HDF5 (contactmg: yes; contactmg-petsc,
+/// which links PETSc and with it Open MPI's HDF5, links
+/// xdmf_writer_none.cc instead: serial and MPI HDF5 cannot share a process).
+bool xdmf_output_available();
+
 /// Write mesh and fields to directory/name.h5 and directory/name.xdmf.
 /// Throws std::runtime_error naming the file on any HDF5 failure.
 void write_xdmf(const std::string& directory, const std::string& name, const grid::Mesh& mesh,

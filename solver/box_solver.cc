@@ -54,10 +54,31 @@ BoxSolveResult PdasBoxSolver::solve(Vector& x, const BoxLoopOptions& options) {
   return out;
 }
 
-const std::vector<std::string>& box_solver_names() {
-  static const std::vector<std::string> names{"tnnmg", "mmg", "pgs", "pdas-cholmod", "pdas-mg"};
+namespace {
+
+std::vector<std::string>& registered_names() {
+  static std::vector<std::string> names{"tnnmg", "mmg", "pgs", "pdas-cholmod", "pdas-mg"};
   return names;
 }
+
+std::vector<std::pair<std::string, BoxSolverFactory>>& factories() {
+  static std::vector<std::pair<std::string, BoxSolverFactory>> f;
+  return f;
+}
+
+}  // namespace
+
+void register_box_solver(const std::string& name, BoxSolverFactory factory) {
+  for (auto& [n, f] : factories())
+    if (n == name) {
+      f = std::move(factory);
+      return;
+    }
+  factories().emplace_back(name, std::move(factory));
+  registered_names().push_back(name);
+}
+
+const std::vector<std::string>& box_solver_names() { return registered_names(); }
 
 bool is_box_solver(const std::string& name) {
   for (const auto& n : box_solver_names())
@@ -94,6 +115,8 @@ std::unique_ptr<BoxSolver> make_box_solver(const std::string& name, const BoxCon
     for (const auto& n : box_solver_names()) known += (known.empty() ? "" : ", ") + n;
     throw std::invalid_argument("unknown box-constrained solver '" + name + "' (known: " + known + ")");
   }
+  for (const auto& [n, factory] : factories())
+    if (n == name) return factory(problem, std::move(prolongations), options);
   const auto t0 = Clock::now();
   if (name.rfind("pdas", 0) == 0) {
     PdasOptions po = options.pdas;

@@ -10,7 +10,9 @@
 // return the same BoxSolveResult (history, stop reason, rate, energy
 // increases), so results and tables are comparable row by row.
 //
-// Names: "tnnmg", "mmg", "pgs", "pdas-cholmod", "pdas-mg".
+// Names: "tnnmg", "mmg", "pgs", "pdas-cholmod", "pdas-mg", plus those a
+// program registers at start-up (register_box_solver: the PETSc peers
+// "petsc-rsls", "petsc-ssls" of petsc/, which only contactmg-petsc links).
 #pragma once
 
 #include <functional>
@@ -99,6 +101,14 @@ class PdasBoxSolver : public BoxSolver {
   PrimalDualActiveSet pdas_;
   PdasResult last_;
 };
+
+/// Builds a solver registered by a program (same arguments as make_box_solver).
+using BoxSolverFactory = std::function<std::unique_ptr<BoxSolver>(
+    const BoxConstrainedProblem& problem, std::vector<Matrix> prolongations, const BoxSolverOptions& options)>;
+
+/// Adds `name` to the registry (after the built-in names; registering a name
+/// again replaces its factory). Not thread-safe: call it at start-up.
+void register_box_solver(const std::string& name, BoxSolverFactory factory);
 
 /// The registered names, in the order of a default comparison study.
 const std::vector<std::string>& box_solver_names();

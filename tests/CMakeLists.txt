@@ -2,12 +2,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
+# test_petsc_vi links PETSc (Open MPI's HDF5) instead of the HDF5 writer: below.
+list(FILTER TEST_SOURCES EXCLUDE REGEX "test_petsc_vi\\.cc$")
 set(TEST_LIBS contactmg::solver contactmg::grid contactmg::transfer)
 if(TARGET contactmg_contact)
   list(APPEND TEST_LIBS contactmg::contact)
 endif()
 if(TARGET contactmg_apps)
-  list(APPEND TEST_LIBS contactmg_apps)
+  list(APPEND TEST_LIBS contactmg_apps contactmg_apps_hdf5)
 endif()
 # Sanitized builds run several times slower: CONTACTMG_TEST_TIMEOUT_SCALE
 # multiplies every test's timeout (CTest 3.25 has no --timeout-multiplier).
@@ -52,4 +54,16 @@ if(TARGET contactmg AND Python3_Interpreter_FOUND)
   add_test(NAME output_kill COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kill_output_test.py
     $<TARGET_FILE:contactmg> ${PROJECT_SOURCE_DIR}/data)
   set_tests_properties(output_kill PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
+
+# PETSc's VI Newton methods (only with PETSc): agreement with TNNMG, and
+# `contactmg compare` starting contactmg-petsc for them.
+if(TARGET contactmg_petsc)
+  add_executable(test_petsc_vi test_petsc_vi.cc)
+  target_link_libraries(test_petsc_vi PRIVATE contactmg_apps contactmg_apps_nohdf5 contactmg_petsc GTest::gtest_main)
+  target_compile_definitions(test_petsc_vi PRIVATE CONTACTMG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  gtest_discover_tests(test_petsc_vi DISCOVERY_TIMEOUT ${discovery_timeout} PROPERTIES TIMEOUT ${test_timeout})
+  add_test(NAME petsc_compare COMMAND $<TARGET_FILE:contactmg> compare ${PROJECT_SOURCE_DIR}/data/membrane_obstacle.toml
+    --solvers tnnmg,petsc-rsls --levels 2:4 --output ${PROJECT_BINARY_DIR}/petsc_compare)
+  set_tests_properties(petsc_compare PROPERTIES TIMEOUT ${test_timeout})
 endif()
