@@ -30,7 +30,10 @@
 
 int main(int argc, char** argv) {
 #ifdef CONTACTMG_WITH_PETSC
-  cmg::petsc::register_solvers();  // PETSc itself is initialised by the first solver built
+  // PETSc (with MPI as a singleton: 0.4 s of topology discovery here) once,
+  // at start-up, so that no level's set-up time carries it.
+  cmg::petsc::initialize();
+  cmg::petsc::register_solvers();
 #endif
   CLI::App app{"ContactMG: monotone multigrid for contact problems of elastic bodies"};
   app.require_subcommand(1);

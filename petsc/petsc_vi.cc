@@ -79,6 +79,9 @@ void initialize() {
     int argc = 2;
     char** argv = args;
     CMG_PETSC(PetscInitialize(&argc, &argv, nullptr, nullptr));
+    // PETSc registers its classes on first use: a cost of the process, not
+    // of the first level's set-up.
+    CMG_PETSC(SNESInitializePackage());
     std::atexit([] { PetscFinalize(); });
   });
 }
@@ -370,8 +373,9 @@ struct PetscViSolver::Impl {
     CMG_PETSC(VecRestoreArray(lo, &l_a));
     CMG_PETSC(VecRestoreArray(hi, &h_a));
 
-    static int counter = 0;
-    prefix = "cmg" + std::to_string(counter++) + "_";
+    // One prefix for every instance (PETSC_OPTIONS="-contactmg_snes_vi_monitor"
+    // applies to all levels); the zero tolerance is set right before it is read.
+    prefix = "contactmg_";
     dm = make_dm(levels - 1);
     CMG_PETSC(SNESCreate(PETSC_COMM_SELF, &snes));
     CMG_PETSC(SNESSetOptionsPrefix(snes, prefix.c_str()));

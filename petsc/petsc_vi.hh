@@ -18,6 +18,10 @@
 // problem, and coarse dofs whose prolongation column is then empty are
 // dropped (ContactMG's "dead" coarse dofs).
 //
+// Every SNES has the options prefix "contactmg_", so PETSc's own monitors can
+// be added from the environment, e.g.
+//   PETSC_OPTIONS="-contactmg_snes_vi_monitor -contactmg_ksp_converged_reason"
+//
 // PETSc is initialised once per process (PetscInitialize without an MPI
 // launcher runs as a singleton). This library links PETSc (and through it
 // Open MPI's HDF5), so only contactmg-petsc links it, never contactmg.
