@@ -106,7 +106,8 @@ std::pair<int, int> level_range(const CompareOptions& options, const RunConfig& 
 }
 
 /// The solvers of the libraries' registries (projected GS alone is too slow
-/// for a default study: asked for by name only); unknown names are refused.
+/// for a default study, and the PETSc peers need contactmg-petsc and PETSc:
+/// asked for by name only); unknown names are refused.
 std::vector<std::string> solvers_to_compare(const CompareOptions& options, const RunConfig& cfg) {
   std::vector<std::string> names = cfg.constrained() ? solver::box_solver_names() : solver::linear_solver_names();
   if (cfg.constrained())  // run by contactmg-petsc (asked for by name only)
@@ -115,7 +116,7 @@ std::vector<std::string> solvers_to_compare(const CompareOptions& options, const
   std::vector<std::string> solvers = options.solvers;
   if (solvers.empty())
     for (const auto& name : names)
-      if (name != "pgs") solvers.push_back(name);
+      if (name != "pgs" && name.rfind("petsc-", 0) != 0) solvers.push_back(name);
   for (const auto& name : solvers)
     if (std::find(names.begin(), names.end(), name) == names.end())
       throw InputError(fmt::format("--solvers: '{}' is not a solver for a {} problem (known: {})", name, cfg.problem,

@@ -4,6 +4,7 @@
 // whole `run` pipeline, on every level and with nested iteration.
 // Only built when PETSc is found.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -128,7 +129,8 @@ TEST_F(PetscVi, Obstacle1dNoHierarchy) {
 
 /// `run` on the membrane example, levels 1..4, into a solution file.
 std::map<int, Vector> run_membrane(const std::string& solver, bool nested) {
-  const fs::path dir = fs::temp_directory_path() / "contactmg_test_petsc_vi";
+  // Per process: two build trees may run the tests at once.
+  const fs::path dir = fs::temp_directory_path() / ("contactmg_test_petsc_vi_" + std::to_string(getpid()));
   fs::create_directories(dir);
   cmg::apps::RunOptions o;
   o.parameter_file = std::string(CONTACTMG_DATA_DIR) + "/membrane_obstacle.toml";
@@ -161,7 +163,8 @@ TEST_F(PetscVi, HdfOutputRefused) {
   cmg::apps::RunOptions o;
   o.parameter_file = std::string(CONTACTMG_DATA_DIR) + "/membrane_obstacle.toml";
   o.overrides = {"solver.type=petsc-rsls", "mesh.levels=1"};
-  o.output_directory = (fs::temp_directory_path() / "contactmg_test_petsc_vi_out").string();
+  o.output_directory =
+      (fs::temp_directory_path() / ("contactmg_test_petsc_vi_out_" + std::to_string(getpid()))).string();
   o.quiet = true;
   try {
     cmg::apps::run_command(o);
