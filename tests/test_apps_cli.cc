@@ -35,6 +35,15 @@ TEST(CommandLine, CompareLevelsAndSolversAreCheckedFirst) {
   EXPECT_EQ(status_of("compare " + params + " --solvers ../../evil"), 2);
 }
 
+// contactmg itself never runs the PETSc solvers: with PETSc they are
+// contactmg-petsc's, without it the build has none; either way bad input.
+TEST(CommandLine, PetscSolversAreNotRunByContactmg) {
+  const std::string params = std::string(CONTACTMG_DATA_DIR) + "/membrane_obstacle.toml --set output.write=false";
+  EXPECT_EQ(status_of("run " + params + " --set solver.type=petsc-rsls"), 2);
+  EXPECT_EQ(status_of("run " + params + " --set solver.type=petsc-ssls"), 2);
+  EXPECT_EQ(status_of("run " + params + " --set solver.type=petsc-bogus"), 2);
+}
+
 TEST(CommandLine, AReferenceOfTheWrongSizeIsAnInputError) {
   const std::string dir = "/tmp/contactmg_cli_ref_" + std::to_string(getpid());
   const std::string square = std::string(CONTACTMG_DATA_DIR) + "/square.toml --quiet --set output.write=false";
