@@ -7,6 +7,10 @@
 //   contactmg bench [--quick] [--output bench.json]
 //
 // Exit status: 0 success, 1 a solver did not converge, 2 bad input, 3 other errors.
+//
+// Built twice: contactmg, and (with PETSc) contactmg-petsc — the same
+// commands with the PETSc solvers petsc-rsls, petsc-ssls registered and
+// without the XDMF/HDF5 writer (apps/CMakeLists.txt says why).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -20,9 +24,18 @@
 #include "apps/resource_limits.hh"
 #include "apps/run_command.hh"
 #include "apps/run_config.hh"
+#ifdef CONTACTMG_WITH_PETSC
+#include "petsc/petsc_vi.hh"
+#endif
 
 int main(int argc, char** argv) {
   cmg::apps::keep_freed_memory();
+#ifdef CONTACTMG_WITH_PETSC
+  // PETSc (with MPI as a singleton: 0.4 s of topology discovery here) once,
+  // at start-up, so that no level's set-up time carries it.
+  cmg::petsc::initialize();
+  cmg::petsc::register_solvers();
+#endif
   CLI::App app{"ContactMG: monotone multigrid for contact problems of elastic bodies"};
   app.require_subcommand(1);
 
