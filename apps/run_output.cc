@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -115,7 +116,13 @@ Json result_summary(const RunConfig& cfg, const ProblemData& data, const grid::M
     result["max_solution"] = x.size() ? x.maxCoeff<Eigen::PropagateNaN>() : 0.0;
     result["min_solution"] = x.size() ? x.minCoeff<Eigen::PropagateNaN>() : 0.0;
   }
-  if (!cfg.exact_solution.empty()) result["verification"] = verification(cfg, data, mesh, x);
+  if (!cfg.exact_solution.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    result["verification"] = verification(cfg, data, mesh, x);
+    // Post-processing the parameter file asked for, not part of the solve:
+    // its time is reported on its own (muParser at every quadrature point).
+    result["verification"]["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
   return result;
 }
 
