@@ -140,8 +140,18 @@ solver::Vector ContactProblem::prolongate(const Solution& coarser) const {
     throw std::invalid_argument(
         fmt::format("ContactProblem::prolongate: a solution of level {} onto level {}", coarser.level, level_));
   solver::Vector v = coarser.u;
+  const int d = block_size_;
   for (int k = coarser.level + 1; k <= level_; ++k) {
-    solver::Vector w = solver::expand_blocks(hierarchy_.prolongation(k), block_size_) * v;
+    // w = (P_k ⊗ I_d) v straight from the node matrix (no expanded copy).
+    const grid::NodeMatrix& P = hierarchy_.prolongation(k);
+    if (P.cols() * d != v.size())
+      throw std::invalid_argument("ContactProblem::prolongate: the solution does not belong to this hierarchy");
+    solver::Vector w = solver::Vector::Zero(P.rows() * d);
+    const int *po = P.outerIndexPtr(), *pi = P.innerIndexPtr();
+    const double* pv = P.valuePtr();
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+      for (int q = po[i]; q < po[i + 1]; ++q)
+        for (int c = 0; c < d; ++c) w[i * d + c] += pv[q] * v[static_cast<Eigen::Index>(pi[q]) * d + c];
     v.swap(w);
   }
   if (v.size() != n_dofs_)

@@ -25,9 +25,12 @@ Matrix allocate_csr(int rows, int cols, const std::vector<int>& row_nnz) {
 
 Matrix expand_blocks(const Matrix& P_nodes_in, int d) {
   if (d < 1) throw std::invalid_argument("expand_blocks: block size must be >= 1, got " + std::to_string(d));
-  Matrix P_nodes = P_nodes_in;
-  P_nodes.makeCompressed();
-  if (d == 1) return P_nodes;
+  if (d == 1 || !P_nodes_in.isCompressed()) {
+    Matrix P_nodes = P_nodes_in;
+    P_nodes.makeCompressed();
+    return d == 1 ? P_nodes : expand_blocks(P_nodes, d);
+  }
+  const Matrix& P_nodes = P_nodes_in;  // compressed: read in place
   const int nr = static_cast<int>(P_nodes.rows()), nc = static_cast<int>(P_nodes.cols());
   const int* po = P_nodes.outerIndexPtr();
   const int* pi = P_nodes.innerIndexPtr();

@@ -24,11 +24,10 @@ GalerkinProduct::GalerkinProduct(Matrix P, const Matrix& A, const DofMask* row_m
   mark_.assign(nf, 0u);
   acc_.assign(nc, 0.0);
   touched_.reserve(256);
-  symbolic(A);
+  set_row_mask(row_mask);
+  symbolic_and_numeric(A);
   a_rows_ = A.rows();
   a_nnz_ = A.nonZeros();
-  set_row_mask(row_mask);
-  update(A);
 }
 
 unsigned GalerkinProduct::next_stamp() {
@@ -39,47 +38,71 @@ unsigned GalerkinProduct::next_stamp() {
   return stamp_;
 }
 
-void GalerkinProduct::symbolic(const Matrix& A) {
+// The pattern and the values in one pass (one traversal of R, A and P
+// instead of two). The pattern comes from the structural nonzeros only, so
+// that it stays valid when the row mask changes later; the values honour
+// the mask.
+void GalerkinProduct::symbolic_and_numeric(const Matrix& A) {
   const int nc = static_cast<int>(P_.cols());
   const int *ro = R_.outerIndexPtr(), *ri = R_.innerIndexPtr();
+  const double* rv = R_.valuePtr();
   const int *ao = A.outerIndexPtr(), *ai = A.innerIndexPtr();
+  const double* av = A.valuePtr();
   const int *po = P_.outerIndexPtr(), *pi = P_.innerIndexPtr();
+  const double* pv = P_.valuePtr();
+  const char* mask = mask_ ? mask_->data() : nullptr;
+  double* w = w_.data();
+  double* acc = acc_.data();
   std::vector<unsigned> cmark(nc, 0u);  // coarse marker, stamped like mark_
   std::vector<int> outer(nc + 1, 0);
   std::vector<int> cols;
-  cols.reserve(static_cast<size_t>(A.nonZeros() / std::max<long>(1, A.rows())) * nc * 2);
+  std::vector<double> vals;
+  const size_t guess = static_cast<size_t>(A.nonZeros() / std::max<long>(1, A.rows())) * nc * 2;
+  cols.reserve(guess);
+  vals.reserve(guess);
   for (int I = 0; I < nc; ++I) {
     const unsigned s = next_stamp();
     touched_.clear();
     for (int q = ro[I]; q < ro[I + 1]; ++q) {
       const int k = ri[q];
+      const double r = (mask && mask[k]) ? 0.0 : rv[q];
       for (int t = ao[k]; t < ao[k + 1]; ++t) {
         const int j = ai[t];
         if (mark_[j] != s) {
           mark_[j] = s;
+          w[j] = r * av[t];
           touched_.push_back(j);
+        } else {
+          w[j] += r * av[t];
         }
       }
     }
     const size_t begin = cols.size();
     cols.push_back(I);  // the diagonal is always in the pattern (dead coarse dofs get a 1 there)
     cmark[I] = s;
-    for (int j : touched_)
+    for (int j : touched_) {
+      const double wj = (mask && mask[j]) ? 0.0 : w[j];
       for (int p = po[j]; p < po[j + 1]; ++p) {
         const int J = pi[p];
         if (cmark[J] != s) {
           cmark[J] = s;
           cols.push_back(J);
         }
+        acc[J] += wj * pv[p];
       }
+    }
     std::sort(cols.begin() + static_cast<long>(begin), cols.end());
+    for (size_t p = begin; p < cols.size(); ++p) {
+      vals.push_back(acc[cols[p]]);
+      acc[cols[p]] = 0.0;
+    }
     outer[I + 1] = static_cast<int>(cols.size());
   }
   C_ = Matrix(nc, nc);
   C_.resizeNonZeros(static_cast<long>(cols.size()));
   std::copy(outer.begin(), outer.end(), C_.outerIndexPtr());
   std::copy(cols.begin(), cols.end(), C_.innerIndexPtr());
-  std::fill(C_.valuePtr(), C_.valuePtr() + cols.size(), 0.0);
+  std::copy(vals.begin(), vals.end(), C_.valuePtr());
 }
 
 void GalerkinProduct::numeric_row(int I, const Matrix& A) {

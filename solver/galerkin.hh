@@ -68,7 +68,7 @@ class GalerkinProduct {
   const Matrix& restriction() const { return R_; }  ///< Pᵀ as CSR
 
  private:
-  void symbolic(const Matrix& A);
+  void symbolic_and_numeric(const Matrix& A);  // the pattern, and the values with the mask
   void numeric_row(int I, const Matrix& A);
   void check(const Matrix& A) const;
   unsigned next_stamp();
