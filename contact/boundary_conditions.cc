@@ -143,7 +143,7 @@ void add_volume_load(const grid::Mesh& mesh, const VectorExpression& f, int bloc
                    mesh.nodes[mesh.cells[0]]);
   if (constant && simplex) {
     // ∫_T N_a = |T| / (d + 1) = |det J| / (d! (d + 1)): no quadrature needed,
-    // and the cells in mesh order (refinement numbers nodes in that order).
+    // and the cells in mesh order (as the stiffness loop, stiffness.cc).
     const int npc = mesh.dim + 1;
     const double scale = mesh.dim == 2 ? 1.0 / 6.0 : 1.0 / 24.0;
     for (int c = 0; c < mesh.n_cells(); ++c) {

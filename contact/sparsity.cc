@@ -87,19 +87,6 @@ solver::Matrix block_pattern(const NodeGraph& graph, int d) {
   return A;
 }
 
-std::vector<int> cells_by_smallest_node(const grid::Mesh& mesh) {
-  const int nc = mesh.n_cells(), n = mesh.n_nodes(), npc = grid::nodes_per_cell(mesh.cell_type);
-  std::vector<int> key(nc), start(n + 1, 0), order(nc);
-  for (int c = 0; c < nc; ++c) {
-    const int* v = mesh.cells.data() + static_cast<size_t>(c) * npc;
-    key[c] = *std::min_element(v, v + npc);
-    ++start[key[c] + 1];
-  }
-  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  for (int c = 0; c < nc; ++c) order[start[key[c]]++] = c;
-  return order;
-}
-
 solver::Matrix stiffness_pattern(const grid::Mesh& mesh, int block_size) {
   return block_pattern(node_graph(mesh), block_size);
 }

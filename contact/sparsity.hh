@@ -40,13 +40,6 @@ NodeGraph node_graph(const grid::Mesh& mesh);
 /// columns, all values zero.
 solver::Matrix block_pattern(const NodeGraph& graph, int block_size);
 
-/// Cell ids ordered by their smallest node (a counting sort, O(cells)).
-/// Element loops that scatter into the matrix walk its rows roughly in order
-/// this way; with a spatially coherent node numbering that keeps them in cache
-/// even when the cell list is not (a shuffled cell list made the stiffness
-/// loop 7x slower at 1e6 dofs; 2.5x with this order).
-std::vector<int> cells_by_smallest_node(const grid::Mesh& mesh);
-
 /// block_pattern(node_graph(mesh), block_size). Bind the result to a new
 /// variable or swap() it in: Eigen 3.4's SparseMatrix copies on assignment.
 solver::Matrix stiffness_pattern(const grid::Mesh& mesh, int block_size);

@@ -79,50 +79,6 @@ const HexLattice& hex_lattice() {
 
 bool same(const GeometricEntity& a, const GeometricEntity& b) { return a.dim == b.dim && a.tag == b.tag; }
 
-// Renumbers the new fine nodes (n_coarse and up) in the order the child
-// cells first use them. The children of a coarse cell are consecutive, so
-// this order is spatially coherent: the rows a cell touches lie close
-// together in the matrix, which is what element loops, sweeps and Galerkin
-// products need from the cache (in edge order, the tri3 stiffness loop at
-// 1.4e6 nodes took 1.7x as long). The coarse nodes keep their numbers: the
-// Gauss-Seidel order "coarse nodes first" gave the better multigrid rates
-// (a renumbering of all nodes by cells raised the tri3 elasticity V-cycle
-// rate growth from level 4 to 6 from 0.07 to 0.12).
-void renumber_by_cells(RefinedMesh& out, int n_coarse) {
-  Mesh& fine = out.mesh;
-  const int n = fine.n_nodes();
-  std::vector<int> perm(n, -1);  // old -> new
-  for (int v = 0; v < n_coarse; ++v) perm[v] = v;
-  int next = n_coarse;
-  for (const int v : fine.cells)
-    if (perm[v] < 0) perm[v] = next++;
-  for (int v = 0; v < n; ++v)
-    if (perm[v] < 0) perm[v] = next++;  // nodes in no cell (none after refinement, kept for safety)
-  for (int& v : fine.cells) v = perm[v];
-  for (int& v : fine.facets) v = perm[v];
-  std::vector<Point> nodes(n);
-  for (int v = 0; v < n; ++v) nodes[perm[v]] = fine.nodes[v];
-  fine.nodes.swap(nodes);
-  // Rows of P in the new order (each row keeps its sorted coarse columns).
-  const NodeMatrix& P = out.prolongation;
-  std::vector<int> inverse(n);
-  for (int v = 0; v < n; ++v) inverse[perm[v]] = v;
-  NodeMatrix Q(P.rows(), P.cols());
-  Q.resizeNonZeros(P.nonZeros());
-  int* qo = Q.outerIndexPtr();
-  int* qi = Q.innerIndexPtr();
-  double* qv = Q.valuePtr();
-  int pos = 0;
-  for (int r = 0; r < n; ++r) {
-    qo[r] = pos;
-    const int old = inverse[r];
-    for (int k = P.outerIndexPtr()[old]; k < P.outerIndexPtr()[old + 1]; ++k, ++pos)
-      qi[pos] = P.innerIndexPtr()[k], qv[pos] = P.valuePtr()[k];
-  }
-  qo[n] = pos;
-  out.prolongation.swap(Q);
-}
-
 }  // namespace
 
 const char* name(TetRefinement r) { return r == TetRefinement::bey ? "bey" : "shortest-diagonal"; }
@@ -361,7 +317,6 @@ RefinedMesh refine_uniformly(const Mesh& coarse, const BoundaryProjector* projec
       for (size_t i = 0; i < nodes.size(); ++i) fine.nodes[nodes[i]] = pts[i];
     }
   }
-  renumber_by_cells(out, nc);
   if (!coarse.cell_body.empty()) {
     // Bodies are disjoint, so every new node lies inside one parent's body.
     fine.cell_body.resize(fine.n_cells());

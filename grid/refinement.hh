@@ -13,11 +13,12 @@
 // refinement (it joins the midpoints of edges (0,2) and (1,3)) and hence
 // Bey's classes, but makes every child positively oriented.
 //
-// Fine node numbering: coarse nodes keep their numbers 0..n_c-1; the new
-// nodes (edge midpoints, face and cell centres) follow in the order the child
-// cells first use them, which is spatially coherent (for the cache). Children of cell c are cells 4c..4c+3 (8c..8c+7);
-// children of facet f are facets 2f.. (line2) or 4f.. (tri3, quad4); they inherit the material id, boundary tag and
-// entity.
+// Fine node numbering: coarse nodes keep their numbers 0..n_c-1, then edge
+// midpoints (in the order of number_edges), then for quad4 the cell centres,
+// for hex8 the face centres (order of number_quad_faces) and then the cell
+// centres. Children of cell c are cells 4c..4c+3 (8c..8c+7); children of
+// facet f are facets 2f.. (line2) or 4f.. (tri3, quad4); they inherit the
+// material id, boundary tag and entity.
 //
 // Curved boundaries: with a projector, every new node on a tagged boundary
 // facet whose entity is known is moved onto that CAD entity; a node on an

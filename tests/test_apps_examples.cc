@@ -105,11 +105,8 @@ void expect_bounded_growth(const std::vector<double>& rates, double bound, doubl
     EXPECT_GT(r, 0.0);
     EXPECT_LE(r, bound);
   }
-  // The growth over the two finest steps, on average and at the last step
-  // (one step alone jitters with the Gauss-Seidel order of the numbering).
-  const std::size_t n = rates.size();
-  EXPECT_LE(0.5 * (rates[n - 1] - rates[n - 3]), growth) << "rate grows too fast at the finest levels";
-  EXPECT_LE(rates[n - 1] - rates[n - 2], growth) << "rate still grows fast at the finest level";
+  for (std::size_t k = rates.size() - 2; k < rates.size(); ++k)
+    EXPECT_LE(rates[k] - rates[k - 1], growth) << "rate grows too fast at the finest levels";
 }
 
 TEST(LevelIndependence, Square2DQuad4ElasticitySixLevels) {

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 #include <unistd.h>  // getpid
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -129,18 +128,11 @@ void check_refinement(const Mesh& coarse, const RefinedMesh& r, int children) {
   EXPECT_EQ(fine.n_nodes(), expected);
   ASSERT_EQ(r.prolongation.rows(), fine.n_nodes());
   ASSERT_EQ(r.prolongation.cols(), coarse.n_nodes());
-  // Coarse nodes keep their numbers and positions; the new nodes are
-  // numbered in the order the child cells first use them.
+  // Coarse nodes keep their numbers and positions.
   for (int v = 0; v < coarse.n_nodes(); ++v) {
     EXPECT_EQ(r.prolongation.coeff(v, v), 1.0);
     EXPECT_EQ(fine.nodes[v], coarse.nodes[v]);
   }
-  int next_new = coarse.n_nodes();
-  for (const int v : fine.cells)
-    if (v >= next_new) {
-      ASSERT_EQ(v, next_new) << "new nodes not in the order of the cells";
-      ++next_new;
-    }
   const Eigen::VectorXd ones = r.prolongation * Eigen::VectorXd::Ones(coarse.n_nodes());
   EXPECT_LT((ones.array() - 1.0).abs().maxCoeff(), 1e-15);
   EXPECT_NEAR(total_volume(fine), total_volume(coarse), 1e-12 * total_volume(coarse));
@@ -186,14 +178,9 @@ TEST(Refinement, ProlongationWeights) {
   RefinedMesh r = refine_uniformly(lm.mesh);
   EXPECT_EQ(r.mesh.n_nodes(), 27);
   EXPECT_EQ(r.prolongation.nonZeros(), 8 + 2 * 12 + 4 * 6 + 8);
-  // The cell centre is the one node with 8 parents, each weighted 1/8.
-  int centre_node = -1;
-  for (int v = 0; v < 27; ++v)
-    if (r.prolongation.outerIndexPtr()[v + 1] - r.prolongation.outerIndexPtr()[v] == 8) centre_node = v;
-  ASSERT_GE(centre_node, 0);
-  const Point centre = r.mesh.nodes[centre_node];
+  const Point centre = r.mesh.nodes[26];
   for (int j = 0; j < 3; ++j) EXPECT_NEAR(centre[j], 0.5, 1e-15);
-  for (int k = 0; k < 8; ++k) EXPECT_EQ(r.prolongation.coeff(centre_node, k), 0.125);
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(r.prolongation.coeff(26, k), 0.125);
   // Trilinear functions are reproduced too on hexes.
   auto trilinear = [](const Point& x) { return x[0] * x[1] * x[2] + x[0] * x[1] - x[2]; };
   for (int v = 0; v < 27; ++v) {
