@@ -92,8 +92,13 @@ void ContactProblem::build() {
   system_.reset(new TransformedSystem());
   TransformedSystem& ts = *system_;
   ts.sys_ = std::move(input_);
-  for (int k = 1; k <= level_; ++k)
-    ts.prolongations_.push_back(solver::expand_blocks(hierarchy_.prolongation(k), block_size_));
+  // Swapped in: a push_back of a sparse matrix (and every regrowth of the
+  // vector) would copy it, Eigen 3.4's SparseMatrix having no move.
+  ts.prolongations_.resize(level_);
+  for (int k = 1; k <= level_; ++k) {
+    solver::Matrix P = solver::expand_blocks(hierarchy_.prolongation(k), block_size_);
+    ts.prolongations_[k - 1].swap(P);
+  }
   if (!pairs_.empty()) {
     const auto tm = Clock::now();
     build_pairs();  // checks the rigid modes with the glued pairs
@@ -106,12 +111,17 @@ void ContactProblem::build() {
   // Rotations after all basis changes: x̂ = R x̃ (pairs, then the obstacle).
   for (const auto& pc : ts.pair_constraints_) {
     pc.rotate_system(ts.sys_.A, ts.sys_.b);
-    if (!ts.prolongations_.empty()) ts.prolongations_.back() = pc.rotate_prolongation(ts.prolongations_.back());
+    if (!ts.prolongations_.empty()) {
+      solver::Matrix rotated = pc.rotate_prolongation(ts.prolongations_.back());
+      ts.prolongations_.back().swap(rotated);
+    }
   }
   if (ts.obstacle_) {
     ts.obstacle_->rotate_system(ts.sys_.A, ts.sys_.b);
-    if (!ts.prolongations_.empty())
-      ts.prolongations_.back() = ts.obstacle_->rotate_prolongation(ts.prolongations_.back());
+    if (!ts.prolongations_.empty()) {
+      solver::Matrix rotated = ts.obstacle_->rotate_prolongation(ts.prolongations_.back());
+      ts.prolongations_.back().swap(rotated);
+    }
   }
   build_bounds();
   ts.finish();

@@ -116,7 +116,10 @@ void ContactProblem::build_pairs() {
       solver::Matrix At = ch.transform_matrix(ts.sys_.A);
       ts.sys_.A.swap(At);
       ts.sys_.b = ch.transform_rhs(ts.sys_.b);
-      if (!ts.prolongations_.empty()) ts.prolongations_.back() = ch.transform_prolongation(ts.prolongations_.back());
+      if (!ts.prolongations_.empty()) {
+        solver::Matrix changed = ch.transform_prolongation(ts.prolongations_.back());
+        ts.prolongations_.back().swap(changed);
+      }
       ts.pair_constraints_.emplace_back(m.n_nodes(), ch.constrained_nodes(), ch.constraint_normals(), ch.normal_bound(),
                                         constrained_areas(coupling, layout, ch, m.n_nodes()), ts.sys_.fixed, d,
                                         pair.glued);

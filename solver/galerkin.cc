@@ -8,10 +8,30 @@ namespace cmg::solver {
 
 Matrix galerkin_product(const Matrix& P, const Matrix& A) {
   GalerkinProduct g(P, A);
-  return std::move(g.result());
+  Matrix C;
+  C.swap(g.result());  // no copy
+  return C;
 }
 
-GalerkinProduct::GalerkinProduct(Matrix P, const Matrix& A, const DofMask* row_mask) : P_(std::move(P)) {
+GalerkinProduct::GalerkinProduct(const Matrix& P, const Matrix& A, const DofMask* row_mask)
+    : GalerkinProduct(Matrix(P), A, row_mask) {}
+
+void GalerkinProduct::swap(GalerkinProduct& other) noexcept {
+  P_.swap(other.P_);
+  R_.swap(other.R_);
+  C_.swap(other.C_);
+  std::swap(a_rows_, other.a_rows_);
+  std::swap(a_nnz_, other.a_nnz_);
+  std::swap(mask_, other.mask_);
+  w_.swap(other.w_);
+  mark_.swap(other.mark_);
+  touched_.swap(other.touched_);
+  acc_.swap(other.acc_);
+  std::swap(stamp_, other.stamp_);
+}
+
+GalerkinProduct::GalerkinProduct(Matrix&& P, const Matrix& A, const DofMask* row_mask) {
+  P_.swap(P);
   if (A.rows() != A.cols() || P_.rows() != A.rows())
     throw std::invalid_argument("GalerkinProduct: A is " + std::to_string(A.rows()) + "x" + std::to_string(A.cols()) +
                                 ", P is " + std::to_string(P_.rows()) + "x" + std::to_string(P_.cols()));

@@ -45,7 +45,19 @@ class GalerkinProduct {
   GalerkinProduct() = default;
   /// Symbolic and numeric product. A is lent for the call only; the row
   /// mask (see set_row_mask) applies from the first numeric product on.
-  GalerkinProduct(Matrix P, const Matrix& A, const DofMask* row_mask = nullptr);
+  /// The rvalue overload takes P over without a copy (Eigen 3.4's sparse
+  /// matrices have no move operations: std::move alone would copy).
+  GalerkinProduct(Matrix&& P, const Matrix& A, const DofMask* row_mask = nullptr);
+  GalerkinProduct(const Matrix& P, const Matrix& A, const DofMask* row_mask = nullptr);
+  // Moves swap the matrices (a defaulted move would copy them, see above).
+  GalerkinProduct(GalerkinProduct&& other) noexcept { swap(other); }
+  GalerkinProduct& operator=(GalerkinProduct&& other) noexcept {
+    swap(other);
+    return *this;
+  }
+  GalerkinProduct(const GalerkinProduct&) = default;
+  GalerkinProduct& operator=(const GalerkinProduct&) = default;
+  void swap(GalerkinProduct& other) noexcept;
 
   /// Recomputes all values (pattern kept).
   void update(const Matrix& A);

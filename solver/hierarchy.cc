@@ -84,7 +84,10 @@ GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vec
   marker_[L].assign(fine.rows(), 0);
 
   auto t0 = std::chrono::steady_clock::now();
-  if (L > 0) prolongations[L - 1] = truncate_rows(prolongations[L - 1], fixed_);
+  if (L > 0) {
+    Matrix truncated = truncate_rows(prolongations[L - 1], fixed_);
+    prolongations[L - 1].swap(truncated);  // (a sparse-matrix assignment would copy)
+  }
   for (int l = L; l >= 1; --l) {
     const Matrix& Al = matrix(l);
     // Masked from the start: the dead dofs of level l (found one level up)
