@@ -84,6 +84,45 @@ std::string matvec_figures(const Json& report, const Json& l, double triad) {
       l.at("time").at("setup").number() / mv, l.at("time").at("solve").number() / mv, 1e3 * mv, mv / limit);
 }
 
+/// The fixed set (`quick`: a small version of each case).
+std::vector<BenchCase> bench_cases(bool quick) {
+  // Sizes: quick runs in well under a minute; the full set
+  // reaches about 1e6 dofs in 3D (hertz_sphere level 3: 0.88e6, cube level 4:
+  // 0.82e6, sphere on block level 3: 1.05e6).
+  // The membrane with an exact solution at 1.4e6 nodes (level 8) is the
+  // performance issue's 2D case: nested iteration to discretization accuracy.
+  // hertz_sphere_uniform at mesh.size 0.5, level 4 (1.2e6 dofs) its 3D case,
+  // TNNMG beside pdas-mg.
+  return {
+      {"membrane_exact_nested_discretization",
+       "membrane_exact.toml",
+       {fmt::format("mesh.levels={}", quick ? 4 : 8), "solver.nested=true", "solver.levels=all",
+        "solver.tolerance=discretization"}},
+      {"hertz_sphere_uniform_tnnmg_nested",
+       "hertz_sphere_uniform.toml",
+       {"mesh.size=0.5", fmt::format("mesh.levels={}", quick ? 1 : 4), "solver.nested=true", "solver.levels=all"}},
+      {"hertz_sphere_uniform_pdas_mg_nested",
+       "hertz_sphere_uniform.toml",
+       {"mesh.size=0.5", fmt::format("mesh.levels={}", quick ? 1 : 4), "solver.nested=true", "solver.levels=all",
+        "solver.type=pdas-mg"}},
+      {"membrane_obstacle_tnnmg", "membrane_obstacle.toml", {fmt::format("mesh.levels={}", quick ? 4 : 8)}},
+      {"membrane_obstacle_tnnmg_nested",
+       "membrane_obstacle.toml",
+       {fmt::format("mesh.levels={}", quick ? 4 : 8), "solver.nested=true", "solver.levels=all"}},
+      {"hertz_cylinder_tnnmg", "hertz_cylinder.toml", {fmt::format("mesh.levels={}", quick ? 2 : 5)}},
+      {"hertz_sphere_tnnmg",
+       "hertz_sphere.toml",
+       {fmt::format("mesh.levels={}", quick ? 1 : 3), "solver.compare_linear=true"}},
+      {"indentation_tnnmg", "indentation.toml", {fmt::format("mesh.levels={}", quick ? 1 : 3)}},
+      {"hertz_two_cylinders_mortar_tnnmg", "hertz_two_cylinders.toml", {fmt::format("mesh.levels={}", quick ? 2 : 5)}},
+      {"hertz_sphere_on_block_mortar_tnnmg",
+       "hertz_sphere_on_block.toml",
+       {fmt::format("mesh.levels={}", quick ? 1 : 3)}},
+      {"cube_tet4_mg_cg", "cube.toml", {fmt::format("mesh.levels={}", quick ? 2 : 4)}},
+      {"cube_hex8_mg_cg", "cube_hex.toml", {fmt::format("mesh.levels={}", quick ? 2 : 4)}},
+  };
+}
+
 std::string quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -103,40 +142,7 @@ int bench_command(const BenchOptions& options, const char* self) {
   if (data.empty()) data = CONTACTMG_DATA_DIR_DEFAULT;
 #endif
   if (data.empty()) data = "data";
-  const bool q = options.quick;
-  // The fixed set. Sizes: quick runs in well under a minute; the full set
-  // reaches about 1e6 dofs in 3D (hertz_sphere level 3: 0.88e6, cube level 4:
-  // 0.82e6, sphere on block level 3: 1.05e6).
-  // The membrane with an exact solution at 1.4e6 nodes (level 8) is the
-  // performance issue's 2D case: nested iteration to discretization accuracy.
-  // hertz_sphere_uniform at mesh.size 0.5, level 4 (1.2e6 dofs) its 3D case,
-  // TNNMG beside pdas-mg.
-  std::vector<BenchCase> cases = {
-      {"membrane_exact_nested_discretization",
-       "membrane_exact.toml",
-       {fmt::format("mesh.levels={}", q ? 4 : 8), "solver.nested=true", "solver.levels=all",
-        "solver.tolerance=discretization"}},
-      {"hertz_sphere_uniform_tnnmg_nested",
-       "hertz_sphere_uniform.toml",
-       {"mesh.size=0.5", fmt::format("mesh.levels={}", q ? 1 : 4), "solver.nested=true", "solver.levels=all"}},
-      {"hertz_sphere_uniform_pdas_mg_nested",
-       "hertz_sphere_uniform.toml",
-       {"mesh.size=0.5", fmt::format("mesh.levels={}", q ? 1 : 4), "solver.nested=true", "solver.levels=all",
-        "solver.type=pdas-mg"}},
-      {"membrane_obstacle_tnnmg", "membrane_obstacle.toml", {fmt::format("mesh.levels={}", q ? 4 : 8)}},
-      {"membrane_obstacle_tnnmg_nested",
-       "membrane_obstacle.toml",
-       {fmt::format("mesh.levels={}", q ? 4 : 8), "solver.nested=true", "solver.levels=all"}},
-      {"hertz_cylinder_tnnmg", "hertz_cylinder.toml", {fmt::format("mesh.levels={}", q ? 2 : 5)}},
-      {"hertz_sphere_tnnmg",
-       "hertz_sphere.toml",
-       {fmt::format("mesh.levels={}", q ? 1 : 3), "solver.compare_linear=true"}},
-      {"indentation_tnnmg", "indentation.toml", {fmt::format("mesh.levels={}", q ? 1 : 3)}},
-      {"hertz_two_cylinders_mortar_tnnmg", "hertz_two_cylinders.toml", {fmt::format("mesh.levels={}", q ? 2 : 5)}},
-      {"hertz_sphere_on_block_mortar_tnnmg", "hertz_sphere_on_block.toml", {fmt::format("mesh.levels={}", q ? 1 : 3)}},
-      {"cube_tet4_mg_cg", "cube.toml", {fmt::format("mesh.levels={}", q ? 2 : 4)}},
-      {"cube_hex8_mg_cg", "cube_hex.toml", {fmt::format("mesh.levels={}", q ? 2 : 4)}},
-  };
+  const std::vector<BenchCase> cases = bench_cases(options.quick);
   const fs::path out_file = options.output_file;
   check_output_file(out_file.string(), "--output");
   const fs::path work = out_file.parent_path().empty() ? fs::path("bench_runs") : out_file.parent_path() / "bench_runs";
@@ -155,7 +161,7 @@ int bench_command(const BenchOptions& options, const char* self) {
   m["stream_triad_bytes_per_second"] = triad;
   std::printf("bench: %s, %ld cores, STREAM triad %.2f GB/s\n", m.at("cpu").string().c_str(),
               static_cast<long>(m.at("cores").number()), triad / 1e9);
-  report["quick"] = q;
+  report["quick"] = options.quick;
   report["cases"] = Json::array();
   int exit_status = 0;  // the most severe of the cases': 3 > 2 > 1 > 0
   for (const auto& c : cases) {

@@ -260,6 +260,22 @@ contact::LinearSystem assemble_level(const RunState& st, const grid::Mesh& mesh,
   }
 }
 
+/// A level's times: the phases of assembly, set-up and solve, one matvec.
+void report_times(double t_assembly, const contact::AssemblyTiming& assembly, const LevelRun& run, double t_matvec,
+                  Json& lj) {
+  Json& tj = lj["time"];
+  tj["assembly"] = t_assembly;
+  tj["setup"] = run.t_setup;
+  tj["solve"] = run.t_solve;
+  tj["matvec"] = t_matvec;
+  // (after the writes through tj: a new key may move lj's members)
+  Json& aj = lj["assembly_phases"];
+  aj["pattern"] = assembly.pattern;
+  aj["stiffness"] = assembly.stiffness;
+  aj["loads"] = assembly.loads;
+  aj["dirichlet"] = assembly.dirichlet;
+}
+
 /// Assembles and solves one level; returns its report entry.
 Json run_level(RunState& st, int level) {
   const RunConfig& cfg = st.cfg;
@@ -330,17 +346,7 @@ Json run_level(RunState& st, int level) {
   }
   if (!run.result.converged) std::fprintf(stderr, "contactmg: level %d: %s\n", level, run.result.reason.c_str());
   report_history(run.result, lj);
-  Json& tj = lj["time"];
-  tj["assembly"] = t_assembly;
-  tj["setup"] = run.t_setup;
-  tj["solve"] = run.t_solve;
-  tj["matvec"] = t_matvec;
-  // (after the writes through tj: a new key may move lj's members)
-  Json& aj = lj["assembly_phases"];
-  aj["pattern"] = assembly_phases.pattern;
-  aj["stiffness"] = assembly_phases.stiffness;
-  aj["loads"] = assembly_phases.loads;
-  aj["dirichlet"] = assembly_phases.dirichlet;
+  report_times(t_assembly, assembly_phases, run, t_matvec, lj);
   lj["energy"] = run.energy;
   lj["peak_memory_bytes"] = peak_memory_bytes();
   lj["matrix_memory_bytes"] =

@@ -32,20 +32,40 @@ void check_boundaries(const grid::Mesh& mesh, const std::vector<BoundaryConditio
   for (const auto& bc : bcs) boundary_tag(mesh, bc.boundary);
 }
 
-// Records the wall time of each step into `timing` (if given).
+// Records the wall time of each step into `timing` (if given), and the total.
 class StepTimer {
  public:
-  explicit StepTimer(AssemblyTiming* timing) : timing_(timing), t0_(std::chrono::steady_clock::now()) {}
+  explicit StepTimer(AssemblyTiming* timing) : timing_(timing), start_(std::chrono::steady_clock::now()), t0_(start_) {}
   void lap(double AssemblyTiming::*step) {
     if (!timing_) return;
     timing_->*step = seconds_since(t0_);
     t0_ = std::chrono::steady_clock::now();
   }
+  void done(const LinearSystem& s) {
+    if (!timing_) return;
+    timing_->total = seconds_since(start_);
+    timing_->n_dofs = s.A.rows();
+    timing_->nnz = s.A.nonZeros();
+  }
 
  private:
   AssemblyTiming* timing_;
-  std::chrono::steady_clock::time_point t0_;
+  std::chrono::steady_clock::time_point start_, t0_;
 };
+
+// The zero matrix on the mesh's block pattern, after the checks both
+// problems share.
+LinearSystem with_pattern(const grid::Mesh& mesh, const std::vector<BoundaryCondition>& bcs, int block_size,
+                          StepTimer& timer) {
+  check_mesh(mesh);
+  check_boundaries(mesh, bcs);
+  LinearSystem s;
+  s.block_size = block_size;
+  solver::Matrix pattern = stiffness_pattern(mesh, block_size);
+  s.A.swap(pattern);  // no copy (see LinearSystem)
+  timer.lap(&AssemblyTiming::pattern);
+  return s;
+}
 
 // Loads, Dirichlet data and elimination: shared by both problems.
 void finish(const grid::Mesh& mesh, const VectorExpression& f, const std::vector<BoundaryCondition>& bcs,
@@ -59,6 +79,7 @@ void finish(const grid::Mesh& mesh, const VectorExpression& f, const std::vector
   s.fixed = std::move(d.fixed);
   s.dirichlet_values = std::move(d.values);
   timer.lap(&AssemblyTiming::dirichlet);
+  timer.done(s);
 }
 
 }  // namespace
@@ -66,42 +87,26 @@ void finish(const grid::Mesh& mesh, const VectorExpression& f, const std::vector
 LinearSystem assemble_laplace(const grid::Mesh& mesh, const std::map<int, double>& conductivity_per_material,
                               const Expression& source, const std::vector<BoundaryCondition>& bcs,
                               AssemblyTiming* timing) {
-  const auto t_start = std::chrono::steady_clock::now();
   StepTimer timer(timing);
-  check_mesh(mesh);
-  check_boundaries(mesh, bcs);
-  LinearSystem s;
-  s.block_size = 1;
-  solver::Matrix pattern = stiffness_pattern(mesh, 1);
-  s.A.swap(pattern);  // no copy (see LinearSystem)
-  timer.lap(&AssemblyTiming::pattern);
+  LinearSystem s = with_pattern(mesh, bcs, 1, timer);
   add_laplace_stiffness(mesh, conductivity_per_material, s.A);
   timer.lap(&AssemblyTiming::stiffness);
   finish(mesh, VectorExpression{source}, bcs, s, timer);
-  if (timing) timing->total = seconds_since(t_start), timing->n_dofs = s.A.rows(), timing->nnz = s.A.nonZeros();
   return s;
 }
 
 LinearSystem assemble_elasticity(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
                                  const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs,
                                  AssemblyTiming* timing) {
-  const auto t_start = std::chrono::steady_clock::now();
   StepTimer timer(timing);
-  check_mesh(mesh);
-  check_boundaries(mesh, bcs);
   for (int c = mesh.dim; c < 3; ++c)
     if (!body_force[c].is_constant() || body_force[c].constant_value() != 0.0)
       throw std::runtime_error("body force has a component " + std::to_string(c + 1) + " in a " +
                                std::to_string(mesh.dim) + "D problem");
-  LinearSystem s;
-  s.block_size = mesh.dim;
-  solver::Matrix pattern = stiffness_pattern(mesh, mesh.dim);
-  s.A.swap(pattern);
-  timer.lap(&AssemblyTiming::pattern);
+  LinearSystem s = with_pattern(mesh, bcs, mesh.dim, timer);
   add_elasticity_stiffness(mesh, per_material_id, s.A);
   timer.lap(&AssemblyTiming::stiffness);
   finish(mesh, body_force, bcs, s, timer);
-  if (timing) timing->total = seconds_since(t_start), timing->n_dofs = s.A.rows(), timing->nnz = s.A.nonZeros();
   return s;
 }
 
