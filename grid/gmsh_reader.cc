@@ -386,6 +386,94 @@ std::string cells_refusal(double cells, double measure, int dim, long limit, con
   return m.str();
 }
 
+// The section structure of an ASCII .msh file, checked before gmsh parses
+// it: every line that starts with '$' is a tag $Name or $EndName, data
+// sections end with their own $End tag before the next begins, and the
+// count line after $Nodes / $Elements holds only integers (4 of them in
+// format 4, 1 in format 2). gmsh 4.8 corrupts its heap on a stray byte in
+// such a header (fuzz/third_party/), so this check makes that refusal
+// deterministic; the forked probe below stays as the second line of defence.
+// Binary files are not scanned by lines: only their $MeshFormat is checked.
+void check_msh_sections(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open the file");
+  auto where = [&](std::size_t line) { return "line " + std::to_string(line) + ": "; };
+  auto shown = [](const std::string& line) {
+    std::string out;
+    for (unsigned char c : line.substr(0, 40)) {
+      if (c >= 32 && c < 127) {
+        out += static_cast<char>(c);
+      } else {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "\\x%02x", c);
+        out += hex;
+      }
+    }
+    return "'" + out + (line.size() > 40 ? "...'" : "'");
+  };
+  std::string line;
+  std::size_t number = 0;
+  auto next = [&] {
+    if (!std::getline(in, line)) return false;
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  };
+  if (!next() || line != "$MeshFormat")
+    fail(path, where(1) + "a .msh file starts with $MeshFormat, not " + shown(line));
+  if (!next()) fail(path, where(2) + "the $MeshFormat section has no version line");
+  double version = 0;
+  int file_type = -1;
+  {
+    std::istringstream v(line);
+    if (!(v >> version >> file_type) || (file_type != 0 && file_type != 1))
+      fail(path, where(2) + "expected '<version> <0|1> <data size>' in $MeshFormat, not " + shown(line));
+  }
+  if (file_type == 1) return;
+  static const std::set<std::string> data_sections = {
+      "MeshFormat",  "PhysicalNames",   "Entities",           "PartitionedEntities", "Nodes",
+      "Elements",    "Periodic",        "GhostElements",      "Parametrizations",    "NodeData",
+      "ElementData", "ElementNodeData", "InterpolationScheme"};
+  static const std::regex tag_form("\\$(End)?[A-Za-z][A-Za-z0-9_]*");
+  std::string open = "MeshFormat";
+  std::size_t opened = 1;
+  while (next()) {
+    if (line.empty() || line[0] != '$') continue;
+    const bool known = data_sections.count(open) > 0;
+    if (!open.empty() && line == "$End" + open) {
+      open.clear();
+      continue;
+    }
+    if (!open.empty() && !known) continue;  // comments and unknown sections: only their end counts
+    if (!std::regex_match(line, tag_form))
+      fail(path,
+           where(number) + "malformed section tag " + shown(line) + " (expected $Name or $EndName alone on the line)");
+    if (!open.empty())
+      fail(path, where(number) + shown(line) + " inside the $" + open + " section of line " + std::to_string(opened) +
+                     " (expected $End" + open + " first)");
+    if (line.rfind("$End", 0) == 0) fail(path, where(number) + shown(line) + " closes no open section");
+    open = line.substr(1);
+    opened = number;
+    if (open == "Nodes" || open == "Elements") {
+      if (!next()) break;
+      std::istringstream counts(line);
+      long long value = 0;
+      int n = 0;
+      while (counts >> value) {
+        if (value < 0) n = -100;
+        ++n;
+      }
+      const int expected = version >= 4.05 ? 4 : version >= 4 ? 2 : 1;  // 4.1, 4.0, 2.x
+      if (!counts.eof() || n != expected)
+        fail(path, where(number) + "the $" + open + " header line must hold " + std::to_string(expected) +
+                       " non-negative integers, not " + shown(line));
+    }
+  }
+  if (!open.empty())
+    fail(path, "the $" + open + " section of line " + std::to_string(opened) + " has no $End" + open +
+                   " (the file is truncated or malformed)");
+}
+
 // gmsh 4.8's .msh parser corrupts its heap on some malformed files (a
 // stray byte in a $Nodes header: fuzz/third_party/), which would crash the
 // whole program instead of giving an input error. A .msh is therefore read
@@ -456,6 +544,7 @@ void open_model(const std::string& path, const MeshReadOptions& options) {
   gmsh::logger::start();
   try {
     if (msh) {
+      check_msh_sections(path);
       probe_msh_in_child(path);
       gmsh::open(path);  // no projector for .msh: the model name does not matter
     } else

@@ -164,7 +164,7 @@ def cases():
     add(Case("msh truncated", SQUARE, ["mesh.file=\"{scratch}/cut.msh\""], files={"cut.msh": msh_head + "$Nodes\n1 4 1 4\n"},
              tokens=["cut.msh"]))
     add(Case("msh on which gmsh's parser corrupts its heap", SQUARE, ["mesh.file=\"{data}/bad/gmsh_crash_nodes_header.msh\""],
-             tokens=["not a valid .msh file"]))
+             tokens=["line 8: malformed section tag"]))
     add(Case("msh empty file", SQUARE, ["mesh.file=\"{scratch}/empty.msh\""], files={"empty.msh": ""}, tokens=["empty.msh"]))
     # ---- 15: references
     add(Case("--reference missing", SQUARE, args=["--reference", "{scratch}/none.bin"], tokens=["--reference"]))

@@ -3,6 +3,7 @@
 // projector behaviour across loads, and the error cases — each must throw
 // with the file name in the message.
 #include <gtest/gtest.h>
+#include <unistd.h>  // getpid
 
 #include <cmath>
 #include <filesystem>
@@ -22,7 +23,9 @@ namespace {
 std::string data(const std::string& f) { return std::string(CONTACTMG_DATA_DIR) + "/" + f; }
 
 std::string scratch(const std::string& f) {
-  const std::filesystem::path dir = std::filesystem::path(CONTACTMG_BINARY_DIR) / "test_grid_scratch";
+  // One folder per process: CTest runs the tests of this file in parallel.
+  const std::filesystem::path dir =
+      std::filesystem::path(CONTACTMG_BINARY_DIR) / ("test_grid_scratch_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return (dir / f).string();
 }
@@ -237,13 +240,43 @@ TEST(GmshReader, SameFileWithOtherParametersKeepsBothModels) {
   }
 }
 
+// The section structure of ASCII .msh files is checked before gmsh parses
+// them (a stray byte in a header corrupts gmsh 4.8's heap): each defect is
+// named with its line.
+TEST(GmshReader, MshSectionStructure) {
+  const std::string good = msh_2d(2, {{1, 2, 3}, {1, 3, 4}});
+  const std::string file = scratch("sections.msh");
+  write_file(file, good);
+  EXPECT_EQ(load_mesh(file).mesh.n_cells(), 2);
+  // A comment section may hold anything, even lines starting with '$'.
+  write_file(file, good + "$Comments\n$not a tag\nfree text\n$EndComments\n");
+  EXPECT_EQ(load_mesh(file).mesh.n_cells(), 2);
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  write_file(file, replaced("$Nodes\n1 5 1 5", "$Nodes\n1 5 x 5"));
+  expect_load_error(file, "line 9: the $Nodes header line must hold 4 non-negative integers, not '1 5 x 5'");
+  write_file(file, replaced("$Elements\n", "$Elements 7\n"));
+  expect_load_error(file, "malformed section tag '$Elements 7'");
+  write_file(file, replaced("$EndNodes\n", ""));
+  expect_load_error(file, "'$Elements' inside the $Nodes section of line 8 (expected $EndNodes first)");
+  write_file(file, good.substr(0, good.find("$EndElements")));
+  expect_load_error(file, "the $Elements section of line 22 has no $EndElements");
+  write_file(file, replaced("$MeshFormat\n4.1 0 8", "$MeshFormat\nfour 0 8"));
+  expect_load_error(file, "line 2: expected '<version> <0|1> <data size>' in $MeshFormat");
+  write_file(file, "$Nodes\n");
+  expect_load_error(file, "line 1: a .msh file starts with $MeshFormat");
+}
+
 TEST(GmshReader, Errors) {
   expect_load_error(data("does_not_exist.geo"), "does not exist");
   expect_load_error(data("bad/syntax_error.geo"), "syntax error");
   expect_load_error(data("bad/inverted.msh"), "element 2 is inverted");
-  // A file on which gmsh 4.8's own parser corrupts its heap (found by fuzzing, fuzz/third_party/): refused from
-  // a forked probe read, the process lives on.
-  expect_load_error(data("bad/gmsh_crash_nodes_header.msh"), "it is not a valid .msh file");
+  // A file on which gmsh 4.8's own parser corrupts its heap (found by fuzzing, fuzz/third_party/): refused by
+  // the section check before gmsh sees it, with the line, the process lives on.
+  expect_load_error(data("bad/gmsh_crash_nodes_header.msh"), "line 8: malformed section tag '$Nodes\\xef");
   // gmsh still works after an error.
   EXPECT_EQ(load_mesh(data("square_quad.geo")).mesh.n_cells(), 16);
 
