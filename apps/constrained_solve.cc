@@ -64,6 +64,7 @@ solver::MultigridOptions linear_options(const SolverInput& s) {
   m.pre_smoothing = s.pre_smoothing;
   m.post_smoothing = s.post_smoothing;
   m.cycle_gamma = s.cycle == "W" ? 2 : 1;
+  m.algebraic.max_coarsest_dofs = s.coarsest_dofs;
   return m;
 }
 

@@ -134,6 +134,12 @@ LevelRun solve_linear_level(const RunConfig& cfg, const grid::GridHierarchy& hie
                           : cfg.solver.smoother == "backward" ? solver::SweepDirection::backward
                                                               : solver::SweepDirection::symmetric;
   lo.on_iteration = printer;
+  const grid::Mesh& coarsest = hierarchy.level(0);
+  if (cfg.solver.type != "direct" && cfg.solver.coarsest_dofs > 0 &&
+      static_cast<long>(coarsest.n_nodes()) * d > cfg.solver.coarsest_dofs) {
+    lo.multigrid.algebraic.max_coarsest_dofs = cfg.solver.coarsest_dofs;
+    lo.multigrid.algebraic.near_null = std::make_shared<const Eigen::MatrixXd>(contact::rigid_modes(coarsest, d));
+  }
   std::vector<solver::Matrix> prolongations;
   if (cfg.solver.type != "direct")
     for (int k = 1; k <= level; ++k) prolongations.push_back(solver::expand_blocks(hierarchy.prolongation(k), d));

@@ -392,6 +392,12 @@ std::vector<KeyDecl> solver_keys() {
                  "the sweep direction of the linear cycle of mg and mg-cg (constrained solvers: only checked for "
                  "linear_correction = \"pcg\")",
                  {"symmetric", "forward", "backward"}),
+      integer_key("solver.coarsest_dofs", SolverInput{}.coarsest_dofs,
+                  "the largest coarsest level solved by Cholesky: below a coarsest mesh level with more dofs, "
+                  "smoothed-aggregation levels (rigid-body modes) are added until the coarsest has at most this "
+                  "many (mg, mg-cg, tnnmg, pdas-mg; not mmg, whose obstacle restriction needs the mesh levels; "
+                  "0: never)",
+                  closed_interval(0, 1e8)),
       string_key("solver.levels", "finest", "solve on the finest level only, or on every level from first_level",
                  {"finest", "all"}),
       integer_key("solver.first_level", 1, "with levels = \"all\": the first level solved", closed_interval(0, 12)),
@@ -450,6 +456,7 @@ void read_solver(ParameterSection& top, RunConfig& c) {
     s.fail("pre_smoothing", "need pre_smoothing, post_smoothing >= 0 and not both 0");
   v.cycle = s.string("cycle");
   v.smoother = s.string("smoother");
+  v.coarsest_dofs = static_cast<int>(s.integer("coarsest_dofs"));
   v.levels = s.string("levels");
   v.first_level = static_cast<int>(s.integer("first_level"));
   v.nested = s.boolean("nested");

@@ -33,7 +33,8 @@
 //               traction = [..] (neumann; laplace: flux)
 //   [load]      body_force = [..] (elasticity), source (laplace)
 //   [solver]    type, tolerance, max_iterations, pre_smoothing,
-//               post_smoothing, cycle, smoother, levels, nested, verbose;
+//               post_smoothing, cycle, smoother, coarsest_dofs, levels,
+//               nested, verbose;
 //               tnnmg: nonlinear_pre/post_smoothing, linear_correction =
 //               "cycle" | "pcg", linear_steps
 //   [verification]  exact = [...], gradient = [...] (exact solution);
@@ -117,6 +118,10 @@ struct SolverInput {
   int pre_smoothing = 2, post_smoothing = 2;
   std::string cycle = "V";
   std::string smoother = "symmetric";
+  /// The largest coarsest level factorised by Cholesky: below a coarsest
+  /// mesh level with more dofs, smoothed-aggregation levels are added
+  /// (solver::AlgebraicCoarsening; 0: never).
+  int coarsest_dofs = 5000;
   std::string levels = "finest";  ///< finest | all
   int first_level = 1;            ///< with levels = "all": the first level solved
   bool nested = false;

@@ -155,7 +155,13 @@ class ContactProblem {
   const TransformedSystem& system();
   const ContactSetupInfo& setup_info();
 
-  /// A registered box solver on system() with its prolongations.
+  /// The rigid-body modes (constants for scalar problems) on the dofs of the
+  /// coarsest level, in the coordinates the solver's hierarchy has there.
+  std::shared_ptr<const Eigen::MatrixXd> coarsest_near_null();
+  /// A registered box solver on system() with its prolongations. Where the
+  /// options ask for algebraic levels below the coarsest mesh level
+  /// (MultigridOptions::algebraic) without a near-null space, the rigid-body
+  /// modes of the coarsest level are given (coarsest_near_null()).
   std::unique_ptr<solver::BoxSolver> make_solver(const std::string& name, const solver::BoxSolverOptions& options = {});
   Solution solve(solver::BoxSolver& solver, const ContactSolveOptions& options = {});
   Solution solve(const std::string& solver_name, const solver::BoxSolverOptions& solver_options = {},
@@ -190,8 +196,9 @@ class ContactProblem {
   int level_;
   long n_dofs_;
   int block_size_;
-  double extent_ = 0.0;  // length scale of the mesh, for gap and overlap tolerances
-  LinearSystem input_;   // until build(): then moved into the transformed system
+  double extent_ = 0.0;                               // length scale of the mesh, for gap and overlap tolerances
+  LinearSystem input_;                                // until build(): then moved into the transformed system
+  std::shared_ptr<const Eigen::MatrixXd> near_null_;  // coarsest_near_null(), computed once
   std::shared_ptr<const Obstacle> obstacle_;
   ObstacleContactOptions obstacle_options_;
   std::vector<PairOptions> pairs_;

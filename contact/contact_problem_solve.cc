@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "contact/contact_problem.hh"
+#include "contact/rigid_modes.hh"
 #include "solver/block_structure.hh"
 #include "solver/linear_multigrid.hh"
 #include "solver/loop_solver.hh"
@@ -39,10 +40,27 @@ double relative_energy_error(const solver::Matrix& A, const solver::Vector& x, c
 
 }  // namespace
 
+std::shared_ptr<const Eigen::MatrixXd> ContactProblem::coarsest_near_null() {
+  const TransformedSystem& ts = system();
+  if (!near_null_) {
+    // The coarsest mesh level's dofs are Cartesian (rotations and the
+    // obstacle's frames act on the finest level only); a single level is in
+    // the solver's frame, so its modes go through to_solver.
+    Eigen::MatrixXd modes = rigid_modes(hierarchy_.level(0), block_size_);
+    if (level_ == 0)
+      for (long k = 0; k < modes.cols(); ++k) modes.col(k) = ts.to_solver(modes.col(k));
+    near_null_ = std::make_shared<const Eigen::MatrixXd>(std::move(modes));
+  }
+  return near_null_;
+}
+
 std::unique_ptr<solver::BoxSolver> ContactProblem::make_solver(const std::string& name,
                                                                const solver::BoxSolverOptions& options) {
   const TransformedSystem& ts = system();
-  return solver::make_box_solver(name, ts.problem(), ts.prolongations(), options);
+  solver::BoxSolverOptions o = options;
+  for (solver::MultigridOptions* m : {&o.tnnmg.linear, &o.pdas.linear})
+    if (m->algebraic.max_coarsest_dofs > 0 && !m->algebraic.near_null) m->algebraic.near_null = coarsest_near_null();
+  return solver::make_box_solver(name, ts.problem(), ts.prolongations(), o);
 }
 
 Solution ContactProblem::solve(const std::string& solver_name, const solver::BoxSolverOptions& solver_options,
@@ -119,6 +137,7 @@ LinearReference ContactProblem::solve_without_constraints(const solver::Multigri
   auto t0 = Clock::now();
   solver::MultigridOptions mo = multigrid;
   mo.block_size = block_size_;
+  if (mo.algebraic.max_coarsest_dofs > 0 && !mo.algebraic.near_null) mo.algebraic.near_null = coarsest_near_null();
   solver::LinearMultigrid mg(ts.matrix(), ts.fixed(), ts.prolongations(), mo);
   out.setup_seconds = seconds_since(t0);
   solver::Vector y = ts.fixed_values();

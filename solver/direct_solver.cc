@@ -50,7 +50,9 @@ bool DirectSolver::analyze(const Matrix& A) {
   for (int i = 0; i <= n_; ++i) M.outerIndexPtr()[i] = A.outerIndexPtr()[i];
   for (long k = 0; k < A.nonZeros(); ++k) M.innerIndexPtr()[k] = A.innerIndexPtr()[k];
   std::copy(A.valuePtr(), A.valuePtr() + A.nonZeros(), M.valuePtr());
-  impl_->chol.setMode(n_ >= options_.supernodal_from ? Eigen::CholmodSupernodalLLt : Eigen::CholmodSimplicialLLt);
+  impl_->chol.setMode(options_.mode == DirectSolverOptions::Mode::simplicial   ? Eigen::CholmodSimplicialLLt
+                      : options_.mode == DirectSolverOptions::Mode::supernodal ? Eigen::CholmodSupernodalLLt
+                                                                               : Eigen::CholmodAuto);
   impl_->chol.cholmod().print = 0;  // failures are reported through error()
   impl_->chol.analyzePattern(M);
   analyze_seconds_ = seconds_since(t0);
@@ -116,6 +118,11 @@ bool DirectSolver::factorize(const Matrix& A) {
   } else {
     const auto* p = static_cast<const SuiteSparse_long*>(L->p);
     for (long k = 0; k < n_; ++k) check(k, x[p[k]]);
+  }
+  if (worst < 0.0) {  // an LDLᵀ factor (simplicial, chosen automatically) goes on past negative pivots
+    error_ = "DirectSolver: matrix is not positive definite (negative pivot at row " + std::to_string(worst_row) +
+             " of " + std::to_string(n_) + ")";
+    return false;
   }
   if (!(worst >= options_.singular_tolerance)) {
     error_ = "DirectSolver: matrix is numerically singular (relative pivot " + std::to_string(worst) + " at row " +

@@ -16,9 +16,12 @@ struct DirectSolverOptions {
   /// body has a positive semidefinite matrix whose zero pivots come out of
   /// rounding with either sign, so CHOLMOD alone may not notice.
   double singular_tolerance = 1e-10;
-  /// Supernodal factorisation (BLAS-3, for larger matrices) from this size on,
-  /// simplicial below.
-  int supernodal_from = 20000;
+  /// Supernodal (BLAS-3) or simplicial factorisation: CHOLMOD chooses from
+  /// the analysis (supernodal when the flop count per factor entry is
+  /// large, as for 3D elasticity of a few thousand dofs already) unless
+  /// forced. A size threshold chose simplicial for a 16,200-dof 3D coarse
+  /// matrix and made its factorisation 25 × slower.
+  enum class Mode { automatic, simplicial, supernodal } mode = Mode::automatic;
 };
 
 /// CHOLMOD LLᵀ of a symmetric positive definite matrix (64-bit indices, so

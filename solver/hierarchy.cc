@@ -8,6 +8,7 @@
 
 #include "solver/block_structure.hh"
 #include "solver/operator.hh"
+#include "solver/smoothed_aggregation.hh"
 #include "solver/timer.hh"
 
 namespace cmg::solver {
@@ -56,7 +57,8 @@ double max_abs_row_sum(const Matrix& P) {
 const char* name(TruncationUpdate u) { return u == TruncationUpdate::dirty_rows ? "dirty_rows" : "full"; }
 
 GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vector<Matrix> prolongations,
-                                     int block_size, DirectSolverOptions coarse_options)
+                                     int block_size, DirectSolverOptions coarse_options,
+                                     const AlgebraicCoarsening& algebraic)
     : fine_(&fine), fixed_(std::move(fixed)), bs_(block_size), coarse_(coarse_options) {
   if (fine.rows() != fine.cols() || !fine.isCompressed())
     throw std::invalid_argument("GalerkinHierarchy: fine matrix must be square and compressed");
@@ -88,40 +90,105 @@ GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vec
     Matrix truncated = truncate_rows(prolongations[L - 1], fixed_);
     prolongations[L - 1].swap(truncated);  // (a sparse-matrix assignment would copy)
   }
-  for (int l = L; l >= 1; --l) {
-    const Matrix& Al = matrix(l);
-    // Masked from the start: the dead dofs of level l (found one level up)
-    // must not carry their artificial unit diagonal into level l − 1.
-    products_[l] = GalerkinProduct(std::move(prolongations[l - 1]), Al, &mask_[l]);
-    const Matrix& C = products_[l].result();
-    const int nc = static_cast<int>(C.rows());
-    mask_[l - 1].assign(nc, 0);
-    marker_[l - 1].assign(nc, 0);
-    diag_pos_[l - 1].resize(nc);
-    for (int I = 0; I < nc; ++I) {
-      const int* b = C.innerIndexPtr() + C.outerIndexPtr()[I];
-      const int* e = C.innerIndexPtr() + C.outerIndexPtr()[I + 1];
-      diag_pos_[l - 1][I] = static_cast<int>(std::lower_bound(b, e, I) - C.innerIndexPtr());
-    }
-    const auto rows = all_rows(nc);
-    fix_dead_rows(l - 1, rows);
-  }
-  if (L == 0) {
+  for (int l = L; l >= 1; --l) build_level(l, std::move(prolongations[l - 1]));
+  add_algebraic_levels(algebraic);
+  if (finest() == 0) {
     single_level_ = fine;
     single_level_values(fine, mask_[0], single_level_);
   }
   timings_.galerkin_seconds = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  for (int l = 0; l <= L; ++l) diag_[l] = BlockDiagonal(matrix(l), bs_, l == L ? &mask_[L] : nullptr);
+  for (int l = 0; l <= finest(); ++l) diag_[l] = BlockDiagonal(matrix(l), bs_, l == finest() ? &mask_[l] : nullptr);
   timings_.smoother_setup_seconds = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  const Matrix& A0 = L == 0 ? single_level_ : matrix(0);
+  const Matrix& A0 = finest() == 0 ? single_level_ : matrix(0);
   if (!coarse_.analyze(A0))
     throw std::runtime_error("GalerkinHierarchy: coarse grid analysis failed: " + coarse_.error());
   refactorize();
   timings_.factorization_seconds = seconds_since(t0);
+  timings_.coarse_refactorizations = 0;  // counted from here on: the updates
+  timings_.coarse_refactorization_seconds = 0.0;
+}
+
+// products_[l] = P_lᵀ A_l P_l, with the dead coarse dofs found and marked.
+void GalerkinHierarchy::build_level(int l, Matrix&& P) {
+  // Masked from the start: the dead dofs of level l (found one level up)
+  // must not carry their artificial unit diagonal into level l − 1.
+  products_[l] = GalerkinProduct(std::move(P), matrix(l), &mask_[l]);
+  const Matrix& C = products_[l].result();
+  const int nc = static_cast<int>(C.rows());
+  mask_[l - 1].assign(nc, 0);
+  marker_[l - 1].assign(nc, 0);
+  diag_pos_[l - 1].resize(nc);
+  for (int I = 0; I < nc; ++I) {
+    const int* b = C.innerIndexPtr() + C.outerIndexPtr()[I];
+    const int* e = C.innerIndexPtr() + C.outerIndexPtr()[I + 1];
+    diag_pos_[l - 1][I] = static_cast<int>(std::lower_bound(b, e, I) - C.innerIndexPtr());
+  }
+  fix_dead_rows(l - 1, all_rows(nc));
+}
+
+// Smoothed-aggregation levels below the coarsest given one while it has
+// more than max_coarsest_dofs dofs. The aggregation is computed on stand-
+// alone copies first (each level needs the matrix of the one above), then
+// the levels are shifted up and the products built as for mesh levels.
+void GalerkinHierarchy::add_algebraic_levels(const AlgebraicCoarsening& algebraic) {
+  if (algebraic.max_coarsest_dofs <= 0 || !algebraic.near_null) return;
+  const Eigen::MatrixXd& B0 = *algebraic.near_null;
+  const Matrix& top = finest() == 0 ? *fine_ : matrix(0);
+  if (top.rows() <= algebraic.max_coarsest_dofs) return;
+  if (B0.rows() != top.rows())
+    throw std::invalid_argument("GalerkinHierarchy: near-null space has " + std::to_string(B0.rows()) +
+                                " rows, the coarsest level " + std::to_string(top.rows()) + " dofs");
+  std::vector<Matrix> P;  // P[0] maps below the coarsest given level
+  Matrix A = top;
+  DofMask dead = mask_[0];
+  Eigen::MatrixXd B = B0;
+  AggregationOptions aggregation = algebraic.aggregation;
+  while (A.rows() > algebraic.max_coarsest_dofs && P.size() < 8) {
+    AggregationLevel level = smoothed_aggregation(A, bs_, B, dead, aggregation);
+    // Coarse matrices get denser: θ halves per level (Vaněk et al. 1996).
+    aggregation.strength_threshold *= 0.5;
+    // Too little coarsening (a graph with almost no edges) would only add cost.
+    if (level.prolongation.cols() == 0 || level.prolongation.cols() > 0.7 * static_cast<double>(A.rows())) break;
+    if (level.prolongation.cols() <= algebraic.max_coarsest_dofs) {  // the last: build_level multiplies
+      P.emplace_back();
+      P.back().swap(level.prolongation);
+      break;
+    }
+    Matrix coarse = galerkin_product(level.prolongation, A);
+    dead.assign(coarse.rows(), 0);
+    for (int I = 0; I < coarse.rows(); ++I) {  // as fix_dead_rows: zero diagonal = zero function
+      double& d = coarse.coeffRef(I, I);
+      if (d == 0.0) {
+        dead[I] = 1;
+        d = 1.0;
+      }
+    }
+    P.emplace_back();
+    P.back().swap(level.prolongation);
+    A.swap(coarse);
+    B.swap(level.near_null);
+  }
+  const int k = static_cast<int>(P.size());
+  if (k == 0) return;
+  // Shift the given levels up by k (products_[0] is unused, so inserting at
+  // the front shifts products_[l] to products_[l + k]); the products' row
+  // masks point into mask_ and are set again.
+  products_.insert(products_.begin(), k, GalerkinProduct());
+  mask_.insert(mask_.begin(), k, DofMask());
+  diag_pos_.insert(diag_pos_.begin(), k, std::vector<int>());
+  diag_.insert(diag_.begin(), k, BlockDiagonal());
+  marker_.insert(marker_.begin(), k, std::vector<unsigned char>());
+  for (int l = k + 1; l <= finest(); ++l) products_[l].set_row_mask(&mask_[l]);
+  if (finest() == k) {  // there were no mesh levels: the fine matrix's mask is the fixed one
+    Matrix truncated = truncate_rows(P[0], mask_[k]);
+    P[0].swap(truncated);
+  }
+  for (int l = k; l >= 1; --l) build_level(l, std::move(P[k - l]));
+  algebraic_levels_ = k;
 }
 
 const Matrix& GalerkinHierarchy::matrix(int l) const { return l == finest() ? *fine_ : products_[l + 1].result(); }
@@ -141,6 +208,13 @@ void GalerkinHierarchy::fix_dead_rows(int l, std::span<const int> rows) {
 }
 
 void GalerkinHierarchy::refactorize() {
+  const auto t0 = std::chrono::steady_clock::now();
+  ++timings_.coarse_refactorizations;
+  struct Add {
+    double& total;
+    std::chrono::steady_clock::time_point t0;
+    ~Add() { total += seconds_since(t0); }
+  } add{timings_.coarse_refactorization_seconds, t0};
   const Matrix& A0 = finest() == 0 ? single_level_ : matrix(0);
   if (coarse_.factorize(A0)) return;
   // A singular A_0 = P̂ᵀ A P̂ (P̂ the composite prolongation with the fixed

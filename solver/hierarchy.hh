@@ -23,11 +23,13 @@
 // the next coarser product so the artificial 1 never propagates.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "solver/block_diagonal.hh"
 #include "solver/direct_solver.hh"
 #include "solver/galerkin.hh"
+#include "solver/smoothed_aggregation.hh"
 #include "solver/types.hh"
 
 namespace cmg::solver {
@@ -41,13 +43,25 @@ enum class TruncationUpdate {
 const char* name(TruncationUpdate u);
 
 struct HierarchyTimings {
-  double galerkin_seconds = 0.0;               ///< coarse matrices at setup
-  double factorization_seconds = 0.0;          ///< CHOLMOD analysis + factorisation at setup
-  double smoother_setup_seconds = 0.0;         ///< block diagonals at setup
-  double truncation_seconds = 0.0;             ///< all set_truncation() calls so far
-  long truncation_updates = 0;                 ///< number of set_truncation() calls that changed something
-  long rows_recomputed = 0;                    ///< coarse rows recomputed by those calls (all levels)
-  long regularized_coarse_factorizations = 0;  ///< coarse matrices with dependent truncated functions (shifted)
+  double galerkin_seconds = 0.0;                ///< coarse matrices at setup
+  double factorization_seconds = 0.0;           ///< CHOLMOD analysis + factorisation at setup
+  double smoother_setup_seconds = 0.0;          ///< block diagonals at setup
+  double truncation_seconds = 0.0;              ///< all set_truncation() calls so far
+  long truncation_updates = 0;                  ///< number of set_truncation() calls that changed something
+  long rows_recomputed = 0;                     ///< coarse rows recomputed by those calls (all levels)
+  long regularized_coarse_factorizations = 0;   ///< coarse matrices with dependent truncated functions (shifted)
+  long coarse_refactorizations = 0;             ///< coarsest factorisations after setup (truncation, new values)
+  double coarse_refactorization_seconds = 0.0;  ///< their time (part of truncation_seconds in TNNMG)
+};
+
+/// Algebraic levels below the coarsest given level (smoothed_aggregation.hh):
+/// added while the coarsest matrix has more than max_coarsest_dofs dofs and
+/// the near-null space of that level (its rigid-body modes in the solver's
+/// coordinates, or constants) is given.
+struct AlgebraicCoarsening {
+  int max_coarsest_dofs = 0;                         ///< 0: none
+  std::shared_ptr<const Eigen::MatrixXd> near_null;  ///< coarsest given level's dofs × modes
+  AggregationOptions aggregation;
 };
 
 /// Levels are numbered 0 (coarsest) .. L (finest); P_l maps level l−1 to l.
@@ -63,12 +77,15 @@ struct HierarchyTimings {
 class GalerkinHierarchy {
  public:
   GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vector<Matrix> prolongations, int block_size,
-                    DirectSolverOptions coarse_options = {});
+                    DirectSolverOptions coarse_options = {}, const AlgebraicCoarsening& algebraic = {});
   GalerkinHierarchy(Matrix&&, DofMask, std::vector<Matrix>, int, DirectSolverOptions = {}) = delete;  // would dangle
 
   int finest() const { return static_cast<int>(products_.size()) - 1; }
   int n_levels() const { return finest() + 1; }
   int block_size() const { return bs_; }
+  /// Levels 1..algebraic_levels() are smoothed-aggregation levels (their
+  /// prolongations P_1..P_k), the ones above come from the caller.
+  int algebraic_levels() const { return algebraic_levels_; }
   const Matrix& matrix(int l) const;
   /// P_l (l = 1..L) without truncation by the frozen set (P_L without the fixed rows).
   const Matrix& prolongation(int l) const { return products_[l].prolongation(); }
@@ -98,6 +115,8 @@ class GalerkinHierarchy {
 
  private:
   Matrix& coarse_result(int l);  // writable matrix of coarse level l < L
+  void build_level(int l, Matrix&& P);
+  void add_algebraic_levels(const AlgebraicCoarsening& algebraic);
   void fix_dead_rows(int l, std::span<const int> rows);
   void refactorize();
   bool coarse_functions_dependent() const;
@@ -108,6 +127,7 @@ class GalerkinHierarchy {
   const Matrix* fine_;
   DofMask fixed_;
   int bs_;
+  int algebraic_levels_ = 0;
   std::vector<GalerkinProduct> products_;  // products_[l] builds A_{l−1}; [0] unused
   std::vector<DofMask> mask_;
   std::vector<std::vector<int>> diag_pos_;  // position of the diagonal entry per row, l < L

@@ -1,5 +1,6 @@
 #include "solver/linear_multigrid.hh"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -10,7 +11,7 @@ namespace {
 GalerkinHierarchy make_hierarchy(const Matrix& A, DofMask fixed, std::vector<Matrix> P, const MultigridOptions& o) {
   if (o.pre_smoothing < 0 || o.post_smoothing < 0 || o.cycle_gamma < 1)
     throw std::invalid_argument("LinearMultigrid: smoothing steps must be >= 0 and cycle_gamma >= 1");
-  return GalerkinHierarchy(A, std::move(fixed), std::move(P), o.block_size, o.coarse_solver);
+  return GalerkinHierarchy(A, std::move(fixed), std::move(P), o.block_size, o.coarse_solver, o.algebraic);
 }
 
 }  // namespace
@@ -50,7 +51,13 @@ void LinearMultigrid::level_cycle(int l, const Vector& b, Vector& x) {
   r = b - r;
   h_.restrict_vector(l, r, b_[l - 1]);
   x_[l - 1].setZero();
-  for (int g = 0; g < options_.cycle_gamma; ++g) level_cycle(l - 1, b_[l - 1], x_[l - 1]);
+  // The algebraic levels stand in for the exact solve on the coarsest mesh
+  // level: that level is cycled twice. Graded 3D hemisphere, 16,200 coarse
+  // and 123,693 fine dofs, TNNMG: rate 0.245 with one cycle there, 0.107
+  // with two, 0.082 with the exact solve (at 1/6 of its truncation cost).
+  const int k = h_.algebraic_levels();
+  const int gamma = (k > 0 && l - 1 == k) ? std::max(2, options_.cycle_gamma) : options_.cycle_gamma;
+  for (int g = 0; g < gamma; ++g) level_cycle(l - 1, b_[l - 1], x_[l - 1]);
   h_.prolongate_add(l, x_[l - 1], x);
   smooth(l, b, x, options_.post_smoothing, post);
 }

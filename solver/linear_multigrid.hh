@@ -27,6 +27,8 @@ struct MultigridOptions {
   SweepDirection smoother = SweepDirection::symmetric;
   int block_size = 1;
   DirectSolverOptions coarse_solver;
+  /// Smoothed-aggregation levels below a large coarsest level (hierarchy.hh).
+  AlgebraicCoarsening algebraic;
 };
 
 using MultigridTimings = HierarchyTimings;

@@ -135,6 +135,7 @@ std::vector<std::pair<std::string, double>> TNNMG::phase_seconds() const {
   return {{"smoothing", totals_.smoothing},
           {"linear_cycle", totals_.linear},
           {"truncation", totals_.truncation},
+          {"truncation_coarse_factorization", mg_.timings().coarse_refactorization_seconds},
           {"line_search", totals_.line_search}};
 }
 

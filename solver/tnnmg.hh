@@ -90,7 +90,9 @@ class TNNMG : public IterationStep {
   TNNMG(BoxConstrainedProblem&&, std::vector<Matrix>, TnnmgOptions = {}) = delete;  // would dangle
   void iterate(Vector& x) override;
   std::string name() const override { return "TNNMG"; }
-  /// smoothing, linear_cycle, truncation, line_search (phase_totals()).
+  /// smoothing, linear_cycle, truncation, line_search (phase_totals()), and
+  /// truncation_coarse_factorization: the part of truncation spent
+  /// refactorising the coarsest matrix.
   std::vector<std::pair<std::string, double>> phase_seconds() const override;
 
   /// Replaces the diagonal blocks of the projected smoother (the linear cycle

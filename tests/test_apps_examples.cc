@@ -148,6 +148,22 @@ TEST(Examples, SphereUnderPressureMatchesAnalyticDisplacement) {
   EXPECT_NEAR(r.at("result").at("max_displacement").number(), exact, 0.02 * exact);
 }
 
+// A coarse mesh that resolves the body (16,200 dofs on the coarsest level):
+// the smoothed-aggregation levels below it give the same contact solution
+// as the exact coarsest solve, at a rate close to it (measured 0.097
+// against 0.082 at level 1).
+TEST(Examples, ResolvedCoarseMeshAlgebraicLevelsKeepTheSolutionAndTheRate) {
+  const Json exact = run("hertz_sphere_resolved.toml", {"solver.coarsest_dofs=0", "output.write=false"}, "resolved0");
+  const Json algebraic = run("hertz_sphere_resolved.toml", {"output.write=false"}, "resolved1");
+  const Json& le = exact.at("levels").at(0);
+  const Json& la = algebraic.at("levels").at(0);
+  EXPECT_NEAR(la.at("energy").number(), le.at("energy").number(), 1e-9 * std::abs(le.at("energy").number()));
+  EXPECT_NEAR(la.at("max_pressure").number(), le.at("max_pressure").number(), 1e-6 * le.at("max_pressure").number());
+  EXPECT_EQ(la.at("active_nodes").number(), le.at("active_nodes").number());
+  EXPECT_LE(la.at("rate").number(), 0.15);
+  EXPECT_LE(la.at("iterations").number(), le.at("iterations").number() + 3);
+}
+
 // The README's first command (scripts/run_example.sh) runs the 3D Hertz
 // example; its [verification.hertz] block must agree with Hertz: p_max/p0
 // within 5 % of 1, the contact radius within one contact-zone mesh size of a.
