@@ -11,13 +11,16 @@
 // Tensors are 3×3 also in 2D: a 2D state has zero third row and column,
 // which is plane strain (ε_zz = 0, σ_zz = λ tr ε).
 //
-// Later materials (St. Venant–Kirchhoff, neo-Hooke) satisfy the same
-// EnergyDensity concept; a name registry can then hold them in a variant.
+// The hyperelastic materials of large deformations (St. Venant–Kirchhoff,
+// compressible neo-Hooke; Youett, Sander & Kornhuber, SIAM J. Sci. Comput.
+// 41 (2019), Sec. 5) satisfy the same concept, with F = I + H; the variant
+// HyperelasticMaterial holds any of the three, chosen by model name.
 #pragma once
 
 #include <Eigen/Core>
 #include <concepts>
 #include <string>
+#include <variant>
 
 namespace cmg::contact {
 
@@ -55,5 +58,54 @@ struct LinearElasticMaterial {
 };
 
 static_assert(EnergyDensity<LinearElasticMaterial>);
+
+/// St. Venant–Kirchhoff: W = μ tr E² + ½λ (tr E)², E = ½(FᵀF − I), the
+/// linear material's law applied to the Green–Lagrange strain. λ, μ from
+/// E and ν as for the linear material. Objective, but not polyconvex: under
+/// strong compression W has a maximum and its Hessian is indefinite (the
+/// outer trust-region loop must cope); W is finite even for det F ≤ 0.
+struct StVenantKirchhoffMaterial {
+  double young = 0.0, poisson = 0.0;
+  double lambda() const { return LinearElasticMaterial{young, poisson}.lambda(); }
+  double mu() const { return LinearElasticMaterial{young, poisson}.mu(); }
+  void validate(const std::string& name) const { LinearElasticMaterial{young, poisson}.validate(name); }
+
+  double energy_density(const Tensor& H) const;
+  /// P = F S, S = λ tr E I + 2μ E.
+  Tensor first_derivative(const Tensor& H) const;
+  /// ∂P_ij/∂F_kl = δ_ik S_lj + λ F_ij F_kl + μ F_il F_kj + μ (FFᵀ)_ik δ_jl.
+  Tangent second_derivative(const Tensor& H) const;
+};
+
+/// Compressible neo-Hooke: W = ½μ (tr C − 3) − μ ln J + ½λ (ln J)², C = FᵀF,
+/// J = det F; W = +∞ for J ≤ 0 (an inverted element has infinite energy, so
+/// a step that inverts one is rejected by any descent test). λ, μ are the
+/// Lamé constants of the small-strain limit, where W agrees with the linear
+/// material to second order.
+struct NeoHookeMaterial {
+  double young = 0.0, poisson = 0.0;
+  double lambda() const { return LinearElasticMaterial{young, poisson}.lambda(); }
+  double mu() const { return LinearElasticMaterial{young, poisson}.mu(); }
+  void validate(const std::string& name) const { LinearElasticMaterial{young, poisson}.validate(name); }
+
+  /// +∞ for det F ≤ 0.
+  double energy_density(const Tensor& H) const;
+  /// P = μ (F − F⁻ᵀ) + λ ln J F⁻ᵀ (NaN for det F ≤ 0: check the energy first).
+  Tensor first_derivative(const Tensor& H) const;
+  /// ∂P_ij/∂F_kl = μ δ_ik δ_jl + (μ − λ ln J) F⁻¹_jk F⁻¹_li + λ F⁻¹_ji F⁻¹_lk.
+  Tangent second_derivative(const Tensor& H) const;
+};
+
+static_assert(EnergyDensity<StVenantKirchhoffMaterial>);
+static_assert(EnergyDensity<NeoHookeMaterial>);
+
+/// One of the materials, as chosen by `[materials.X] model`.
+using HyperelasticMaterial = std::variant<LinearElasticMaterial, StVenantKirchhoffMaterial, NeoHookeMaterial>;
+
+/// "linear", "svk", "neo-hooke" with the given E and ν; throws
+/// std::invalid_argument for another name (listing the known ones).
+HyperelasticMaterial make_material(const std::string& model, double young, double poisson);
+/// The model name of a material ("linear", "svk", "neo-hooke").
+std::string model_name(const HyperelasticMaterial& m);
 
 }  // namespace cmg::contact
