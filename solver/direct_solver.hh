@@ -22,6 +22,13 @@ struct DirectSolverOptions {
   /// forced. A size threshold chose simplicial for a 16,200-dof 3D coarse
   /// matrix and made its factorisation 25 × slower.
   enum class Mode { automatic, simplicial, supernodal } mode = Mode::automatic;
+  /// Read by the multigrid hierarchy, not by DirectSolver: an indefinite
+  /// coarsest matrix is factorised with a diagonal shift A₀ + σ|diag A₀|
+  /// (σ = 1e-6, 1e-5, ... 10, the first that works) instead of being an
+  /// error. For nonconvex models (large-deformation Hessians), where the
+  /// coarse correction only has to be a direction that TNNMG's line search
+  /// checks; with it the fine model stays exact.
+  bool shift_indefinite = false;
 };
 
 /// CHOLMOD LLᵀ of a symmetric positive definite matrix (64-bit indices, so

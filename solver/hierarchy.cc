@@ -59,7 +59,11 @@ const char* name(TruncationUpdate u) { return u == TruncationUpdate::dirty_rows 
 GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vector<Matrix> prolongations,
                                      int block_size, DirectSolverOptions coarse_options,
                                      const AlgebraicCoarsening& algebraic)
-    : fine_(&fine), fixed_(std::move(fixed)), bs_(block_size), coarse_(coarse_options) {
+    : fine_(&fine),
+      fixed_(std::move(fixed)),
+      bs_(block_size),
+      coarse_options_(coarse_options),
+      coarse_(coarse_options) {
   if (fine.rows() != fine.cols() || !fine.isCompressed())
     throw std::invalid_argument("GalerkinHierarchy: fine matrix must be square and compressed");
   if (block_size < 1 || block_size > 3 || fine.rows() % block_size != 0)
@@ -237,6 +241,18 @@ void GalerkinHierarchy::refactorize() {
   if (coarse_.factorize(shifted) && coarse_functions_dependent()) {
     ++timings_.regularized_coarse_factorizations;
     return;
+  }
+  if (coarse_options_.shift_indefinite) {  // a nonconvex model: any SPD coarse matrix will do
+    for (double sigma = 1e-6; sigma <= 10.0; sigma *= 10.0) {
+      for (int i = 0; i < shifted.rows(); ++i) {
+        const double a = std::fabs(A0.coeff(i, i));
+        shifted.coeffRef(i, i) = A0.coeff(i, i) + sigma * (a > 0 ? a : max_diag);
+      }
+      if (coarse_.factorize(shifted)) {
+        ++timings_.regularized_coarse_factorizations;
+        return;
+      }
+    }
   }
   throw std::runtime_error("coarse grid matrix (" + std::to_string(A0.rows()) +
                            " dofs) is singular or not positive definite; most likely the Dirichlet data do not fix "

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "solver/block_structure.hh"
@@ -225,6 +226,34 @@ TEST(LinearMultigrid, SingularCoarseMatrixThrows) {
   MultigridOptions o;
   o.block_size = 2;
   EXPECT_THROW(LinearMultigrid(A, fixed, prolongations(2, 3, 3, 2), o), std::runtime_error);
+}
+
+// An indefinite matrix (a Helmholtz-like K − σI with σ above K's smallest
+// eigenvalue, diagonal still positive): its coarse Galerkin matrix is
+// indefinite, an error by default; with shift_indefinite the coarsest level
+// is factorised shifted and the cycle exists (for nonconvex models whose
+// coarse correction the line search checks).
+TEST(LinearMultigrid, IndefiniteCoarseMatrixShiftedOnRequest) {
+  const LinearProblem p = make_problem(2, Pde::laplace, 5, 2);
+  // σ = 1.3 × the Rayleigh quotient of the smoothest mode sin(πx) sin(πy).
+  Vector v(p.A.rows());
+  for (long i = 0; i < v.size(); ++i) {
+    const auto c = p.grid.coords(i);
+    v[i] = p.fixed[i] ? 0.0 : std::sin(M_PI * c[0] * p.grid.h()) * std::sin(M_PI * c[1] * p.grid.h());
+  }
+  const double sigma = 1.3 * v.dot(p.A * v) / v.dot(v);
+  Matrix A = p.A;
+  for (long i = 0; i < A.rows(); ++i)
+    if (!p.fixed[i]) A.coeffRef(i, i) -= sigma;
+  MultigridOptions o;
+  EXPECT_THROW(LinearMultigrid(A, p.fixed, p.P, o), std::runtime_error);
+  o.coarse_solver.shift_indefinite = true;
+  LinearMultigrid mg(A, p.fixed, p.P, o);
+  EXPECT_EQ(mg.timings().regularized_coarse_factorizations, 1);
+  Vector x = Vector::Zero(A.rows()), b = random_vector(A.rows(), 3);
+  zero_masked(b, p.fixed);
+  mg.cycle(b, x);
+  EXPECT_TRUE(x.allFinite());
 }
 
 TEST(LinearMultigrid, TruncationDirtyRowsEqualsFullRecompute) {

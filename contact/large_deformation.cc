@@ -1,0 +1,300 @@
+#include "contact/large_deformation.hh"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "contact/contact_boundary.hh"
+#include "contact/hyperelastic_energy.hh"
+#include "contact/signorini.hh"
+#include "contact/sparsity.hh"
+#include "solver/block_structure.hh"
+
+namespace cmg::contact {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+grid::Point shifted(const grid::Point& y, const grid::Point& by, double t) {
+  return {y[0] - t * by[0], y[1] - t * by[1], y[2] - t * by[2]};
+}
+
+grid::Point deformed(const grid::Mesh& mesh, const solver::Vector& u, int node, int d) {
+  grid::Point y = mesh.nodes[node];
+  for (int i = 0; i < d; ++i) y[i] += u[static_cast<long>(node) * d + i];
+  return y;
+}
+
+}  // namespace
+
+LargeDeformationProblem::LargeDeformationProblem(const grid::GridHierarchy& hierarchy, int level,
+                                                 std::map<int, HyperelasticMaterial> materials,
+                                                 std::vector<BoundaryCondition> bcs, const VectorExpression& body_force)
+    : hierarchy_(hierarchy), level_(level), materials_(std::move(materials)) {
+  if (level < 0 || level >= hierarchy.n_levels())
+    throw std::invalid_argument(
+        fmt::format("LargeDeformationProblem: level {} of a hierarchy of {} levels", level, hierarchy.n_levels()));
+  const grid::Mesh& m = mesh();
+  d_ = m.dim;
+  if (m.cell_type != grid::CellType::tri3 && m.cell_type != grid::CellType::tet4 &&
+      m.cell_type != grid::CellType::quad4 && m.cell_type != grid::CellType::hex8)
+    throw std::runtime_error("LargeDeformationProblem: unsupported cell type");
+  // Validates the materials and the ids of the cells at the reference state.
+  hyperelastic_energy(m, materials_, solver::Vector::Zero(static_cast<long>(m.n_nodes()) * d_));
+  DirichletData dd = dirichlet_data(m, bcs, d_);
+  fixed_.swap(dd.fixed);
+  dirichlet_.swap(dd.values);
+  load_ = solver::Vector::Zero(static_cast<long>(m.n_nodes()) * d_);
+  add_volume_load(m, body_force, d_, load_);
+  add_neumann_load(m, bcs, d_, load_);
+  prolongations_.resize(level);
+  for (int k = 1; k <= level; ++k) {
+    solver::Matrix P = solver::expand_blocks(hierarchy.prolongation(k), d_);
+    prolongations_[k - 1].swap(P);
+  }
+  solver::Matrix pattern = stiffness_pattern(m, d_);
+  pattern_.swap(pattern);
+  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  for (const auto& p : m.nodes)
+    for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], p[i]), hi[i] = std::max(hi[i], p[i]);
+  extent_ = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-300});
+}
+
+void LargeDeformationProblem::set_obstacle(std::shared_ptr<const Obstacle> obstacle,
+                                           const std::vector<std::string>& boundaries, const grid::Point& translation,
+                                           double search_distance) {
+  if (!obstacle) throw std::invalid_argument("LargeDeformationProblem::set_obstacle: no obstacle");
+  obstacle_ = std::move(obstacle);
+  translation_ = translation;
+  const BoundaryNodes bn = boundary_nodes(mesh(), boundaries);
+  contact_nodes_.clear();
+  contact_areas_.clear();
+  for (std::size_t i = 0; i < bn.nodes.size(); ++i)
+    if (std::abs(obstacle_->distance(mesh().nodes[bn.nodes[i]])) <= search_distance) {
+      contact_nodes_.push_back(bn.nodes[i]);
+      contact_areas_.push_back(bn.area[i]);
+    }
+}
+
+double LargeDeformationProblem::energy(const solver::Vector& u, double t) const {
+  return hyperelastic_energy(mesh(), materials_, u).energy - t * load_.dot(u);
+}
+
+double LargeDeformationProblem::infeasibility(const solver::Vector& u, double t) const {
+  double theta = 0.0;
+  if (!obstacle_) return theta;
+  for (int p : contact_nodes_)
+    theta = std::max(theta, -obstacle_->distance(shifted(deformed(mesh(), u, p, d_), translation_, t)));
+  return theta;
+}
+
+bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, double& radius,
+                                                const LargeDeformationOptions& o, LargeDeformationResult& result,
+                                                LoadStepResult& step) const {
+  const grid::Mesh& m = mesh();
+  const long n = u.size();
+  const int attempt = static_cast<int>(result.steps.size()) + step.halvings_before + 1;
+  for (long i = 0; i < n; ++i)
+    if (fixed_[i]) u[i] = t * dirichlet_[i];
+  const double theta_tol = 1e-10 * extent_;
+  const solver::Vector zero = solver::Vector::Zero(n);
+  for (int it = 1; it <= o.max_outer; ++it) {
+    const double E = energy(u, t);
+    if (!std::isfinite(E)) return false;  // the Dirichlet increment inverted a cell
+    const double theta = infeasibility(u, t);
+    // The model at u: gradient and Hessian of E, Dirichlet dofs eliminated.
+    solver::Vector g = solver::Vector::Zero(n);
+    add_hyperelastic_gradient(m, materials_, u, g);
+    g -= t * load_;
+    for (long i = 0; i < n; ++i)
+      if (fixed_[i]) g[i] = 0.0;
+    solver::Matrix H = pattern_;
+    add_hyperelastic_hessian(m, materials_, u, H);
+    solver::Vector b = -g;
+    apply_dirichlet(H, b, fixed_, zero);
+    // The constraint linearised at the deformed contact nodes.
+    std::vector<grid::Point> normals;
+    std::vector<double> gaps;
+    for (int p : contact_nodes_) {
+      const grid::Point y = shifted(deformed(m, u, p, d_), translation_, t);
+      const double dist = obstacle_->distance(y);
+      const grid::Point grad = obstacle_->gradient(y);
+      const double norm = std::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
+      if (!(norm > 0.0) || !std::isfinite(norm) || !std::isfinite(dist))
+        throw std::runtime_error(
+            fmt::format("large deformation: the obstacle's distance has no gradient at the "
+                        "deformed position ({:g}, {:g}, {:g}) of node {}",
+                        y[0], y[1], y[2], p));
+      normals.push_back({-grad[0] / norm, -grad[1] / norm, -grad[2] / norm});
+      gaps.push_back(dist / norm);
+    }
+    const SignoriniContact contact(m.n_nodes(), contact_nodes_, normals, gaps, contact_areas_, fixed_, d_);
+    contact.rotate_system(H, b);
+    std::vector<solver::Matrix> P(prolongations_.size());
+    for (std::size_t k = 0; k < P.size(); ++k) {
+      solver::Matrix copy = k + 1 == P.size() ? contact.rotate_prolongation(prolongations_[k]) : prolongations_[k];
+      P[k].swap(copy);
+    }
+    solver::Vector lo, hi;
+    contact.bounds(fixed_, zero, lo, hi);
+    for (long i = 0; i < n; ++i) {
+      if (fixed_[i]) continue;
+      lo[i] = std::max(lo[i], -radius);
+      hi[i] = std::min(hi[i], radius);
+      if (hi[i] < lo[i]) lo[i] = hi[i] = (hi[i] < -radius ? -radius : radius);  // deeper than Δ: move by Δ
+    }
+    // The inner solve, with a proximal shift where the model is not convex enough to set it up.
+    OuterStepRecord rec;
+    rec.load_step = attempt;
+    rec.load = t;
+    rec.iteration = it;
+    rec.radius = radius;
+    solver::Vector delta = solver::Vector::Zero(n);
+    solver::BoxSolveResult inner;
+    double pred = 0.0;  // −m(δ) of the model that was solved
+    const solver::Vector diag = H.diagonal();
+    for (double shift = 0.0;; shift = shift == 0.0 ? 1e-4 : 10.0 * shift) {
+      if (shift > 10.0)
+        throw std::runtime_error(fmt::format(
+            "large deformation: the model at load {:g} is not convex enough for the inner solver even with a "
+            "proximal shift of 10 x its diagonal",
+            t));
+      solver::Matrix Hs = H;
+      if (shift > 0.0)
+        for (long i = 0; i < n; ++i)
+          if (!fixed_[i]) Hs.coeffRef(i, i) += shift * std::abs(diag[i]);
+      try {
+        const solver::BoxConstrainedProblem qp(Hs, b, lo, hi, d_);
+        solver::BoxSolverOptions io = o.inner;
+        io.tnnmg.linear.coarse_solver.shift_indefinite = true;
+        io.pdas.linear.coarse_solver.shift_indefinite = true;
+        auto box = solver::make_box_solver(o.inner_solver, qp, P, io);
+        solver::BoxLoopOptions bo;
+        bo.loop.tolerance = o.inner_tolerance;
+        bo.loop.max_iterations = o.inner_max_iterations;
+        delta.setZero();
+        inner = box->solve(delta, bo);
+        rec.shift = shift;
+        pred = b.dot(delta) - 0.5 * delta.dot(Hs * delta);
+        break;
+      } catch (const std::runtime_error&) {
+        continue;  // a diagonal block not positive definite: shift further
+      }
+    }
+    rec.inner_iterations = inner.iterations;
+    rec.inner_converged = inner.converged;
+    step.inner_iterations += inner.iterations;
+    contact.to_global(delta);
+    const solver::Vector trial = u + delta;
+    const double E_trial = energy(trial, t);
+    const double theta_trial = infeasibility(trial, t);
+    const double step_norm = delta.lpNorm<Eigen::Infinity>();
+    const double scale = std::max(u.lpNorm<Eigen::Infinity>(), 1e-6 * extent_);
+    // At convergence the predicted decrease drops below the round-off of E
+    // and ρ means nothing: such a step is taken (it is a Newton step whose
+    // size is below any change E can show) and ends the load step.
+    // (Not for a shifted model: its steps converge linearly, and a step at
+    // the round-off of E can still be far from the tolerance.)
+    const bool round_off = rec.shift == 0.0 && std::abs(pred) <= 1e-14 * std::max(std::abs(E), 1e-300);
+    const bool small = step_norm <= o.tolerance * scale || round_off;
+    rec.energy = E_trial;
+    rec.infeasibility = theta_trial;
+    rec.step_norm = step_norm;
+    rec.rho = pred > 0.0 ? (E - E_trial) / pred : 0.0;
+    bool accepted = false;
+    if (!std::isfinite(E_trial)) {
+      rec.note = "inverted";
+    } else if (theta > theta_tol) {
+      accepted = theta_trial <= 0.9 * theta || theta_trial <= theta_tol;
+      rec.note = accepted ? "restoration" : "infeasible";
+    } else if (theta_trial > theta_tol) {
+      rec.note = "infeasible";
+    } else {
+      accepted = small || (pred > 0.0 && rec.rho >= o.eta);
+      if (!accepted) rec.note = "rho";
+    }
+    rec.accepted = accepted;
+    result.history.push_back(rec);
+    ++step.outer_iterations;
+    if (accepted) {
+      u = trial;
+      if (rec.note != "restoration" && rec.rho > 0.75 && step_norm >= 0.8 * radius)
+        radius = std::min(2.0 * radius, extent_);
+      else if (rec.note != "restoration" && rec.rho < 0.25 && !small)
+        radius = std::max(0.5 * step_norm, 1e-3 * radius);
+      if (small && theta_trial <= theta_tol) {
+        // Converged: the contact force from the residual −∇E at the final state.
+        solver::Vector r = solver::Vector::Zero(n);
+        add_hyperelastic_gradient(m, materials_, u, r);
+        r = t * load_ - r;
+        for (long i = 0; i < n; ++i)
+          if (fixed_[i]) r[i] = 0.0;
+        contact.to_local(r);
+        const ContactSummary s = summarize_contact(contact, m, zero, r, 1e-9 * extent_);
+        step.load = t;
+        step.energy = energy(u, t);
+        step.infeasibility = theta_trial;
+        step.radius = radius;
+        step.contact_force = s.total_force;
+        step.active_nodes = s.n_active;
+        return true;
+      }
+    } else {
+      ++step.rejected;
+      radius = 0.5 * (step_norm > 0.0 ? std::min(radius, step_norm) : radius);
+      if (radius < 1e-13 * extent_) return false;
+    }
+  }
+  return false;
+}
+
+LargeDeformationResult LargeDeformationProblem::solve(const LargeDeformationOptions& o) const {
+  if (o.load_steps < 1 || o.max_outer < 1 || o.max_halvings < 0 || !(o.tolerance > 0.0))
+    throw std::invalid_argument(
+        fmt::format("LargeDeformationProblem::solve: load_steps {} and max_outer {} must be >= 1, max_halvings {} "
+                    ">= 0, tolerance {:g} > 0",
+                    o.load_steps, o.max_outer, o.max_halvings, o.tolerance));
+  LargeDeformationResult result;
+  solver::Vector u = solver::Vector::Zero(static_cast<long>(mesh().n_nodes()) * d_);
+  double radius = o.initial_radius > 0.0 ? o.initial_radius : 0.1 * extent_;
+  const double full = 1.0 / o.load_steps;
+  double done = 0.0, increment = full;
+  int halvings = 0;
+  while (done < 1.0 - 1e-14) {
+    const double t = std::min(1.0, done + increment);
+    solver::Vector trial = u;
+    LoadStepResult step;
+    step.halvings_before = halvings;
+    // Each load step starts with at least Δ₀: the region of the last one
+    // was sized for its final, tiny Newton steps.
+    double r = std::max(radius, o.initial_radius > 0.0 ? o.initial_radius : 0.1 * extent_);
+    if (attempt_load_step(t, trial, r, o, result, step)) {
+      u.swap(trial);
+      radius = r;
+      done = t;
+      result.steps.push_back(step);
+      increment = std::min(full, 2.0 * increment);  // back towards the planned increment
+      halvings = 0;
+      continue;
+    }
+    if (++halvings > o.max_halvings) {
+      result.reason = fmt::format(
+          "load step to t = {:g} failed after {} halvings (last increment {:g}, last trust-region radius {:g}); the "
+          "last converged state is at t = {:g}",
+          t, o.max_halvings, increment, r, done);
+      result.u = u;
+      return result;
+    }
+    increment *= 0.5;
+  }
+  result.converged = true;
+  result.reason = fmt::format("all {} load steps converged", result.steps.size());
+  result.u = u;
+  return result;
+}
+
+}  // namespace cmg::contact

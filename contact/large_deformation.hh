@@ -1,0 +1,160 @@
+// Contact of a hyperelastic body with a rigid obstacle at large
+// deformation: load stepping around an outer trust-region SQP loop whose
+// inner problem is the box-constrained quadratic model, solved by any box
+// solver of solver/ (TNNMG by default). Youett, Sander & Kornhuber, "A
+// globally convergent filter–trust-region method for large deformation
+// contact problems", SIAM J. Sci. Comput. 41 (2019) B114–B138; the level-set
+// constraint of the seed `multibody-contact-monotone-multigrid-abstract.txt`.
+//
+// One outer step at the state u (Dirichlet dofs at their values):
+//  1. the model m(δ) = ∇E(u)ᵀδ + ½δᵀ∇²E(u)δ, E = stored energy − loads
+//     (hyperelastic_energy.hh), on the linear stiffness pattern;
+//  2. the constraint linearised at the deformed positions y_p = x_p + u_p
+//     of the contact nodes: d(y_p) + ∇d(y_p)·δ_p ≥ 0, i.e. n_p·δ_p ≤ g_p
+//     with n_p = −∇d/|∇d| and g_p = d/|∇d| in the nodal frame of n_p (the
+//     SignoriniContact of signorini.hh, built from these normals and gaps);
+//  3. the ∞-norm trust region |δ_i| ≤ Δ in the nodal frames, intersected
+//     with the linearised constraint; where a node penetrates deeper than Δ
+//     (g_p < −Δ: an empty box) its normal component is set to −Δ, the
+//     largest move towards feasibility the region allows;
+//  4. the box-constrained model solved from δ = 0 on the multigrid
+//     hierarchy of the mesh (prolongations rotated at the finest level);
+//  5. acceptance: a trial state with an inverted cell (neo-Hooke energy +∞)
+//     is rejected; at a feasible state (infeasibility θ = max_p max(0,
+//     −d(y_p)) below θ_tol) the step is accepted when ρ = ared/pred ≥ η; at
+//     an infeasible state (a moving obstacle penetrates the body at the
+//     start of a load step) it is accepted when it reduces θ by 10 % or
+//     more — a two-entry filter on (θ, E), restoration first;
+//  6. Δ doubles after a very successful step that reached the boundary of
+//     the region and is halved (to half the step) otherwise or on rejection.
+// For convex obstacles (plane, sphere, cylinder: d convex outside) the
+// linearisation is conservative, d(y + δ) ≥ d(y) + ∇d·δ, so accepted steps
+// from a feasible state stay feasible.
+//
+// Indefinite Hessians (SVK in compression, neo-Hooke far from the reference
+// state; already the hex8 cube compressed to λ = 0.6 has an indefinite
+// coarse Galerkin matrix): the model is bounded on the box, and TNNMG only
+// needs positive diagonal blocks for its projected Gauss–Seidel steps (each
+// one exact minimisation of the model over a node's box) and some SPD
+// coarse matrix (its correction is a direction the line search checks:
+// zero step where the curvature is not positive). So the coarsest matrix
+// is factorised with a diagonal shift where it is indefinite
+// (DirectSolverOptions::shift_indefinite) and the fine model stays exact,
+// which keeps Newton's quadratic convergence. Only where a diagonal block
+// itself is not positive definite is the whole model shifted, ∇²E + σ D
+// (D its diagonal, σ = 1e-4, 1e-3, ... 10): a proximal term, which keeps
+// the model a model (ρ decides) and shortens the step like a smaller Δ.
+
+// A load step that does not converge within max_outer iterations, or whose
+// Δ collapses, is halved and retried (at most max_halvings times); each
+// halving is reported in the result.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "contact/boundary_conditions.hh"
+#include "contact/expression.hh"
+#include "contact/material.hh"
+#include "contact/obstacle.hh"
+#include "grid/grid_hierarchy.hh"
+#include "solver/box_solver.hh"
+
+namespace cmg::contact {
+
+struct LargeDeformationOptions {
+  int load_steps = 10;   ///< equal increments of the load parameter t ∈ (0, 1]
+  int max_halvings = 6;  ///< halvings of a failed load step before giving up
+  int max_outer = 60;    ///< outer iterations per attempted load step
+  /// A load step has converged when an accepted step has ‖δ‖_∞ ≤ tolerance ×
+  /// max(‖u‖_∞, 1e-6 × the body's extent) at a feasible state.
+  double tolerance = 1e-10;
+  double initial_radius = 0.0;  ///< Δ₀; 0: a tenth of the body's extent
+  double eta = 0.01;            ///< accept when ρ = ared/pred ≥ eta
+  std::string inner_solver = "tnnmg";
+  solver::BoxSolverOptions inner;
+  double inner_tolerance = 1e-12;  ///< relative correction of the inner box solver
+  int inner_max_iterations = 500;
+};
+
+/// One outer iteration.
+struct OuterStepRecord {
+  int load_step = 0;  ///< 1-based, in the order attempted
+  double load = 0.0;  ///< t of the attempted step
+  int iteration = 0;
+  double radius = 0.0;         ///< Δ of the model
+  double shift = 0.0;          ///< σ of the proximal shift (0: none)
+  double rho = 0.0;            ///< ared / pred
+  double energy = 0.0;         ///< E at the trial state
+  double infeasibility = 0.0;  ///< θ at the trial state
+  double step_norm = 0.0;      ///< ‖δ‖_∞
+  int inner_iterations = 0;
+  bool inner_converged = false;
+  bool accepted = false;
+  std::string note;  ///< why rejected ("inverted", "rho", "infeasible"), or "restoration"
+};
+
+struct LoadStepResult {
+  double load = 0.0;
+  int outer_iterations = 0, inner_iterations = 0, rejected = 0, halvings_before = 0;
+  double energy = 0.0, infeasibility = 0.0, radius = 0.0;
+  grid::Point contact_force{0, 0, 0};  ///< total force of the obstacle on the body
+  int active_nodes = 0;
+};
+
+struct LargeDeformationResult {
+  bool converged = false;
+  std::string reason;
+  std::vector<LoadStepResult> steps;     ///< the completed load steps
+  std::vector<OuterStepRecord> history;  ///< every outer iteration, failed attempts included
+  solver::Vector u;                      ///< the last converged state (global coordinates)
+};
+
+/// Ownership: the hierarchy is lent (must outlive the problem); the
+/// obstacle is shared. Loads (Dirichlet values, tractions, body force) and
+/// the obstacle's translation are those at t = 1 and scale linearly with t.
+class LargeDeformationProblem {
+ public:
+  /// Throws std::runtime_error for unknown boundary names or invalid materials.
+  LargeDeformationProblem(const grid::GridHierarchy& hierarchy, int level,
+                          std::map<int, HyperelasticMaterial> materials, std::vector<BoundaryCondition> bcs,
+                          const VectorExpression& body_force);
+  LargeDeformationProblem(grid::GridHierarchy&&, int, std::map<int, HyperelasticMaterial>,
+                          std::vector<BoundaryCondition>, const VectorExpression&) = delete;  // would dangle
+
+  /// Contact of the named boundaries with `obstacle`, moved rigidly by
+  /// t × translation. Nodes farther than search_distance from the obstacle
+  /// in the reference state are left out.
+  void set_obstacle(std::shared_ptr<const Obstacle> obstacle, const std::vector<std::string>& boundaries,
+                    const grid::Point& translation, double search_distance = 1e300);
+
+  LargeDeformationResult solve(const LargeDeformationOptions& options = {}) const;
+
+  const grid::Mesh& mesh() const { return hierarchy_.level(level_); }
+  /// E(u) at load t (stored energy − t fᵀu); +∞ with an inverted neo-Hooke cell.
+  double energy(const solver::Vector& u, double t) const;
+
+ private:
+  bool attempt_load_step(double t, solver::Vector& u, double& radius, const LargeDeformationOptions& options,
+                         LargeDeformationResult& result, LoadStepResult& step) const;
+  double infeasibility(const solver::Vector& u, double t) const;
+
+  const grid::GridHierarchy& hierarchy_;
+  int level_;
+  int d_;
+  std::map<int, HyperelasticMaterial> materials_;
+  solver::DofMask fixed_;
+  solver::Vector dirichlet_;  ///< values at t = 1
+  solver::Vector load_;       ///< f at t = 1 (body force and tractions)
+  std::vector<solver::Matrix> prolongations_;
+  solver::Matrix pattern_;
+  double extent_ = 1.0;
+  std::shared_ptr<const Obstacle> obstacle_;
+  grid::Point translation_{0, 0, 0};
+  std::vector<int> contact_nodes_;
+  std::vector<double> contact_areas_;
+};
+
+}  // namespace cmg::contact
