@@ -53,6 +53,8 @@ void resolve_materials(const RunConfig& c, const grid::Mesh& mesh, const std::ma
         throw InputError(fmt::format("{}: [materials.{}]: {}", c.file, m->name, e.what()));
       }
       p.elastic_materials[id] = mat;
+      p.hyperelastic_materials[id] = contact::make_material(m->model, m->young, m->poisson);
+      p.large_deformation = p.large_deformation || m->model != "linear";
     } else {
       p.conductivity[id] = m->conductivity;
     }

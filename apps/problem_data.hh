@@ -19,6 +19,10 @@ struct ProblemData {
   int block_size = 1;
   bool elastic = true;  ///< elasticity / signorini (else laplace / obstacle)
   std::map<int, contact::LinearElasticMaterial> elastic_materials;
+  /// The same cells with their material models (large deformation: some
+  /// model is not linear).
+  std::map<int, contact::HyperelasticMaterial> hyperelastic_materials;
+  bool large_deformation = false;
   std::map<int, double> conductivity;
   std::vector<contact::BoundaryCondition> conditions;
   contact::VectorExpression body_force;

@@ -10,6 +10,7 @@
 #include "apps/constrained_solve.hh"
 #include "apps/hertz_report.hh"
 #include "apps/json.hh"
+#include "apps/large_deformation_run.hh"
 #include "apps/memory.hh"
 #include "apps/mesh_input.hh"
 #include "apps/output_paths.hh"
@@ -291,6 +292,13 @@ Json run_level(RunState& st, int level) {
   auto t0 = Clock::now();
   contact::AssemblyTiming assembly_phases;
   contact::LinearSystem sys = assemble_level(st, mesh, assembly_phases);
+  if (st.data.large_deformation && cfg.constrained()) {  // (contact holds no rigid mode: it is frictionless)
+    try {
+      contact::check_rigid_modes_fixed(mesh, sys.fixed, st.data.block_size);
+    } catch (const std::exception& e) {
+      throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
+    }
+  }
   const double t_assembly = seconds_since(t0);
   const long n = sys.A.rows();
   lj["dofs"] = n;
@@ -311,7 +319,18 @@ Json run_level(RunState& st, int level) {
   };
   const solver::Vector* ref = st.references.count(level) ? &st.references[level] : nullptr;
   LevelRun run;
-  if (cfg.constrained()) {
+  if (st.data.large_deformation) {
+    const LargeDeformationLevel ld =
+        run_large_deformation_level(cfg, st.data, st.hierarchy, level, st.obstacle, st.options.quiet, lj);
+    lj["solver"] = "trust-region/" + ld.inner_solver;
+    run.result.converged = ld.result.converged;
+    run.result.reason = ld.result.reason;
+    run.result.iterations = static_cast<int>(ld.result.history.size());
+    run.t_solve = ld.seconds;
+    run.x = ld.result.u;
+    run.energy = ld.result.steps.empty() ? 0.0 : ld.result.steps.back().energy;
+    run.matrix_nonzeros = static_cast<long>(sys.A.nonZeros());
+  } else if (cfg.constrained()) {
     const contact::Solution* start =
         cfg.solver.nested && st.last_constrained ? &st.last_constrained->solution : nullptr;
     ConstrainedLevel cl =

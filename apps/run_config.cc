@@ -114,6 +114,11 @@ std::vector<KeyDecl> material_keys() {
       number_key("materials.NAME.poisson", std::nullopt, "Poisson's ratio; elasticity, signorini",
                  open_interval(-1, 0.5)),
       number_key("materials.NAME.conductivity", 1.0, "the conductivity; laplace, obstacle", above(0)),
+      string_key("materials.NAME.model", "linear",
+                 "elasticity, signorini: small-strain linear, or at large deformation St. Venant-Kirchhoff or "
+                 "compressible neo-Hooke (then the run is a load-stepped outer trust-region loop; E and poisson "
+                 "give the Lame constants)",
+                 {"linear", "svk", "neo-hooke"}),
   };
 }
 
@@ -127,6 +132,7 @@ void read_materials(ParameterSection& top, RunConfig& c) {
     if (elastic) {
       in.young = m.number("young");
       in.poisson = m.number("poisson");
+      in.model = m.string("model");
     } else {
       in.conductivity = m.number("conductivity");
     }
@@ -216,15 +222,21 @@ std::vector<KeyDecl> load_keys() {
       array_key("load.body_force", 3, std::vector<ScalarInput>{0.0},
                 "the body force per volume (numbers or expressions; missing components: 0); elasticity, signorini"),
       scalar_key("load.source", 0.0, "the source f of -div(k grad u) = f; laplace, obstacle"),
+      integer_key("load.steps", 10,
+                  "large deformation (a material model other than linear): equal increments of the load "
+                  "(Dirichlet values, loads, obstacle translation); a failed one is halved and retried",
+                  closed_interval(1, 100000)),
   };
 }
 
 void read_load(ParameterSection& top, RunConfig& c) {
   auto s = top.section_or_empty("load");
-  if (c.problem == "elasticity" || c.problem == "signorini")
+  if (c.problem == "elasticity" || c.problem == "signorini") {
     c.body_force = s.scalar_array("body_force");
-  else
+    c.load_steps = static_cast<int>(s.integer("steps"));
+  } else {
     c.source = s.scalar("source");
+  }
   s.check_all_used();
 }
 
@@ -262,6 +274,9 @@ std::vector<KeyDecl> obstacle_keys() {
       number_key("obstacle.radius", std::nullopt, "sphere, cylinder: the radius", above(0)),
       string_key("obstacle.distance", std::nullopt,
                  "distance: the signed distance d(x, y, z) to the obstacle, positive outside (an expression)"),
+      array_key("obstacle.translation", 3, std::vector<ScalarInput>{0.0, 0.0, 0.0},
+                "large deformation: the obstacle's rigid translation at full load; it moves with the load "
+                "parameter (numbers)"),
       boolean_key("obstacle.allow_initial_penetration", false,
                   "accept nodes that start inside the obstacle (the constraint pushes them out) instead of an error"),
       scalar_key("obstacle.upper", std::nullopt, "obstacle problem: u <= upper (a number or an expression)")
@@ -319,6 +334,7 @@ void read_rigid_obstacle(ParameterSection& top, ParameterSection& k, RunConfig& 
     o.distance = s.string("distance");
   }
   o.allow_initial_penetration = s.boolean("allow_initial_penetration");
+  o.translation = vec3("translation");
   s.check_all_used();
   if (!k.has("boundaries")) k.fail("boundaries", "missing required list of contact boundary names");
   for (auto& e : k.scalar_array("boundaries")) {
@@ -556,6 +572,31 @@ const std::vector<KeyDecl>& run_config_keys() {
   return keys;
 }
 
+// What a large-deformation run (a material model other than linear) can do
+// today, checked once the whole file is read.
+void check_large_deformation(const RunConfig& c) {
+  const bool moving = c.obstacle.translation != std::vector<double>{0.0, 0.0, 0.0};
+  if (!c.large_deformation()) {
+    if (moving)
+      throw InputError(
+          fmt::format("{}: [obstacle]: translation moves the obstacle with the load parameter, which "
+                      "only large-deformation runs have (a [materials.NAME] model = \"svk\" or "
+                      "\"neo-hooke\")",
+                      c.file));
+    return;
+  }
+  if (!c.contact.pairs.empty())
+    throw InputError(
+        fmt::format("{}: [[contact.pair]]: two deformable bodies at large deformation are not "
+                    "supported yet (only a rigid [obstacle]); use model = \"linear\" for mortar pairs",
+                    c.file));
+  if (c.solver.discretization_stop)
+    throw InputError(
+        fmt::format("{}: [solver]: tolerance = \"discretization\" is for linear problems; a "
+                    "large-deformation run stops each load step at a number",
+                    c.file));
+}
+
 RunConfig read_run_config(const std::string& file, const std::vector<std::string>& overrides) {
   const ParameterFile parsed = parse_parameter_file(file, overrides);
   ParameterSection top(parsed, run_config_keys());
@@ -570,6 +611,7 @@ RunConfig read_run_config(const std::string& file, const std::vector<std::string
   read_solver(top, c);
   read_output(top, c);
   top.check_all_used();
+  check_large_deformation(c);
   c.effective = top.record();
   return c;
 }

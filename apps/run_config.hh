@@ -57,6 +57,9 @@ namespace cmg::apps {
 struct MaterialInput {
   std::string name;  ///< physical name, or "default"
   double young = 0, poisson = 0, conductivity = 1;
+  /// linear | svk | neo-hooke (contact::make_material); anything but linear
+  /// makes the run a large-deformation one (contact/large_deformation.hh).
+  std::string model = "linear";
 };
 
 struct BoundaryInput {
@@ -75,6 +78,7 @@ struct ObstacleInput {
   std::string distance;                     ///< signed-distance expression
   std::optional<ScalarInput> upper, lower;  ///< scalar obstacle problem: u ≤ upper, u ≥ lower
   bool allow_initial_penetration = false;
+  std::vector<double> translation{0.0, 0.0, 0.0};  ///< large deformation: rigid motion at full load
 };
 
 /// [[contact.pair]]: two deformable bodies (volumes of one mesh) coupled by
@@ -162,12 +166,20 @@ struct RunConfig {
   std::vector<MaterialInput> materials;
   std::vector<BoundaryInput> boundaries;
   std::vector<ScalarInput> body_force;  ///< elasticity
+  int load_steps = 10;                  ///< large deformation: equal load increments
   ScalarInput source = 0.0;             ///< laplace
   SolverInput solver;
   ObstacleInput obstacle;
   ContactInput contact;
   bool constrained() const { return problem == "obstacle" || problem == "signorini"; }
   bool has_obstacle() const { return !obstacle.type.empty(); }
+  /// A material model other than linear: the outer trust-region loop of
+  /// contact/large_deformation.hh instead of one linear(ised) solve.
+  bool large_deformation() const {
+    for (const auto& m : materials)
+      if (m.model != "linear") return true;
+    return false;
+  }
   /// [verification] exact = [...]: an exact solution (expressions) to report
   /// the nodal error against, and the spread of the cell stresses (a patch test).
   std::vector<ScalarInput> exact_solution;

@@ -50,13 +50,16 @@ Json verification(const RunConfig& cfg, const ProblemData& data, const grid::Mes
         for (int j = 0; j < dim; ++j) g[3 * i + j] = gx[i * dim + j](p[0], p[1], p[2]);
       return g;
     };
-    vj["energy_error"] = data.elastic ? contact::energy_error(mesh, data.elastic_materials, x, exact_grad)
-                                      : contact::h1_seminorm_error(mesh, x, d, exact_grad);
+    // (Large deformation: the H1 seminorm; the linear energy norm would not be the model's.)
+    vj["energy_error"] = data.elastic && !data.large_deformation
+                             ? contact::energy_error(mesh, data.elastic_materials, x, exact_grad)
+                             : contact::h1_seminorm_error(mesh, x, d, exact_grad);
   }
   const contact::NodalError nodal = contact::nodal_error(mesh, x, d, exact_value, static_cast<int>(ex.size()));
   vj["max_nodal_error"] = nodal.max_error;
   vj["relative_nodal_error"] = nodal.relative();
-  if (data.elastic) vj["relative_stress_spread"] = contact::relative_stress_spread(mesh, data.elastic_materials, x);
+  if (data.elastic && !data.large_deformation)
+    vj["relative_stress_spread"] = contact::relative_stress_spread(mesh, data.elastic_materials, x);
   return vj;
 }
 
@@ -158,7 +161,8 @@ std::vector<Field> displacement_field(const ProblemData& data, const grid::Mesh&
 std::vector<Field> solution_fields(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
                                    const ConstrainedLevel* constrained, Json& result) {
   std::vector<Field> fields = displacement_field(data, mesh, x);
-  if (data.elastic) add_stress_fields(data, mesh, x, fields, result);
+  // (Large deformation: the small-strain stress would be wrong; displacements only for now.)
+  if (data.elastic && !data.large_deformation) add_stress_fields(data, mesh, x, fields, result);
   if (constrained) add_constraint_fields(mesh, constrained->solution, fields);
   Field mat{Field::Center::cell, "material_id", 1, {}};
   mat.values.assign(mesh.cell_material.begin(), mesh.cell_material.end());

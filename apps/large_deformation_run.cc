@@ -1,0 +1,79 @@
+#include "apps/large_deformation_run.hh"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+
+#include "apps/constrained_solve.hh"
+#include "apps/parameters.hh"
+#include "solver/box_solver.hh"
+#include "solver/timer.hh"
+
+namespace cmg::apps {
+
+LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const ProblemData& data,
+                                                  const grid::GridHierarchy& hierarchy, int level,
+                                                  const std::shared_ptr<const contact::Obstacle>& obstacle, bool quiet,
+                                                  Json& lj) {
+  LargeDeformationLevel out;
+  // The inner box solver: the file's if it is one (signorini), else TNNMG
+  // (elasticity: the trust-region model is box-constrained even without contact).
+  out.inner_solver = solver::is_box_solver(cfg.solver.type) ? cfg.solver.type : "tnnmg";
+  contact::LargeDeformationOptions o;
+  o.load_steps = cfg.load_steps;
+  o.max_outer = cfg.solver.max_iterations;
+  o.inner_solver = out.inner_solver;
+  o.inner = box_solver_options(cfg.solver);
+  if (!cfg.solver.discretization_stop) o.tolerance = cfg.solver.tolerance;
+  const auto t0 = solver::Clock::now();
+  try {
+    contact::LargeDeformationProblem problem(hierarchy, level, data.hyperelastic_materials, data.conditions,
+                                             data.body_force);
+    if (obstacle) {
+      const auto& t = cfg.obstacle.translation;
+      problem.set_obstacle(obstacle, cfg.contact.boundaries, {t[0], t[1], t[2]}, cfg.contact.search_distance);
+    }
+    out.result = problem.solve(o);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
+  } catch (const std::runtime_error& e) {
+    throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
+  }
+  out.seconds = solver::seconds_since(t0);
+  Json& ld = lj["large_deformation"];
+  ld["inner_solver"] = out.inner_solver;
+  ld["converged"] = out.result.converged;
+  ld["reason"] = out.result.reason;
+  long rejected = 0;
+  for (const auto& h : out.result.history) rejected += h.accepted ? 0 : 1;
+  ld["outer_iterations"] = static_cast<long>(out.result.history.size());
+  ld["rejected_steps"] = rejected;
+  Json steps = Json::array();
+  for (std::size_t k = 0; k < out.result.steps.size(); ++k) {
+    const auto& s = out.result.steps[k];
+    Json sj = Json::object();
+    sj["load"] = s.load;
+    sj["outer_iterations"] = s.outer_iterations;
+    sj["inner_iterations"] = s.inner_iterations;
+    sj["rejected"] = s.rejected;
+    sj["halvings_before"] = s.halvings_before;
+    sj["energy"] = s.energy;
+    sj["infeasibility"] = s.infeasibility;
+    sj["radius"] = s.radius;
+    Json force = Json::array();
+    for (int i = 0; i < 3; ++i) force.push_back(s.contact_force[i]);
+    sj["contact_force"] = force;
+    sj["active_nodes"] = s.active_nodes;
+    steps.push_back(sj);
+    if (!quiet)
+      std::printf(
+          "  load %.4f: %2d outer (%d rejected), %4d inner %s iterations, energy %.10e, force (%.6g, %.6g, "
+          "%.6g), %d active nodes\n",
+          s.load, s.outer_iterations, s.rejected, s.inner_iterations, out.inner_solver.c_str(), s.energy,
+          s.contact_force[0], s.contact_force[1], s.contact_force[2], s.active_nodes);
+  }
+  ld["load_steps"] = steps;
+  return out;
+}
+
+}  // namespace cmg::apps

@@ -1,0 +1,33 @@
+// One level of a large-deformation run (a material model other than
+// linear): the parameter file mapped onto contact::LargeDeformationProblem,
+// the load steps solved, and their figures for the report and the table.
+#pragma once
+
+#include <memory>
+
+#include "apps/json.hh"
+#include "apps/problem_data.hh"
+#include "apps/run_config.hh"
+#include "contact/large_deformation.hh"
+#include "contact/obstacle.hh"
+#include "grid/grid_hierarchy.hh"
+
+namespace cmg::apps {
+
+struct LargeDeformationLevel {
+  contact::LargeDeformationResult result;
+  double seconds = 0.0;  ///< all load steps
+  std::string inner_solver;
+};
+
+/// Solves the load steps on `level` and writes the level's report entries
+/// into lj ("large_deformation": per load step load, outer and inner
+/// iterations, rejected steps, energy, infeasibility, trust-region radius,
+/// contact force and active nodes). Prints one line per load step unless
+/// quiet. Throws InputError for problem data the loop cannot take.
+LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const ProblemData& data,
+                                                  const grid::GridHierarchy& hierarchy, int level,
+                                                  const std::shared_ptr<const contact::Obstacle>& obstacle, bool quiet,
+                                                  Json& lj);
+
+}  // namespace cmg::apps

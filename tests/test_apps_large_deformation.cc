@@ -1,0 +1,52 @@
+// Large-deformation runs through `contactmg run` (apps/large_deformation_run.hh):
+// the homogeneous neo-Hooke compression example against its closed form, the
+// report's per-load-step figures, and the input the loop cannot take yet.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "apps/json.hh"
+#include "apps/parameters.hh"
+#include "test_apps_run.hh"
+
+using namespace cmg::apps;
+
+namespace {
+
+TEST(LargeDeformationRun, CompressionExampleMatchesTheClosedForm) {
+  const Json r = test::run_parameters("compression_neo_hooke.toml", {"mesh.levels=1"});
+  ASSERT_TRUE(r.at("converged").boolean());
+  const Json& level = r.at("levels").at(0);
+  EXPECT_EQ(level.at("solver").string(), "trust-region/tnnmg");
+  const Json& ld = level.at("large_deformation");
+  const Json& steps = ld.at("load_steps");
+  ASSERT_EQ(steps.size(), 10u);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    EXPECT_LE(steps.at(k).at("outer_iterations").number(), 15);
+    EXPECT_EQ(steps.at(k).at("infeasibility").number(), 0.0);
+  }
+  const Json& last = steps.at(steps.size() - 1);
+  EXPECT_NEAR(last.at("load").number(), 1.0, 1e-12);
+  EXPECT_NEAR(last.at("contact_force").at(2).number(), -0.935352, 1e-6);
+  // The exact expressions carry 6 digits: s - 1 = 0.210767 to 5e-7.
+  EXPECT_LT(r.at("result").at("verification").at("max_nodal_error").number(), 1e-6);
+  // Halfway (lambda1 = 0.75 at load 0.5) the force is the closed form's too.
+  const Json& half = steps.at(4);
+  EXPECT_NEAR(half.at("load").number(), 0.5, 1e-12);
+  EXPECT_NEAR(half.at("contact_force").at(2).number(), -0.317401, 2e-6);
+}
+
+TEST(LargeDeformationRun, WhatTheLoopCannotTakeIsAnError) {
+  // A moving obstacle needs a large-deformation material.
+  std::string e = test::input_error_of("compression_neo_hooke.toml", {"materials.body.model=\"linear\""});
+  EXPECT_NE(e.find("[obstacle]: translation moves the obstacle"), std::string::npos) << e;
+  // Unknown models are refused by the key's choices.
+  e = test::input_error_of("compression_neo_hooke.toml", {"materials.body.model=\"mooney\""});
+  EXPECT_NE(e.find("model"), std::string::npos) << e;
+  EXPECT_NE(e.find("neo-hooke"), std::string::npos) << e;
+  // Mortar pairs at large deformation are part 2.
+  e = test::input_error_of("hertz_two_cylinders.toml", {"materials.default.model=\"neo-hooke\""});
+  EXPECT_NE(e.find("not supported yet"), std::string::npos) << e;
+}
+
+}  // namespace
