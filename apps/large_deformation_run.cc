@@ -73,6 +73,24 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
           s.contact_force[0], s.contact_force[1], s.contact_force[2], s.active_nodes);
   }
   ld["load_steps"] = steps;
+  Json history = Json::array();  // every outer iteration, failed load steps included
+  for (const auto& h : out.result.history) {
+    Json hj = Json::object();
+    hj["load"] = h.load;
+    hj["iteration"] = h.iteration;
+    hj["radius"] = h.radius;
+    hj["shift"] = h.shift;
+    hj["rho"] = h.rho;
+    hj["energy"] = h.energy;
+    hj["infeasibility"] = h.infeasibility;
+    hj["step"] = h.step_norm;
+    hj["inner_iterations"] = h.inner_iterations;
+    hj["inner_converged"] = h.inner_converged;
+    hj["accepted"] = h.accepted;
+    hj["note"] = h.note;
+    history.push_back(hj);
+  }
+  ld["history"] = history;
   return out;
 }
 

@@ -30,6 +30,7 @@
 
 int main(int argc, char** argv) {
   cmg::apps::keep_freed_memory();
+  cmg::apps::single_threaded_blas();
 #ifdef CONTACTMG_WITH_PETSC
   // PETSc (with MPI as a singleton: 0.4 s of topology discovery here) once,
   // at start-up, so that no level's set-up time carries it.

@@ -1,9 +1,12 @@
 #include "apps/memory.hh"
 
+#include <dlfcn.h>
 #include <malloc.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 
 namespace cmg::apps {
 
@@ -25,6 +28,13 @@ static std::size_t read_status_kb(const char* key) {
 
 std::size_t peak_memory_bytes() { return read_status_kb("VmHWM:"); }
 std::size_t current_memory_bytes() { return read_status_kb("VmRSS:"); }
+
+void single_threaded_blas() {
+  if (std::getenv("OPENBLAS_NUM_THREADS") || std::getenv("OMP_NUM_THREADS")) return;
+  using SetThreads = void (*)(int);
+  for (const char* name : {"openblas_set_num_threads", "omp_set_num_threads"})
+    if (void* f = ::dlsym(RTLD_DEFAULT, name)) reinterpret_cast<SetThreads>(f)(1);
+}
 
 void keep_freed_memory() {
   mallopt(M_MMAP_MAX, 0);                 // no mmap per large block: the heap serves them

@@ -20,4 +20,13 @@ std::size_t current_memory_bytes();
 /// allocators (sanitizers).
 void keep_freed_memory();
 
+/// One BLAS/OpenMP thread unless the user set OPENBLAS_NUM_THREADS or
+/// OMP_NUM_THREADS. The multigrid is single-threaded; BLAS only runs in
+/// CHOLMOD's coarsest factorisation, and OpenBLAS's and OpenMP's idle
+/// threads wait busily: with another job on this 2-core machine the 9,198-dof
+/// neo-Hooke Hertz run took 3.5 s with two BLAS threads, 1.35 s with one
+/// (the same 0.77 s of user time). Found at run time (dlsym), so that any
+/// BLAS works. A process-wide policy, so the program sets it (main).
+void single_threaded_blas();
+
 }  // namespace cmg::apps

@@ -46,14 +46,16 @@ void resolve_materials(const RunConfig& c, const grid::Mesh& mesh, const std::ma
                       "(name them, or give [materials.default])",
                       c.file, id, c.mesh_file));
     if (p.elastic) {
-      contact::LinearElasticMaterial mat{m->young, m->poisson};
+      const contact::LinearElasticMaterial mat{m->young, m->poisson};
+      const contact::HyperelasticMaterial model = contact::make_material(m->model, m->young, m->poisson);
       try {
         mat.validate(m->name);
+        std::visit([&](const auto& x) { x.validate(m->name); }, model);  // (neo-Hooke: also nu >= 0)
       } catch (const std::exception& e) {
         throw InputError(fmt::format("{}: [materials.{}]: {}", c.file, m->name, e.what()));
       }
       p.elastic_materials[id] = mat;
-      p.hyperelastic_materials[id] = contact::make_material(m->model, m->young, m->poisson);
+      p.hyperelastic_materials[id] = model;
       p.large_deformation = p.large_deformation || m->model != "linear";
     } else {
       p.conductivity[id] = m->conductivity;

@@ -102,6 +102,11 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     if (fixed_[i]) u[i] = t * dirichlet_[i];
   const double theta_tol = 1e-10 * extent_;
   const solver::Vector zero = solver::Vector::Zero(n);
+  // Inexact inner solves (inexact Newton): the inner tolerance follows the
+  // relative size of the last accepted step, so that far from the solution
+  // a rough model minimiser suffices and near it the inner error stays
+  // O(‖δ‖²), which keeps the outer convergence quadratic.
+  double last_relative_step = 1.0;
   for (int it = 1; it <= o.max_outer; ++it) {
     const double E = energy(u, t);
     if (!std::isfinite(E)) return false;  // the Dirichlet increment inverted a cell
@@ -174,7 +179,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         io.pdas.linear.coarse_solver.shift_indefinite = true;
         auto box = solver::make_box_solver(o.inner_solver, qp, P, io);
         solver::BoxLoopOptions bo;
-        bo.loop.tolerance = o.inner_tolerance;
+        bo.loop.tolerance = std::clamp(last_relative_step, o.inner_tolerance, std::max(o.inner_tolerance, 1e-3));
         bo.loop.max_iterations = o.inner_max_iterations;
         delta.setZero();
         inner = box->solve(delta, bo);
@@ -196,10 +201,14 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     const double scale = std::max(u.lpNorm<Eigen::Infinity>(), 1e-6 * extent_);
     // At convergence the predicted decrease drops below the round-off of E
     // and ρ means nothing: such a step is taken (it is a Newton step whose
-    // size is below any change E can show) and ends the load step.
+    // size is below any change E can show) and ends the load step. E's
+    // round-off is far above ε|E|: in each cell W is a small difference of
+    // O(strain) terms (neo-Hooke: ½μ(tr C − 3) − μ ln J), so 1e-11 |E|.
+    // The energy-norm size of such a step is about √(1e-11) of the state's,
+    // and the error after taking it is of its square.
     // (Not for a shifted model: its steps converge linearly, and a step at
     // the round-off of E can still be far from the tolerance.)
-    const bool round_off = rec.shift == 0.0 && std::abs(pred) <= 1e-14 * std::max(std::abs(E), 1e-300);
+    const bool round_off = rec.shift == 0.0 && std::abs(pred) <= 1e-11 * std::max(std::abs(E), 1e-300);
     const bool small = step_norm <= o.tolerance * scale || round_off;
     rec.energy = E_trial;
     rec.infeasibility = theta_trial;
@@ -222,6 +231,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     ++step.outer_iterations;
     if (accepted) {
       u = trial;
+      last_relative_step = step_norm / scale;
       if (rec.note != "restoration" && rec.rho > 0.75 && step_norm >= 0.8 * radius)
         radius = std::min(2.0 * radius, extent_);
       else if (rec.note != "restoration" && rec.rho < 0.25 && !small)

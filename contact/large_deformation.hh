@@ -75,7 +75,9 @@ struct LargeDeformationOptions {
   double eta = 0.01;            ///< accept when ρ = ared/pred ≥ eta
   std::string inner_solver = "tnnmg";
   solver::BoxSolverOptions inner;
-  double inner_tolerance = 1e-12;  ///< relative correction of the inner box solver
+  /// The inner box solver's relative correction tolerance: the relative size
+  /// of the last accepted step, between this floor and 1e-3.
+  double inner_tolerance = 1e-12;
   int inner_max_iterations = 500;
 };
 

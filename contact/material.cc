@@ -8,7 +8,7 @@
 
 namespace cmg::contact {
 
-void LinearElasticMaterial::validate(const std::string& name) const {
+void IsotropicConstants::validate(const std::string& name) const {
   auto fail = [&](const std::string& what, double value, const std::string& rule) {
     std::ostringstream s;
     s.precision(12);  // enough to recognise the input, without binary noise (0.7, not 0.69999999999999996)
@@ -79,6 +79,17 @@ Tangent StVenantKirchhoffMaterial::second_derivative(const Tensor& H) const {
           C(3 * i + j, 3 * k + q) =
               (i == k) * S(q, j) + l * F(i, j) * F(k, q) + m * F(i, q) * F(k, j) + m * B(i, k) * (j == q);
   return C;
+}
+
+void NeoHookeMaterial::validate(const std::string& name) const {
+  IsotropicConstants::validate(name);
+  if (!(poisson >= 0.0)) {
+    std::ostringstream s;
+    s.precision(12);
+    s << "material \"" << name << "\": Poisson ratio = " << poisson
+      << " must be >= 0 for neo-Hooke (lambda = " << lambda() << " < 0 makes its energy unbounded below as det F -> 0)";
+    throw std::runtime_error(s.str());
+  }
 }
 
 double NeoHookeMaterial::energy_density(const Tensor& H) const {

@@ -37,9 +37,9 @@ concept EnergyDensity = requires(const M& m, const Tensor& H) {
   { m.second_derivative(H) } -> std::convertible_to<Tangent>;
 };
 
-/// Isotropic linear elasticity, W = μ ε:ε + ½λ (tr ε)² with ε = ½(H + Hᵀ).
-/// Plane strain in 2D. Plain value type; validate() before use.
-struct LinearElasticMaterial {
+/// The isotropic constants every material here is given by: E and ν, and
+/// the Lamé constants λ, μ they define.
+struct IsotropicConstants {
   double young = 0.0;    ///< Young's modulus E > 0
   double poisson = 0.0;  ///< Poisson ratio, -1 < ν < 0.5
 
@@ -49,7 +49,11 @@ struct LinearElasticMaterial {
   /// Throws std::runtime_error naming the material and the offending value
   /// if E ≤ 0, ν ≥ 0.5 (incompressible: P1 locks and λ is infinite) or ν ≤ -1.
   void validate(const std::string& name) const;
+};
 
+/// Isotropic linear elasticity, W = μ ε:ε + ½λ (tr ε)² with ε = ½(H + Hᵀ).
+/// Plane strain in 2D. Plain value type; validate() before use.
+struct LinearElasticMaterial : IsotropicConstants {
   double energy_density(const Tensor& H) const;
   /// σ = 2μ ε + λ tr(ε) I (symmetric, so it is ∂W/∂H for the nonsymmetric H too).
   Tensor first_derivative(const Tensor& H) const;
@@ -60,16 +64,10 @@ struct LinearElasticMaterial {
 static_assert(EnergyDensity<LinearElasticMaterial>);
 
 /// St. Venant–Kirchhoff: W = μ tr E² + ½λ (tr E)², E = ½(FᵀF − I), the
-/// linear material's law applied to the Green–Lagrange strain. λ, μ from
-/// E and ν as for the linear material. Objective, but not polyconvex: under
+/// linear material's law applied to the Green–Lagrange strain. Objective, but not polyconvex: under
 /// strong compression W has a maximum and its Hessian is indefinite (the
 /// outer trust-region loop must cope); W is finite even for det F ≤ 0.
-struct StVenantKirchhoffMaterial {
-  double young = 0.0, poisson = 0.0;
-  double lambda() const { return LinearElasticMaterial{young, poisson}.lambda(); }
-  double mu() const { return LinearElasticMaterial{young, poisson}.mu(); }
-  void validate(const std::string& name) const { LinearElasticMaterial{young, poisson}.validate(name); }
-
+struct StVenantKirchhoffMaterial : IsotropicConstants {
   double energy_density(const Tensor& H) const;
   /// P = F S, S = λ tr E I + 2μ E.
   Tensor first_derivative(const Tensor& H) const;
@@ -82,12 +80,10 @@ struct StVenantKirchhoffMaterial {
 /// a step that inverts one is rejected by any descent test). λ, μ are the
 /// Lamé constants of the small-strain limit, where W agrees with the linear
 /// material to second order.
-struct NeoHookeMaterial {
-  double young = 0.0, poisson = 0.0;
-  double lambda() const { return LinearElasticMaterial{young, poisson}.lambda(); }
-  double mu() const { return LinearElasticMaterial{young, poisson}.mu(); }
-  void validate(const std::string& name) const { LinearElasticMaterial{young, poisson}.validate(name); }
-
+struct NeoHookeMaterial : IsotropicConstants {
+  /// As the constants' check, and ν ≥ 0: with λ < 0 the term ½λ (ln J)²
+  /// outgrows −μ ln J as J → 0, so W is unbounded below.
+  void validate(const std::string& name) const;
   /// +∞ for det F ≤ 0.
   double energy_density(const Tensor& H) const;
   /// P = μ (F − F⁻ᵀ) + λ ln J F⁻ᵀ (NaN for det F ≤ 0: check the energy first).

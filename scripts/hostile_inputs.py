@@ -34,6 +34,7 @@ CYLINDER = "hertz_cylinder.toml"     # 2D Signorini against a plane
 TWO = "hertz_two_cylinders.toml"     # two bodies, one mortar pair
 LSHAPE = "lshape.toml"
 CUBE = "cube.toml"
+COMPRESSION = "compression_neo_hooke.toml"  # large deformation, moving plane
 
 
 class Case:
@@ -55,7 +56,8 @@ def small(base):
     """Overrides that keep a data file's run small."""
     return {"square.toml": ["mesh.levels=1"], "membrane_obstacle.toml": ["mesh.levels=1"],
             "hertz_cylinder.toml": ["mesh.levels=0"], "hertz_two_cylinders.toml": ["mesh.levels=0"],
-            "lshape.toml": ["mesh.levels=1"], "cube.toml": ["mesh.levels=0"]}.get(base, [])
+            "lshape.toml": ["mesh.levels=1"], "cube.toml": ["mesh.levels=0"],
+            "compression_neo_hooke.toml": ["mesh.levels=0", "load.steps=2"]}.get(base, [])
 
 
 def cases():
@@ -76,6 +78,18 @@ def cases():
         for v in vals:
             base = MEMBRANE if key.startswith("solver.linear") else SQUARE
             add(Case(f"{key}={v}", base, [f"{key}={v}"], tokens=[key.split(".")[-1]]))
+    # ---- large deformation: what the loop cannot take
+    add(Case("material model unknown", COMPRESSION, ["materials.body.model=\"mooney\""], tokens=["model", "neo-hooke"]))
+    add(Case("moving obstacle, linear material", COMPRESSION, ["materials.body.model=\"linear\""],
+             tokens=["translation", "large-deformation"]))
+    add(Case("load steps 0", COMPRESSION, ["load.steps=0"], tokens=["steps"]))
+    add(Case("mortar pair at large deformation", TWO, ["materials.default.model=\"neo-hooke\""],
+             tokens=["not supported yet"]))
+    add(Case("large deformation, discretization stop", COMPRESSION, ["solver.tolerance=\"discretization\"",
+             "solver.nested=true"], tokens=["discretization"]))
+    add(Case("neo-Hooke poisson 0.5", COMPRESSION, ["materials.body.poisson=0.5"], tokens=["poisson"]))
+    add(Case("neo-Hooke poisson < 0", COMPRESSION, ["materials.body.poisson=-0.2"],
+             tokens=["materials.body", "must be >= 0 for neo-Hooke"]))
     # ---- 3: pairs that cannot work
     add(Case("pair slave = master", TWO, ["contact.pair.0.master=\"upper_contact\""], tokens=["same boundary"]))
     add(Case("pair slave under Dirichlet", TWO, ["contact.pair.0.slave=\"upper_top\""], tokens=["pair"]))

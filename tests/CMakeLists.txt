@@ -21,13 +21,18 @@ endif()
 set(CONTACTMG_TEST_TIMEOUT_SCALE ${default_scale} CACHE STRING "Factor on the timeouts of the tests")
 math(EXPR test_timeout "600 * ${CONTACTMG_TEST_TIMEOUT_SCALE}")
 math(EXPR discovery_timeout "60 * ${CONTACTMG_TEST_TIMEOUT_SCALE}")
+# One BLAS thread per test (as contactmg itself, apps/memory.hh):
+# with ctest -j2 on two cores, idle OpenBLAS threads wait busily and slow
+# every other test down.
+set(test_environment "OPENBLAS_NUM_THREADS=1")
 foreach(src ${TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE ${TEST_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE CONTACTMG_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     CONTACTMG_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT ${discovery_timeout} PROPERTIES TIMEOUT ${test_timeout})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT ${discovery_timeout} PROPERTIES TIMEOUT ${test_timeout}
+    ENVIRONMENT "${test_environment}")
 endforeach()
 # CGAL's exact kernel is the oracle of the polygon clipping test.
 find_package(CGAL REQUIRED)
@@ -62,7 +67,8 @@ if(TARGET contactmg_petsc)
   add_executable(test_petsc_vi test_petsc_vi.cc)
   target_link_libraries(test_petsc_vi PRIVATE contactmg_apps contactmg_apps_nohdf5 contactmg_petsc GTest::gtest_main)
   target_compile_definitions(test_petsc_vi PRIVATE CONTACTMG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-  gtest_discover_tests(test_petsc_vi DISCOVERY_TIMEOUT ${discovery_timeout} PROPERTIES TIMEOUT ${test_timeout})
+  gtest_discover_tests(test_petsc_vi DISCOVERY_TIMEOUT ${discovery_timeout} PROPERTIES TIMEOUT ${test_timeout}
+    ENVIRONMENT "${test_environment}")
   add_test(NAME petsc_compare COMMAND $<TARGET_FILE:contactmg> compare ${PROJECT_SOURCE_DIR}/data/membrane_obstacle.toml
     --solvers tnnmg,petsc-rsls --levels 2:4 --output ${PROJECT_BINARY_DIR}/petsc_compare)
   set_tests_properties(petsc_compare PROPERTIES TIMEOUT ${test_timeout})

@@ -148,13 +148,19 @@ TEST(Examples, SphereUnderPressureMatchesAnalyticDisplacement) {
   EXPECT_NEAR(r.at("result").at("max_displacement").number(), exact, 0.02 * exact);
 }
 
-// A coarse mesh that resolves the body (16,200 dofs on the coarsest level):
-// the smoothed-aggregation levels below it give the same contact solution
-// as the exact coarsest solve, at a rate close to it (measured 0.097
-// against 0.082 at level 1).
+// A coarse mesh that resolves the body: the smoothed-aggregation levels
+// below it give the same contact solution as the exact coarsest solve, at a
+// rate close to it. A coarser variant of the example for the test's time
+// (hc = 0.03: 7,542 coarse dofs, 55,149 at level 1, below coarsest_dofs =
+// 2000; measured rate 0.097 against 0.090; the example's own 16,200 coarse
+// dofs: 0.097 against 0.082).
 TEST(Examples, ResolvedCoarseMeshAlgebraicLevelsKeepTheSolutionAndTheRate) {
-  const Json exact = run("hertz_sphere_resolved.toml", {"solver.coarsest_dofs=0", "output.write=false"}, "resolved0");
-  const Json algebraic = run("hertz_sphere_resolved.toml", {"output.write=false"}, "resolved1");
+  const std::vector<std::string> sets{"mesh.parameters.hc=0.03", "output.write=false"};
+  std::vector<std::string> exact_sets = sets, algebraic_sets = sets;
+  exact_sets.push_back("solver.coarsest_dofs=0");
+  algebraic_sets.push_back("solver.coarsest_dofs=2000");
+  const Json exact = run("hertz_sphere_resolved.toml", exact_sets, "resolved0");
+  const Json algebraic = run("hertz_sphere_resolved.toml", algebraic_sets, "resolved1");
   const Json& le = exact.at("levels").at(0);
   const Json& la = algebraic.at("levels").at(0);
   EXPECT_NEAR(la.at("energy").number(), le.at("energy").number(), 1e-9 * std::abs(le.at("energy").number()));

@@ -83,7 +83,9 @@ TEST(HyperelasticMaterial, SmallStrainLimitIsTheLinearMaterial) {
           double previous = 0.0;
           for (double t : {1e-3, 5e-4}) {
             const double err = std::abs(m.energy_density(t * H) / (t * t) - lin.energy_density(H));
-            if (previous > 0.0) EXPECT_NEAR(previous / err, 2.0, 0.2) << "first order in t";
+            if (previous > 0.0) {
+              EXPECT_NEAR(previous / err, 2.0, 0.2) << "first order in t";
+            }
             previous = err;
           }
         },
@@ -122,6 +124,16 @@ TEST(HyperelasticMaterial, NeoHookeIsInfiniteWhenInverted) {
   EXPECT_EQ(model_name(make_material("neo-hooke", 1.0, 0.3)), "neo-hooke");
   EXPECT_EQ(model_name(make_material("svk", 1.0, 0.3)), "svk");
   EXPECT_THROW(make_material("mooney", 1.0, 0.3), std::invalid_argument);
+  // λ < 0 (ν < 0) is a valid linear material but not a neo-Hooke one.
+  EXPECT_NO_THROW((LinearElasticMaterial{1.0, -0.2}.validate("m")));
+  try {
+    NeoHookeMaterial{1.0, -0.2}.validate("rubber");
+    ADD_FAILURE() << "no error for nu < 0";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("\"rubber\": Poisson ratio = -0.2 must be >= 0 for neo-Hooke"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // A smooth displacement field of size `scale` on the mesh nodes.
