@@ -283,6 +283,32 @@ void report_times(double t_assembly, const contact::AssemblyTiming& assembly, co
   aj["dirichlet"] = assembly.dirichlet;
 }
 
+/// A large-deformation level (a material model other than linear): the
+/// load steps of apps/large_deformation_run.hh on the level's mesh; `sys`
+/// (the linear assembly) gives the Dirichlet dofs for the rigid-mode check.
+LevelRun solve_large_deformation_level(const RunState& st, int level, const contact::LinearSystem& sys, Json& lj) {
+  const RunConfig& cfg = st.cfg;
+  if (cfg.constrained()) {  // (assemble_level checks the others; contact holds no rigid mode: it is frictionless)
+    try {
+      contact::check_rigid_modes_fixed(st.hierarchy.level(level), sys.fixed, st.data.block_size);
+    } catch (const std::exception& e) {
+      throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
+    }
+  }
+  const LargeDeformationLevel ld =
+      run_large_deformation_level(cfg, st.data, st.hierarchy, level, st.obstacle, st.options.quiet, lj);
+  lj["solver"] = "trust-region/" + ld.inner_solver;
+  LevelRun run;
+  run.result.converged = ld.result.converged;
+  run.result.reason = ld.result.reason;
+  run.result.iterations = static_cast<int>(ld.result.history.size());
+  run.t_solve = ld.seconds;
+  run.x = ld.result.u;
+  run.energy = ld.result.steps.empty() ? 0.0 : ld.result.steps.back().energy;
+  run.matrix_nonzeros = static_cast<long>(sys.A.nonZeros());
+  return run;
+}
+
 /// Assembles and solves one level; returns its report entry.
 Json run_level(RunState& st, int level) {
   const RunConfig& cfg = st.cfg;
@@ -292,13 +318,6 @@ Json run_level(RunState& st, int level) {
   auto t0 = Clock::now();
   contact::AssemblyTiming assembly_phases;
   contact::LinearSystem sys = assemble_level(st, mesh, assembly_phases);
-  if (st.data.large_deformation && cfg.constrained()) {  // (contact holds no rigid mode: it is frictionless)
-    try {
-      contact::check_rigid_modes_fixed(mesh, sys.fixed, st.data.block_size);
-    } catch (const std::exception& e) {
-      throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
-    }
-  }
   const double t_assembly = seconds_since(t0);
   const long n = sys.A.rows();
   lj["dofs"] = n;
@@ -320,16 +339,7 @@ Json run_level(RunState& st, int level) {
   const solver::Vector* ref = st.references.count(level) ? &st.references[level] : nullptr;
   LevelRun run;
   if (st.data.large_deformation) {
-    const LargeDeformationLevel ld =
-        run_large_deformation_level(cfg, st.data, st.hierarchy, level, st.obstacle, st.options.quiet, lj);
-    lj["solver"] = "trust-region/" + ld.inner_solver;
-    run.result.converged = ld.result.converged;
-    run.result.reason = ld.result.reason;
-    run.result.iterations = static_cast<int>(ld.result.history.size());
-    run.t_solve = ld.seconds;
-    run.x = ld.result.u;
-    run.energy = ld.result.steps.empty() ? 0.0 : ld.result.steps.back().energy;
-    run.matrix_nonzeros = static_cast<long>(sys.A.nonZeros());
+    run = solve_large_deformation_level(st, level, sys, lj);
   } else if (cfg.constrained()) {
     const contact::Solution* start =
         cfg.solver.nested && st.last_constrained ? &st.last_constrained->solution : nullptr;

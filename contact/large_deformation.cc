@@ -162,16 +162,19 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     solver::BoxSolveResult inner;
     double pred = 0.0;  // −m(δ) of the model that was solved
     const solver::Vector diag = H.diagonal();
+    solver::Matrix shifted;  // H + σ|D|, only once a shift is needed
     for (double shift = 0.0;; shift = shift == 0.0 ? 1e-4 : 10.0 * shift) {
       if (shift > 10.0)
         throw std::runtime_error(fmt::format(
             "large deformation: the model at load {:g} is not convex enough for the inner solver even with a "
             "proximal shift of 10 x its diagonal",
             t));
-      solver::Matrix Hs = H;
-      if (shift > 0.0)
+      if (shift > 0.0) {
+        shifted = H;
         for (long i = 0; i < n; ++i)
-          if (!fixed_[i]) Hs.coeffRef(i, i) += shift * std::abs(diag[i]);
+          if (!fixed_[i]) shifted.coeffRef(i, i) += shift * std::abs(diag[i]);
+      }
+      const solver::Matrix& Hs = shift > 0.0 ? shifted : H;
       try {
         const solver::BoxConstrainedProblem qp(Hs, b, lo, hi, d_);
         solver::BoxSolverOptions io = o.inner;

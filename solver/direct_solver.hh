@@ -53,6 +53,7 @@ class DirectSolver {
   void solve(const Vector& b, Vector& x) const;
 
   bool ok() const { return ok_; }
+  const DirectSolverOptions& options() const { return options_; }
   const std::string& error() const { return error_; }
   int rows() const { return n_; }
   double analyze_seconds() const { return analyze_seconds_; }

@@ -59,11 +59,7 @@ const char* name(TruncationUpdate u) { return u == TruncationUpdate::dirty_rows 
 GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vector<Matrix> prolongations,
                                      int block_size, DirectSolverOptions coarse_options,
                                      const AlgebraicCoarsening& algebraic)
-    : fine_(&fine),
-      fixed_(std::move(fixed)),
-      bs_(block_size),
-      coarse_options_(coarse_options),
-      coarse_(coarse_options) {
+    : fine_(&fine), fixed_(std::move(fixed)), bs_(block_size), coarse_(coarse_options) {
   if (fine.rows() != fine.cols() || !fine.isCompressed())
     throw std::invalid_argument("GalerkinHierarchy: fine matrix must be square and compressed");
   if (block_size < 1 || block_size > 3 || fine.rows() % block_size != 0)
@@ -186,11 +182,9 @@ void GalerkinHierarchy::add_algebraic_levels(const AlgebraicCoarsening& algebrai
   diag_pos_.insert(diag_pos_.begin(), k, std::vector<int>());
   diag_.insert(diag_.begin(), k, BlockDiagonal());
   marker_.insert(marker_.begin(), k, std::vector<unsigned char>());
+  // (No truncation of P[0] at the fixed dofs when there are no mesh levels:
+  // smoothed_aggregation already cut the rows at the mask it was given.)
   for (int l = k + 1; l <= finest(); ++l) products_[l].set_row_mask(&mask_[l]);
-  if (finest() == k) {  // there were no mesh levels: the fine matrix's mask is the fixed one
-    Matrix truncated = truncate_rows(P[0], mask_[k]);
-    P[0].swap(truncated);
-  }
   for (int l = k; l >= 1; --l) build_level(l, std::move(P[k - l]));
   algebraic_levels_ = k;
 }
@@ -242,7 +236,7 @@ void GalerkinHierarchy::refactorize() {
     ++timings_.regularized_coarse_factorizations;
     return;
   }
-  if (coarse_options_.shift_indefinite) {  // a nonconvex model: any SPD coarse matrix will do
+  if (coarse_.options().shift_indefinite) {  // a nonconvex model: any SPD coarse matrix will do
     for (double sigma = 1e-6; sigma <= 10.0; sigma *= 10.0) {
       for (int i = 0; i < shifted.rows(); ++i) {
         const double a = std::fabs(A0.coeff(i, i));

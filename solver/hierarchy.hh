@@ -133,7 +133,6 @@ class GalerkinHierarchy {
   std::vector<std::vector<int>> diag_pos_;  // position of the diagonal entry per row, l < L
   std::vector<BlockDiagonal> diag_;
   Matrix single_level_;  // L = 0: the fine matrix with identity rows at masked dofs
-  DirectSolverOptions coarse_options_;
   DirectSolver coarse_;
   std::vector<std::vector<unsigned char>> marker_;
   mutable Vector coarse_r_, coarse_c_;

@@ -12,6 +12,7 @@
 #include "solver/linear_multigrid.hh"
 #include "solver/loop_solver.hh"
 #include "test_solver_problems.hh"
+#include "test_solver_rates.hh"
 
 namespace cmg::solver {
 namespace {
@@ -20,20 +21,7 @@ using namespace testing;
 
 // Asymptotic energy-norm contraction of the error for A x = 0 from a random start.
 double measure_rate(LinearMultigrid& mg, const LinearProblem& p, int cycles = 20) {
-  const EnergyNorm norm(p.A);
-  const Vector b = Vector::Zero(p.A.rows());
-  Vector x = random_vector(p.A.rows(), 5);
-  zero_masked(x, p.fixed);
-  std::vector<IterationRecord> history(1);
-  history[0].norm = norm(x);
-  for (int k = 1; k <= cycles; ++k) {
-    mg.cycle(b, x);
-    IterationRecord r;
-    r.iteration = k;
-    r.norm = norm(x);
-    history.push_back(r);
-  }
-  return asymptotic_rate(history, 5, 1e-12);
+  return cycle_contraction_rate(mg, p.A, p.fixed, cycles, 5, 1e-12);
 }
 
 TEST(LinearMultigrid, VCycleRate2dLaplaceIsSmallAndLevelIndependent) {

@@ -14,6 +14,7 @@
 #include "solver/smoothed_aggregation.hh"
 #include "solver/tnnmg.hh"
 #include "test_solver_obstacle.hh"
+#include "test_solver_rates.hh"
 
 namespace cmg::solver {
 namespace {
@@ -98,24 +99,6 @@ TEST(SmoothedAggregation, InvalidSizesAreRefused) {
   EXPECT_THROW(smoothed_aggregation(A, 2, Eigen::MatrixXd::Ones(A.rows(), 1), none), std::invalid_argument);
 }
 
-// Energy-norm contraction of the error for A x = 0 from a random start.
-double cycle_rate(LinearMultigrid& mg, const Matrix& A, const DofMask& fixed) {
-  const EnergyNorm norm(A);
-  const Vector b = Vector::Zero(A.rows());
-  Vector x = random_vector(A.rows(), 7);
-  zero_masked(x, fixed);
-  std::vector<IterationRecord> history(1);
-  history[0].norm = norm(x);
-  for (int k = 1; k <= 25; ++k) {
-    mg.cycle(b, x);
-    IterationRecord r;
-    r.iteration = k;
-    r.norm = norm(x);
-    history.push_back(r);
-  }
-  return asymptotic_rate(history, 5, 1e-13);
-}
-
 // Algebraic levels alone (no mesh levels at all) make a working multigrid
 // method: the rates of plain smoothed aggregation with V(2,2) block GS
 // (measured 0.23, 0.55, 0.40; unsmoothed aggregation gives 0.77 on the
@@ -137,7 +120,7 @@ TEST(SmoothedAggregation, MultigridFromASingleLevel) {
     o.algebraic.max_coarsest_dofs = 100;
     o.algebraic.near_null = std::make_shared<const Eigen::MatrixXd>(near_null(g, bs));
     LinearMultigrid mg(A, fixed, {}, o);
-    const double rate = cycle_rate(mg, A, fixed);
+    const double rate = cycle_contraction_rate(mg, A, fixed, 25, 7, 1e-13);
     std::printf("SA V(2,2), %dD %s, %ld dofs: %d algebraic levels, coarsest %ld dofs, rate %.3f\n", c.dim,
                 c.pde == Pde::laplace ? "Laplace" : "elasticity", static_cast<long>(A.rows()),
                 mg.hierarchy().algebraic_levels(), static_cast<long>(mg.hierarchy().matrix(0).rows()), rate);
