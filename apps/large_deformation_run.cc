@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "apps/constrained_solve.hh"
 #include "apps/parameters.hh"
@@ -10,17 +12,23 @@
 #include "solver/timer.hh"
 
 namespace cmg::apps {
+namespace {
+
+grid::Point point3(const std::vector<double>& v) { return {v.at(0), v.at(1), v.at(2)}; }
+
+}  // namespace
 
 LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const ProblemData& data,
                                                   const grid::GridHierarchy& hierarchy, int level,
                                                   const std::shared_ptr<const contact::Obstacle>& obstacle, bool quiet,
-                                                  Json& lj) {
+                                                  const CheckpointPaths& checkpoints, Json& lj) {
   LargeDeformationLevel out;
   // The inner box solver: the file's if it is one (signorini), else TNNMG
   // (elasticity: the trust-region model is box-constrained even without contact).
   out.inner_solver = solver::is_box_solver(cfg.solver.type) ? cfg.solver.type : "tnnmg";
   contact::LargeDeformationOptions o;
   o.load_steps = cfg.load_steps;
+  o.outer = cfg.solver.outer == "newton" ? contact::OuterLoop::newton : contact::OuterLoop::trust_region;
   o.max_outer = cfg.solver.max_iterations;
   o.inner_solver = out.inner_solver;
   o.inner = box_solver_options(cfg.solver);
@@ -30,10 +38,28 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
     contact::LargeDeformationProblem problem(hierarchy, level, data.hyperelastic_materials, data.conditions,
                                              data.body_force);
     if (obstacle) {
-      const auto& t = cfg.obstacle.translation;
-      problem.set_obstacle(obstacle, cfg.contact.boundaries, {t[0], t[1], t[2]}, cfg.contact.search_distance);
+      const auto& ob = cfg.obstacle;
+      contact::RigidMotion motion;
+      motion.translation = point3(ob.translation);
+      motion.axis = point3(ob.rotation_axis);
+      motion.angle = ob.rotation_angle * M_PI / 180.0;
+      motion.centre = point3(ob.rotation_centre);
+      problem.set_obstacle(obstacle, cfg.contact.boundaries, motion, cfg.contact.search_distance);
     }
-    out.result = problem.solve(o);
+    const long dofs = static_cast<long>(hierarchy.level(level).n_nodes()) * hierarchy.level(level).dim;
+    const std::string config = config_file_text(cfg);
+    std::optional<contact::LoadPathState> resume;
+    if (!checkpoints.restart_dir.empty()) {
+      resume = read_checkpoint(checkpoints.restart_dir, level, config, dofs);
+      if (!quiet)
+        std::printf("  resumed from %s at load %.4f (%zu load steps done)\n",
+                    checkpoint_file(checkpoints.restart_dir, level).c_str(), resume->done, resume->steps.size());
+    }
+    contact::LoadStepObserver observer;
+    if (!checkpoints.write_dir.empty())
+      observer = [&](const contact::LoadPathState& s) { write_checkpoint(checkpoints.write_dir, level, config, s); };
+    out.result = problem.solve(o, observer, resume ? &*resume : nullptr);
+    out.resumed_at = resume ? resume->done : 0.0;
   } catch (const std::invalid_argument& e) {
     throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
   } catch (const std::runtime_error& e) {
@@ -42,6 +68,8 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
   out.seconds = solver::seconds_since(t0);
   Json& ld = lj["large_deformation"];
   ld["inner_solver"] = out.inner_solver;
+  ld["outer"] = cfg.solver.outer;
+  ld["resumed_at"] = out.resumed_at;
   ld["converged"] = out.result.converged;
   ld["reason"] = out.result.reason;
   long rejected = 0;

@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "apps/checkpoint.hh"
 #include "apps/json.hh"
 #include "apps/problem_data.hh"
 #include "apps/run_config.hh"
@@ -16,7 +17,8 @@ namespace cmg::apps {
 
 struct LargeDeformationLevel {
   contact::LargeDeformationResult result;
-  double seconds = 0.0;  ///< all load steps
+  double seconds = 0.0;     ///< all load steps
+  double resumed_at = 0.0;  ///< the load the run was resumed from (0: from the start)
   std::string inner_solver;
 };
 
@@ -24,10 +26,12 @@ struct LargeDeformationLevel {
 /// into lj ("large_deformation": per load step load, outer and inner
 /// iterations, rejected steps, energy, infeasibility, trust-region radius,
 /// contact force and active nodes). Prints one line per load step unless
-/// quiet. Throws InputError for problem data the loop cannot take.
+/// quiet. Writes a checkpoint after every load step and resumes from one
+/// (apps/checkpoint.hh) where `checkpoints` says so. Throws InputError for
+/// problem data the loop cannot take and for a checkpoint that does not match.
 LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const ProblemData& data,
                                                   const grid::GridHierarchy& hierarchy, int level,
                                                   const std::shared_ptr<const contact::Obstacle>& obstacle, bool quiet,
-                                                  Json& lj);
+                                                  const CheckpointPaths& checkpoints, Json& lj);
 
 }  // namespace cmg::apps

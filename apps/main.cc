@@ -53,6 +53,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--solutions-out", run.solutions_out, "write the solutions per level (binary)");
   run_cmd->add_option("--max-memory", run.max_memory,
                       "refuse runs whose estimated size exceeds this (16G, 800M; default 3/4 of the memory)");
+  run_cmd->add_option("--checkpoint", run.checkpoint_directory,
+                      "large deformation: write the state after every load step into this directory");
+  run_cmd->add_option("--restart", run.restart_directory,
+                      "large deformation: resume from the checkpoint in this directory (same parameters)");
   run_cmd->add_flag("--print-config", run.print_config,
                     "print the effective configuration (every key, its value and source) as TOML and exit");
 

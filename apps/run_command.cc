@@ -296,8 +296,9 @@ LevelRun solve_large_deformation_level(const RunState& st, int level, const cont
     }
   }
   const LargeDeformationLevel ld =
-      run_large_deformation_level(cfg, st.data, st.hierarchy, level, st.obstacle, st.options.quiet, lj);
-  lj["solver"] = "trust-region/" + ld.inner_solver;
+      run_large_deformation_level(cfg, st.data, st.hierarchy, level, st.obstacle, st.options.quiet,
+                                  {st.options.checkpoint_directory, st.options.restart_directory}, lj);
+  lj["solver"] = cfg.solver.outer + "/" + ld.inner_solver;
   LevelRun run;
   run.result.converged = ld.result.converged;
   run.result.reason = ld.result.reason;
@@ -449,6 +450,16 @@ void check_output_paths(const RunConfig& cfg, const RunOptions& options) {
   }
   if (!options.json_report.empty()) check_output_file(options.json_report, "--json");
   if (!options.solutions_out.empty()) check_output_file(options.solutions_out, "--solutions-out");
+  if (!options.checkpoint_directory.empty() || !options.restart_directory.empty()) {
+    if (!cfg.large_deformation())
+      throw InputError(fmt::format(
+          "{}: --checkpoint and --restart are for large-deformation runs (load steps; a [materials.NAME] model = "
+          "\"svk\" or \"neo-hooke\"); this run is linear",
+          cfg.file));
+    if (!options.checkpoint_directory.empty()) check_output_directory(options.checkpoint_directory, "--checkpoint");
+    if (!options.restart_directory.empty() && !std::filesystem::is_directory(options.restart_directory))
+      throw InputError(fmt::format("--restart '{}': not a directory", options.restart_directory));
+  }
   report_in_output_set(cfg, options);
 }
 

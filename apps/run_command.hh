@@ -16,10 +16,12 @@ struct RunOptions {
   std::string json_report;             ///< --json, empty: none
   std::string output_directory = "out";
   bool quiet = false;
-  std::string reference_in;   ///< solutions per level to measure against (solution_file.hh)
-  std::string solutions_out;  ///< write the solutions per level here
-  bool print_config = false;  ///< --print-config: print the effective configuration to stdout, do not solve
-  std::string max_memory;     ///< --max-memory (resource_limits.hh); empty: 3/4 of the machine's memory
+  std::string reference_in;          ///< solutions per level to measure against (solution_file.hh)
+  std::string solutions_out;         ///< write the solutions per level here
+  bool print_config = false;         ///< --print-config: print the effective configuration to stdout, do not solve
+  std::string max_memory;            ///< --max-memory (resource_limits.hh); empty: 3/4 of the machine's memory
+  std::string checkpoint_directory;  ///< --checkpoint: large deformation, after every load step (checkpoint.hh)
+  std::string restart_directory;     ///< --restart: resume a large-deformation run from its checkpoint
 };
 
 class Json;

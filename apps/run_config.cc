@@ -277,6 +277,14 @@ std::vector<KeyDecl> obstacle_keys() {
       array_key("obstacle.translation", 3, std::vector<ScalarInput>{0.0, 0.0, 0.0},
                 "large deformation: the obstacle's rigid translation at full load; it moves with the load "
                 "parameter (numbers)"),
+      array_key("obstacle.rotation_axis", 3, std::vector<ScalarInput>{0.0, 0.0, 1.0},
+                "large deformation: the axis of the obstacle's rigid rotation (numbers)"),
+      number_key("obstacle.rotation_angle", 0.0,
+                 "large deformation: the obstacle's rotation at full load, in degrees, about rotation_axis "
+                 "through rotation_centre (applied before the translation; both grow with the load)",
+                 closed_interval(-36000, 36000)),
+      array_key("obstacle.rotation_centre", 3, std::vector<ScalarInput>{0.0, 0.0, 0.0},
+                "large deformation: a point of the rotation axis (numbers)"),
       boolean_key("obstacle.allow_initial_penetration", false,
                   "accept nodes that start inside the obstacle (the constraint pushes them out) instead of an error"),
       scalar_key("obstacle.upper", std::nullopt, "obstacle problem: u <= upper (a number or an expression)")
@@ -335,6 +343,11 @@ void read_rigid_obstacle(ParameterSection& top, ParameterSection& k, RunConfig& 
   }
   o.allow_initial_penetration = s.boolean("allow_initial_penetration");
   o.translation = vec3("translation");
+  o.rotation_axis = vec3("rotation_axis");
+  o.rotation_angle = s.number("rotation_angle");
+  o.rotation_centre = vec3("rotation_centre");
+  if (o.rotation_angle != 0.0 && o.rotation_axis == std::vector<double>{0.0, 0.0, 0.0})
+    s.fail("rotation_axis", "the rotation axis must be a non-zero vector");
   s.check_all_used();
   if (!k.has("boundaries")) k.fail("boundaries", "missing required list of contact boundary names");
   for (auto& e : k.scalar_array("boundaries")) {
@@ -435,6 +448,10 @@ std::vector<KeyDecl> solver_keys() {
                  {"cycle", "pcg"}),
       integer_key("solver.linear_steps", solver::TnnmgOptions{}.linear_cycles,
                   "tnnmg: cycles (or CG iterations) per iteration", closed_interval(1, 100)),
+      string_key("solver.outer", "trust-region",
+                 "large deformation: the outer loop, the trust-region SQP loop or load-stepped Newton (full "
+                 "steps, damped only against inverted cells: the competitor)",
+                 {"trust-region", "newton"}),
   };
 }
 
@@ -487,6 +504,7 @@ void read_solver(ParameterSection& top, RunConfig& c) {
   // file serves `contactmg compare` (which switches solver.type); the
   // other solvers do not use them.
   if (c.constrained()) read_tnnmg_keys(s, v);
+  v.outer = s.string("outer");
   s.check_all_used();
 }
 
@@ -575,14 +593,18 @@ const std::vector<KeyDecl>& run_config_keys() {
 // What a large-deformation run (a material model other than linear) can do
 // today, checked once the whole file is read.
 void check_large_deformation(const RunConfig& c) {
-  const bool moving = c.obstacle.translation != std::vector<double>{0.0, 0.0, 0.0};
   if (!c.large_deformation()) {
-    if (moving)
+    if (c.obstacle.moves())
       throw InputError(
-          fmt::format("{}: [obstacle]: translation moves the obstacle with the load parameter, which "
-                      "only large-deformation runs have (a [materials.NAME] model = \"svk\" or "
+          fmt::format("{}: [obstacle]: translation and rotation_angle move the obstacle with the load parameter, "
+                      "which only large-deformation runs have (a [materials.NAME] model = \"svk\" or "
                       "\"neo-hooke\")",
                       c.file));
+    if (c.solver.outer != "trust-region")
+      throw InputError(fmt::format(
+          "{}: [solver]: outer = \"{}\" is the outer loop of large-deformation runs (a [materials.NAME] model "
+          "= \"svk\" or \"neo-hooke\"); this run is linear",
+          c.file, c.solver.outer));
     return;
   }
   if (!c.contact.pairs.empty())

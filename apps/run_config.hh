@@ -79,6 +79,10 @@ struct ObstacleInput {
   std::optional<ScalarInput> upper, lower;  ///< scalar obstacle problem: u ≤ upper, u ≥ lower
   bool allow_initial_penetration = false;
   std::vector<double> translation{0.0, 0.0, 0.0};  ///< large deformation: rigid motion at full load
+  std::vector<double> rotation_axis{0.0, 0.0, 1.0};
+  double rotation_angle = 0.0;  ///< degrees at full load, about rotation_axis through rotation_centre
+  std::vector<double> rotation_centre{0.0, 0.0, 0.0};
+  bool moves() const { return translation != std::vector<double>{0.0, 0.0, 0.0} || rotation_angle != 0.0; }
 };
 
 /// [[contact.pair]]: two deformable bodies (volumes of one mesh) coupled by
@@ -141,7 +145,8 @@ struct SolverInput {
   /// by linear multigrid (same hierarchy, cycle and tolerance) and report
   /// both times: the benchmark of "what does contact cost".
   bool compare_linear = false;
-  double pdas_c = 1.0;  ///< pdas: the complementarity parameter (relative to diag A)
+  double pdas_c = 1.0;                 ///< pdas: the complementarity parameter (relative to diag A)
+  std::string outer = "trust-region";  ///< large deformation: trust-region | newton
 };
 
 /// [verification.hertz]: compare the finest level's contact with Hertz's

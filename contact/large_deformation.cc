@@ -19,10 +19,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-grid::Point shifted(const grid::Point& y, const grid::Point& by, double t) {
-  return {y[0] - t * by[0], y[1] - t * by[1], y[2] - t * by[2]};
-}
-
 grid::Point deformed(const grid::Mesh& mesh, const solver::Vector& u, int node, int d) {
   grid::Point y = mesh.nodes[node];
   for (int i = 0; i < d; ++i) y[i] += u[static_cast<long>(node) * d + i];
@@ -65,30 +61,33 @@ LargeDeformationProblem::LargeDeformationProblem(const grid::GridHierarchy& hier
 }
 
 void LargeDeformationProblem::set_obstacle(std::shared_ptr<const Obstacle> obstacle,
-                                           const std::vector<std::string>& boundaries, const grid::Point& translation,
+                                           const std::vector<std::string>& boundaries, const RigidMotion& motion,
                                            double search_distance) {
   if (!obstacle) throw std::invalid_argument("LargeDeformationProblem::set_obstacle: no obstacle");
   obstacle_ = std::move(obstacle);
-  translation_ = translation;
+  motion_ = motion;
   const BoundaryNodes bn = boundary_nodes(mesh(), boundaries);
   contact_nodes_.clear();
   contact_areas_.clear();
   for (std::size_t i = 0; i < bn.nodes.size(); ++i)
-    if (std::abs(obstacle_->distance(mesh().nodes[bn.nodes[i]])) <= search_distance) {
+    if (std::abs(distance(mesh().nodes[bn.nodes[i]], 0.0)) <= search_distance) {
       contact_nodes_.push_back(bn.nodes[i]);
       contact_areas_.push_back(bn.area[i]);
     }
 }
 
 double LargeDeformationProblem::energy(const solver::Vector& u, double t) const {
-  return hyperelastic_energy(mesh(), materials_, u).energy - t * load_.dot(u);
+  // An inverted cell makes the state inadmissible for every model (SVK's
+  // W stays finite there, but such a state is no deformation): +∞, so that
+  // no step to it is ever accepted.
+  const HyperelasticEvaluation e = hyperelastic_energy(mesh(), materials_, u);
+  return e.inverted_cell >= 0 ? kInf : e.energy - t * load_.dot(u);
 }
 
 double LargeDeformationProblem::infeasibility(const solver::Vector& u, double t) const {
   double theta = 0.0;
   if (!obstacle_) return theta;
-  for (int p : contact_nodes_)
-    theta = std::max(theta, -obstacle_->distance(shifted(deformed(mesh(), u, p, d_), translation_, t)));
+  for (int p : contact_nodes_) theta = std::max(theta, -distance(deformed(mesh(), u, p, d_), t));
   return theta;
 }
 
@@ -102,6 +101,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     if (fixed_[i]) u[i] = t * dirichlet_[i];
   const double theta_tol = 1e-10 * extent_;
   const solver::Vector zero = solver::Vector::Zero(n);
+  const bool newton = o.outer == OuterLoop::newton;
   // Inexact inner solves (inexact Newton): the inner tolerance follows the
   // relative size of the last accepted step, so that far from the solution
   // a rough model minimiser suffices and near it the inner error stays
@@ -125,9 +125,10 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     std::vector<grid::Point> normals;
     std::vector<double> gaps;
     for (int p : contact_nodes_) {
-      const grid::Point y = shifted(deformed(m, u, p, d_), translation_, t);
-      const double dist = obstacle_->distance(y);
-      const grid::Point grad = obstacle_->gradient(y);
+      const grid::Point y = deformed(m, u, p, d_);
+      const grid::Point x = motion_.to_reference(y, t);
+      const double dist = obstacle_->distance(x);
+      const grid::Point grad = motion_.rotate(obstacle_->gradient(x), t);
       const double norm = std::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
       if (!(norm > 0.0) || !std::isfinite(norm) || !std::isfinite(dist))
         throw std::runtime_error(
@@ -146,18 +147,19 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     }
     solver::Vector lo, hi;
     contact.bounds(fixed_, zero, lo, hi);
+    const double box = newton ? kInf : radius;  // Newton: the linearised constraint alone
     for (long i = 0; i < n; ++i) {
       if (fixed_[i]) continue;
-      lo[i] = std::max(lo[i], -radius);
-      hi[i] = std::min(hi[i], radius);
-      if (hi[i] < lo[i]) lo[i] = hi[i] = (hi[i] < -radius ? -radius : radius);  // deeper than Δ: move by Δ
+      lo[i] = std::max(lo[i], -box);
+      hi[i] = std::min(hi[i], box);
+      if (hi[i] < lo[i]) lo[i] = hi[i] = (hi[i] < -box ? -box : box);  // deeper than Δ: move by Δ
     }
     // The inner solve, with a proximal shift where the model is not convex enough to set it up.
     OuterStepRecord rec;
     rec.load_step = attempt;
     rec.load = t;
     rec.iteration = it;
-    rec.radius = radius;
+    rec.radius = newton ? kInf : radius;
     solver::Vector delta = solver::Vector::Zero(n);
     solver::BoxSolveResult inner;
     double pred = 0.0;  // −m(δ) of the model that was solved
@@ -180,6 +182,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         solver::BoxSolverOptions io = o.inner;
         io.tnnmg.linear.coarse_solver.shift_indefinite = true;
         io.pdas.linear.coarse_solver.shift_indefinite = true;
+        io.pdas.relative_to_initial = true;  // the tolerance below is a relative reduction, as TNNMG's
         auto box = solver::make_box_solver(o.inner_solver, qp, P, io);
         solver::BoxLoopOptions bo;
         bo.loop.tolerance = std::clamp(last_relative_step, o.inner_tolerance, std::max(o.inner_tolerance, 1e-3));
@@ -190,15 +193,29 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         pred = b.dot(delta) - 0.5 * delta.dot(Hs * delta);
         break;
       } catch (const std::runtime_error&) {
-        continue;  // a diagonal block not positive definite: shift further
+        if (!newton) continue;    // a diagonal block not positive definite: shift further
+        rec.note = "indefinite";  // Newton's model has no minimiser: the load step fails
+        rec.accepted = false;
+        result.history.push_back(rec);
+        ++step.outer_iterations;
+        return false;
       }
     }
     rec.inner_iterations = inner.iterations;
     rec.inner_converged = inner.converged;
     step.inner_iterations += inner.iterations;
     contact.to_global(delta);
-    const solver::Vector trial = u + delta;
-    const double E_trial = energy(trial, t);
+    solver::Vector trial = u + delta;
+    double E_trial = energy(trial, t);
+    if (newton && !std::isfinite(E_trial)) {
+      // Newton's only damping: halve the step until no cell is inverted.
+      for (int k = 0; k < 40 && !std::isfinite(E_trial); ++k) {
+        delta *= 0.5;
+        trial = u + delta;
+        E_trial = energy(trial, t);
+      }
+      rec.note = "damped";
+    }
     const double theta_trial = infeasibility(trial, t);
     const double step_norm = delta.lpNorm<Eigen::Infinity>();
     const double scale = std::max(u.lpNorm<Eigen::Infinity>(), 1e-6 * extent_);
@@ -218,7 +235,11 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     rec.step_norm = step_norm;
     rec.rho = pred > 0.0 ? (E - E_trial) / pred : 0.0;
     bool accepted = false;
-    if (!std::isfinite(E_trial)) {
+    if (newton) {
+      // Full steps; a trial penetrating a curved obstacle is corrected by the next linearisation.
+      accepted = std::isfinite(E_trial);
+      if (!accepted) rec.note = "inverted";
+    } else if (!std::isfinite(E_trial)) {
       rec.note = "inverted";
     } else if (theta > theta_tol) {
       accepted = theta_trial <= 0.9 * theta || theta_trial <= theta_tol;
@@ -265,17 +286,33 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
   return false;
 }
 
-LargeDeformationResult LargeDeformationProblem::solve(const LargeDeformationOptions& o) const {
+LargeDeformationResult LargeDeformationProblem::solve(const LargeDeformationOptions& o,
+                                                      const LoadStepObserver& observer,
+                                                      const LoadPathState* resume) const {
   if (o.load_steps < 1 || o.max_outer < 1 || o.max_halvings < 0 || !(o.tolerance > 0.0))
     throw std::invalid_argument(
         fmt::format("LargeDeformationProblem::solve: load_steps {} and max_outer {} must be >= 1, max_halvings {} "
                     ">= 0, tolerance {:g} > 0",
                     o.load_steps, o.max_outer, o.max_halvings, o.tolerance));
   LargeDeformationResult result;
-  solver::Vector u = solver::Vector::Zero(static_cast<long>(mesh().n_nodes()) * d_);
+  const long n = static_cast<long>(mesh().n_nodes()) * d_;
+  solver::Vector u = solver::Vector::Zero(n);
   double radius = o.initial_radius > 0.0 ? o.initial_radius : 0.1 * extent_;
   const double full = 1.0 / o.load_steps;
   double done = 0.0, increment = full;
+  if (resume) {
+    if (resume->u.size() != n || !(resume->done >= 0.0 && resume->done <= 1.0) || !(resume->increment > 0.0) ||
+        !(resume->radius > 0.0))
+      throw std::invalid_argument(
+          fmt::format("LargeDeformationProblem::solve: the resume state (t = {:g}, {} values) does not belong to this "
+                      "problem ({} dofs)",
+                      resume->done, resume->u.size(), n));
+    u = resume->u;
+    done = resume->done;
+    increment = resume->increment;
+    radius = resume->radius;
+    result.steps = resume->steps;
+  }
   int halvings = 0;
   while (done < 1.0 - 1e-14) {
     const double t = std::min(1.0, done + increment);
@@ -292,13 +329,23 @@ LargeDeformationResult LargeDeformationProblem::solve(const LargeDeformationOpti
       result.steps.push_back(step);
       increment = std::min(full, 2.0 * increment);  // back towards the planned increment
       halvings = 0;
+      if (observer) observer(LoadPathState{done, increment, radius, u, result.steps});
       continue;
     }
     if (++halvings > o.max_halvings) {
+      // What the last attempt ran into, from its outer iterations.
+      std::map<std::string, int> notes;
+      const int last = result.history.empty() ? 0 : result.history.back().load_step;
+      for (const auto& h : result.history)
+        if (h.load_step == last && !h.accepted) ++notes[h.note.empty() ? "not converged" : h.note];
+      std::string why;
+      for (const auto& [note, count] : notes) why += fmt::format("{}{} {}", why.empty() ? "" : ", ", count, note);
       result.reason = fmt::format(
-          "load step to t = {:g} failed after {} halvings (last increment {:g}, last trust-region radius {:g}); the "
-          "last converged state is at t = {:g}",
-          t, o.max_halvings, increment, r, done);
+          "load step to t = {:g} failed after {} halvings (last increment {:g}{}; the last attempt's rejected "
+          "steps: {}); the last converged state is at t = {:g}",
+          t, o.max_halvings, increment,
+          o.outer == OuterLoop::newton ? "" : fmt::format(", last trust-region radius {:g}", r),
+          why.empty() ? "none, out of outer iterations" : why, done);
       result.u = u;
       return result;
     }

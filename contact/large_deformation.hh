@@ -45,11 +45,19 @@
 // (D its diagonal, σ = 1e-4, 1e-3, ... 10): a proximal term, which keeps
 // the model a model (ρ decides) and shortens the step like a smaller Δ.
 
+// The competitor (outer = newton): the same linearised contact problem
+// solved without a trust region and the full step taken, damped only where
+// it would invert a cell — the load-stepped (semi-smooth) Newton method of
+// finite-deformation contact codes when the inner solver is pdas. Where the
+// Hessian is indefinite its model has no minimiser, and Newton reports the
+// load step as failed ("indefinite") instead of shifting it.
+//
 // A load step that does not converge within max_outer iterations, or whose
 // Δ collapses, is halved and retried (at most max_halvings times); each
 // halving is reported in the result.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -64,7 +72,10 @@
 
 namespace cmg::contact {
 
+enum class OuterLoop { trust_region, newton };
+
 struct LargeDeformationOptions {
+  OuterLoop outer = OuterLoop::trust_region;
   int load_steps = 10;   ///< equal increments of the load parameter t ∈ (0, 1]
   int max_halvings = 6;  ///< halvings of a failed load step before giving up
   int max_outer = 60;    ///< outer iterations per attempted load step
@@ -114,6 +125,19 @@ struct LargeDeformationResult {
   solver::Vector u;                      ///< the last converged state (global coordinates)
 };
 
+/// Where the load path stands after a completed load step: everything the
+/// loop carries to the next one, so that a run resumed from it repeats the
+/// uninterrupted run's arithmetic exactly (a restart).
+struct LoadPathState {
+  double done = 0.0;                  ///< t of the last converged state
+  double increment = 0.0;             ///< the next load increment
+  double radius = 0.0;                ///< Δ at the end of the last load step
+  solver::Vector u;                   ///< the converged state at t = done
+  std::vector<LoadStepResult> steps;  ///< the completed load steps so far
+};
+/// Called after every completed load step (a checkpoint writer, a progress line).
+using LoadStepObserver = std::function<void(const LoadPathState&)>;
+
 /// Ownership: the hierarchy is lent (must outlive the problem); the
 /// obstacle is shared. Loads (Dirichlet values, tractions, body force) and
 /// the obstacle's translation are those at t = 1 and scale linearly with t.
@@ -126,22 +150,27 @@ class LargeDeformationProblem {
   LargeDeformationProblem(grid::GridHierarchy&&, int, std::map<int, HyperelasticMaterial>,
                           std::vector<BoundaryCondition>, const VectorExpression&) = delete;  // would dangle
 
-  /// Contact of the named boundaries with `obstacle`, moved rigidly by
-  /// t × translation. Nodes farther than search_distance from the obstacle
-  /// in the reference state are left out.
+  /// Contact of the named boundaries with `obstacle`, moved rigidly with
+  /// the load (RigidMotion at t). Nodes farther than search_distance from
+  /// the obstacle in the reference state are left out.
   void set_obstacle(std::shared_ptr<const Obstacle> obstacle, const std::vector<std::string>& boundaries,
-                    const grid::Point& translation, double search_distance = 1e300);
+                    const RigidMotion& motion = {}, double search_distance = 1e300);
 
-  LargeDeformationResult solve(const LargeDeformationOptions& options = {}) const;
+  /// The load path from t = 0, or from `resume` (a state an observer was
+  /// given by a run of the same problem and options). Throws
+  /// std::invalid_argument for invalid options or a resume state of another size.
+  LargeDeformationResult solve(const LargeDeformationOptions& options = {}, const LoadStepObserver& observer = {},
+                               const LoadPathState* resume = nullptr) const;
 
   const grid::Mesh& mesh() const { return hierarchy_.level(level_); }
-  /// E(u) at load t (stored energy − t fᵀu); +∞ with an inverted neo-Hooke cell.
+  /// E(u) at load t (stored energy − t fᵀu); +∞ with an inverted cell (any model).
   double energy(const solver::Vector& u, double t) const;
 
  private:
   bool attempt_load_step(double t, solver::Vector& u, double& radius, const LargeDeformationOptions& options,
                          LargeDeformationResult& result, LoadStepResult& step) const;
   double infeasibility(const solver::Vector& u, double t) const;
+  double distance(const grid::Point& y, double t) const { return obstacle_->distance(motion_.to_reference(y, t)); }
 
   const grid::GridHierarchy& hierarchy_;
   int level_;
@@ -154,7 +183,7 @@ class LargeDeformationProblem {
   solver::Matrix pattern_;
   double extent_ = 1.0;
   std::shared_ptr<const Obstacle> obstacle_;
-  grid::Point translation_{0, 0, 0};
+  RigidMotion motion_;
   std::vector<int> contact_nodes_;
   std::vector<double> contact_areas_;
 };

@@ -97,7 +97,30 @@ class ExpressionObstacle final : public Obstacle {
   double h_;
 };
 
+// Rodrigues' formula: v rotated by angle about the unit axis a.
+Point rodrigues(const Point& v, const Point& a, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle), ad = dot(a, v);
+  const Point cr{a[1] * v[2] - a[2] * v[1], a[2] * v[0] - a[0] * v[2], a[0] * v[1] - a[1] * v[0]};
+  return {v[0] * c + cr[0] * s + a[0] * ad * (1 - c), v[1] * c + cr[1] * s + a[1] * ad * (1 - c),
+          v[2] * c + cr[2] * s + a[2] * ad * (1 - c)};
+}
+
 }  // namespace
+
+bool RigidMotion::moves() const { return translation != Point{0, 0, 0} || angle != 0.0; }
+
+Point RigidMotion::to_reference(const Point& y, double t) const {
+  const Point v{y[0] - centre[0] - t * translation[0], y[1] - centre[1] - t * translation[1],
+                y[2] - centre[2] - t * translation[2]};
+  if (angle == 0.0) return {v[0] + centre[0], v[1] + centre[1], v[2] + centre[2]};
+  const Point r = rodrigues(v, normalized(axis, "rotation axis"), -t * angle);
+  return {r[0] + centre[0], r[1] + centre[1], r[2] + centre[2]};
+}
+
+Point RigidMotion::rotate(const Point& v, double t) const {
+  if (angle == 0.0) return v;
+  return rodrigues(v, normalized(axis, "rotation axis"), t * angle);
+}
 
 Point Obstacle::gradient(const Point& x) const {
   const double h = 1e-7;

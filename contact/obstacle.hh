@@ -29,6 +29,24 @@ class Obstacle {
   virtual std::string describe() const = 0;
 };
 
+/// A rigid motion of an obstacle with the load parameter t ∈ [0, 1]: at t
+/// the obstacle is rotated by t × angle about the axis through `centre`
+/// and then translated by t × translation, so that indentation (a
+/// translation) and rolling or sliding (with a rotation) are expressible.
+/// The moved obstacle's distance is d_t(y) = d(x) at the reference point
+/// x = R(t)ᵀ(y − centre − t T) + centre, and ∇d_t(y) = R(t) ∇d(x).
+struct RigidMotion {
+  grid::Point translation{0, 0, 0};
+  grid::Point axis{0, 0, 1};  ///< rotation axis (normalised by the motion; in 2D: z)
+  double angle = 0.0;         ///< rotation angle at t = 1, radians
+  grid::Point centre{0, 0, 0};
+  bool moves() const;
+  /// x for the deformed point y at load t.
+  grid::Point to_reference(const grid::Point& y, double t) const;
+  /// R(t) v: a direction of the reference obstacle in the moved one.
+  grid::Point rotate(const grid::Point& v, double t) const;
+};
+
 /// The half-space {(x − p)·n ≤ 0}: the body lives on the side n points to.
 std::unique_ptr<Obstacle> make_plane_obstacle(const grid::Point& point, const grid::Point& normal);
 /// A rigid ball |x − c| ≤ R (in 2D: a disc, z ignored if c and x have z = 0).

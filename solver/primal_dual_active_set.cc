@@ -316,7 +316,7 @@ void PrimalDualActiveSet::begin_solve(Vector& x, SolveState& st) {
   problem_.residual(x, st.lambda);
   st.f = kkt_norm(x, st.lambda);
   st.f0 = st.f;
-  if (!(s > 0.0)) s = st.f > 0.0 ? st.f : 1.0;
+  if (!(s > 0.0) || (options_.relative_to_initial && st.f > 0.0)) s = st.f > 0.0 ? st.f : 1.0;
   st.s = s;
   st.res.scale = s;
   st.eta_prev = options_.forcing_max;

@@ -62,6 +62,11 @@ struct PdasOptions {
   /// s = ‖(b − A x_D)_free‖₂ is the load including the lifted Dirichlet
   /// values x_D (if that is zero: s = ‖F(x₀)‖, or 1 if both are).
   double tolerance = 1e-10;
+  /// s = ‖F(x₀)‖ instead (when positive): a relative reduction of the
+  /// initial residual, as an inner solver of an outer Newton or SQP loop
+  /// needs — there b holds the contact reactions of the current state, so
+  /// ‖b_free‖ says nothing about how far x₀ = 0 is from the step.
+  bool relative_to_initial = false;
   /// ‖F‖ above this multiple of max(s, ‖F(x₀)‖), or a NaN, counts as divergence.
   double divergence_factor = 1e12;
 

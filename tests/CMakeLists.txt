@@ -59,6 +59,10 @@ if(TARGET contactmg AND Python3_Interpreter_FOUND)
   add_test(NAME output_kill COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kill_output_test.py
     $<TARGET_FILE:contactmg> ${PROJECT_SOURCE_DIR}/data)
   set_tests_properties(output_kill PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+  # A large-deformation run killed after a load step and restarted from its checkpoint.
+  add_test(NAME restart_kill COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py
+    $<TARGET_FILE:contactmg> ${PROJECT_SOURCE_DIR}/data)
+  set_tests_properties(restart_kill PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "${test_environment}")
 endif()
 
 # PETSc's VI Newton methods (only with PETSc): agreement with TNNMG, and

@@ -14,8 +14,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "contact/hyperelastic_energy.hh"
 #include "contact/large_deformation.hh"
 #include "contact/obstacle.hh"
+#include "contact/sparsity.hh"
 #include "test_contact_meshes.hh"
 
 namespace cmg::contact {
@@ -67,7 +69,7 @@ TEST(LargeDeformation, HomogeneousCompressionOfANeoHookeCube) {
     for (double lambda1 : {0.9, 0.7, 0.5}) {
       SCOPED_TRACE(std::string(grid::name(type)) + " lambda1 = " + std::to_string(lambda1));
       LargeDeformationProblem problem(hierarchy, level, {{1, NeoHookeMaterial{1.0, 0.3}}}, bcs, VectorExpression());
-      problem.set_obstacle(make_plane_obstacle({0, 0, 1}, {0, 0, -1}), {"back"}, {0, 0, lambda1 - 1.0});
+      problem.set_obstacle(make_plane_obstacle({0, 0, 1}, {0, 0, -1}), {"back"}, RigidMotion{{0, 0, lambda1 - 1.0}});
       LargeDeformationOptions o;
       o.load_steps = 5;
       const LargeDeformationResult r = problem.solve(o);
@@ -101,6 +103,174 @@ TEST(LargeDeformation, HomogeneousCompressionOfANeoHookeCube) {
       EXPECT_LE(outer, 15);
     }
   }
+}
+
+// The compressed cube of HomogeneousCompressionOfANeoHookeCube (hex8, level 1).
+struct CompressedCube {
+  grid::GridHierarchy hierarchy{test::structured_mesh(CellType::hex8, 2), 1};
+  std::vector<BoundaryCondition> bcs = [] {
+    std::vector<BoundaryCondition> b(3);
+    const char* names[] = {"left", "bottom", "front"};
+    for (int a = 0; a < 3; ++a) {
+      b[a].boundary = names[a];
+      b[a].kind = BoundaryCondition::Kind::dirichlet;
+      b[a].value[a] = Expression(0.0);
+    }
+    return b;
+  }();
+  LargeDeformationProblem problem(double lambda1) const {
+    LargeDeformationProblem p(hierarchy, 1, {{1, NeoHookeMaterial{1.0, 0.3}}}, bcs, VectorExpression());
+    p.set_obstacle(make_plane_obstacle({0, 0, 1}, {0, 0, -1}), {"back"}, RigidMotion{{0, 0, lambda1 - 1.0}});
+    return p;
+  }
+};
+
+// ‖a − b‖ in the energy norm of the Hessian at b, relative to ‖b‖.
+double relative_energy_difference(const grid::Mesh& mesh, const std::map<int, HyperelasticMaterial>& materials,
+                                  const solver::Vector& a, const solver::Vector& b) {
+  solver::Matrix H = stiffness_pattern(mesh, mesh.dim);
+  add_hyperelastic_hessian(mesh, materials, b, H);
+  const solver::Vector e = a - b;
+  return std::sqrt(std::abs(e.dot(H * e)) / b.dot(H * b));
+}
+
+TEST(LargeDeformation, NewtonAndInnerPdasReachTheTrustRegionState) {
+  // Both outer loops, each with inner TNNMG and inner pdas-mg, reach the
+  // same state; Newton needs no more load steps here (no indefiniteness).
+  const CompressedCube cube;
+  const LargeDeformationProblem problem = cube.problem(0.6);
+  const std::map<int, HyperelasticMaterial> materials{{1, NeoHookeMaterial{1.0, 0.3}}};
+  LargeDeformationOptions o;
+  o.load_steps = 4;
+  const LargeDeformationResult reference = problem.solve(o);
+  ASSERT_TRUE(reference.converged) << reference.reason;
+  for (OuterLoop outer : {OuterLoop::trust_region, OuterLoop::newton})
+    for (const char* inner : {"tnnmg", "pdas-mg"}) {
+      SCOPED_TRACE(std::string(outer == OuterLoop::newton ? "newton" : "trust-region") + " / " + inner);
+      o.outer = outer;
+      o.inner_solver = inner;
+      const LargeDeformationResult r = problem.solve(o);
+      ASSERT_TRUE(r.converged) << r.reason;
+      EXPECT_LT(relative_energy_difference(problem.mesh(), materials, r.u, reference.u), 1e-8);
+      EXPECT_NEAR(r.steps.back().contact_force[2], reference.steps.back().contact_force[2], 1e-9);
+      if (outer == OuterLoop::newton)
+        for (const auto& h : r.history) EXPECT_TRUE(std::isinf(h.radius));  // no trust region
+    }
+}
+
+TEST(LargeDeformation, RestartFromALoadStepRepeatsTheUninterruptedRun) {
+  const CompressedCube cube;
+  const LargeDeformationProblem problem = cube.problem(0.6);
+  LargeDeformationOptions o;
+  o.load_steps = 4;
+  std::vector<LoadPathState> states;
+  const LargeDeformationResult full = problem.solve(o, [&](const LoadPathState& s) { states.push_back(s); });
+  ASSERT_TRUE(full.converged) << full.reason;
+  ASSERT_EQ(states.size(), 4u);
+  EXPECT_DOUBLE_EQ(states[1].done, 0.5);
+  const LargeDeformationResult resumed = problem.solve(o, {}, &states[1]);
+  ASSERT_TRUE(resumed.converged) << resumed.reason;
+  EXPECT_EQ(resumed.steps.size(), full.steps.size());  // the earlier steps carried over
+  EXPECT_LE((resumed.u - full.u).lpNorm<Eigen::Infinity>(), 1e-12 * full.u.lpNorm<Eigen::Infinity>());
+  // A state of another problem is refused.
+  LoadPathState wrong = states[1];
+  wrong.u.resize(3);
+  EXPECT_THROW(problem.solve(o, {}, &wrong), std::invalid_argument);
+}
+
+TEST(LargeDeformation, StVenantKirchhoffPastItsForcePeakIsReportedNotDiverged) {
+  // SVK compressed homogeneously has the nominal stress P11 = E λ1 (λ1² − 1)/2
+  // (S = E E11 with the lateral stretch free), extremal at λ1 = 1/√3; and
+  // its energy stays finite as det F → 0, so past the peak the minimiser
+  // runs into inverted cells. Pressed to λ1 = 0.5 (t = 1), both loops must
+  // end with a report (no exception, no accepted inverted state) after
+  // reproducing the closed form on the load steps before the instability.
+  const CompressedCube cube;
+  LargeDeformationProblem problem(cube.hierarchy, 1, {{1, StVenantKirchhoffMaterial{1.0, 0.3}}}, cube.bcs,
+                                  VectorExpression());
+  problem.set_obstacle(make_plane_obstacle({0, 0, 1}, {0, 0, -1}), {"back"}, RigidMotion{{0, 0, -0.5}});
+  LargeDeformationOptions o;
+  o.load_steps = 10;
+  o.max_outer = 30;
+  o.max_halvings = 2;
+  for (OuterLoop outer : {OuterLoop::trust_region, OuterLoop::newton}) {
+    SCOPED_TRACE(outer == OuterLoop::newton ? "newton" : "trust-region");
+    o.outer = outer;
+    const LargeDeformationResult r = problem.solve(o);
+    EXPECT_FALSE(r.converged);
+    EXPECT_NE(r.reason.find("failed after 2 halvings"), std::string::npos) << r.reason;
+    ASSERT_GE(r.steps.size(), 7u) << r.reason;  // up to λ1 = 0.65 at least
+    for (const auto& s : r.steps) {
+      const double l1 = 1.0 - 0.5 * s.load;
+      EXPECT_NEAR(s.contact_force[2], 0.5 * l1 * (l1 * l1 - 1.0), 1e-7) << "load " << s.load;
+    }
+    for (const auto& h : r.history)
+      if (h.accepted) EXPECT_TRUE(std::isfinite(h.energy));
+    EXPECT_TRUE(std::isfinite(problem.energy(r.u, r.steps.back().load)));
+    std::printf("svk, %s: %zu load steps to t = %.4f (lambda1 = %.4f), %zu outer iterations; %s\n",
+                outer == OuterLoop::newton ? "newton" : "trust-region", r.steps.size(), r.steps.back().load,
+                1.0 - 0.5 * r.steps.back().load, r.history.size(), r.reason.c_str());
+  }
+}
+
+// The rotation by `angle` about the unit axis a (Rodrigues).
+grid::Point rotated(const grid::Point& v, const grid::Point& a, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle), ad = a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
+  return {v[0] * c + (a[1] * v[2] - a[2] * v[1]) * s + a[0] * ad * (1 - c),
+          v[1] * c + (a[2] * v[0] - a[0] * v[2]) * s + a[1] * ad * (1 - c),
+          v[2] * c + (a[0] * v[1] - a[1] * v[0]) * s + a[2] * ad * (1 - c)};
+}
+
+TEST(LargeDeformation, ARotatedCopyGivesTheSameEnergyAndRotatedDisplacements) {
+  // Objectivity: a neo-Hooke cube clamped at z = 0, indented by a sphere
+  // that moves down and swings about an axis (translation and rotation of
+  // the obstacle), and the same problem rotated as a whole by Q (mesh,
+  // obstacle, its motion). The nodal frames and the ∞-norm trust region
+  // are not rotation invariant, so the two loops take different paths:
+  // only their solutions must agree.
+  const grid::Point qa{0.48, -0.6, 0.64};  // a unit axis
+  const double qangle = 1.1;
+  auto Q = [&](const grid::Point& v) { return rotated(v, qa, qangle); };
+  std::vector<BoundaryCondition> bcs(1);
+  bcs[0].boundary = "front";
+  bcs[0].kind = BoundaryCondition::Kind::dirichlet;
+  for (int a = 0; a < 3; ++a) bcs[0].value[a] = Expression(0.0);
+  const std::map<int, HyperelasticMaterial> materials{{1, NeoHookeMaterial{1.0, 0.3}}};
+  const grid::Point centre{0.4, 0.5, 2.0}, pivot{0.5, 0.5, 3.0};
+  RigidMotion motion;
+  motion.translation = {0.0, 0.0, -0.12};
+  motion.axis = {0.0, 1.0, 0.0};
+  motion.angle = 0.08;
+  motion.centre = pivot;
+  RigidMotion qmotion = motion;
+  qmotion.translation = Q(motion.translation);
+  qmotion.axis = Q(motion.axis);
+  qmotion.centre = Q(pivot);
+  grid::Mesh base = test::structured_mesh(CellType::hex8, 2, 0.3);
+  grid::Mesh turned = base;
+  for (auto& p : turned.nodes) p = Q(p);
+  const grid::GridHierarchy h0(std::move(base), 1), h1(std::move(turned), 1);
+  LargeDeformationProblem p0(h0, 1, materials, bcs, VectorExpression());
+  LargeDeformationProblem p1(h1, 1, materials, bcs, VectorExpression());
+  p0.set_obstacle(make_sphere_obstacle(centre, 1.0), {"back"}, motion);
+  p1.set_obstacle(make_sphere_obstacle(Q(centre), 1.0), {"back"}, qmotion);
+  LargeDeformationOptions o;
+  o.load_steps = 3;
+  o.tolerance = 1e-12;
+  const LargeDeformationResult r0 = p0.solve(o), r1 = p1.solve(o);
+  ASSERT_TRUE(r0.converged) << r0.reason;
+  ASSERT_TRUE(r1.converged) << r1.reason;
+  EXPECT_GT(r0.steps.back().active_nodes, 0);
+  const double e0 = p0.energy(r0.u, 1.0), e1 = p1.energy(r1.u, 1.0);
+  EXPECT_NEAR(e1, e0, 1e-10 * std::abs(e0));
+  double worst = 0.0;
+  for (int p = 0; p < p0.mesh().n_nodes(); ++p) {
+    const grid::Point u0{r0.u[3 * p], r0.u[3 * p + 1], r0.u[3 * p + 2]}, qu0 = Q(u0);
+    for (int i = 0; i < 3; ++i) worst = std::max(worst, std::abs(r1.u[3 * p + i] - qu0[i]));
+  }
+  EXPECT_LT(worst, 1e-8);
+  std::printf("objectivity: energy %.15e vs %.15e, displacement difference %.2e, %d active nodes\n", e0, e1, worst,
+              r0.steps.back().active_nodes);
 }
 
 }  // namespace
