@@ -105,6 +105,12 @@ std::shared_ptr<const contact::Obstacle> make_obstacle(const RunConfig& cfg) {
   spec.axis = point3(o.axis);
   spec.radius = o.radius;
   spec.distance = o.distance;
+  spec.file = o.file;
+  if (!o.grid_cells.empty()) {
+    spec.grid_lower = point3(o.grid_lower);
+    spec.grid_upper = point3(o.grid_upper);
+    spec.grid_cells = {o.grid_cells[0], o.grid_cells[1], o.grid_cells[2]};
+  }
   try {
     return contact::make_obstacle(spec);
   } catch (const std::exception& e) {

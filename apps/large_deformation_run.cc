@@ -44,7 +44,8 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
       motion.axis = point3(ob.rotation_axis);
       motion.angle = ob.rotation_angle * M_PI / 180.0;
       motion.centre = point3(ob.rotation_centre);
-      problem.set_obstacle(obstacle, cfg.contact.boundaries, motion, cfg.contact.search_distance);
+      problem.set_obstacle(obstacle, cfg.contact.boundaries, motion, cfg.contact.search_distance,
+                           ob.allow_initial_penetration);
     }
     const long dofs = static_cast<long>(hierarchy.level(level).n_nodes()) * hierarchy.level(level).dim;
     const std::string config = config_file_text(cfg);
@@ -74,6 +75,18 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
   ld["reason"] = out.result.reason;
   long rejected = 0;
   for (const auto& h : out.result.history) rejected += h.accepted ? 0 : 1;
+  double model = 0.0, inner = 0.0, setup = 0.0, queries = 0.0, steps_total = 0.0;
+  for (const auto& h : out.result.history) {
+    model += h.model_seconds, inner += h.inner_seconds, setup += h.inner_setup_seconds;
+    queries += h.obstacle_seconds, steps_total += h.seconds;
+  }
+  Json phases = Json::object();  // the outer steps' wall time by part (the rest: trial energy, bookkeeping)
+  phases["outer_steps"] = steps_total;
+  phases["model"] = model;
+  phases["inner_solve"] = inner;
+  phases["inner_setup"] = setup;
+  phases["obstacle_queries"] = queries;
+  ld["phases"] = phases;
   ld["outer_iterations"] = static_cast<long>(out.result.history.size());
   ld["rejected_steps"] = rejected;
   Json steps = Json::array();
@@ -116,6 +129,11 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
     hj["inner_converged"] = h.inner_converged;
     hj["accepted"] = h.accepted;
     hj["note"] = h.note;
+    hj["seconds"] = h.seconds;
+    hj["model_seconds"] = h.model_seconds;
+    hj["inner_seconds"] = h.inner_seconds;
+    hj["inner_setup_seconds"] = h.inner_setup_seconds;
+    hj["obstacle_seconds"] = h.obstacle_seconds;
     history.push_back(hj);
   }
   ld["history"] = history;

@@ -704,6 +704,11 @@ void ParameterSection::check_all_used() const {
   for (const auto& [key, v] : table_->as_table()) {
     if (used_.count(key)) continue;
     const std::vector<std::string> valid = declared_keys_here();
+    if (std::find(valid.begin(), valid.end(), key) != valid.end())  // declared, but not read for these settings
+      throw InputError(
+          fmt::format("{}: key '{}' is not used with these settings (e.g. a key of another {}type); "
+                      "remove it",
+                      where(v), display(key), table_->as_table().count("type") ? "" : "problem or "));
     std::string hint;
     if (const std::string near = nearest_name(key, valid); !near.empty())
       hint = fmt::format("; did you mean '{}'?", near);

@@ -265,8 +265,18 @@ std::vector<KeyDecl> contact_keys() {
 
 std::vector<KeyDecl> obstacle_keys() {
   return {
-      string_key("obstacle.type", std::nullopt, "signorini: the rigid obstacle",
-                 {"plane", "sphere", "cylinder", "distance"}),
+      string_key("obstacle.type", std::nullopt,
+                 "signorini: the rigid obstacle (stl: the solid inside a closed triangulated surface; level-set: a "
+                 "sampled signed distance in a contactmg-level-set file)",
+                 {"plane", "sphere", "cylinder", "distance", "stl", "level-set"}),
+      file_key("obstacle.file",
+               "stl: the .stl file (ASCII or binary; closed, manifold, not self-intersecting); level-set: the "
+               "contactmg-level-set file (contact/level_set_grid.hh); relative to the parameter file"),
+      array_key("obstacle.grid_cells", 3, std::nullopt,
+                "sample the obstacle's signed distance on a Cartesian grid of this many cells per direction "
+                "(trilinear interpolation; 2D: [nx, ny, 0]) between grid_lower and grid_upper, for speed (integers)"),
+      array_key("obstacle.grid_lower", 3, std::nullopt, "with grid_cells: the grid's lower corner (numbers)"),
+      array_key("obstacle.grid_upper", 3, std::nullopt, "with grid_cells: the grid's upper corner (numbers)"),
       array_key("obstacle.point", 3, std::nullopt, "plane: a point of it; cylinder: a point of its axis (numbers)"),
       array_key("obstacle.normal", 3, std::nullopt, "plane: its normal, pointing to the body's side (numbers)"),
       array_key("obstacle.centre", 3, std::nullopt, "sphere: its centre (numbers)"),
@@ -338,8 +348,20 @@ void read_rigid_obstacle(ParameterSection& top, ParameterSection& k, RunConfig& 
     o.point = vec3("point");
     o.axis = vec3("axis");
     o.radius = s.number("radius");
+  } else if (o.type == "stl" || o.type == "level-set") {
+    o.file = s.file_path("file");
   } else {
     o.distance = s.string("distance");
+  }
+  if (s.has("grid_cells")) {
+    for (double v : vec3("grid_cells")) {
+      if (v != std::floor(v) || v < 0 || v > 4096) s.fail("grid_cells", "expected whole numbers from 0 to 4096");
+      o.grid_cells.push_back(static_cast<int>(v));
+    }
+    if (!s.has("grid_lower") || !s.has("grid_upper"))
+      s.fail("grid_cells", "give grid_lower and grid_upper, the corners of the sampling grid");
+    o.grid_lower = vec3("grid_lower");
+    o.grid_upper = vec3("grid_upper");
   }
   o.allow_initial_penetration = s.boolean("allow_initial_penetration");
   o.translation = vec3("translation");

@@ -72,10 +72,13 @@ struct BoundaryInput {
 /// [obstacle]: a rigid obstacle (signorini) or the obstacle function of the
 /// scalar obstacle problem.
 struct ObstacleInput {
-  std::string type;  ///< signorini: plane | sphere | cylinder | distance
+  std::string type;  ///< signorini: plane | sphere | cylinder | distance | stl | level-set
   std::vector<double> point, normal, centre, axis;
   double radius = 0.0;
-  std::string distance;                     ///< signed-distance expression
+  std::string distance;  ///< signed-distance expression
+  std::string file;      ///< stl, level-set: the resolved path
+  std::vector<double> grid_lower, grid_upper;
+  std::vector<int> grid_cells;              ///< sample the obstacle on this grid (empty: exact)
   std::optional<ScalarInput> upper, lower;  ///< scalar obstacle problem: u ≤ upper, u ≥ lower
   bool allow_initial_penetration = false;
   std::vector<double> translation{0.0, 0.0, 0.0};  ///< large deformation: rigid motion at full load

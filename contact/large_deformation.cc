@@ -12,6 +12,7 @@
 #include "contact/signorini.hh"
 #include "contact/sparsity.hh"
 #include "solver/block_structure.hh"
+#include "solver/timer.hh"
 
 namespace cmg::contact {
 
@@ -62,18 +63,33 @@ LargeDeformationProblem::LargeDeformationProblem(const grid::GridHierarchy& hier
 
 void LargeDeformationProblem::set_obstacle(std::shared_ptr<const Obstacle> obstacle,
                                            const std::vector<std::string>& boundaries, const RigidMotion& motion,
-                                           double search_distance) {
+                                           double search_distance, bool allow_initial_penetration) {
   if (!obstacle) throw std::invalid_argument("LargeDeformationProblem::set_obstacle: no obstacle");
   obstacle_ = std::move(obstacle);
   motion_ = motion;
   const BoundaryNodes bn = boundary_nodes(mesh(), boundaries);
   contact_nodes_.clear();
   contact_areas_.clear();
-  for (std::size_t i = 0; i < bn.nodes.size(); ++i)
-    if (std::abs(distance(mesh().nodes[bn.nodes[i]], 0.0)) <= search_distance) {
-      contact_nodes_.push_back(bn.nodes[i]);
-      contact_areas_.push_back(bn.area[i]);
+  int penetrating = 0, deepest = -1;
+  double depth = 0.0;
+  for (std::size_t i = 0; i < bn.nodes.size(); ++i) {
+    const double dist = distance(mesh().nodes[bn.nodes[i]], 0.0);
+    if (std::abs(dist) > search_distance) continue;
+    contact_nodes_.push_back(bn.nodes[i]);
+    contact_areas_.push_back(bn.area[i]);
+    if (dist < -1e-12 * extent_) {
+      ++penetrating;
+      if (-dist > depth) depth = -dist, deepest = bn.nodes[i];
     }
+  }
+  if (penetrating > 0 && !allow_initial_penetration) {
+    const grid::Point& x = mesh().nodes[deepest];
+    throw std::runtime_error(fmt::format(
+        "the obstacle ({}) penetrates the body in the initial configuration at {} nodes of the contact boundary, "
+        "deepest by {:.6g} at node {} ({:.6g}, {:.6g}, {:.6g}); move the obstacle or set "
+        "obstacle.allow_initial_penetration = true",
+        obstacle_->describe(), penetrating, depth, deepest, x[0], x[1], x[2]));
+  }
 }
 
 double LargeDeformationProblem::energy(const solver::Vector& u, double t) const {
@@ -108,9 +124,13 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
   // O(‖δ‖²), which keeps the outer convergence quadratic.
   double last_relative_step = 1.0;
   for (int it = 1; it <= o.max_outer; ++it) {
+    const auto t_step = solver::Clock::now();
+    double t_obstacle = 0.0;  // signed-distance queries of this step
     const double E = energy(u, t);
     if (!std::isfinite(E)) return false;  // the Dirichlet increment inverted a cell
+    auto t0 = solver::Clock::now();
     const double theta = infeasibility(u, t);
+    t_obstacle += solver::seconds_since(t0);
     // The model at u: gradient and Hessian of E, Dirichlet dofs eliminated.
     solver::Vector g = solver::Vector::Zero(n);
     add_hyperelastic_gradient(m, materials_, u, g);
@@ -122,6 +142,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     solver::Vector b = -g;
     apply_dirichlet(H, b, fixed_, zero);
     // The constraint linearised at the deformed contact nodes.
+    t0 = solver::Clock::now();
     std::vector<grid::Point> normals;
     std::vector<double> gaps;
     for (int p : contact_nodes_) {
@@ -138,6 +159,9 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       normals.push_back({-grad[0] / norm, -grad[1] / norm, -grad[2] / norm});
       gaps.push_back(dist / norm);
     }
+    t_obstacle += solver::seconds_since(t0);
+    const double t_model = solver::seconds_since(t_step) - t_obstacle;
+    const auto t_inner = solver::Clock::now();
     const SignoriniContact contact(m.n_nodes(), contact_nodes_, normals, gaps, contact_areas_, fixed_, d_);
     contact.rotate_system(H, b);
     std::vector<solver::Matrix> P(prolongations_.size());
@@ -188,6 +212,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         bo.loop.tolerance = std::clamp(last_relative_step, o.inner_tolerance, std::max(o.inner_tolerance, 1e-3));
         bo.loop.max_iterations = o.inner_max_iterations;
         delta.setZero();
+        rec.inner_setup_seconds = box->setup_seconds();
         inner = box->solve(delta, bo);
         rec.shift = shift;
         pred = b.dot(delta) - 0.5 * delta.dot(Hs * delta);
@@ -201,6 +226,8 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         return false;
       }
     }
+    rec.inner_seconds = solver::seconds_since(t_inner);
+    rec.model_seconds = t_model;
     rec.inner_iterations = inner.iterations;
     rec.inner_converged = inner.converged;
     step.inner_iterations += inner.iterations;
@@ -216,7 +243,9 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       }
       rec.note = "damped";
     }
+    t0 = solver::Clock::now();
     const double theta_trial = infeasibility(trial, t);
+    t_obstacle += solver::seconds_since(t0);
     const double step_norm = delta.lpNorm<Eigen::Infinity>();
     const double scale = std::max(u.lpNorm<Eigen::Infinity>(), 1e-6 * extent_);
     // At convergence the predicted decrease drops below the round-off of E
@@ -251,6 +280,8 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       if (!accepted) rec.note = "rho";
     }
     rec.accepted = accepted;
+    rec.obstacle_seconds = t_obstacle;
+    rec.seconds = solver::seconds_since(t_step);
     result.history.push_back(rec);
     ++step.outer_iterations;
     if (accepted) {

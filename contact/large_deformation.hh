@@ -106,7 +106,12 @@ struct OuterStepRecord {
   int inner_iterations = 0;
   bool inner_converged = false;
   bool accepted = false;
-  std::string note;  ///< why rejected ("inverted", "rho", "infeasible"), or "restoration"
+  std::string note;  ///< why rejected ("inverted", "rho", "infeasible", "indefinite"), or "restoration", "damped"
+  /// Wall time of the step, and of its parts: the model (energy, gradient,
+  /// Hessian), the inner solve (with the rotation into the nodal frames and
+  /// the solver's set-up), the obstacle's signed-distance queries.
+  double seconds = 0.0, model_seconds = 0.0, inner_seconds = 0.0, obstacle_seconds = 0.0;
+  double inner_setup_seconds = 0.0;  ///< of inner_seconds: the box solver's set-up (Galerkin hierarchy)
 };
 
 struct LoadStepResult {
@@ -152,9 +157,13 @@ class LargeDeformationProblem {
 
   /// Contact of the named boundaries with `obstacle`, moved rigidly with
   /// the load (RigidMotion at t). Nodes farther than search_distance from
-  /// the obstacle in the reference state are left out.
+  /// the obstacle in the reference state are left out. A body that starts
+  /// inside the obstacle is an error (std::runtime_error with the number of
+  /// nodes, the deepest depth and its place) unless allowed: then the first
+  /// load step restores feasibility before it minimises.
   void set_obstacle(std::shared_ptr<const Obstacle> obstacle, const std::vector<std::string>& boundaries,
-                    const RigidMotion& motion = {}, double search_distance = 1e300);
+                    const RigidMotion& motion = {}, double search_distance = 1e300,
+                    bool allow_initial_penetration = false);
 
   /// The load path from t = 0, or from `resume` (a state an observer was
   /// given by a run of the same problem and options). Throws

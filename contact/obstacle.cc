@@ -5,6 +5,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "contact/level_set_grid.hh"
+#include "contact/surface_obstacle.hh"
+
 namespace cmg::contact {
 namespace {
 
@@ -147,12 +150,25 @@ std::unique_ptr<Obstacle> make_expression_obstacle(const Expression& distance, d
   return std::make_unique<ExpressionObstacle>(distance, length_scale);
 }
 
-std::unique_ptr<Obstacle> make_obstacle(const ObstacleSpec& s) {
+namespace {
+
+std::unique_ptr<Obstacle> make_exact_obstacle(const ObstacleSpec& s) {
   if (s.type == "plane") return make_plane_obstacle(s.point, s.normal);
   if (s.type == "sphere") return make_sphere_obstacle(s.centre, s.radius);
   if (s.type == "cylinder") return make_cylinder_obstacle(s.point, s.axis, s.radius);
   if (s.type == "distance") return make_expression_obstacle(Expression(s.distance), 1.0);
-  throw std::invalid_argument("unknown obstacle type '" + s.type + "' (known: plane, sphere, cylinder, distance)");
+  if (s.type == "stl") return make_stl_obstacle(s.file);
+  if (s.type == "level-set") return std::make_unique<LevelSetGridObstacle>(LevelSetGridObstacle::read(s.file));
+  throw std::invalid_argument("unknown obstacle type '" + s.type +
+                              "' (known: plane, sphere, cylinder, distance, stl, level-set)");
+}
+
+}  // namespace
+
+std::unique_ptr<Obstacle> make_obstacle(const ObstacleSpec& s) {
+  std::unique_ptr<Obstacle> exact = make_exact_obstacle(s);
+  if (s.grid_cells == std::array<int, 3>{0, 0, 0}) return exact;
+  return std::make_unique<LevelSetGridObstacle>(*exact, s.grid_lower, s.grid_upper, s.grid_cells);
 }
 
 }  // namespace cmg::contact

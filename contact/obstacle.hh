@@ -10,6 +10,7 @@
 // or at least have |∇d| ≈ 1 near the body, for the gap to be a length).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -60,11 +61,19 @@ std::unique_ptr<Obstacle> make_expression_obstacle(const Expression& distance, d
 /// An obstacle by name, for parameter files and comparison loops:
 /// "plane" (point, normal), "sphere" (centre, radius), "cylinder" (point,
 /// axis, radius) or "distance" (an expression d(x, y, z), positive outside).
+/// "stl" (file: a closed triangulated surface, surface_obstacle.hh) or
+/// "level-set" (file: a sampled distance, level_set_grid.hh). Any of them
+/// is sampled on a Cartesian grid (level_set_grid.hh) when grid_cells has
+/// a positive entry: trilinear interpolation instead of the exact distance,
+/// for speed.
 struct ObstacleSpec {
   std::string type;
   grid::Point point{}, normal{}, centre{}, axis{};
   double radius = 0.0;
   std::string distance;
+  std::string file;
+  grid::Point grid_lower{}, grid_upper{};
+  std::array<int, 3> grid_cells{0, 0, 0};
 };
 /// Throws std::invalid_argument for an unknown type and whatever the
 /// factories throw (a zero normal, a bad expression, ...).

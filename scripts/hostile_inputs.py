@@ -35,6 +35,7 @@ TWO = "hertz_two_cylinders.toml"     # two bodies, one mortar pair
 LSHAPE = "lshape.toml"
 CUBE = "cube.toml"
 COMPRESSION = "compression_neo_hooke.toml"  # large deformation, moving plane
+PLATEN = "compression_neo_hooke_stl.toml"   # the same against a triangulated platen
 
 
 class Case:
@@ -57,7 +58,9 @@ def small(base):
     return {"square.toml": ["mesh.levels=1"], "membrane_obstacle.toml": ["mesh.levels=1"],
             "hertz_cylinder.toml": ["mesh.levels=0"], "hertz_two_cylinders.toml": ["mesh.levels=0"],
             "lshape.toml": ["mesh.levels=1"], "cube.toml": ["mesh.levels=0"],
-            "compression_neo_hooke.toml": ["mesh.levels=0", "load.steps=2"]}.get(base, [])
+            "compression_neo_hooke.toml": ["mesh.levels=0", "load.steps=2"],
+            "compression_neo_hooke_stl.toml": ["mesh.levels=0", "load.steps=2",
+                                               'obstacle.file="{data}/obstacles/platen.stl"']}.get(base, [])
 
 
 def cases():
@@ -90,6 +93,34 @@ def cases():
     add(Case("neo-Hooke poisson 0.5", COMPRESSION, ["materials.body.poisson=0.5"], tokens=["poisson"]))
     add(Case("neo-Hooke poisson < 0", COMPRESSION, ["materials.body.poisson=-0.2"],
              tokens=["materials.body", "must be >= 0 for neo-Hooke"]))
+    # ---- large deformation: obstacles, restarts
+    add(Case("stl open surface", PLATEN, ['obstacle.file="{data}/bad/open_platen.stl"'],
+             tokens=["open_platen.stl", "open surface", "facet"]))
+    add(Case("stl missing", PLATEN, ['obstacle.file="{scratch}/none.stl"'], tokens=["none.stl"]))
+    add(Case("stl garbage", PLATEN, ['obstacle.file="{scratch}/g.stl"'], files={"g.stl": bytes(range(256)) * 3},
+             tokens=["g.stl"]))
+    add(Case("stl empty", PLATEN, ['obstacle.file="{scratch}/e.stl"'], files={"e.stl": ""}, tokens=["e.stl"]))
+    add(Case("stl zero facets", PLATEN, ['obstacle.file="{scratch}/z.stl"'], files={"z.stl": "solid z\nendsolid z\n"},
+             tokens=["z.stl"]))
+    add(Case("level-set file malformed", PLATEN, ['obstacle.type="level-set"', 'obstacle.file="{scratch}/l.txt"'],
+             files={"l.txt": "contactmg-level-set 1\nlower 0 0 0\nupper 1 1 1\ncells 1 1 1\n0 1\n"},
+             tokens=["l.txt"]))
+    add(Case("level-set grid without corners", PLATEN, ["obstacle.grid_cells=[4,4,4]"], tokens=["grid_lower"]))
+    add(Case("level-set grid inverted corners", PLATEN, ["obstacle.grid_cells=[4,4,4]", "obstacle.grid_lower=[1,1,1]",
+             "obstacle.grid_upper=[0,0,0]"], tokens=["obstacle"]))
+    add(Case("body starts inside the obstacle", COMPRESSION, ["obstacle.point=[0,0,0.9]"],
+             tokens=["penetrates the body", "deepest by"]))
+    add(Case("rotation about a zero axis", COMPRESSION, ["obstacle.rotation_angle=10", "obstacle.rotation_axis=[0,0,0]"],
+             tokens=["rotation_axis"]))
+    add(Case("newton outer loop on a linear run", CYLINDER, ['solver.outer="newton"'], tokens=["outer", "linear"]))
+    add(Case("restart from a missing directory", COMPRESSION, args=["--restart", "{scratch}/nothing"],
+             tokens=["--restart", "nothing"]))
+    add(Case("restart from an empty directory", COMPRESSION, args=["--restart", "{scratch}/ck"], files={"ck/": ""},
+             tokens=["checkpoint"]))
+    add(Case("restart from a damaged checkpoint", COMPRESSION, args=["--restart", "{scratch}/ck"],
+             files={"ck/": "", "ck/level0.checkpoint": "contactmg-checkpoint 1\nlevel 0\ndofs x\n"},
+             tokens=["level0.checkpoint:3"]))
+    add(Case("checkpoint on a linear run", CYLINDER, args=["--checkpoint", "{scratch}/ck"], tokens=["large-deformation"]))
     # ---- 3: pairs that cannot work
     add(Case("pair slave = master", TWO, ["contact.pair.0.master=\"upper_contact\""], tokens=["same boundary"]))
     add(Case("pair slave under Dirichlet", TWO, ["contact.pair.0.slave=\"upper_top\""], tokens=["pair"]))

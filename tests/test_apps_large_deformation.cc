@@ -49,4 +49,43 @@ TEST(LargeDeformationRun, WhatTheLoopCannotTakeIsAnError) {
   EXPECT_NE(e.find("not supported yet"), std::string::npos) << e;
 }
 
+TEST(LargeDeformationRun, CompressionThroughAnStlPlatenAndALevelSetGrid) {
+  // The same closed form with the obstacle a triangulated box
+  // (obstacles/platen.stl) and that box's distance sampled on a grid.
+  const std::vector<std::vector<std::string>> variants{
+      {}, {"obstacle.grid_cells=[6,6,6]", "obstacle.grid_lower=[-1,-1,0]", "obstacle.grid_upper=[2,2,1.5]"}};
+  for (const auto& sets : variants) {
+    std::vector<std::string> all = sets;
+    all.push_back("mesh.levels=1");
+    const Json r = test::run_parameters("compression_neo_hooke_stl.toml", all);
+    ASSERT_TRUE(r.at("converged").boolean());
+    const Json& steps = r.at("levels").at(0).at("large_deformation").at("load_steps");
+    EXPECT_NEAR(steps.at(steps.size() - 1).at("contact_force").at(2).number(), -0.935352, 1e-6);
+    EXPECT_NEAR(steps.at(4).at("contact_force").at(2).number(), -0.317401, 2e-6);
+    EXPECT_LT(r.at("result").at("verification").at("max_nodal_error").number(), 1e-6);
+  }
+}
+
+TEST(LargeDeformationRun, BadObstaclesAreErrors) {
+  // An open surface names its edge and facet.
+  std::string e = test::input_error_of("compression_neo_hooke_stl.toml", {"obstacle.file=\"bad/open_platen.stl\""});
+  EXPECT_NE(e.find("open_platen.stl"), std::string::npos) << e;
+  EXPECT_NE(e.find("open surface: edge"), std::string::npos) << e;
+  EXPECT_NE(e.find("belongs to facet"), std::string::npos) << e;
+  e = test::input_error_of("compression_neo_hooke_stl.toml", {"obstacle.file=\"obstacles/missing.stl\""});
+  EXPECT_NE(e.find("missing.stl"), std::string::npos) << e;
+  // A body that starts inside the obstacle: how many nodes, how deep, where.
+  e = test::input_error_of("compression_neo_hooke.toml", {"obstacle.point=[0,0,0.9]", "mesh.levels=1"});
+  EXPECT_NE(e.find("penetrates the body in the initial configuration at 25 nodes"), std::string::npos) << e;
+  EXPECT_NE(e.find("deepest by 0.1 at node"), std::string::npos) << e;
+  // A sampling grid needs its corners; a key of another obstacle type is refused.
+  e = test::input_error_of("compression_neo_hooke_stl.toml", {"obstacle.grid_cells=[4,4,4]"});
+  EXPECT_NE(e.find("grid_lower and grid_upper"), std::string::npos) << e;
+  e = test::input_error_of("compression_neo_hooke_stl.toml", {"obstacle.radius=2"});
+  EXPECT_NE(e.find("'obstacle.radius' is not used"), std::string::npos) << e;
+  // Newton is an outer loop of large-deformation runs only.
+  e = test::input_error_of("hertz_sphere.toml", {"solver.outer=\"newton\""});
+  EXPECT_NE(e.find("outer = \"newton\" is the outer loop of large-deformation runs"), std::string::npos) << e;
+}
+
 }  // namespace

@@ -1,0 +1,58 @@
+// contact/obstacle.hh: the rigid motion of an obstacle with the load
+// parameter (RigidMotion), checked against rotations worked out by hand and
+// against the moved obstacle's distance and gradient.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "contact/obstacle.hh"
+
+namespace cmg::contact {
+namespace {
+
+void expect_point(const grid::Point& a, const grid::Point& b, double tol = 1e-14) {
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a[i], b[i], tol) << "component " << i;
+}
+
+TEST(RigidMotion, TranslationGrowsWithTheLoad) {
+  RigidMotion m;
+  m.translation = {0.0, 0.0, -0.4};
+  EXPECT_TRUE(m.moves());
+  expect_point(m.to_reference({1.0, 2.0, 3.0}, 0.5), {1.0, 2.0, 3.2});
+  expect_point(m.rotate({0.3, 0.4, 0.5}, 1.0), {0.3, 0.4, 0.5});
+  EXPECT_FALSE(RigidMotion{}.moves());
+}
+
+TEST(RigidMotion, RotationAboutAnAxisThroughItsCentre) {
+  // 90° about z through (1, 0, 0) at t = 1: the moved obstacle's point
+  // (1, 1, 0) is its reference point (2, 0, 0); at t = 0.5 the angle is 45°.
+  RigidMotion m;
+  m.axis = {0.0, 0.0, 2.0};  // normalised by the motion
+  m.angle = std::numbers::pi / 2;
+  m.centre = {1.0, 0.0, 0.0};
+  expect_point(m.to_reference({1.0, 1.0, 0.0}, 1.0), {2.0, 0.0, 0.0});
+  expect_point(m.rotate({1.0, 0.0, 0.0}, 1.0), {0.0, 1.0, 0.0});
+  const double r = std::sqrt(0.5);
+  expect_point(m.rotate({1.0, 0.0, 0.0}, 0.5), {r, r, 0.0});
+  expect_point(m.to_reference({1.0 + r, r, 5.0}, 0.5), {2.0, 0.0, 5.0});
+  // Rotation then translation: y = R(x − c) + c + tT.
+  m.translation = {0.0, 0.0, 1.0};
+  expect_point(m.to_reference({1.0, 1.0, 1.0}, 1.0), {2.0, 0.0, 0.0});
+}
+
+TEST(RigidMotion, MovedPlaneHasTheRotatedNormal) {
+  // The half-space below z = 0 turned by 90° about x: its normal (0, 0, 1)
+  // becomes (0, −1, 0), so the moved distance is −y.
+  const auto plane = make_plane_obstacle({0, 0, 0}, {0, 0, 1});
+  RigidMotion m;
+  m.axis = {1.0, 0.0, 0.0};
+  m.angle = std::numbers::pi / 2;
+  for (const grid::Point y : {grid::Point{0.0, -2.0, 0.0}, grid::Point{0.3, 0.7, -1.1}}) {
+    EXPECT_NEAR(plane->distance(m.to_reference(y, 1.0)), -y[1], 1e-14);
+    expect_point(m.rotate(plane->gradient(m.to_reference(y, 1.0)), 1.0), {0.0, -1.0, 0.0});
+  }
+}
+
+}  // namespace
+}  // namespace cmg::contact
