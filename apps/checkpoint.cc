@@ -106,6 +106,8 @@ void write_checkpoint(const std::string& dir, int level, const std::string& conf
   for (const auto& l : lines) t += l + '\n';
   t += "u\n";
   for (long i = 0; i < s.u.size(); ++i) t += hex(s.u[i]) + '\n';
+  t += fmt::format("previous {} {}\n", hex(s.previous_done), s.previous_u.size());
+  for (long i = 0; i < s.previous_u.size(); ++i) t += hex(s.previous_u[i]) + '\n';
   t += "end\n";
   write_text_file(checkpoint_file(dir, level), t);
 }
@@ -186,6 +188,17 @@ contact::LoadPathState read_checkpoint(const std::string& dir, int level, const 
   for (long i = 0; i < n; ++i) {
     std::istringstream is(r.line());
     s.u[i] = r.number(is);
+  }
+  {
+    auto is = r.keyed("previous");  // the state before (the predictor's secant)
+    s.previous_done = r.number(is);
+    const long m = r.integer(is);
+    if (m != 0 && m != n) r.fail(fmt::format("the previous state has {} values, not 0 or {}", m, n));
+    s.previous_u.resize(m);
+    for (long i = 0; i < m; ++i) {
+      std::istringstream vs(r.line());
+      s.previous_u[i] = r.number(vs);
+    }
   }
   if (r.line() != "end") r.fail("expected 'end' after the state (a truncated or padded file)");
   return s;

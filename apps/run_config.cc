@@ -226,6 +226,9 @@ std::vector<KeyDecl> load_keys() {
                   "large deformation (a material model other than linear): equal increments of the load "
                   "(Dirichlet values, loads, obstacle translation); a failed one is halved and retried",
                   closed_interval(1, 100000)),
+      boolean_key("load.predictor", true,
+                  "large deformation: start each load step from the secant extrapolation of the last two converged "
+                  "states (else from the last one)"),
   };
 }
 
@@ -234,6 +237,7 @@ void read_load(ParameterSection& top, RunConfig& c) {
   if (c.problem == "elasticity" || c.problem == "signorini") {
     c.body_force = s.scalar_array("body_force");
     c.load_steps = static_cast<int>(s.integer("steps"));
+    c.load_predictor = s.boolean("predictor");
   } else {
     c.source = s.scalar("source");
   }

@@ -175,6 +175,7 @@ struct RunConfig {
   std::vector<BoundaryInput> boundaries;
   std::vector<ScalarInput> body_force;  ///< elasticity
   int load_steps = 10;                  ///< large deformation: equal load increments
+  bool load_predictor = true;           ///< large deformation: secant predictor per load step
   ScalarInput source = 0.0;             ///< laplace
   SolverInput solver;
   ObstacleInput obstacle;

@@ -139,8 +139,6 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       if (fixed_[i]) g[i] = 0.0;
     solver::Matrix H = pattern_;
     add_hyperelastic_hessian(m, materials_, u, H);
-    solver::Vector b = -g;
-    apply_dirichlet(H, b, fixed_, zero);
     // The constraint linearised at the deformed contact nodes.
     t0 = solver::Clock::now();
     std::vector<grid::Point> normals;
@@ -160,6 +158,8 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       gaps.push_back(dist / norm);
     }
     t_obstacle += solver::seconds_since(t0);
+    solver::Vector b = -g;
+    apply_dirichlet(H, b, fixed_, zero);
     const double t_model = solver::seconds_since(t_step) - t_obstacle;
     const auto t_inner = solver::Clock::now();
     const SignoriniContact contact(m.n_nodes(), contact_nodes_, normals, gaps, contact_areas_, fixed_, d_);
@@ -338,29 +338,45 @@ LargeDeformationResult LargeDeformationProblem::solve(const LargeDeformationOpti
           fmt::format("LargeDeformationProblem::solve: the resume state (t = {:g}, {} values) does not belong to this "
                       "problem ({} dofs)",
                       resume->done, resume->u.size(), n));
+    if (resume->previous_u.size() != 0 && resume->previous_u.size() != n)
+      throw std::invalid_argument(
+          "LargeDeformationProblem::solve: the resume state's previous state has the wrong size");
     u = resume->u;
     done = resume->done;
     increment = resume->increment;
     radius = resume->radius;
     result.steps = resume->steps;
   }
+  // The converged state before u (for the secant predictor).
+  solver::Vector u_prev = resume ? resume->previous_u : solver::Vector();
+  double t_prev = resume ? resume->previous_done : 0.0;
   int halvings = 0;
   while (done < 1.0 - 1e-14) {
     const double t = std::min(1.0, done + increment);
+    // The start of the load step: the secant through the last two converged
+    // states extrapolated to t (a continuation predictor; it saves the outer
+    // iterations that would follow the moving obstacle and the Dirichlet
+    // increment from u), unless that start inverts a cell.
     solver::Vector trial = u;
+    if (o.predictor && u_prev.size() == n && done > t_prev) {
+      solver::Vector predicted = u + ((t - done) / (done - t_prev)) * (u - u_prev);
+      if (std::isfinite(energy(predicted, t))) trial.swap(predicted);
+    }
     LoadStepResult step;
     step.halvings_before = halvings;
     // Each load step starts with at least Δ₀: the region of the last one
     // was sized for its final, tiny Newton steps.
     double r = std::max(radius, o.initial_radius > 0.0 ? o.initial_radius : 0.1 * extent_);
     if (attempt_load_step(t, trial, r, o, result, step)) {
+      u_prev.swap(u);
+      t_prev = done;
       u.swap(trial);
       radius = r;
       done = t;
       result.steps.push_back(step);
       increment = std::min(full, 2.0 * increment);  // back towards the planned increment
       halvings = 0;
-      if (observer) observer(LoadPathState{done, increment, radius, u, result.steps});
+      if (observer) observer(LoadPathState{done, increment, radius, u, result.steps, u_prev, t_prev});
       continue;
     }
     if (++halvings > o.max_halvings) {

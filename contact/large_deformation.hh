@@ -8,7 +8,9 @@
 //
 // One outer step at the state u (Dirichlet dofs at their values):
 //  1. the model m(δ) = ∇E(u)ᵀδ + ½δᵀ∇²E(u)δ, E = stored energy − loads
-//     (hyperelastic_energy.hh), on the linear stiffness pattern;
+//     (hyperelastic_energy.hh), on the linear stiffness pattern (no
+//     curvature term of the obstacle: against a curved obstacle the loop
+//     converges linearly in its last steps);
 //  2. the constraint linearised at the deformed positions y_p = x_p + u_p
 //     of the contact nodes: d(y_p) + ∇d(y_p)·δ_p ≥ 0, i.e. n_p·δ_p ≤ g_p
 //     with n_p = −∇d/|∇d| and g_p = d/|∇d| in the nodal frame of n_p (the
@@ -52,6 +54,9 @@
 // Hessian is indefinite its model has no minimiser, and Newton reports the
 // load step as failed ("indefinite") instead of shifting it.
 //
+// Each load step starts from the secant extrapolation of the last two
+// converged states (LargeDeformationOptions::predictor).
+//
 // A load step that does not converge within max_outer iterations, or whose
 // Δ collapses, is halved and retried (at most max_halvings times); each
 // halving is reported in the result.
@@ -90,6 +95,9 @@ struct LargeDeformationOptions {
   /// of the last accepted step, between this floor and 1e-3.
   double inner_tolerance = 1e-12;
   int inner_max_iterations = 500;
+  /// Start each load step from the secant extrapolation of the last two
+  /// converged states (a continuation predictor) instead of the last one.
+  bool predictor = true;
 };
 
 /// One outer iteration.
@@ -139,6 +147,8 @@ struct LoadPathState {
   double radius = 0.0;                ///< Δ at the end of the last load step
   solver::Vector u;                   ///< the converged state at t = done
   std::vector<LoadStepResult> steps;  ///< the completed load steps so far
+  solver::Vector previous_u;          ///< the converged state before u (empty at the first step)
+  double previous_done = 0.0;         ///< its t
 };
 /// Called after every completed load step (a checkpoint writer, a progress line).
 using LoadStepObserver = std::function<void(const LoadPathState&)>;

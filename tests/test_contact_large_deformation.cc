@@ -213,6 +213,24 @@ TEST(LargeDeformation, StVenantKirchhoffPastItsForcePeakIsReportedNotDiverged) {
   }
 }
 
+TEST(LargeDeformation, SecantPredictorSavesOuterIterationsNotAccuracy) {
+  const CompressedCube cube;
+  const LargeDeformationProblem problem = cube.problem(0.5);
+  LargeDeformationOptions o;
+  o.load_steps = 8;
+  int outer[2] = {0, 0};
+  LargeDeformationResult r[2];
+  for (int k = 0; k < 2; ++k) {
+    o.predictor = k == 0;
+    r[k] = problem.solve(o);
+    ASSERT_TRUE(r[k].converged) << r[k].reason;
+    for (const auto& s : r[k].steps) outer[k] += s.outer_iterations;
+  }
+  EXPECT_LT((r[0].u - r[1].u).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_LT(outer[0], outer[1]);
+  std::printf("outer iterations: %d with the secant predictor, %d without\n", outer[0], outer[1]);
+}
+
 // The rotation by `angle` about the unit axis a (Rodrigues).
 grid::Point rotated(const grid::Point& v, const grid::Point& a, double angle) {
   const double c = std::cos(angle), s = std::sin(angle), ad = a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
