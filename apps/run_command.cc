@@ -286,7 +286,8 @@ void report_times(double t_assembly, const contact::AssemblyTiming& assembly, co
 /// A large-deformation level (a material model other than linear): the
 /// load steps of apps/large_deformation_run.hh on the level's mesh; `sys`
 /// (the linear assembly) gives the Dirichlet dofs for the rigid-mode check.
-LevelRun solve_large_deformation_level(const RunState& st, int level, const contact::LinearSystem& sys, Json& lj) {
+LevelRun solve_large_deformation_level(const RunState& st, int level, const contact::LinearSystem& sys,
+                                       const solver::Vector* ref, Json& lj) {
   const RunConfig& cfg = st.cfg;
   if (cfg.constrained()) {  // (assemble_level checks the others; contact holds no rigid mode: it is frictionless)
     try {
@@ -307,6 +308,21 @@ LevelRun solve_large_deformation_level(const RunState& st, int level, const cont
   run.x = ld.result.u;
   run.energy = ld.result.steps.empty() ? 0.0 : ld.result.steps.back().energy;
   run.matrix_nonzeros = static_cast<long>(sys.A.nonZeros());
+  // For `contactmg compare`: inner iterations, active nodes, and the
+  // difference to a reference state in the energy norm of the linear
+  // stiffness (the large-deformation energy has no norm of its own).
+  long inner = 0;
+  for (const auto& s : ld.result.steps) inner += s.inner_iterations;
+  lj["inner_iterations"] = inner;
+  lj["active_dofs"] = ld.result.steps.empty() ? 0 : ld.result.steps.back().active_nodes;
+  if (ref) {
+    if (ref->size() != run.x.size())
+      throw InputError(fmt::format("{}: the reference solution of level {} has {} values, the level {} dofs", cfg.file,
+                                   level, ref->size(), run.x.size()));
+    const solver::Vector e = run.x - *ref;
+    const double rn = std::sqrt(std::max(ref->dot(sys.A * *ref), 0.0));
+    lj["reference_error"] = std::sqrt(std::max(e.dot(sys.A * e), 0.0)) / (rn > 0 ? rn : 1.0);
+  }
   return run;
 }
 
@@ -340,7 +356,7 @@ Json run_level(RunState& st, int level) {
   const solver::Vector* ref = st.references.count(level) ? &st.references[level] : nullptr;
   LevelRun run;
   if (st.data.large_deformation) {
-    run = solve_large_deformation_level(st, level, sys, lj);
+    run = solve_large_deformation_level(st, level, sys, ref, lj);
   } else if (cfg.constrained()) {
     const contact::Solution* start =
         cfg.solver.nested && st.last_constrained ? &st.last_constrained->solution : nullptr;

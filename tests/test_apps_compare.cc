@@ -25,10 +25,11 @@ fs::path scratch_directory(const std::string& name) {
   return fs::temp_directory_path() / (name + "_" + std::to_string(getpid()));
 }
 
-Json compare(const std::string& example, const std::string& levels, const std::vector<std::string>& sets = {}) {
+Json compare(const std::string& example, const std::string& levels, const std::vector<std::string>& sets = {},
+             const std::vector<std::string>& solvers = {"tnnmg", "mmg", "pdas-cholmod", "pdas-mg"}) {
   CompareOptions o;
   o.parameter_file = std::string(CONTACTMG_DATA_DIR) + "/" + example;
-  o.solvers = {"tnnmg", "mmg", "pdas-cholmod", "pdas-mg"};
+  o.solvers = solvers;
   o.levels = levels;
   o.overrides = sets;
   o.output_directory = (scratch_directory("contactmg_test_compare") / fs::path(example).stem()).string();
@@ -79,6 +80,19 @@ TEST(Compare, Indentation) { expect_agreement(compare("indentation.toml", "1:2")
 // Two bodies: the mortar basis change feeds all four solvers the same problem.
 TEST(Compare, TwoCylindersMortar) {
   expect_agreement(compare("hertz_two_cylinders.toml", "1:3"), "two cylinders (mortar)");
+}
+
+// Large deformation: the inner solvers of the outer loop (trust region,
+// and Newton) reach the same final state; the table has their inner
+// iterations and the active contact nodes.
+TEST(Compare, LargeDeformationInnerSolvers) {
+  for (const char* outer : {"trust-region", "newton"}) {
+    const Json c = compare("compression_neo_hooke.toml", "0:1", {std::string("solver.outer=\"") + outer + "\""},
+                           {"tnnmg", "pdas-cholmod", "pdas-mg"});
+    expect_agreement(c, std::string("compression, ") + outer);
+    for (std::size_t i = 0; i < c.at("rows").size(); ++i)
+      EXPECT_GT(c.at("rows").at(i).at("inner_iterations").number(), 0);
+  }
 }
 
 TEST(Bench, QuickSetWritesOneReport) {
