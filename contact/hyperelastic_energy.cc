@@ -14,7 +14,7 @@ namespace {
 
 using namespace detail;
 
-enum class Want { energy, gradient, hessian };
+enum class Want { energy, gradient, hessian, gradient_and_hessian };
 
 // One loop for the three quantities: the element state H = Σ_a u_a ⊗ ∇N_a
 // (3×3, zero third row and column in 2D: plane strain) at each quadrature
@@ -53,7 +53,7 @@ void hyperelastic_kernel(const grid::Mesh& mesh, const std::map<int, Hyperelasti
         throw std::domain_error(mesh_label(mesh) + ": cell " + std::to_string(c) +
                                 " is inverted at this state (det F = " + std::to_string(det) +
                                 "): the energy's derivatives are not defined there");
-      if (want == Want::gradient) {
+      if (want == Want::gradient || want == Want::gradient_and_hessian) {
         const Tensor P = std::visit([&](const auto& mat) { return Tensor(mat.first_derivative(H)); }, m);
         for (int a = 0; a < NN; ++a)
           for (int i = 0; i < D; ++i) {
@@ -61,7 +61,7 @@ void hyperelastic_kernel(const grid::Mesh& mesh, const std::map<int, Hyperelasti
             for (int j = 0; j < D; ++j) s += P(i, j) * g[a][j];
             r[a * D + i] += w * s;
           }
-        continue;
+        if (want == Want::gradient) continue;
       }
       const Tangent C = std::visit([&](const auto& mat) { return Tangent(mat.second_derivative(H)); }, m);
       // K_(a,i),(b,k) = w Σ_jl C_(ij),(kl) g_a,j g_b,l: first t_(a,i),(k,l) = Σ_j g_a,j C_(ij),(kl).
@@ -79,10 +79,11 @@ void hyperelastic_kernel(const grid::Mesh& mesh, const std::map<int, Hyperelasti
             }
         }
     }
-    if (want == Want::gradient) {
+    if (want == Want::gradient || want == Want::gradient_and_hessian) {
       for (int a = 0; a < NN; ++a)
         for (int i = 0; i < D; ++i) (*gradient)[dofs.dof(nodes[a], i)] += r[a * D + i];
-    } else if (want == Want::hessian) {
+    }
+    if (want == Want::hessian || want == Want::gradient_and_hessian) {
       // Node blocks b ≥ a were computed (all i, k): mirror them, so that H is
       // symmetric to the last bit (C_ijkl = C_klij for hyperelastic W).
       for (int a = 0; a < NN; ++a)
@@ -139,6 +140,13 @@ void add_hyperelastic_gradient(const grid::Mesh& mesh, const std::map<int, Hyper
                                const solver::Vector& u, solver::Vector& gradient) {
   if (gradient.size() != u.size()) gradient = solver::Vector::Zero(u.size());
   run(mesh, materials, u, Want::gradient, nullptr, &gradient, nullptr);
+}
+
+void add_hyperelastic_gradient_and_hessian(const grid::Mesh& mesh, const std::map<int, HyperelasticMaterial>& materials,
+                                           const solver::Vector& u, solver::Vector& g, solver::Matrix& H) {
+  if (g.size() != u.size()) g = solver::Vector::Zero(u.size());
+  check_square(mesh, mesh.dim, H);
+  run(mesh, materials, u, Want::gradient_and_hessian, nullptr, &g, &H);
 }
 
 void add_hyperelastic_hessian(const grid::Mesh& mesh, const std::map<int, HyperelasticMaterial>& materials,

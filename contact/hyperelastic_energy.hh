@@ -52,5 +52,9 @@ void add_hyperelastic_gradient(const grid::Mesh& mesh, const std::map<int, Hyper
 /// reference state). Throws std::domain_error at an inverted state.
 void add_hyperelastic_hessian(const grid::Mesh& mesh, const std::map<int, HyperelasticMaterial>& materials,
                               const solver::Vector& u, solver::Matrix& H);
+/// Both in one pass over the cells (the element state and the material's
+/// derivatives computed once): what a Newton or SQP step needs.
+void add_hyperelastic_gradient_and_hessian(const grid::Mesh& mesh, const std::map<int, HyperelasticMaterial>& materials,
+                                           const solver::Vector& u, solver::Vector& gradient, solver::Matrix& H);
 
 }  // namespace cmg::contact

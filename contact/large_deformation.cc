@@ -123,24 +123,22 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
   // a rough model minimiser suffices and near it the inner error stays
   // O(‖δ‖²), which keeps the outer convergence quadratic.
   double last_relative_step = 1.0;
+  // E and θ at u, carried from the accepted trial to the next step.
+  double E = energy(u, t);
+  if (!std::isfinite(E)) return false;  // the Dirichlet increment inverted a cell
+  double theta = infeasibility(u, t);
   for (int it = 1; it <= o.max_outer; ++it) {
     const auto t_step = solver::Clock::now();
     double t_obstacle = 0.0;  // signed-distance queries of this step
-    const double E = energy(u, t);
-    if (!std::isfinite(E)) return false;  // the Dirichlet increment inverted a cell
-    auto t0 = solver::Clock::now();
-    const double theta = infeasibility(u, t);
-    t_obstacle += solver::seconds_since(t0);
     // The model at u: gradient and Hessian of E, Dirichlet dofs eliminated.
     solver::Vector g = solver::Vector::Zero(n);
-    add_hyperelastic_gradient(m, materials_, u, g);
+    solver::Matrix H = pattern_;
+    add_hyperelastic_gradient_and_hessian(m, materials_, u, g, H);
     g -= t * load_;
     for (long i = 0; i < n; ++i)
       if (fixed_[i]) g[i] = 0.0;
-    solver::Matrix H = pattern_;
-    add_hyperelastic_hessian(m, materials_, u, H);
     // The constraint linearised at the deformed contact nodes.
-    t0 = solver::Clock::now();
+    auto t0 = solver::Clock::now();
     std::vector<grid::Point> normals;
     std::vector<double> gaps;
     for (int p : contact_nodes_) {
@@ -286,6 +284,8 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     ++step.outer_iterations;
     if (accepted) {
       u = trial;
+      E = E_trial;
+      theta = theta_trial;
       last_relative_step = step_norm / scale;
       if (rec.note != "restoration" && rec.rho > 0.75 && step_norm >= 0.8 * radius)
         radius = std::min(2.0 * radius, extent_);
@@ -301,7 +301,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         contact.to_local(r);
         const ContactSummary s = summarize_contact(contact, m, zero, r, 1e-9 * extent_);
         step.load = t;
-        step.energy = energy(u, t);
+        step.energy = E;
         step.infeasibility = theta_trial;
         step.radius = radius;
         step.contact_force = s.total_force;

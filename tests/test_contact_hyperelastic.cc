@@ -175,6 +175,12 @@ TEST(HyperelasticEnergy, GradientAndHessianMatchFiniteDifferences) {
       EXPECT_LT((H * v - dg).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, dg.cwiseAbs().maxCoeff()));
       const solver::Matrix Ht = H.transpose();
       EXPECT_EQ((H - Ht).norm(), 0.0);  // symmetric to the last bit
+      // The fused pass gives the same numbers, bit for bit.
+      solver::Vector g2;
+      solver::Matrix H2 = stiffness_pattern(mesh, mesh.dim);
+      add_hyperelastic_gradient_and_hessian(mesh, mats, u, g2, H2);
+      EXPECT_EQ((g2 - g).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_EQ((H2 - H).norm(), 0.0);
     }
   }
 }
