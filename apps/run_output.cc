@@ -8,6 +8,7 @@
 
 #include "apps/parameters.hh"
 #include "contact/error_norms.hh"
+#include "contact/hyperelastic_energy.hh"
 #include "contact/postprocess.hh"
 
 namespace cmg::apps {
@@ -67,6 +68,25 @@ void add_stress_fields(const ProblemData& data, const grid::Mesh& mesh, const so
                        std::vector<Field>& fields, Json& result) {
   const auto stress = contact::cell_stress(mesh, data.elastic_materials, x);
   Field s{Field::Center::cell, "stress", 6, {}};
+  s.values.resize(static_cast<std::size_t>(mesh.n_cells()) * 6);
+  Field vm{Field::Center::cell, "von_mises", 1, {}};
+  vm.values.resize(mesh.n_cells());
+  double vm_max = 0;
+  for (int c = 0; c < mesh.n_cells(); ++c) {
+    for (int k = 0; k < 6; ++k) s.values[c * 6 + k] = stress[c][k];
+    vm.values[c] = contact::von_mises(stress[c]);
+    vm_max = max_propagating_nan(vm_max, vm.values[c]);
+  }
+  result["max_von_mises"] = vm_max;
+  fields.push_back(std::move(s));
+  fields.push_back(std::move(vm));
+}
+
+// Large deformation: the Cauchy (true) stress on the reference cells.
+void add_cauchy_stress_fields(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
+                              std::vector<Field>& fields, Json& result) {
+  const auto stress = contact::cauchy_stress(mesh, data.hyperelastic_materials, x);
+  Field s{Field::Center::cell, "cauchy_stress", 6, {}};
   s.values.resize(static_cast<std::size_t>(mesh.n_cells()) * 6);
   Field vm{Field::Center::cell, "von_mises", 1, {}};
   vm.values.resize(mesh.n_cells());
@@ -161,8 +181,9 @@ std::vector<Field> displacement_field(const ProblemData& data, const grid::Mesh&
 std::vector<Field> solution_fields(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
                                    const ConstrainedLevel* constrained, Json& result) {
   std::vector<Field> fields = displacement_field(data, mesh, x);
-  // (Large deformation: the small-strain stress would be wrong; displacements only for now.)
+  // Large deformation: the Cauchy stress (the small-strain one would be wrong).
   if (data.elastic && !data.large_deformation) add_stress_fields(data, mesh, x, fields, result);
+  if (data.elastic && data.large_deformation && x.allFinite()) add_cauchy_stress_fields(data, mesh, x, fields, result);
   if (constrained) add_constraint_fields(mesh, constrained->solution, fields);
   Field mat{Field::Center::cell, "material_id", 1, {}};
   mat.values.assign(mesh.cell_material.begin(), mesh.cell_material.end());

@@ -103,6 +103,51 @@ void hyperelastic_kernel(const grid::Mesh& mesh, const std::map<int, Hyperelasti
   }
 }
 
+// σ = J⁻¹ P Fᵀ, averaged over the cell's quadrature points (weighted).
+template <int D, int NN>
+std::vector<Stress> cauchy_kernel(const grid::Mesh& mesh, const std::map<int, HyperelasticMaterial>& materials,
+                                  const solver::Vector& u) {
+  const auto ref = reference_gradients<D, NN>(mesh.cell_type);
+  MaterialCache<HyperelasticMaterial> material(mesh, materials);
+  const DofMap dofs(mesh.n_nodes(), D);
+  std::vector<Stress> out(mesh.n_cells());
+  for (int c = 0; c < mesh.n_cells(); ++c) {
+    const int* nodes = mesh.cells.data() + static_cast<size_t>(c) * NN;
+    const HyperelasticMaterial& m = material(mesh.cell_material[c]);
+    double x[NN][D], g[NN][D];
+    load_coordinates<D, NN>(mesh, nodes, x);
+    Tensor sigma = Tensor::Zero();
+    double volume = 0.0;
+    for (int q = 0; q < ref.n_q; ++q) {
+      const double w = physical_gradients(ref, q, x, g);
+      if (!(w > 0.0) || !std::isfinite(w)) throw degenerate(mesh, c);
+      Tensor H = Tensor::Zero();
+      for (int a = 0; a < NN; ++a)
+        for (int i = 0; i < D; ++i) {
+          const double ua = u[dofs.dof(nodes[a], i)];
+          for (int j = 0; j < D; ++j) H(i, j) += ua * g[a][j];
+        }
+      const Tensor F = Tensor::Identity() + H;
+      const double J = F.determinant();
+      if (!(J > 0.0))
+        throw std::domain_error(mesh_label(mesh) + ": cell " + std::to_string(c) +
+                                " is inverted at this state (det F = " + std::to_string(J) +
+                                "): no Cauchy stress there");
+      const Tensor P = std::visit([&](const auto& mat) { return Tensor(mat.first_derivative(H)); }, m);
+      sigma += w * (P * F.transpose()) / J;
+      volume += w;
+    }
+    sigma /= volume;
+    out[c] = {sigma(0, 0),
+              sigma(1, 1),
+              sigma(2, 2),
+              0.5 * (sigma(1, 2) + sigma(2, 1)),
+              0.5 * (sigma(0, 2) + sigma(2, 0)),
+              0.5 * (sigma(0, 1) + sigma(1, 0))};
+  }
+  return out;
+}
+
 void check_inputs(const grid::Mesh& mesh, const std::map<int, HyperelasticMaterial>& materials,
                   const solver::Vector& u) {
   const long n = static_cast<long>(mesh.n_nodes()) * mesh.dim;
@@ -153,6 +198,22 @@ void add_hyperelastic_hessian(const grid::Mesh& mesh, const std::map<int, Hypere
                               const solver::Vector& u, solver::Matrix& H) {
   check_square(mesh, mesh.dim, H);
   run(mesh, materials, u, Want::hessian, nullptr, nullptr, &H);
+}
+
+std::vector<Stress> cauchy_stress(const grid::Mesh& mesh, const std::map<int, HyperelasticMaterial>& materials,
+                                  const solver::Vector& u) {
+  check_inputs(mesh, materials, u);
+  switch (mesh.cell_type) {
+    case grid::CellType::tri3:
+      return cauchy_kernel<2, 3>(mesh, materials, u);
+    case grid::CellType::quad4:
+      return cauchy_kernel<2, 4>(mesh, materials, u);
+    case grid::CellType::tet4:
+      return cauchy_kernel<3, 4>(mesh, materials, u);
+    case grid::CellType::hex8:
+      return cauchy_kernel<3, 8>(mesh, materials, u);
+  }
+  return {};
 }
 
 }  // namespace cmg::contact

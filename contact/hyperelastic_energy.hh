@@ -26,6 +26,7 @@
 #include <map>
 
 #include "contact/material.hh"
+#include "contact/postprocess.hh"
 #include "grid/mesh.hh"
 #include "solver/types.hh"
 
@@ -56,5 +57,13 @@ void add_hyperelastic_hessian(const grid::Mesh& mesh, const std::map<int, Hypere
 /// derivatives computed once): what a Newton or SQP step needs.
 void add_hyperelastic_gradient_and_hessian(const grid::Mesh& mesh, const std::map<int, HyperelasticMaterial>& materials,
                                            const solver::Vector& u, solver::Vector& gradient, solver::Matrix& H);
+
+/// The Cauchy (true) stress σ = J⁻¹ P Fᵀ of each cell at the state u, the
+/// weighted mean over its quadrature points, in the Voigt order of
+/// postprocess.hh (2D plane strain: σ_zz from P_zz). For the linear
+/// material it is the small-strain stress only to first order in ∇u.
+/// Throws std::domain_error at an inverted cell.
+std::vector<Stress> cauchy_stress(const grid::Mesh& mesh, const std::map<int, HyperelasticMaterial>& materials,
+                                  const solver::Vector& u);
 
 }  // namespace cmg::contact

@@ -185,6 +185,46 @@ TEST(HyperelasticEnergy, GradientAndHessianMatchFiniteDifferences) {
   }
 }
 
+// The Cauchy stress of a homogeneous neo-Hooke state F = diag(s, s, λ):
+// σ = J⁻¹ P Fᵀ with P = μ(F − F⁻ᵀ) + λ ln J F⁻ᵀ, so σ_ii = (μ(F_ii² − 1) +
+// λ ln J) / J; and for the linear material at a small strain, the
+// small-strain stress to first order.
+TEST(HyperelasticEnergy, CauchyStressOfAHomogeneousState) {
+  for (CellType t : {CellType::tet4, CellType::hex8}) {
+    SCOPED_TRACE(grid::name(t));
+    const grid::Mesh mesh = test::structured_mesh(t, 2, 0.3);
+    const NeoHookeMaterial nh{1.0, 0.3};
+    const double s = 1.2, l = 0.5, J = s * s * l, mu = nh.mu(), lam = nh.lambda();
+    solver::Vector u(3 * mesh.n_nodes());
+    for (int p = 0; p < mesh.n_nodes(); ++p) {
+      const auto& x = mesh.nodes[p];
+      u[3 * p] = (s - 1) * x[0];
+      u[3 * p + 1] = (s - 1) * x[1];
+      u[3 * p + 2] = (l - 1) * x[2];
+    }
+    const auto sigma = cauchy_stress(mesh, one_material(nh), u);
+    const double lateral = (mu * (s * s - 1) + lam * std::log(J)) / J,
+                 axial = (mu * (l * l - 1) + lam * std::log(J)) / J;
+    for (const Stress& c : sigma) {
+      EXPECT_NEAR(c[0], lateral, 1e-12);
+      EXPECT_NEAR(c[1], lateral, 1e-12);
+      EXPECT_NEAR(c[2], axial, 1e-12);
+      for (int k = 3; k < 6; ++k) EXPECT_NEAR(c[k], 0.0, 1e-12);
+    }
+    // Linear material, small strain: the small-strain stress to O(|∇u|²).
+    const LinearElasticMaterial lin{1.0, 0.3};
+    const solver::Vector v = field(mesh, 1e-6);
+    const auto a = cauchy_stress(mesh, one_material(lin), v);
+    const auto b = cell_stress(mesh, {{1, lin}}, v);
+    double scale = 0.0, worst = 0.0;
+    for (int c = 0; c < mesh.n_cells(); ++c)
+      for (int k = 0; k < 6; ++k) scale = std::max(scale, std::abs(b[c][k]));
+    for (int c = 0; c < mesh.n_cells(); ++c)
+      for (int k = 0; k < 6; ++k) worst = std::max(worst, std::abs(a[c][k] - b[c][k]));
+    if (t == CellType::tet4) EXPECT_LT(worst, 1e-4 * scale);  // one point: the same point as cell_stress
+  }
+}
+
 // The linear material through the nonlinear assembly: the Hessian is the
 // stiffness matrix, J(u) = ½uᵀKu and ∇J(u) = Ku.
 TEST(HyperelasticEnergy, LinearMaterialGivesTheStiffnessMatrix) {
