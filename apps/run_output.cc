@@ -64,15 +64,16 @@ Json verification(const RunConfig& cfg, const ProblemData& data, const grid::Mes
   return vj;
 }
 
-void add_stress_fields(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
-                       std::vector<Field>& fields, Json& result) {
-  const auto stress = contact::cell_stress(mesh, data.elastic_materials, x);
-  Field s{Field::Center::cell, "stress", 6, {}};
-  s.values.resize(static_cast<std::size_t>(mesh.n_cells()) * 6);
+// A cell stress field `name` and its von Mises field; the largest von Mises value into the result.
+void add_stress_field_pair(const char* name, const std::vector<contact::Stress>& stress, std::vector<Field>& fields,
+                           Json& result) {
+  const std::size_t n = stress.size();
+  Field s{Field::Center::cell, name, 6, {}};
+  s.values.resize(n * 6);
   Field vm{Field::Center::cell, "von_mises", 1, {}};
-  vm.values.resize(mesh.n_cells());
+  vm.values.resize(n);
   double vm_max = 0;
-  for (int c = 0; c < mesh.n_cells(); ++c) {
+  for (std::size_t c = 0; c < n; ++c) {
     for (int k = 0; k < 6; ++k) s.values[c * 6 + k] = stress[c][k];
     vm.values[c] = contact::von_mises(stress[c]);
     vm_max = max_propagating_nan(vm_max, vm.values[c]);
@@ -82,23 +83,15 @@ void add_stress_fields(const ProblemData& data, const grid::Mesh& mesh, const so
   fields.push_back(std::move(vm));
 }
 
+void add_stress_fields(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
+                       std::vector<Field>& fields, Json& result) {
+  add_stress_field_pair("stress", contact::cell_stress(mesh, data.elastic_materials, x), fields, result);
+}
+
 // Large deformation: the Cauchy (true) stress on the reference cells.
 void add_cauchy_stress_fields(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
                               std::vector<Field>& fields, Json& result) {
-  const auto stress = contact::cauchy_stress(mesh, data.hyperelastic_materials, x);
-  Field s{Field::Center::cell, "cauchy_stress", 6, {}};
-  s.values.resize(static_cast<std::size_t>(mesh.n_cells()) * 6);
-  Field vm{Field::Center::cell, "von_mises", 1, {}};
-  vm.values.resize(mesh.n_cells());
-  double vm_max = 0;
-  for (int c = 0; c < mesh.n_cells(); ++c) {
-    for (int k = 0; k < 6; ++k) s.values[c * 6 + k] = stress[c][k];
-    vm.values[c] = contact::von_mises(stress[c]);
-    vm_max = max_propagating_nan(vm_max, vm.values[c]);
-  }
-  result["max_von_mises"] = vm_max;
-  fields.push_back(std::move(s));
-  fields.push_back(std::move(vm));
+  add_stress_field_pair("cauchy_stress", contact::cauchy_stress(mesh, data.hyperelastic_materials, x), fields, result);
 }
 
 void add_constraint_fields(const grid::Mesh& mesh, const contact::Solution& sol, std::vector<Field>& fields) {

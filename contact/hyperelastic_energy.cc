@@ -16,6 +16,18 @@ using namespace detail;
 
 enum class Want { energy, gradient, hessian, gradient_and_hessian };
 
+// H = Σ_a u_a ⊗ ∇N_a at a quadrature point (3×3; zero third row and column in 2D).
+template <int D, int NN>
+Tensor displacement_gradient(const solver::Vector& u, const DofMap& dofs, const int* nodes, const double (&g)[NN][D]) {
+  Tensor H = Tensor::Zero();
+  for (int a = 0; a < NN; ++a)
+    for (int i = 0; i < D; ++i) {
+      const double ua = u[dofs.dof(nodes[a], i)];
+      for (int j = 0; j < D; ++j) H(i, j) += ua * g[a][j];
+    }
+  return H;
+}
+
 // One loop for the three quantities: the element state H = Σ_a u_a ⊗ ∇N_a
 // (3×3, zero third row and column in 2D: plane strain) at each quadrature
 // point, then W, P or C of the cell's material.
@@ -36,12 +48,7 @@ void hyperelastic_kernel(const grid::Mesh& mesh, const std::map<int, Hyperelasti
     for (int q = 0; q < ref.n_q; ++q) {
       const double w = physical_gradients(ref, q, x, g);
       if (!(w > 0.0) || !std::isfinite(w)) throw degenerate(mesh, c);
-      Tensor H = Tensor::Zero();
-      for (int a = 0; a < NN; ++a)
-        for (int i = 0; i < D; ++i) {
-          const double ua = u[dofs.dof(nodes[a], i)];
-          for (int j = 0; j < D; ++j) H(i, j) += ua * g[a][j];
-        }
+      const Tensor H = displacement_gradient<D, NN>(u, dofs, nodes, g);
       const double det = (Tensor::Identity() + H).determinant();
       min_det = std::min(min_det, det);
       if (!(det > 0.0) && inverted < 0) inverted = c;
@@ -121,12 +128,7 @@ std::vector<Stress> cauchy_kernel(const grid::Mesh& mesh, const std::map<int, Hy
     for (int q = 0; q < ref.n_q; ++q) {
       const double w = physical_gradients(ref, q, x, g);
       if (!(w > 0.0) || !std::isfinite(w)) throw degenerate(mesh, c);
-      Tensor H = Tensor::Zero();
-      for (int a = 0; a < NN; ++a)
-        for (int i = 0; i < D; ++i) {
-          const double ua = u[dofs.dof(nodes[a], i)];
-          for (int j = 0; j < D; ++j) H(i, j) += ua * g[a][j];
-        }
+      const Tensor H = displacement_gradient<D, NN>(u, dofs, nodes, g);
       const Tensor F = Tensor::Identity() + H;
       const double J = F.determinant();
       if (!(J > 0.0))
