@@ -52,11 +52,27 @@ class CheckpointReader {
     if (v != std::floor(v) || v < 0 || v > 1e12) fail(fmt::format("'{}' is not a count", v));
     return static_cast<long>(v);
   }
+  double keyed_number(const std::string& key) {
+    auto is = keyed(key);
+    return number(is);
+  }
+  long keyed_count(const std::string& key) {
+    auto is = keyed(key);
+    return integer(is);
+  }
+  // n values, one per line.
+  solver::Vector values(long n) {
+    solver::Vector v(n);
+    for (long i = 0; i < n; ++i) {
+      std::istringstream is(line());
+      v[i] = number(is);
+    }
+    return v;
+  }
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(fmt::format("{}:{}: malformed checkpoint: {}", file_, line_, what));
   }
   const std::string& file() const { return file_; }
-  int line_number() const { return line_; }
 
  private:
   std::string file_;
@@ -112,59 +128,27 @@ void write_checkpoint(const std::string& dir, int level, const std::string& conf
   write_text_file(checkpoint_file(dir, level), t);
 }
 
-contact::LoadPathState read_checkpoint(const std::string& dir, int level, const std::string& config_text, long dofs) {
-  CheckpointReader r(checkpoint_file(dir, level));
-  if (r.line() != kMagic) r.fail(fmt::format("the first line is not '{}'", kMagic));
-  {
-    auto is = r.keyed("level");
-    if (r.integer(is) != level) r.fail(fmt::format("the checkpoint is not of level {}", level));
-  }
-  long n;
-  {
-    auto is = r.keyed("dofs");
-    n = r.integer(is);
-  }
-  contact::LoadPathState s;
-  {
-    auto is = r.keyed("done");
-    s.done = r.number(is);
-  }
-  {
-    auto is = r.keyed("increment");
-    s.increment = r.number(is);
-  }
-  {
-    auto is = r.keyed("radius");
-    s.radius = r.number(is);
-  }
-  if (!(s.done > 0.0 && s.done <= 1.0) || !(s.increment > 0.0) || !(s.radius > 0.0))
-    r.fail(fmt::format("load {:g}, increment {:g} and radius {:g} must be in (0, 1], > 0, > 0", s.done, s.increment,
-                       s.radius));
-  long n_steps;
-  {
-    auto is = r.keyed("steps");
-    n_steps = r.integer(is);
-  }
-  for (long k = 0; k < n_steps; ++k) {
-    auto is = r.keyed("step");
-    contact::LoadStepResult st;
-    st.load = r.number(is);
-    st.outer_iterations = static_cast<int>(r.integer(is));
-    st.inner_iterations = static_cast<int>(r.integer(is));
-    st.rejected = static_cast<int>(r.integer(is));
-    st.halvings_before = static_cast<int>(r.integer(is));
-    st.energy = r.number(is);
-    st.infeasibility = r.number(is);
-    st.radius = r.number(is);
-    for (int i = 0; i < 3; ++i) st.contact_force[i] = r.number(is);
-    st.active_nodes = static_cast<int>(r.integer(is));
-    s.steps.push_back(st);
-  }
-  long n_config;
-  {
-    auto is = r.keyed("config");
-    n_config = r.integer(is);
-  }
+namespace {
+
+contact::LoadStepResult read_step(CheckpointReader& r) {
+  auto is = r.keyed("step");
+  contact::LoadStepResult st;
+  st.load = r.number(is);
+  st.outer_iterations = static_cast<int>(r.integer(is));
+  st.inner_iterations = static_cast<int>(r.integer(is));
+  st.rejected = static_cast<int>(r.integer(is));
+  st.halvings_before = static_cast<int>(r.integer(is));
+  st.energy = r.number(is);
+  st.infeasibility = r.number(is);
+  st.radius = r.number(is);
+  for (int i = 0; i < 3; ++i) st.contact_force[i] = r.number(is);
+  st.active_nodes = static_cast<int>(r.integer(is));
+  return st;
+}
+
+// The stored configuration against this run's: the first differing setting.
+void check_configuration(CheckpointReader& r, const std::string& config_text) {
+  const long n_config = r.keyed_count("config");
   const std::vector<std::string> mine = setting_lines(config_text);
   for (long k = 0; k < n_config; ++k) {
     const std::string l = r.line();
@@ -180,25 +164,36 @@ contact::LoadPathState read_checkpoint(const std::string& dir, int level, const 
         fmt::format("{}: the checkpoint belongs to another configuration: this run's has {} lines, "
                     "the checkpoint's {}",
                     r.file(), mine.size(), n_config));
+}
+
+}  // namespace
+
+contact::LoadPathState read_checkpoint(const std::string& dir, int level, const std::string& config_text, long dofs) {
+  CheckpointReader r(checkpoint_file(dir, level));
+  if (r.line() != kMagic) r.fail(fmt::format("the first line is not '{}'", kMagic));
+  if (r.keyed_count("level") != level) r.fail(fmt::format("the checkpoint is not of level {}", level));
+  const long n = r.keyed_count("dofs");
+  contact::LoadPathState s;
+  s.done = r.keyed_number("done");
+  s.increment = r.keyed_number("increment");
+  s.radius = r.keyed_number("radius");
+  if (!(s.done > 0.0 && s.done <= 1.0) || !(s.increment > 0.0) || !(s.radius > 0.0))
+    r.fail(fmt::format("load {:g}, increment {:g} and radius {:g} must be in (0, 1], > 0, > 0", s.done, s.increment,
+                       s.radius));
+  const long n_steps = r.keyed_count("steps");
+  for (long k = 0; k < n_steps; ++k) s.steps.push_back(read_step(r));
+  check_configuration(r, config_text);
   if (n != dofs)
     throw InputError(fmt::format("{}: the checkpoint has {} dofs, level {} of this run {} (another mesh)", r.file(), n,
                                  level, dofs));
   if (r.line() != "u") r.fail("expected 'u'");
-  s.u.resize(n);
-  for (long i = 0; i < n; ++i) {
-    std::istringstream is(r.line());
-    s.u[i] = r.number(is);
-  }
+  s.u = r.values(n);
   {
     auto is = r.keyed("previous");  // the state before (the predictor's secant)
     s.previous_done = r.number(is);
     const long m = r.integer(is);
     if (m != 0 && m != n) r.fail(fmt::format("the previous state has {} values, not 0 or {}", m, n));
-    s.previous_u.resize(m);
-    for (long i = 0; i < m; ++i) {
-      std::istringstream vs(r.line());
-      s.previous_u[i] = r.number(vs);
-    }
+    s.previous_u = r.values(m);
   }
   if (r.line() != "end") r.fail("expected 'end' after the state (a truncated or padded file)");
   return s;

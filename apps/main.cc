@@ -28,19 +28,10 @@
 #include "petsc/petsc_vi.hh"
 #endif
 
-int main(int argc, char** argv) {
-  cmg::apps::keep_freed_memory();
-  cmg::apps::single_threaded_blas();
-#ifdef CONTACTMG_WITH_PETSC
-  // PETSc (with MPI as a singleton: 0.4 s of topology discovery here) once,
-  // at start-up, so that no level's set-up time carries it.
-  cmg::petsc::initialize();
-  cmg::petsc::register_solvers();
-#endif
-  CLI::App app{"ContactMG: monotone multigrid for contact problems of elastic bodies"};
-  app.require_subcommand(1);
+namespace {
 
-  cmg::apps::RunOptions run;
+// The subcommands' options, each bound to its options struct.
+CLI::App* add_run_command(CLI::App& app, cmg::apps::RunOptions& run) {
   auto* run_cmd = app.add_subcommand("run", "solve the problem described by a parameter file");
   run_cmd->add_option("parameters", run.parameter_file, "TOML parameter file")->required();
   run_cmd->add_option("--set", run.overrides, "override a parameter: section.key=value")
@@ -59,8 +50,10 @@ int main(int argc, char** argv) {
                       "large deformation: resume from the checkpoint in this directory (same parameters)");
   run_cmd->add_flag("--print-config", run.print_config,
                     "print the effective configuration (every key, its value and source) as TOML and exit");
+  return run_cmd;
+}
 
-  cmg::apps::CompareOptions compare;
+CLI::App* add_compare_command(CLI::App& app, cmg::apps::CompareOptions& compare) {
   auto* compare_cmd = app.add_subcommand("compare", "run several solvers on every level of one problem");
   compare_cmd->add_option("parameters", compare.parameter_file, "TOML parameter file")->required();
   compare_cmd->add_option("--solvers", compare.solvers, "comma-separated solver names")->delimiter(',');
@@ -70,12 +63,37 @@ int main(int argc, char** argv) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   compare_cmd->add_option("--output", compare.output_directory, "directory for the table, JSON and plots");
   compare_cmd->add_option("--max-memory", compare.max_memory, "passed to every run (see run --help)");
+  return compare_cmd;
+}
 
-  cmg::apps::BenchOptions bench;
+CLI::App* add_bench_command(CLI::App& app, cmg::apps::BenchOptions& bench) {
   auto* bench_cmd = app.add_subcommand("bench", "run the fixed benchmark set and write one JSON file");
   bench_cmd->add_flag("--quick", bench.quick, "a small version (under a minute)");
   bench_cmd->add_option("--output", bench.output_file, "the JSON file");
   bench_cmd->add_option("--data", bench.data_directory, "the directory of the shipped examples");
+  return bench_cmd;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cmg::apps::keep_freed_memory();
+  cmg::apps::single_threaded_blas();
+#ifdef CONTACTMG_WITH_PETSC
+  // PETSc (with MPI as a singleton: 0.4 s of topology discovery here) once,
+  // at start-up, so that no level's set-up time carries it.
+  cmg::petsc::initialize();
+  cmg::petsc::register_solvers();
+#endif
+  CLI::App app{"ContactMG: monotone multigrid for contact problems of elastic bodies"};
+  app.require_subcommand(1);
+
+  cmg::apps::RunOptions run;
+  CLI::App* run_cmd = add_run_command(app, run);
+  cmg::apps::CompareOptions compare;
+  CLI::App* compare_cmd = add_compare_command(app, compare);
+  cmg::apps::BenchOptions bench;
+  CLI::App* bench_cmd = add_bench_command(app, bench);
 
   std::string help_key;
   auto* help_cmd = app.add_subcommand("help", "list the parameter file's keys with type, default and help");

@@ -283,6 +283,18 @@ void report_times(double t_assembly, const contact::AssemblyTiming& assembly, co
   aj["dirichlet"] = assembly.dirichlet;
 }
 
+/// ‖x − ref‖_A / ‖ref‖_A, the difference to a reference solution of the
+/// level (--reference) in the energy norm of its (linear) stiffness.
+double relative_reference_error(const RunConfig& cfg, int level, const solver::Vector& x, const solver::Vector& ref,
+                                const solver::Matrix& A) {
+  if (ref.size() != x.size())
+    throw InputError(fmt::format("{}: the reference solution of level {} has {} values, the level {} dofs", cfg.file,
+                                 level, ref.size(), x.size()));
+  const solver::Vector e = x - ref;
+  const double rn = std::sqrt(std::max(ref.dot(A * ref), 0.0));
+  return std::sqrt(std::max(e.dot(A * e), 0.0)) / (rn > 0 ? rn : 1.0);
+}
+
 /// A large-deformation level (a material model other than linear): the
 /// load steps of apps/large_deformation_run.hh on the level's mesh; `sys`
 /// (the linear assembly) gives the Dirichlet dofs for the rigid-mode check.
@@ -315,14 +327,7 @@ LevelRun solve_large_deformation_level(const RunState& st, int level, const cont
   for (const auto& s : ld.result.steps) inner += s.inner_iterations;
   lj["inner_iterations"] = inner;
   lj["active_dofs"] = ld.result.steps.empty() ? 0 : ld.result.steps.back().active_nodes;
-  if (ref) {
-    if (ref->size() != run.x.size())
-      throw InputError(fmt::format("{}: the reference solution of level {} has {} values, the level {} dofs", cfg.file,
-                                   level, ref->size(), run.x.size()));
-    const solver::Vector e = run.x - *ref;
-    const double rn = std::sqrt(std::max(ref->dot(sys.A * *ref), 0.0));
-    lj["reference_error"] = std::sqrt(std::max(e.dot(sys.A * e), 0.0)) / (rn > 0 ? rn : 1.0);
-  }
+  if (ref) lj["reference_error"] = relative_reference_error(cfg, level, run.x, *ref, sys.A);
   return run;
 }
 
@@ -376,14 +381,7 @@ Json run_level(RunState& st, int level) {
   } else {
     run = solve_linear_level(cfg, st.hierarchy, level, sys, sys.dirichlet_values, st.last ? &*st.last : nullptr,
                              st.last_level, printer);
-    if (ref && ref->size() != run.x.size())
-      throw InputError(fmt::format("{}: the reference solution of level {} has {} values, the level {} dofs", cfg.file,
-                                   level, ref->size(), run.x.size()));
-    if (ref) {
-      const solver::Vector e = run.x - *ref;
-      const double rn = std::sqrt(std::max(ref->dot(sys.A * *ref), 0.0));
-      lj["reference_error"] = std::sqrt(std::max(e.dot(sys.A * e), 0.0)) / (rn > 0 ? rn : 1.0);
-    }
+    if (ref) lj["reference_error"] = relative_reference_error(cfg, level, run.x, *ref, sys.A);
   }
   if (!st.options.solutions_out.empty()) st.solutions[level] = run.x;
   if (!st.options.quiet)
