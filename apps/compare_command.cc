@@ -16,6 +16,7 @@
 #include "apps/json.hh"
 #include "apps/output_paths.hh"
 #include "apps/parameters.hh"
+#include "apps/plots.hh"
 #include "apps/run_config.hh"
 #include "solver/box_solver.hh"
 #include "solver/linear_solver.hh"
@@ -32,20 +33,14 @@ std::string self_executable(const char* argv0) {
   return argv0;
 }
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 /// Runs `contactmg run` in a child process; returns its exit status.
 int run_child(const std::string& exe, const std::string& params, const std::vector<std::string>& sets,
               const std::string& json, const std::string& extra, const std::string& log,
               const std::string& max_memory) {
-  std::string cmd = quote(exe) + " run " + quote(params) + " --quiet --json " + quote(json);
-  if (!max_memory.empty()) cmd += " --max-memory " + quote(max_memory);
-  for (const auto& s : sets) cmd += " --set " + quote(s);
-  cmd += " " + extra + " > " + quote(log) + " 2>&1";
+  std::string cmd = shell_quote(exe) + " run " + shell_quote(params) + " --quiet --json " + shell_quote(json);
+  if (!max_memory.empty()) cmd += " --max-memory " + shell_quote(max_memory);
+  for (const auto& s : sets) cmd += " --set " + shell_quote(s);
+  cmd += " " + extra + " > " + shell_quote(log) + " 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : 99;
 }
@@ -71,13 +66,6 @@ int worst_status(int a, int b) {
 
 double number_or(const Json& j, const char* key, double fallback) {
   return j.has(key) && !j.at(key).is_null() ? j.at(key).number() : fallback;
-}
-
-std::string scripts_directory() {
-#ifdef CONTACTMG_SCRIPTS_DIR
-  if (fs::exists(fs::path(CONTACTMG_SCRIPTS_DIR) / "plot_compare.py")) return CONTACTMG_SCRIPTS_DIR;
-#endif
-  return "scripts";
 }
 
 }  // namespace
@@ -155,7 +143,7 @@ int run_reference(const std::string& exe, const CompareOptions& options, const R
   const std::string ref_bin = (dir / "reference.bin").string();
   const int status =
       run_child(exe, options.parameter_file, sets, (dir / "reference.json").string(),
-                "--solutions-out " + quote(ref_bin), (dir / "reference.log").string(), options.max_memory);
+                "--solutions-out " + shell_quote(ref_bin), (dir / "reference.log").string(), options.max_memory);
   if (status == 1)
     std::fprintf(stderr, "compare: warning: the reference run stopped before 1e-13 (round-off?), see %s\n",
                  (dir / "reference.log").c_str());
@@ -237,8 +225,9 @@ int compare_command(const CompareOptions& options, const char* self) {
     if (s == "pgs") sets.push_back("solver.max_iterations=20000");
     const std::string json = (dir / (s + ".json")).string();
     const auto t0 = std::chrono::steady_clock::now();
-    const int status = run_child(executables[k], options.parameter_file, sets, json, "--reference " + quote(ref_bin),
-                                 (dir / (s + ".log")).string(), options.max_memory);
+    const int status =
+        run_child(executables[k], options.parameter_file, sets, json, "--reference " + shell_quote(ref_bin),
+                  (dir / (s + ".log")).string(), options.max_memory);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Json report = read_json(json);
     if (report.is_null() || !report.has("levels")) {
@@ -256,13 +245,9 @@ int compare_command(const CompareOptions& options, const char* self) {
   write_text_file((dir / "compare.json").string(), out.dump());
   write_text_file((dir / "compare.csv").string(), csv);
 
-  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string plot = python + " " + quote((fs::path(scripts_directory()) / "plot_compare.py").string()) + " " +
-                           quote((dir / "compare.json").string()) + " " + quote(dir.string());
-  const int ps = std::system(plot.c_str());
-  if (ps != 0) std::fprintf(stderr, "compare: plotting failed (is python3-matplotlib installed?)\n");
+  const bool plotted = run_plot_script("plot_compare.py", {(dir / "compare.json").string(), dir.string()}, "compare");
   std::printf("\ncompare: wrote %s/compare.csv, compare.json and the plots\n", dir.c_str());
-  return worst_status(exit_status, ps == 0 ? 0 : 3);
+  return worst_status(exit_status, plotted ? 0 : 3);
 }
 
 }  // namespace cmg::apps

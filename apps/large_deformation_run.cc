@@ -4,10 +4,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include "apps/constrained_solve.hh"
+#include "apps/output_paths.hh"
 #include "apps/parameters.hh"
+#include "apps/plots.hh"
+#include "apps/run_output.hh"
+#include "apps/xdmf_writer.hh"
+#include "contact/surface_obstacle.hh"
 #include "solver/box_solver.hh"
 #include "solver/timer.hh"
 
@@ -16,12 +22,61 @@ namespace {
 
 grid::Point point3(const std::vector<double>& v) { return {v.at(0), v.at(1), v.at(2)}; }
 
+/// The triangulated surface of an .stl obstacle (null for the others).
+const contact::TriangulatedSurface* obstacle_surface(const std::shared_ptr<const contact::Obstacle>& obstacle) {
+  const auto* stl = dynamic_cast<const contact::TriangulatedSurfaceObstacle*>(obstacle.get());
+  return stl ? &stl->surface() : nullptr;
+}
+
+/// The temporal collection of the load steps (apps/xdmf_writer.hh).
+class LoadStepSeries {
+ public:
+  LoadStepSeries(const LoadStepFiles& files, const ProblemData& data, const contact::LargeDeformationProblem& problem,
+                 const contact::TriangulatedSurface* surface)
+      : data_(data), problem_(problem), surface_(surface) {
+    SurfaceMesh sm;
+    if (surface) sm.triangles = surface->triangles;
+    series_.emplace(files.folder, files.name, problem.mesh(), files.run_id, surface ? &sm : nullptr);
+  }
+  void add(double t, const solver::Vector& u) {
+    const contact::ContactState cs = problem_.contact_state(u, t);
+    Json ignored = Json::object();
+    const std::vector<Field> fields = large_deformation_fields(data_, problem_.mesh(), u, &cs, ignored);
+    std::vector<grid::Point> points;
+    if (surface_)
+      for (const auto& x : surface_->points) points.push_back(problem_.obstacle_motion().to_current(x, t));
+    series_->add_step(t, fields, points);
+  }
+  void finish(bool converged) { series_->finish(converged); }
+
+ private:
+  const ProblemData& data_;
+  const contact::LargeDeformationProblem& problem_;
+  const contact::TriangulatedSurface* surface_;
+  std::optional<XdmfTimeSeries> series_;
+};
+
+/// name_load_steps.csv: one row per completed load step.
+std::string load_step_csv(const contact::LargeDeformationResult& result, const contact::RigidMotion& motion) {
+  std::string csv =
+      "load,obstacle_dx,obstacle_dy,obstacle_dz,force_x,force_y,force_z,energy,outer_iterations,inner_iterations,"
+      "rejected,active_nodes,infeasibility\n";
+  for (const auto& s : result.steps) {
+    const grid::Point T = motion.translation_at(s.load);
+    csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.12g},{},{},{},{},{:.3g}\n", s.load,
+                       T[0], T[1], T[2], s.contact_force[0], s.contact_force[1], s.contact_force[2], s.energy,
+                       s.outer_iterations, s.inner_iterations, s.rejected, s.active_nodes, s.infeasibility);
+  }
+  return csv;
+}
+
 }  // namespace
 
 LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const ProblemData& data,
                                                   const grid::GridHierarchy& hierarchy, int level,
                                                   const std::shared_ptr<const contact::Obstacle>& obstacle, bool quiet,
-                                                  const CheckpointPaths& checkpoints, Json& lj) {
+                                                  const CheckpointPaths& checkpoints, const LoadStepFiles* files,
+                                                  Json& lj) {
   LargeDeformationLevel out;
   // The inner box solver: the file's if it is one (signorini), else TNNMG
   // (elasticity: the trust-region model is box-constrained even without contact).
@@ -45,6 +100,8 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
       motion.axis = point3(ob.rotation_axis);
       motion.angle = ob.rotation_angle * M_PI / 180.0;
       motion.centre = point3(ob.rotation_centre);
+      for (std::size_t k = 0; k + 3 < ob.path.size(); k += 4)
+        motion.path.push_back({ob.path[k], ob.path[k + 1], ob.path[k + 2], ob.path[k + 3]});
       problem.set_obstacle(obstacle, cfg.contact.boundaries, motion, cfg.contact.search_distance,
                            ob.allow_initial_penetration);
     }
@@ -57,11 +114,29 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
         std::printf("  resumed from %s at load %.4f (%zu load steps done)\n",
                     checkpoint_file(checkpoints.restart_dir, level).c_str(), resume->done, resume->steps.size());
     }
-    contact::LoadStepObserver observer;
-    if (!checkpoints.write_dir.empty())
-      observer = [&](const contact::LoadPathState& s) { write_checkpoint(checkpoints.write_dir, level, config, s); };
+    std::optional<LoadStepSeries> series;
+    if (files) {
+      series.emplace(*files, data, problem, obstacle_surface(obstacle));
+      series->add(resume ? resume->done : 0.0, resume ? resume->u : solver::Vector::Zero(dofs));
+    }
+    const contact::LoadStepObserver observer = [&](const contact::LoadPathState& s) {
+      if (!checkpoints.write_dir.empty()) write_checkpoint(checkpoints.write_dir, level, config, s);
+      if (series) series->add(s.done, s.u);
+    };
     out.result = problem.solve(o, observer, resume ? &*resume : nullptr);
     out.resumed_at = resume ? resume->done : 0.0;
+    const double t_last = out.result.steps.empty() ? out.resumed_at : out.result.steps.back().load;
+    if (out.result.u.allFinite()) out.contact = problem.contact_state(out.result.u, t_last);
+    if (series) {
+      series->finish(out.result.converged);
+      out.files = {files->name + ".xdmf", files->name + ".h5"};
+      const std::string csv = files->name + "_load_steps.csv";
+      write_text_file((std::filesystem::path(files->folder) / csv).string(),
+                      load_step_csv(out.result, problem.obstacle_motion()));
+      out.files.push_back(csv);
+      const std::string png = files->name + "_force.png";
+      if (plot_load_steps(files->folder, csv, png)) out.files.push_back(png);
+    }
   } catch (const std::invalid_argument& e) {
     throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
   } catch (const std::runtime_error& e) {

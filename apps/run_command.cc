@@ -235,6 +235,9 @@ struct RunState {
   std::optional<LevelRun> last;
   int last_level = -1;
   std::optional<ConstrainedLevel> last_constrained;
+  std::optional<contact::ContactState> last_contact;  ///< large deformation: at the last converged state
+  bool load_step_files = false;                       ///< large deformation: the output is the load-step series
+  int output_level = -1;                              ///< the level finish_run writes
   std::string run_id;
   std::optional<OutputSet> output;  ///< created at the first file written
 
@@ -295,10 +298,15 @@ double relative_reference_error(const RunConfig& cfg, int level, const solver::V
   return std::sqrt(std::max(e.dot(A * e), 0.0)) / (rn > 0 ? rn : 1.0);
 }
 
+/// The name of the output files of `level`: NAME, or NAME_levelL with output.per_level.
+std::string output_stem(const RunConfig& cfg, int level) {
+  return cfg.output_per_level ? fmt::format("{}_level{}", cfg.output_name, level) : cfg.output_name;
+}
+
 /// A large-deformation level (a material model other than linear): the
 /// load steps of apps/large_deformation_run.hh on the level's mesh; `sys`
 /// (the linear assembly) gives the Dirichlet dofs for the rigid-mode check.
-LevelRun solve_large_deformation_level(const RunState& st, int level, const contact::LinearSystem& sys,
+LevelRun solve_large_deformation_level(RunState& st, int level, const contact::LinearSystem& sys,
                                        const solver::Vector* ref, Json& lj) {
   const RunConfig& cfg = st.cfg;
   if (cfg.constrained()) {  // (assemble_level checks the others; contact holds no rigid mode: it is frictionless)
@@ -308,9 +316,16 @@ LevelRun solve_large_deformation_level(const RunState& st, int level, const cont
       throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
     }
   }
-  const LargeDeformationLevel ld =
-      run_large_deformation_level(cfg, st.data, st.hierarchy, level, st.obstacle, st.options.quiet,
-                                  {st.options.checkpoint_directory, st.options.restart_directory}, lj);
+  // The load steps of the output level are written as they complete.
+  std::optional<LoadStepFiles> files;
+  if (cfg.write_output && level == st.output_level)
+    files = LoadStepFiles{st.output_set().folder(), output_stem(cfg, level), st.run_id};
+  LargeDeformationLevel ld = run_large_deformation_level(
+      cfg, st.data, st.hierarchy, level, st.obstacle, st.options.quiet,
+      {st.options.checkpoint_directory, st.options.restart_directory}, files ? &*files : nullptr, lj);
+  for (const auto& f : ld.files) st.output_set().add(f);
+  st.load_step_files = files.has_value();
+  st.last_contact = std::move(ld.contact);
   lj["solver"] = cfg.solver.outer + "/" + ld.inner_solver;
   LevelRun run;
   run.result.converged = ld.result.converged;
@@ -413,15 +428,19 @@ Json finish_run(RunState& st, int level, bool converged) {
   const solver::Vector& x = st.last->x;
   Json result = result_summary(cfg, st.data, mesh, x, st.last->energy);
   const ConstrainedLevel* constrained = st.last_constrained ? &*st.last_constrained : nullptr;
-  if (cfg.write_output) {
-    const std::vector<Field> fields = solution_fields(st.data, mesh, x, constrained, result);
-    const std::string name = cfg.output_per_level ? fmt::format("{}_level{}", cfg.output_name, level) : cfg.output_name;
-    st.write_pair(name, mesh, fields, converged);
+  if (st.data.large_deformation) {
+    // The output is the load-step series (written as the steps completed).
+    const contact::ContactState* cs = st.last_contact ? &*st.last_contact : nullptr;
+    const std::vector<Field> fields = large_deformation_fields(st.data, mesh, x, cs, result);
+    if (cfg.write_output && !st.load_step_files) st.write_pair(output_stem(cfg, level), mesh, fields, converged);
+    if (cs && !cs->nodes.empty()) add_contact_figures(cs->summary, x.allFinite(), result);
+  } else if (cfg.write_output) {
+    st.write_pair(output_stem(cfg, level), mesh, solution_fields(st.data, mesh, x, constrained, result), converged);
   }
   if (constrained) add_contact_summary(*constrained, result);
   if (cfg.hertz && constrained && constrained->solution.contact) {
     result["contact"]["hertz"] = hertz_report(*cfg.hertz, mesh, *constrained, st.options.quiet);
-    const std::string stem = cfg.output_per_level ? fmt::format("{}_level{}", cfg.output_name, level) : cfg.output_name;
+    const std::string stem = output_stem(cfg, level);
     if (cfg.write_output && !st.options.quiet) print_paraview_hint(st.options.output_directory, stem);
   }
   return result;
@@ -512,7 +531,8 @@ int run_command(const RunOptions& options, Json* report_out) {
   Json report = report_header(cfg, hierarchy, solve_levels.back());
   report["time_mesh"]["read"] = t_read;  // parameters, mesh, problem data
   report["time_mesh"]["refinement"] = t_refine;
-  RunState st{cfg, options, data, hierarchy, obstacle, true, {}, {}, {}, -1, {}, make_run_id(), {}};
+  RunState st{cfg, options, data,  hierarchy,           obstacle,      true, {}, {}, {}, -1,
+              {},  {},      false, solve_levels.back(), make_run_id(), {}};
   report["run_id"] = st.run_id;
   st.verbose = cfg.solver.verbose && !options.quiet;
   if (!options.reference_in.empty()) {
@@ -528,7 +548,7 @@ int run_command(const RunOptions& options, Json* report_out) {
     report["levels"].push_back(run_level(st, level));
     all_converged = all_converged && st.last->result.converged;
     if (cfg.write_output && cfg.output_per_level && level != solve_levels.back())  // the finest: below
-      st.write_pair(fmt::format("{}_level{}", cfg.output_name, level), hierarchy.level(level),
+      st.write_pair(output_stem(cfg, level), hierarchy.level(level),
                     displacement_field(data, hierarchy.level(level), st.last->x), st.last->result.converged);
   }
   report["result"] = finish_run(st, solve_levels.back(), all_converged);
@@ -547,11 +567,9 @@ int run_command(const RunOptions& options, Json* report_out) {
   if (st.output) {
     st.output->publish();
     if (!options.quiet)
-      std::printf(
-          "output: %s/%s.xdmf (run %s%s)\n", options.output_directory.c_str(),
-          (cfg.output_per_level ? fmt::format("{}_level{}", cfg.output_name, solve_levels.back()) : cfg.output_name)
-              .c_str(),
-          st.run_id.c_str(), all_converged ? "" : ", NOT CONVERGED");
+      std::printf("output: %s/%s.xdmf (run %s%s)\n", options.output_directory.c_str(),
+                  output_stem(cfg, solve_levels.back()).c_str(), st.run_id.c_str(),
+                  all_converged ? "" : ", NOT CONVERGED");
   }
   if (!options.json_report.empty() && report_name.empty()) write_text_file(options.json_report, report.dump());
   if (!options.solutions_out.empty()) write_solutions(options.solutions_out, st.solutions);

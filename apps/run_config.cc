@@ -291,6 +291,11 @@ std::vector<KeyDecl> obstacle_keys() {
       array_key("obstacle.translation", 3, std::vector<ScalarInput>{0.0, 0.0, 0.0},
                 "large deformation: the obstacle's rigid translation at full load; it moves with the load "
                 "parameter (numbers)"),
+      array_key("obstacle.path", 4 * 64, std::nullopt,
+                "large deformation: instead of translation, a piecewise-linear path of the translation: knots of "
+                "four numbers each, load t then dx, dy, dz (t increasing, the last at 1; the path starts at 0 at t "
+                "= 0), e.g. [0.2, 0, 0, -0.2,  1, 2, 0, -0.2] presses in, then slides")
+          .note("absent: translation grows linearly with the load"),
       array_key("obstacle.rotation_axis", 3, std::vector<ScalarInput>{0.0, 0.0, 1.0},
                 "large deformation: the axis of the obstacle's rigid rotation (numbers)"),
       number_key("obstacle.rotation_angle", 0.0,
@@ -369,6 +374,23 @@ void read_rigid_obstacle(ParameterSection& top, ParameterSection& k, RunConfig& 
   }
   o.allow_initial_penetration = s.boolean("allow_initial_penetration");
   o.translation = vec3("translation");
+  if (s.has("path")) {
+    if (s.has("translation")) s.fail("path", "give either translation or path, not both");
+    contact::RigidMotion motion;
+    for (auto& e : s.scalar_array("path")) {
+      if (!std::holds_alternative<double>(e)) s.fail("path", "expected numbers");
+      o.path.push_back(std::get<double>(e));
+    }
+    if (o.path.size() % 4 != 0)
+      s.fail("path", fmt::format("{} numbers: expected knots of four (t, dx, dy, dz)", o.path.size()));
+    for (std::size_t k = 0; k < o.path.size(); k += 4)
+      motion.path.push_back({o.path[k], o.path[k + 1], o.path[k + 2], o.path[k + 3]});
+    try {
+      motion.check_path();
+    } catch (const std::invalid_argument& e) {
+      s.fail("path", e.what());
+    }
+  }
   o.rotation_axis = vec3("rotation_axis");
   o.rotation_angle = s.number("rotation_angle");
   o.rotation_centre = vec3("rotation_centre");
@@ -622,7 +644,7 @@ void check_large_deformation(const RunConfig& c) {
   if (!c.large_deformation()) {
     if (c.obstacle.moves())
       throw InputError(
-          fmt::format("{}: [obstacle]: translation and rotation_angle move the obstacle with the load parameter, "
+          fmt::format("{}: [obstacle]: translation, path and rotation_angle move the obstacle with the load parameter, "
                       "which only large-deformation runs have (a [materials.NAME] model = \"svk\" or "
                       "\"neo-hooke\")",
                       c.file));

@@ -85,7 +85,12 @@ struct ObstacleInput {
   std::vector<double> rotation_axis{0.0, 0.0, 1.0};
   double rotation_angle = 0.0;  ///< degrees at full load, about rotation_axis through rotation_centre
   std::vector<double> rotation_centre{0.0, 0.0, 0.0};
-  bool moves() const { return translation != std::vector<double>{0.0, 0.0, 0.0} || rotation_angle != 0.0; }
+  /// Knots of a piecewise-linear translation (t, dx, dy, dz), 4 numbers each
+  /// (contact::RigidMotion::path); empty: `translation` grows with t.
+  std::vector<double> path;
+  bool moves() const {
+    return translation != std::vector<double>{0.0, 0.0, 0.0} || rotation_angle != 0.0 || !path.empty();
+  }
 };
 
 /// [[contact.pair]]: two deformable bodies (volumes of one mesh) coupled by

@@ -101,12 +101,18 @@ void add_constraint_fields(const grid::Mesh& mesh, const contact::Solution& sol,
     fields.push_back(std::move(act));
     return;
   }
-  const auto& cs = *sol.contact;
+  add_contact_fields(mesh, sol.contact_nodes, *sol.contact, fields);
+}
+
+}  // namespace
+
+void add_contact_fields(const grid::Mesh& mesh, const std::vector<int>& nodes, const contact::ContactSummary& cs,
+                        std::vector<Field>& fields) {
   Field pr{Field::Center::node, "contact_pressure", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
   Field gap{Field::Center::node, "contact_gap", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
   Field act{Field::Center::node, "contact_active", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
-  for (std::size_t i = 0; i < sol.contact_nodes.size(); ++i) {
-    const int p = sol.contact_nodes[i];
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const int p = nodes[i];
     pr.values[p] = cs.pressure[i];
     gap.values[p] = cs.gap[i];
     act.values[p] = cs.active[i];
@@ -116,7 +122,16 @@ void add_constraint_fields(const grid::Mesh& mesh, const contact::Solution& sol,
   fields.push_back(std::move(act));
 }
 
-}  // namespace
+std::vector<Field> large_deformation_fields(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& u,
+                                            const contact::ContactState* contact, Json& result) {
+  std::vector<Field> fields = displacement_field(data, mesh, u);
+  if (u.allFinite()) add_cauchy_stress_fields(data, mesh, u, fields, result);
+  if (contact && !contact->nodes.empty()) add_contact_fields(mesh, contact->nodes, contact->summary, fields);
+  Field mat{Field::Center::cell, "material_id", 1, {}};
+  mat.values.assign(mesh.cell_material.begin(), mesh.cell_material.end());
+  fields.push_back(std::move(mat));
+  return fields;
+}
 
 Json result_summary(const RunConfig& cfg, const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
                     double energy) {
@@ -144,11 +159,13 @@ Json result_summary(const RunConfig& cfg, const ProblemData& data, const grid::M
 
 void add_contact_summary(const ConstrainedLevel& c, Json& result) {
   result["active_dofs"] = c.solution.n_active;
-  if (!c.solution.contact) return;
-  const auto& cs = *c.solution.contact;
+  if (c.solution.contact) add_contact_figures(*c.solution.contact, c.solution.u.allFinite(), result);
+}
+
+void add_contact_figures(const contact::ContactSummary& cs, bool finite_state, Json& result) {
   // A NaN gap makes a node inactive with pressure 0 in the library's
   // figures: a non-finite solution has no contact figures (null), never 0.
-  bool finite = c.solution.u.allFinite();
+  bool finite = finite_state;
   for (std::size_t i = 0; i < cs.gap.size(); ++i) finite = finite && std::isfinite(cs.gap[i]);
   for (std::size_t i = 0; i < cs.pressure.size(); ++i) finite = finite && std::isfinite(cs.pressure[i]);
   const double unknown = std::numeric_limits<double>::quiet_NaN();

@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 
 #include "grid/bodies.hh"
@@ -25,6 +27,56 @@ const char* xdmf_topology(grid::CellType t) {
       return "Hexahedron";
   }
   return "Mixed";
+}
+
+const char* attribute_type(int components) {
+  return components == 1 ? "Scalar" : components == 3 ? "Vector" : components == 6 ? "Tensor6" : "Matrix";
+}
+
+std::string topology_xml(const std::string& indent, const char* type, std::size_t n_cells, int per_cell,
+                         const std::string& h5_name, const std::string& dataset) {
+  return fmt::format(
+      "{0}   <Topology TopologyType=\"{1}\" NumberOfElements=\"{2}\">\n{0}    <DataItem Dimensions=\"{2} {3}\" "
+      "NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{4}:{5}</DataItem>\n{0}   </Topology>\n",
+      indent, type, n_cells, per_cell, h5_name, dataset);
+}
+
+std::string geometry_xml(const std::string& indent, std::size_t n_nodes, const std::string& h5_name,
+                         const std::string& dataset) {
+  return fmt::format(
+      "{0}   <Geometry GeometryType=\"XYZ\">\n{0}    <DataItem Dimensions=\"{1} 3\" NumberType=\"Float\" "
+      "Precision=\"8\" Format=\"HDF\">{2}:{3}</DataItem>\n{0}   </Geometry>\n",
+      indent, n_nodes, h5_name, dataset);
+}
+
+std::string attribute_xml(const std::string& indent, const Field& f, std::size_t n, const std::string& h5_name,
+                          const std::string& dataset) {
+  return fmt::format(
+      "{0}   <Attribute Name=\"{1}\" AttributeType=\"{2}\" Center=\"{3}\">\n{0}    <DataItem Dimensions=\"{4} "
+      "{5}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{6}:{7}</DataItem>\n{0}   </Attribute>\n",
+      indent, f.name, attribute_type(f.components), f.center == Field::Center::node ? "Node" : "Cell", n, f.components,
+      h5_name, dataset);
+}
+
+std::string information_xml(const std::string& run_id, const std::string& status) {
+  return fmt::format("  <Information Name=\"run_id\" Value=\"{}\"/>\n  <Information Name=\"status\" Value=\"{}\"/>\n",
+                     run_id, status);
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
+}
+
+/// The number of a field's entities in `mesh`; a field of another size is a programming error.
+std::size_t check_field_size(const Field& f, const grid::Mesh& mesh) {
+  const std::size_t n = f.center == Field::Center::node ? mesh.nodes.size() : mesh.n_cells();
+  if (f.values.size() != n * f.components)
+    throw std::logic_error(
+        fmt::format("field '{}' has {} values, expected {}", f.name, f.values.size(), n * f.components));
+  return n;
 }
 
 class H5File {
@@ -50,6 +102,10 @@ class H5File {
     H5Sclose(space);
     H5Tclose(type);
     if (status < 0) throw std::runtime_error("cannot write attribute '" + name + "' to '" + path_ + "'");
+  }
+
+  void flush() {
+    if (H5Fflush(id_, H5F_SCOPE_LOCAL) < 0) throw std::runtime_error("cannot flush HDF5 file '" + path_ + "'");
   }
 
   template <class T>
@@ -115,21 +171,11 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
       const std::string indent = split ? "  " : "";
       grids += fmt::format("{}  <Grid Name=\"{}\" GridType=\"Uniform\">\n", indent,
                            (split ? mesh.bodies[b].name : name) + grid_suffix);
-      grids += fmt::format(
-          "{0}   <Topology TopologyType=\"{1}\" NumberOfElements=\"{2}\">\n{0}    <DataItem Dimensions=\"{2} {3}\" "
-          "NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{4}:{5}/mesh/topology</DataItem>\n{0}   </Topology>\n",
-          indent, xdmf_topology(mesh.cell_type), n_cells, npc, h5_name, prefix);
-      grids += fmt::format(
-          "{0}   <Geometry GeometryType=\"XYZ\">\n{0}    <DataItem Dimensions=\"{1} 3\" NumberType=\"Float\" "
-          "Precision=\"8\" Format=\"HDF\">{2}:{3}/mesh/geometry</DataItem>\n{0}   </Geometry>\n",
-          indent, n_nodes, h5_name, prefix);
+      grids += topology_xml(indent, xdmf_topology(mesh.cell_type), n_cells, npc, h5_name, prefix + "/mesh/topology");
+      grids += geometry_xml(indent, n_nodes, h5_name, prefix + "/mesh/geometry");
       for (const Field& f : fields) {
-        const bool at_nodes = f.center == Field::Center::node;
-        const std::size_t n_all = at_nodes ? mesh.nodes.size() : mesh.n_cells();
-        if (f.values.size() != n_all * f.components)
-          throw std::logic_error(
-              fmt::format("field '{}' has {} values, expected {}", f.name, f.values.size(), n_all * f.components));
-        const std::vector<int>& entities = at_nodes ? part.nodes : part.cells;
+        check_field_size(f, mesh);
+        const std::vector<int>& entities = f.center == Field::Center::node ? part.nodes : part.cells;
         std::vector<double> values;
         if (split)
           for (int e : entities)
@@ -138,15 +184,7 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
         const hsize_t n = entities.size();
         file.write(prefix + "/fields/" + f.name, split ? values.data() : f.values.data(), n, f.components,
                    H5T_NATIVE_DOUBLE);
-        const char* type = f.components == 1   ? "Scalar"
-                           : f.components == 3 ? "Vector"
-                           : f.components == 6 ? "Tensor6"
-                                               : "Matrix";
-        grids += fmt::format(
-            "{0}   <Attribute Name=\"{1}\" AttributeType=\"{2}\" Center=\"{3}\">\n{0}    <DataItem Dimensions=\"{4} "
-            "{5}\" "
-            "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{6}:{7}/fields/{1}</DataItem>\n{0}   </Attribute>\n",
-            indent, f.name, type, at_nodes ? "Node" : "Cell", n, f.components, h5_name, prefix);
+        grids += attribute_xml(indent, f, n, h5_name, prefix + "/fields/" + f.name);
       }
       grids += indent + "  </Grid>\n";
     }
@@ -158,18 +196,119 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
 
   std::string x;
   x += "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
-  x += fmt::format("  <Information Name=\"run_id\" Value=\"{}\"/>\n  <Information Name=\"status\" Value=\"{}\"/>\n",
-                   mark.run_id, status);
+  x += information_xml(mark.run_id, status);
   if (split)
     x += fmt::format("  <Grid Name=\"{}{}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n", name, grid_suffix);
   x += grids;
   if (split) x += "  </Grid>\n";
   x += " </Domain>\n</Xdmf>\n";
 
-  std::ofstream out(xdmf_path);
-  out << x;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write '" + xdmf_path.string() + "'");
+  write_text(xdmf_path, x);
+}
+
+struct XdmfTimeSeries::Impl {
+  std::filesystem::path xdmf_path;
+  std::string name, h5_name, run_id, topology;  ///< topology: the body's <Topology> and <Geometry>
+  std::string surface_name, surface_topology;
+  std::size_t n_surface_points = 0;
+  bool has_surface = false;
+  std::unique_ptr<H5File> file;
+  std::string steps;  ///< the <Grid> of every step written
+  int n_steps = 0;
+  const grid::Mesh* mesh = nullptr;
+
+  void write_light(const std::string& status, const std::string& suffix) const {
+    std::string x = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
+    x += information_xml(run_id, status);
+    x += fmt::format("  <Grid Name=\"{}{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n", name, suffix);
+    x += steps;
+    x += "  </Grid>\n </Domain>\n</Xdmf>\n";
+    // Written beside and renamed: a reader never sees half a file.
+    const std::filesystem::path tmp = xdmf_path.string() + ".tmp";
+    write_text(tmp, x);
+    std::filesystem::rename(tmp, xdmf_path);
+  }
+};
+
+XdmfTimeSeries::XdmfTimeSeries(const std::string& directory, const std::string& name, const grid::Mesh& mesh,
+                               const std::string& run_id, const SurfaceMesh* surface)
+    : impl_(std::make_unique<Impl>()) {
+  namespace fs = std::filesystem;
+  fs::create_directories(directory);
+  Impl& m = *impl_;
+  m.name = name;
+  m.h5_name = name + ".h5";
+  m.xdmf_path = fs::path(directory) / (name + ".xdmf");
+  m.run_id = run_id;
+  m.mesh = &mesh;
+  m.file = std::make_unique<H5File>((fs::path(directory) / m.h5_name).string());
+  const int npc = grid::nodes_per_cell(mesh.cell_type);
+  m.file->write("/mesh/geometry", mesh.nodes.data()->data(), mesh.nodes.size(), 3, H5T_NATIVE_DOUBLE);
+  m.file->write("/mesh/topology", mesh.cells.data(), mesh.n_cells(), npc, H5T_NATIVE_INT);
+  m.topology = topology_xml("   ", xdmf_topology(mesh.cell_type), mesh.n_cells(), npc, m.h5_name, "/mesh/topology") +
+               geometry_xml("   ", mesh.nodes.size(), m.h5_name, "/mesh/geometry");
+  if (surface) {
+    m.has_surface = true;
+    m.surface_name = surface->name;
+    m.file->write("/surface/topology", surface->triangles.data()->data(), surface->triangles.size(), 3, H5T_NATIVE_INT);
+    m.surface_topology = topology_xml("   ", "Triangle", surface->triangles.size(), 3, m.h5_name, "/surface/topology");
+    int top = -1;
+    for (const auto& t : surface->triangles) top = std::max({top, t[0], t[1], t[2]});
+    m.n_surface_points = static_cast<std::size_t>(top + 1);
+  }
+  m.file->flush();
+  m.write_light("running", "");
+}
+
+XdmfTimeSeries::~XdmfTimeSeries() = default;
+
+int XdmfTimeSeries::n_steps() const { return impl_->n_steps; }
+
+void XdmfTimeSeries::add_step(double time, const std::vector<Field>& fields,
+                              const std::vector<grid::Point>& surface_points) {
+  Impl& m = *impl_;
+  if (!m.file) throw std::logic_error("XdmfTimeSeries::add_step after finish");
+  if (m.has_surface != !surface_points.empty() || (m.has_surface && surface_points.size() < m.n_surface_points))
+    throw std::logic_error("XdmfTimeSeries::add_step: surface points do not match the surface");
+  const int k = m.n_steps;
+  const std::string step = fmt::format("/steps/{}", k);
+  // The body: the shared mesh, this step's fields.
+  const std::string in = m.has_surface ? "  " : "";
+  std::string body = fmt::format("{}   <Grid Name=\"{} {}\" GridType=\"Uniform\">\n", in, m.name, k);
+  if (!m.has_surface) body += fmt::format("    <Time Value=\"{:.17g}\"/>\n", time);
+  body += m.topology;
+  for (const Field& f : fields) {
+    const std::size_t n = check_field_size(f, *m.mesh);
+    m.file->write(step + "/fields/" + f.name, f.values.data(), n, f.components, H5T_NATIVE_DOUBLE);
+    body += attribute_xml("   ", f, n, m.h5_name, step + "/fields/" + f.name);
+  }
+  body += "    </Grid>\n";
+  if (!m.has_surface) {
+    m.steps += body;
+  } else {
+    m.file->write(step + "/surface/geometry", surface_points.data()->data(), surface_points.size(), 3,
+                  H5T_NATIVE_DOUBLE);
+    m.steps += fmt::format("   <Grid Name=\"step {}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n", k);
+    m.steps += fmt::format("    <Time Value=\"{:.17g}\"/>\n", time);
+    m.steps += body;
+    m.steps += fmt::format("    <Grid Name=\"{} {}\" GridType=\"Uniform\">\n", m.surface_name, k);
+    m.steps += m.surface_topology;
+    m.steps += geometry_xml("   ", surface_points.size(), m.h5_name, step + "/surface/geometry");
+    m.steps += "    </Grid>\n   </Grid>\n";
+  }
+  ++m.n_steps;
+  m.file->flush();  // the steps the light file lists are on disk
+  m.write_light("running", "");
+}
+
+void XdmfTimeSeries::finish(bool converged) {
+  Impl& m = *impl_;
+  if (!m.file) return;
+  const std::string status = converged ? "converged" : "not converged";
+  m.file->attribute("run_id", m.run_id);
+  m.file->attribute("status", status);
+  m.file.reset();
+  m.write_light(status, converged ? "" : " (NOT CONVERGED)");
 }
 
 }  // namespace cmg::apps

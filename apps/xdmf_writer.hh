@@ -14,6 +14,8 @@
 // apps/output_set.hh they are written into.
 #pragma once
 
+#include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,5 +45,40 @@ bool xdmf_output_available();
 /// Throws std::runtime_error naming the file on any HDF5 failure.
 void write_xdmf(const std::string& directory, const std::string& name, const grid::Mesh& mesh,
                 const std::vector<Field>& fields, const OutputMark& mark);
+
+/// A rigid surface drawn beside the body (a moving .stl obstacle): its
+/// triangles, and per step the moved vertices.
+struct SurfaceMesh {
+  std::vector<std::array<int, 3>> triangles;
+  std::string name = "obstacle";
+};
+
+/// A temporal collection (one grid per load step) of one mesh: the heavy
+/// data in directory/name.h5 (/mesh/... once, /steps/<k>/fields/<field>,
+/// /steps/<k>/surface/geometry), the light data in directory/name.xdmf,
+/// rewritten after every step, so that it lists exactly the steps written
+/// so far (the file of a run that stops early holds its completed steps).
+/// With a surface, each step is a spatial collection of the body and the
+/// surface. Bodies (grid/bodies.hh) are not split here: one grid for the
+/// whole mesh. Throws std::runtime_error naming the file on any failure.
+class XdmfTimeSeries {
+ public:
+  XdmfTimeSeries(const std::string& directory, const std::string& name, const grid::Mesh& mesh,
+                 const std::string& run_id, const SurfaceMesh* surface = nullptr);
+  ~XdmfTimeSeries();
+  XdmfTimeSeries(const XdmfTimeSeries&) = delete;
+  XdmfTimeSeries& operator=(const XdmfTimeSeries&) = delete;
+
+  /// One step at time `time` (the load parameter); `surface_points` are the
+  /// surface's vertices at that time (required iff a surface was given).
+  void add_step(double time, const std::vector<Field>& fields, const std::vector<grid::Point>& surface_points = {});
+  /// Writes the status (the files' marks, as write_xdmf) and closes the .h5.
+  void finish(bool converged);
+  int n_steps() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace cmg::apps

@@ -15,4 +15,15 @@ void write_xdmf(const std::string&, const std::string& name, const grid::Mesh&, 
   throw std::runtime_error("this executable writes no XDMF/HDF5 output (" + name + ")");
 }
 
+struct XdmfTimeSeries::Impl {};
+
+XdmfTimeSeries::XdmfTimeSeries(const std::string&, const std::string& name, const grid::Mesh&, const std::string&,
+                               const SurfaceMesh*) {
+  throw std::runtime_error("this executable writes no XDMF/HDF5 output (" + name + ")");
+}
+XdmfTimeSeries::~XdmfTimeSeries() = default;
+void XdmfTimeSeries::add_step(double, const std::vector<Field>&, const std::vector<grid::Point>&) {}
+void XdmfTimeSeries::finish(bool) {}
+int XdmfTimeSeries::n_steps() const { return 0; }
+
 }  // namespace cmg::apps

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "contact/contact_boundary.hh"
 #include "contact/hyperelastic_energy.hh"
@@ -25,6 +27,42 @@ grid::Point deformed(const grid::Mesh& mesh, const solver::Vector& u, int node, 
   for (int i = 0; i < d; ++i) y[i] += u[static_cast<long>(node) * d + i];
   return y;
 }
+
+/// The filter of a load step (Fletcher & Leyffer 2002, as used by Youett,
+/// Sander & Kornhuber 2019): pairs (θ, E) of infeasibility and energy that
+/// a trial state must improve on in one of the two, by a margin. A pair
+/// enters after a θ-type (restoration) step, so the loop cannot cycle
+/// between lowering E and lowering θ; θ_max bounds how far an
+/// energy-decreasing step may penetrate.
+class Filter {
+ public:
+  /// θ below `feasible` counts as 0 (round-off of the distance).
+  Filter(double max_infeasibility, double force_scale, double feasible)
+      : max_infeasibility_(max_infeasibility), force_scale_(force_scale), feasible_(feasible) {}
+  /// (θ, E) improves on every entry and on the current pair (θc, Ec).
+  /// The energy margin γ θ_j F (F: the size of the model's forces) makes
+  /// the two measures commensurable: γ × the work a penetration θ_j does.
+  bool acceptable(double theta, double E, double theta_c, double E_c) const {
+    if (!(theta <= max_infeasibility_)) return false;
+    if (!improves(theta, E, theta_c, E_c)) return false;
+    for (const auto& [tj, ej] : entries_)
+      if (!improves(theta, E, tj, ej)) return false;
+    return true;
+  }
+  void add(double theta, double E) { entries_.emplace_back(theta, E); }
+  double max_infeasibility() const { return max_infeasibility_; }
+  double force_scale() const { return force_scale_; }
+
+ private:
+  static constexpr double gamma_ = 1e-5;
+  bool improves(double theta, double E, double tj, double ej) const {
+    if (theta <= feasible_) theta = 0.0;
+    if (tj <= feasible_) tj = 0.0;
+    return theta <= (1.0 - gamma_) * tj || E <= ej - gamma_ * tj * force_scale_;
+  }
+  double max_infeasibility_, force_scale_, feasible_;
+  std::vector<std::pair<double, double>> entries_;
+};
 
 }  // namespace
 
@@ -65,6 +103,7 @@ void LargeDeformationProblem::set_obstacle(std::shared_ptr<const Obstacle> obsta
                                            const std::vector<std::string>& boundaries, const RigidMotion& motion,
                                            double search_distance, bool allow_initial_penetration) {
   if (!obstacle) throw std::invalid_argument("LargeDeformationProblem::set_obstacle: no obstacle");
+  motion.check_path();
   obstacle_ = std::move(obstacle);
   motion_ = motion;
   const BoundaryNodes bn = boundary_nodes(mesh(), boundaries);
@@ -107,6 +146,47 @@ double LargeDeformationProblem::infeasibility(const solver::Vector& u, double t)
   return theta;
 }
 
+void LargeDeformationProblem::linearise_contact(const solver::Vector& u, double t, std::vector<grid::Point>& normals,
+                                                std::vector<double>& gaps) const {
+  normals.clear();
+  gaps.clear();
+  for (int p : contact_nodes_) {
+    const grid::Point y = deformed(mesh(), u, p, d_);
+    const grid::Point x = motion_.to_reference(y, t);
+    const double dist = obstacle_->distance(x);
+    const grid::Point grad = motion_.rotate(obstacle_->gradient(x), t);
+    const double norm = std::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
+    if (!(norm > 0.0) || !std::isfinite(norm) || !std::isfinite(dist))
+      throw std::runtime_error(
+          fmt::format("large deformation: the obstacle's distance has no gradient at the "
+                      "deformed position ({:g}, {:g}, {:g}) of node {}",
+                      y[0], y[1], y[2], p));
+    normals.push_back({-grad[0] / norm, -grad[1] / norm, -grad[2] / norm});
+    gaps.push_back(dist / norm);
+  }
+}
+
+ContactState LargeDeformationProblem::contact_state(const solver::Vector& u, double t) const {
+  ContactState s;
+  if (!obstacle_) return s;
+  const grid::Mesh& m = mesh();
+  const long n = u.size();
+  std::vector<grid::Point> normals;
+  std::vector<double> gaps;
+  linearise_contact(u, t, normals, gaps);
+  const SignoriniContact contact(m.n_nodes(), contact_nodes_, normals, gaps, contact_areas_, fixed_, d_);
+  // The reaction of the obstacle: the residual −∇E at the state, in the nodal frames.
+  solver::Vector r = solver::Vector::Zero(n);
+  add_hyperelastic_gradient(m, materials_, u, r);
+  r = t * load_ - r;
+  for (long i = 0; i < n; ++i)
+    if (fixed_[i]) r[i] = 0.0;
+  contact.to_local(r);
+  s.nodes = contact_nodes_;
+  s.summary = summarize_contact(contact, m, solver::Vector::Zero(n), r, 1e-9 * extent_);
+  return s;
+}
+
 bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, double& radius,
                                                 const LargeDeformationOptions& o, LargeDeformationResult& result,
                                                 LoadStepResult& step) const {
@@ -127,6 +207,9 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
   double E = energy(u, t);
   if (!std::isfinite(E)) return false;  // the Dirichlet increment inverted a cell
   double theta = infeasibility(u, t);
+  // θ_max: the start's infeasibility (a moving obstacle may penetrate it)
+  // or a thousandth of the body, whichever is larger.
+  std::optional<Filter> filter;
   for (int it = 1; it <= o.max_outer; ++it) {
     const auto t_step = solver::Clock::now();
     double t_obstacle = 0.0;  // signed-distance queries of this step
@@ -141,23 +224,12 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     auto t0 = solver::Clock::now();
     std::vector<grid::Point> normals;
     std::vector<double> gaps;
-    for (int p : contact_nodes_) {
-      const grid::Point y = deformed(m, u, p, d_);
-      const grid::Point x = motion_.to_reference(y, t);
-      const double dist = obstacle_->distance(x);
-      const grid::Point grad = motion_.rotate(obstacle_->gradient(x), t);
-      const double norm = std::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
-      if (!(norm > 0.0) || !std::isfinite(norm) || !std::isfinite(dist))
-        throw std::runtime_error(
-            fmt::format("large deformation: the obstacle's distance has no gradient at the "
-                        "deformed position ({:g}, {:g}, {:g}) of node {}",
-                        y[0], y[1], y[2], p));
-      normals.push_back({-grad[0] / norm, -grad[1] / norm, -grad[2] / norm});
-      gaps.push_back(dist / norm);
-    }
+    linearise_contact(u, t, normals, gaps);
     t_obstacle += solver::seconds_since(t0);
     solver::Vector b = -g;
     apply_dirichlet(H, b, fixed_, zero);
+    if (!filter)
+      filter.emplace(std::max(theta, 1e-3 * extent_), std::max(b.lpNorm<Eigen::Infinity>(), 1e-300), theta_tol);
     const double t_model = solver::seconds_since(t_step) - t_obstacle;
     const auto t_inner = solver::Clock::now();
     const SignoriniContact contact(m.n_nodes(), contact_nodes_, normals, gaps, contact_areas_, fixed_, d_);
@@ -260,6 +332,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     rec.energy = E_trial;
     rec.infeasibility = theta_trial;
     rec.step_norm = step_norm;
+    rec.predicted = pred;
     rec.rho = pred > 0.0 ? (E - E_trial) / pred : 0.0;
     bool accepted = false;
     if (newton) {
@@ -268,14 +341,23 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       if (!accepted) rec.note = "inverted";
     } else if (!std::isfinite(E_trial)) {
       rec.note = "inverted";
-    } else if (theta > theta_tol) {
-      accepted = theta_trial <= 0.9 * theta || theta_trial <= theta_tol;
-      rec.note = accepted ? "restoration" : "infeasible";
-    } else if (theta_trial > theta_tol) {
-      rec.note = "infeasible";
-    } else {
-      accepted = small || (pred > 0.0 && rec.rho >= o.eta);
+    } else if (small && theta_trial <= theta_tol) {
+      accepted = true;  // the converging step: its ρ and energy change are round-off
+      if (theta > theta_tol) rec.note = "restoration";
+    } else if (!filter->acceptable(theta_trial, E_trial, theta, E)) {
+      rec.note = theta_trial > filter->max_infeasibility() ? "infeasible" : "filter";
+    } else if (pred > 0.0 && (theta <= theta_tol || pred >= filter->force_scale() * theta)) {
+      // f-type: the model's decrease outweighs the current infeasibility
+      // (at the force level of the model), so the energy decides: ρ.
+      accepted = rec.rho >= o.eta;
       if (!accepted) rec.note = "rho";
+    } else {
+      // θ-type (restoration; also a model without decrease, whose step the
+      // linearised constraint forces): feasibility improves acceptably; the
+      // current pair joins the filter, so the energy cannot climb back to it.
+      accepted = true;
+      rec.note = "restoration";
+      filter->add(theta, E);
     }
     rec.accepted = accepted;
     rec.obstacle_seconds = t_obstacle;
@@ -293,13 +375,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         radius = std::max(0.5 * step_norm, 1e-3 * radius);
       if (small && theta_trial <= theta_tol) {
         // Converged: the contact force from the residual −∇E at the final state.
-        solver::Vector r = solver::Vector::Zero(n);
-        add_hyperelastic_gradient(m, materials_, u, r);
-        r = t * load_ - r;
-        for (long i = 0; i < n; ++i)
-          if (fixed_[i]) r[i] = 0.0;
-        contact.to_local(r);
-        const ContactSummary s = summarize_contact(contact, m, zero, r, 1e-9 * extent_);
+        const ContactSummary s = contact_state(u, t).summary;
         step.load = t;
         step.energy = E;
         step.infeasibility = theta_trial;

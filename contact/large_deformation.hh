@@ -21,12 +21,19 @@
 //     largest move towards feasibility the region allows;
 //  4. the box-constrained model solved from δ = 0 on the multigrid
 //     hierarchy of the mesh (prolongations rotated at the finest level);
-//  5. acceptance: a trial state with an inverted cell (neo-Hooke energy +∞)
-//     is rejected; at a feasible state (infeasibility θ = max_p max(0,
-//     −d(y_p)) below θ_tol) the step is accepted when ρ = ared/pred ≥ η; at
-//     an infeasible state (a moving obstacle penetrates the body at the
-//     start of a load step) it is accepted when it reduces θ by 10 % or
-//     more — a two-entry filter on (θ, E), restoration first;
+//  5. acceptance by a filter on (θ, E), θ = max_p max(0, −d(y_p)) the
+//     infeasibility (Fletcher & Leyffer; Youett et al. §4): a trial state
+//     with an inverted cell (energy +∞) is rejected; a trial must improve
+//     on the current pair and every filter entry in θ or in E (by margins)
+//     and keep θ ≤ θ_max; then, when the model's decrease outweighs the
+//     current infeasibility (f-type: θ ≈ 0 or pred ≥ θ × the model's force
+//     scale) it must also pass ρ = ared/pred ≥ η, else (θ-type: a
+//     restoration step, e.g. a moving obstacle penetrating the body at the
+//     start of a load step) it is taken and the current pair joins the
+//     filter. Where the obstacle is not convex towards the body the
+//     linearisation is not conservative and an energy-decreasing step may
+//     penetrate by O(δ²/R): the filter takes it and the next linearisation
+//     repairs it, instead of shrinking Δ until the error is below θ_tol;
 //  6. Δ doubles after a very successful step that reached the boundary of
 //     the region and is halved (to half the step) otherwise or on rejection.
 // For convex obstacles (plane, sphere, cylinder: d convex outside) the
@@ -72,6 +79,7 @@
 #include "contact/expression.hh"
 #include "contact/material.hh"
 #include "contact/obstacle.hh"
+#include "contact/signorini.hh"
 #include "grid/grid_hierarchy.hh"
 #include "solver/box_solver.hh"
 
@@ -107,7 +115,8 @@ struct OuterStepRecord {
   int iteration = 0;
   double radius = 0.0;         ///< Δ of the model
   double shift = 0.0;          ///< σ of the proximal shift (0: none)
-  double rho = 0.0;            ///< ared / pred
+  double predicted = 0.0;      ///< pred = −m(δ), the model's decrease
+  double rho = 0.0;            ///< ared / pred (0 where pred ≤ 0)
   double energy = 0.0;         ///< E at the trial state
   double infeasibility = 0.0;  ///< θ at the trial state
   double step_norm = 0.0;      ///< ‖δ‖_∞
@@ -136,6 +145,16 @@ struct LargeDeformationResult {
   std::vector<LoadStepResult> steps;     ///< the completed load steps
   std::vector<OuterStepRecord> history;  ///< every outer iteration, failed attempts included
   solver::Vector u;                      ///< the last converged state (global coordinates)
+};
+
+/// The contact of a state with the obstacle: per contact node (nodes[i] is
+/// the node of summary.pressure[i], .gap[i], .active[i]) the gap d/|∇d| at
+/// the deformed position (< 0: penetration), the pressure from the
+/// residual −∇E (the obstacle's reaction over the node's area) and whether
+/// the node touches; the total force of the obstacle on the body.
+struct ContactState {
+  std::vector<int> nodes;
+  ContactSummary summary;
 };
 
 /// Where the load path stands after a completed load step: everything the
@@ -184,11 +203,19 @@ class LargeDeformationProblem {
   const grid::Mesh& mesh() const { return hierarchy_.level(level_); }
   /// E(u) at load t (stored energy − t fᵀu); +∞ with an inverted cell (any model).
   double energy(const solver::Vector& u, double t) const;
+  /// The contact at state u and load t (empty without an obstacle). At a
+  /// converged state of a load step this is what the step's summary holds.
+  ContactState contact_state(const solver::Vector& u, double t) const;
+  /// The obstacle's rigid motion (for drawing the moved obstacle).
+  const RigidMotion& obstacle_motion() const { return motion_; }
 
  private:
   bool attempt_load_step(double t, solver::Vector& u, double& radius, const LargeDeformationOptions& options,
                          LargeDeformationResult& result, LoadStepResult& step) const;
   double infeasibility(const solver::Vector& u, double t) const;
+  /// Outward normals n_p = −∇d/|∇d| and gaps d/|∇d| at the deformed contact nodes.
+  void linearise_contact(const solver::Vector& u, double t, std::vector<grid::Point>& normals,
+                         std::vector<double>& gaps) const;
   double distance(const grid::Point& y, double t) const { return obstacle_->distance(motion_.to_reference(y, t)); }
 
   const grid::GridHierarchy& hierarchy_;

@@ -39,7 +39,7 @@ TEST(LargeDeformationRun, CompressionExampleMatchesTheClosedForm) {
 TEST(LargeDeformationRun, WhatTheLoopCannotTakeIsAnError) {
   // A moving obstacle needs a large-deformation material.
   std::string e = test::input_error_of("compression_neo_hooke.toml", {"materials.body.model=\"linear\""});
-  EXPECT_NE(e.find("[obstacle]: translation and rotation_angle move the obstacle"), std::string::npos) << e;
+  EXPECT_NE(e.find("[obstacle]: translation, path and rotation_angle move the obstacle"), std::string::npos) << e;
   // Unknown models are refused by the key's choices.
   e = test::input_error_of("compression_neo_hooke.toml", {"materials.body.model=\"mooney\""});
   EXPECT_NE(e.find("model"), std::string::npos) << e;

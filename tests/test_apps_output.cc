@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -48,6 +49,32 @@ std::string h5_attribute(const fs::path& file, const char* name) {
   }
   H5Fclose(f);
   return value;
+}
+
+/// A 2D double dataset of an HDF5 file (empty if missing).
+std::vector<double> h5_doubles(const fs::path& file, const std::string& name) {
+  std::vector<double> v;
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return v;
+  H5E_BEGIN_TRY {
+    const hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+    if (d >= 0) {
+      const hid_t sp = H5Dget_space(d);
+      v.resize(static_cast<std::size_t>(H5Sget_simple_extent_npoints(sp)));
+      H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+      H5Sclose(sp);
+      H5Dclose(d);
+    }
+  }
+  H5E_END_TRY;
+  H5Fclose(f);
+  return v;
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
 }
 
 int status_of(const std::string& args) {
@@ -177,6 +204,56 @@ TEST(AppsOutput, SetIsPublishedAsOne) {
   ASSERT_EQ(run_command(o, &second), 0);
   EXPECT_FALSE(fs::is_symlink(o.json_report));
   EXPECT_EQ(Json::parse(read_text(o.json_report)).at("run_id").string(), second.at("run_id").string());
+}
+
+// A large-deformation run writes its load steps as they complete: one
+// temporal collection (the start and every load step, with the moved .stl
+// platen beside the body), the force per step as CSV and as a PNG plot.
+// The homogeneous compression has a uniform contact pressure |P11|.
+TEST(AppsOutput, LoadStepsOfALargeDeformationRun) {
+  const fs::path dir = scratch_dir("load_steps");
+  fs::remove_all(dir);
+  const Json r = test::run_parameters("compression_neo_hooke_stl.toml", {"mesh.levels=0"}, 0, dir.string());
+  const std::string x = read_text(dir / "compression_neo_hooke_stl.xdmf");
+  EXPECT_NE(x.find("CollectionType=\"Temporal\""), std::string::npos) << x;
+  EXPECT_EQ(count(x, "<Time Value="), 11u);  // t = 0 and 10 load steps
+  EXPECT_EQ(count(x, "Name=\"obstacle "), 11u);
+  EXPECT_NE(x.find("Name=\"status\" Value=\"converged\""), std::string::npos);
+  EXPECT_NE(x.find("<Time Value=\"0.5\"/>"), std::string::npos) << x;
+  const fs::path h5 = dir / "compression_neo_hooke_stl.h5";
+  EXPECT_EQ(h5_attribute(h5, "status"), "converged");
+  const std::vector<double> pressure = h5_doubles(h5, "/steps/10/fields/contact_pressure");
+  const std::vector<double> active = h5_doubles(h5, "/steps/10/fields/contact_active");
+  ASSERT_EQ(pressure.size(), 27u);  // N = 2: 3 x 3 x 3 nodes
+  int touching = 0;
+  for (std::size_t i = 0; i < pressure.size(); ++i)
+    if (active[i] > 0.5) {
+      ++touching;
+      EXPECT_NEAR(pressure[i], 0.935352, 1e-5) << "node " << i;
+    }
+  EXPECT_EQ(touching, 9);
+  EXPECT_EQ(h5_doubles(h5, "/steps/10/fields/cauchy_stress").size(), 8u * 6u);
+  // The platen's bottom face, z = 1 in the file, is at 1 − 0.5 at full load, at 1 − 0.25 halfway.
+  for (const auto& [step, z] : {std::pair{10, 0.5}, std::pair{5, 0.75}, std::pair{0, 1.0}}) {
+    const std::vector<double> pts = h5_doubles(h5, "/steps/" + std::to_string(step) + "/surface/geometry");
+    ASSERT_FALSE(pts.empty());
+    double zmin = 1e300;
+    for (std::size_t i = 2; i < pts.size(); i += 3) zmin = std::min(zmin, pts[i]);
+    EXPECT_NEAR(zmin, z, 1e-12) << "step " << step;
+  }
+  // One CSV row per load step; the last has the closed-form force.
+  const std::string csv = read_text(dir / "compression_neo_hooke_stl_load_steps.csv");
+  EXPECT_EQ(count(csv, "\n"), 11u);
+  const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  double load, dx, dy, dz, fx, fy, fz;
+  ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &load, &dx, &dy, &dz, &fx, &fy, &fz), 7) << last;
+  EXPECT_DOUBLE_EQ(load, 1.0);
+  EXPECT_DOUBLE_EQ(dz, -0.5);
+  EXPECT_NEAR(fz, -0.935352, 1e-6);
+  EXPECT_GT(fs::file_size(dir / "compression_neo_hooke_stl_force.png"), 1000u);
+  // The report has the final contact figures too.
+  EXPECT_NEAR(r.at("result").at("contact").at("total_force").at(2).number(), -0.935352, 1e-6);
+  fs::remove_all(dir);
 }
 
 }  // namespace

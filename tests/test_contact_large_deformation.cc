@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "contact/hyperelastic_energy.hh"
 #include "contact/large_deformation.hh"
@@ -289,6 +290,71 @@ TEST(LargeDeformation, ARotatedCopyGivesTheSameEnergyAndRotatedDisplacements) {
   EXPECT_LT(worst, 1e-8);
   std::printf("objectivity: energy %.15e vs %.15e, displacement difference %.2e, %d active nodes\n", e0, e1, worst,
               r0.steps.back().active_nodes);
+}
+
+// The inside of a ball as the body's room: the rigid material is outside
+// |x − c| = R, d(x) = R − |x − c|. Its wall is concave towards the body, so
+// the tangent-plane linearisation of the outer loop is not conservative: a
+// step that satisfies it penetrates by about |δ_t|²/(2R).
+class CavityObstacle final : public Obstacle {
+ public:
+  CavityObstacle(grid::Point c, double r) : c_(c), r_(r) {}
+  double distance(const grid::Point& x) const override { return r_ - norm(x); }
+  grid::Point gradient(const grid::Point& x) const override {
+    const double n = norm(x);
+    return {-(x[0] - c_[0]) / n, -(x[1] - c_[1]) / n, -(x[2] - c_[2]) / n};
+  }
+  std::string describe() const override { return "spherical cavity"; }
+
+ private:
+  double norm(const grid::Point& x) const { return std::hypot(x[0] - c_[0], x[1] - c_[1], x[2] - c_[2]); }
+  grid::Point c_;
+  double r_;
+};
+
+TEST(LargeDeformation, TheFilterTakesPenetratingStepsAgainstAConcaveObstacle) {
+  // A neo-Hooke cube clamped at z = 0 whose top is pressed down by the
+  // roof of a spherical cavity (R = 2, 0.2 above the top's centre, moving
+  // down by 0.2; at 0.3 the symmetric state is unstable: the column
+  // shears sideways along the roof): the corners touch first and the top slides outwards
+  // along the curved roof. Trial states that satisfy the linearised
+  // constraint penetrate the roof; the filter accepts those that improve
+  // the energy (the next linearisation repairs them), and the load steps
+  // converge to a feasible state that Newton, with full steps, agrees with.
+  std::vector<BoundaryCondition> bcs(1);
+  bcs[0].boundary = "front";
+  bcs[0].kind = BoundaryCondition::Kind::dirichlet;
+  for (int a = 0; a < 3; ++a) bcs[0].value[a] = Expression(0.0);
+  const std::map<int, HyperelasticMaterial> materials{{1, NeoHookeMaterial{1.0, 0.3}}};
+  const grid::GridHierarchy h(test::structured_mesh(CellType::hex8, 2), 1);
+  LargeDeformationProblem problem(h, 1, materials, bcs, VectorExpression());
+  problem.set_obstacle(std::make_shared<CavityObstacle>(grid::Point{0.5, 0.5, -0.8}, 2.0), {"back"},
+                       RigidMotion{{0.0, 0.0, -0.2}});
+  LargeDeformationOptions o;
+  o.load_steps = 3;
+  const LargeDeformationResult r = problem.solve(o);
+  ASSERT_TRUE(r.converged) << r.reason;
+  int outer = 0, penetrating_accepted = 0, filtered = 0;
+  for (const auto& s : r.steps) outer = std::max(outer, s.outer_iterations);
+  for (const auto& hr : r.history) {
+    penetrating_accepted += hr.accepted && hr.infeasibility > 1e-10;
+    filtered += hr.note == "filter";
+  }
+  // Measured: 6 (and 12 in all, as Newton); with trials required to stay
+  // outside and forced steps judged by ρ (the rule before the filter): 17.
+  EXPECT_LE(outer, 8);
+  EXPECT_GT(penetrating_accepted, 0);  // not every trial had to stay outside
+  EXPECT_LE(r.steps.back().infeasibility, 1e-10);
+  EXPECT_GT(r.steps.back().active_nodes, 4);
+  o.outer = OuterLoop::newton;
+  const LargeDeformationResult n = problem.solve(o);
+  ASSERT_TRUE(n.converged) << n.reason;
+  EXPECT_LT(relative_energy_difference(problem.mesh(), materials, r.u, n.u), 1e-8);
+  std::printf(
+      "concave obstacle: %zu outer iterations (at most %d per load step), %d accepted trials penetrating, %d "
+      "rejected by the filter; Newton %zu; force %.8f vs %.8f\n",
+      r.history.size(), outer, penetrating_accepted, filtered, n.history.size(), r.steps.back().contact_force[2],
+      n.steps.back().contact_force[2]);
 }
 
 }  // namespace

@@ -39,6 +39,30 @@ TEST(RigidMotion, RotationAboutAnAxisThroughItsCentre) {
   // Rotation then translation: y = R(x − c) + c + tT.
   m.translation = {0.0, 0.0, 1.0};
   expect_point(m.to_reference({1.0, 1.0, 1.0}, 1.0), {2.0, 0.0, 0.0});
+  // to_current is its inverse: where the reference point is at load t.
+  expect_point(m.to_current({2.0, 0.0, 0.0}, 1.0), {1.0, 1.0, 1.0});
+  for (const grid::Point y : {grid::Point{0.3, -0.2, 0.9}, grid::Point{-1.0, 2.0, 0.5}})
+    expect_point(m.to_current(m.to_reference(y, 0.37), 0.37), y);
+}
+
+TEST(RigidMotion, APathIsInterpolatedBetweenItsKnots) {
+  // Press down by 0.2 until t = 0.25, then slide by 2 in x: T(t) piecewise linear from T(0) = 0.
+  RigidMotion m;
+  m.translation = {9.0, 9.0, 9.0};  // replaced by the path
+  m.path = {{0.25, 0.0, 0.0, -0.2}, {1.0, 2.0, 0.0, -0.2}};
+  EXPECT_NO_THROW(m.check_path());
+  EXPECT_TRUE(m.moves());
+  expect_point(m.translation_at(0.0), {0.0, 0.0, 0.0});
+  expect_point(m.translation_at(0.125), {0.0, 0.0, -0.1});
+  expect_point(m.translation_at(0.25), {0.0, 0.0, -0.2});
+  expect_point(m.translation_at(0.625), {1.0, 0.0, -0.2});
+  expect_point(m.translation_at(1.0), {2.0, 0.0, -0.2});
+  expect_point(m.to_reference({1.0, 0.5, 0.8}, 0.625), {0.0, 0.5, 1.0});
+  RigidMotion bad = m;
+  bad.path = {{0.5, 0, 0, 0}, {0.5, 1, 0, 0}};
+  EXPECT_THROW(bad.check_path(), std::invalid_argument);  // loads must increase
+  bad.path = {{0.5, 0, 0, 0}};
+  EXPECT_THROW(bad.check_path(), std::invalid_argument);  // must end at 1
 }
 
 TEST(RigidMotion, MovedPlaneHasTheRotatedNormal) {
