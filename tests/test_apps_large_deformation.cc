@@ -66,6 +66,32 @@ TEST(LargeDeformationRun, CompressionThroughAnStlPlatenAndALevelSetGrid) {
   }
 }
 
+TEST(LargeDeformationRun, ASlidingCylinderLeavesNoMemory) {
+  // sliding_cylinder_neo_hooke.toml: pressed in until t = 0.25, then slid
+  // from x = -1.2 to 1.2. Frictionless hyperelastic contact is path
+  // independent and the block is symmetric about x = 0, so load step i
+  // (t = (i + 1) / 20) and step 23 - i (at -x) are mirror images.
+  const Json r = test::run_parameters("sliding_cylinder_neo_hooke.toml", {"mesh.levels=1"});
+  ASSERT_TRUE(r.at("converged").boolean());
+  const Json& steps = r.at("levels").at(0).at("large_deformation").at("load_steps");
+  ASSERT_EQ(steps.size(), 20u);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    EXPECT_LE(steps.at(k).at("outer_iterations").number(), 15) << "load step " << k;
+    EXPECT_EQ(steps.at(k).at("halvings_before").number(), 0) << "load step " << k;
+    EXPECT_GT(steps.at(k).at("active_nodes").number(), 0) << "load step " << k;
+  }
+  for (std::size_t i = 4; i < 20; ++i) {
+    const Json &a = steps.at(i), &b = steps.at(23 - i);
+    const double fz = a.at("contact_force").at(2).number();
+    EXPECT_NEAR(a.at("load").number() + b.at("load").number(), 1.25, 1e-12);
+    EXPECT_NEAR(b.at("contact_force").at(2).number(), fz, 1e-6 * std::abs(fz)) << "load step " << i;
+    EXPECT_NEAR(b.at("contact_force").at(0).number(), -a.at("contact_force").at(0).number(), 1e-6 * std::abs(fz))
+        << "load step " << i;
+    EXPECT_NEAR(b.at("energy").number(), a.at("energy").number(), 1e-9 * a.at("energy").number());
+  }
+  EXPECT_NEAR(steps.at(19).at("contact_force").at(2).number(), -0.129696, 1e-6);  // as measured on level 1
+}
+
 TEST(LargeDeformationRun, BadObstaclesAreErrors) {
   // An open surface names its edge and facet.
   std::string e = test::input_error_of("compression_neo_hooke_stl.toml", {"obstacle.file=\"bad/open_platen.stl\""});
