@@ -375,7 +375,8 @@ void read_rigid_obstacle(ParameterSection& top, ParameterSection& k, RunConfig& 
   o.allow_initial_penetration = s.boolean("allow_initial_penetration");
   o.translation = vec3("translation");
   if (s.has("path")) {
-    if (s.has("translation")) s.fail("path", "give either translation or path, not both");
+    if (o.translation != std::vector<double>{0.0, 0.0, 0.0})
+      s.fail("path", "give either a translation or a path, not both");
     contact::RigidMotion motion;
     for (auto& e : s.scalar_array("path")) {
       if (!std::holds_alternative<double>(e)) s.fail("path", "expected numbers");

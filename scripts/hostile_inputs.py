@@ -110,6 +110,15 @@ def cases():
              "obstacle.grid_upper=[0,0,0]"], tokens=["obstacle"]))
     add(Case("body starts inside the obstacle", COMPRESSION, ["obstacle.point=[0,0,0.9]"],
              tokens=["penetrates the body", "deepest by"]))
+    add(Case("obstacle path of 6 numbers", COMPRESSION, ["obstacle.translation=[0,0,0]", "obstacle.path=[0.5,0,0,-0.2,1,0]"],
+             tokens=["obstacle.path", "6 numbers", "four"]))
+    add(Case("obstacle path with loads not increasing", COMPRESSION,
+             ["obstacle.translation=[0,0,0]", "obstacle.path=[0.5,0,0,-0.2,0.5,0,0,-0.3]"],
+             tokens=["obstacle.path", "knot 2", "increase"]))
+    add(Case("obstacle path not ending at load 1", COMPRESSION,
+             ["obstacle.translation=[0,0,0]", "obstacle.path=[0.5,0,0,-0.2]"], tokens=["obstacle.path", "load 1"]))
+    add(Case("obstacle path and translation", COMPRESSION, ["obstacle.path=[1,0,0,-0.2]"],
+             tokens=["obstacle.path", "not both"]))
     add(Case("rotation about a zero axis", COMPRESSION, ["obstacle.rotation_angle=10", "obstacle.rotation_axis=[0,0,0]"],
              tokens=["rotation_axis"]))
     add(Case("newton outer loop on a linear run", CYLINDER, ['solver.outer="newton"'], tokens=["outer", "linear"]))

@@ -39,8 +39,7 @@ Eigen::Matrix3d rotation(double a, double b, double c) {
 }
 
 template <class M>
-void expect_consistent_derivatives(const M& m, const Tensor& H) {
-  const double h = 1e-6;
+void expect_consistent_derivatives(const M& m, const Tensor& H, double h = 1e-6) {
   const Tensor P = m.first_derivative(H);
   const Tangent C = m.second_derivative(H);
   const double scale = std::max(1.0, C.cwiseAbs().maxCoeff());
@@ -66,6 +65,29 @@ TEST(HyperelasticMaterial, DerivativesMatchFiniteDifferences) {
     expect_consistent_derivatives(svk, H);
     expect_consistent_derivatives(nh, H);
   }
+}
+
+// Distorted states near J → 0 (neo-Hooke's terms grow like 1/J and 1/J²):
+// a shear plus a compression that brings det F down to 0.05 and 0.01, in
+// 3D and in plane strain. The difference step scales with J, so that the
+// difference quotients stay second-order accurate; tolerances as above,
+// relative to the largest tangent entry.
+TEST(HyperelasticMaterial, DerivativesMatchFiniteDifferencesNearZeroJ) {
+  const StVenantKirchhoffMaterial svk{10.0, 0.3};
+  const NeoHookeMaterial nh{10.0, 0.3};
+  for (int dim : {2, 3})
+    for (double J : {0.05, 0.01}) {
+      SCOPED_TRACE("dim " + std::to_string(dim) + ", J " + std::to_string(J));
+      Tensor H = 0.3 * some_gradient(1.0, dim, 7);
+      Tensor F = Tensor::Identity() + H;
+      // Scale the last in-plane row so that det F = J (F stays a deformation: J > 0).
+      const int r = dim - 1;
+      F.row(r) *= J / F.determinant();
+      H = F - Tensor::Identity();
+      ASSERT_NEAR(F.determinant(), J, 1e-12);
+      expect_consistent_derivatives(svk, H, 1e-4 * J);
+      expect_consistent_derivatives(nh, H, 1e-4 * J);
+    }
 }
 
 // At H = 0 both agree with the linear material to second order: the same
@@ -151,37 +173,60 @@ solver::Vector field(const grid::Mesh& m, double scale) {
 
 std::map<int, HyperelasticMaterial> one_material(const HyperelasticMaterial& m) { return {{1, m}}; }
 
+// ∇J and ∇²J against central differences of J and ∇J along v at the state u.
+void expect_mesh_derivatives(const grid::Mesh& mesh, const std::map<int, HyperelasticMaterial>& mats,
+                             const solver::Vector& u, const solver::Vector& v, double h) {
+  ASSERT_LT(hyperelastic_energy(mesh, mats, u).inverted_cell, 0);
+  solver::Vector g;
+  add_hyperelastic_gradient(mesh, mats, u, g);
+  solver::Matrix H = stiffness_pattern(mesh, mesh.dim);
+  add_hyperelastic_hessian(mesh, mats, u, H);
+  const double dJ =
+      (hyperelastic_energy(mesh, mats, u + h * v).energy - hyperelastic_energy(mesh, mats, u - h * v).energy) / (2 * h);
+  EXPECT_NEAR(g.dot(v), dJ, 1e-6 * std::max(1.0, std::abs(dJ)));
+  solver::Vector gp, gm;
+  add_hyperelastic_gradient(mesh, mats, solver::Vector(u + h * v), gp);
+  add_hyperelastic_gradient(mesh, mats, solver::Vector(u - h * v), gm);
+  const solver::Vector dg = (gp - gm) / (2 * h);
+  EXPECT_LT((H * v - dg).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, dg.cwiseAbs().maxCoeff()));
+  const solver::Matrix Ht = H.transpose();
+  EXPECT_EQ((H - Ht).norm(), 0.0);  // symmetric to the last bit
+  // The fused pass gives the same numbers, bit for bit.
+  solver::Vector g2;
+  solver::Matrix H2 = stiffness_pattern(mesh, mesh.dim);
+  add_hyperelastic_gradient_and_hessian(mesh, mats, u, g2, H2);
+  EXPECT_EQ((g2 - g).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((H2 - H).norm(), 0.0);
+}
+
+const HyperelasticMaterial kModels[] = {HyperelasticMaterial(StVenantKirchhoffMaterial{5.0, 0.3}),
+                                        HyperelasticMaterial(NeoHookeMaterial{5.0, 0.3})};
+
 TEST(HyperelasticEnergy, GradientAndHessianMatchFiniteDifferences) {
   for (CellType t : {CellType::tri3, CellType::quad4, CellType::tet4, CellType::hex8}) {
     const grid::Mesh mesh = test::structured_mesh(t, 2, 0.3);
-    for (const HyperelasticMaterial& material : {HyperelasticMaterial(StVenantKirchhoffMaterial{5.0, 0.3}),
-                                                 HyperelasticMaterial(NeoHookeMaterial{5.0, 0.3})}) {
+    for (const HyperelasticMaterial& material : kModels) {
       SCOPED_TRACE(std::string(grid::name(t)) + " " + model_name(material));
-      const auto mats = one_material(material);
-      const solver::Vector u = field(mesh, 0.15), v = field(mesh, 1.0).reverse();
-      solver::Vector g;
-      add_hyperelastic_gradient(mesh, mats, u, g);
-      solver::Matrix H = stiffness_pattern(mesh, mesh.dim);
-      add_hyperelastic_hessian(mesh, mats, u, H);
-      const double h = 1e-6;
-      const double dJ =
-          (hyperelastic_energy(mesh, mats, u + h * v).energy - hyperelastic_energy(mesh, mats, u - h * v).energy) /
-          (2 * h);
-      EXPECT_NEAR(g.dot(v), dJ, 1e-6 * std::max(1.0, std::abs(dJ)));
-      solver::Vector gp, gm;
-      add_hyperelastic_gradient(mesh, mats, solver::Vector(u + h * v), gp);
-      add_hyperelastic_gradient(mesh, mats, solver::Vector(u - h * v), gm);
-      const solver::Vector dg = (gp - gm) / (2 * h);
-      EXPECT_LT((H * v - dg).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, dg.cwiseAbs().maxCoeff()));
-      const solver::Matrix Ht = H.transpose();
-      EXPECT_EQ((H - Ht).norm(), 0.0);  // symmetric to the last bit
-      // The fused pass gives the same numbers, bit for bit.
-      solver::Vector g2;
-      solver::Matrix H2 = stiffness_pattern(mesh, mesh.dim);
-      add_hyperelastic_gradient_and_hessian(mesh, mats, u, g2, H2);
-      EXPECT_EQ((g2 - g).cwiseAbs().maxCoeff(), 0.0);
-      EXPECT_EQ((H2 - H).norm(), 0.0);
+      expect_mesh_derivatives(mesh, one_material(material), field(mesh, 0.15), field(mesh, 1.0).reverse(), 1e-6);
     }
+  }
+}
+
+// Near J → 0: every cell compressed to J ≈ 0.1 along the last axis, plus a
+// smooth distortion; the difference step scaled down with J.
+TEST(HyperelasticEnergy, GradientAndHessianMatchFiniteDifferencesNearZeroJ) {
+  for (CellType t : {CellType::tri3, CellType::quad4, CellType::tet4, CellType::hex8}) {
+    const grid::Mesh mesh = test::structured_mesh(t, 2, 0.3);
+    solver::Vector u = field(mesh, 0.01);
+    for (int n = 0; n < mesh.n_nodes(); ++n) u[n * mesh.dim + mesh.dim - 1] -= 0.9 * mesh.nodes[n][mesh.dim - 1];
+    double min_J = 1e300;
+    for (const HyperelasticMaterial& material : kModels) {
+      SCOPED_TRACE(std::string(grid::name(t)) + " " + model_name(material));
+      min_J = hyperelastic_energy(mesh, one_material(material), u).min_det;
+      expect_mesh_derivatives(mesh, one_material(material), u, field(mesh, 1.0).reverse(), 1e-8);
+    }
+    EXPECT_LT(min_J, 0.12);
+    EXPECT_GT(min_J, 0.0);
   }
 }
 
