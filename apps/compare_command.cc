@@ -93,22 +93,49 @@ std::pair<int, int> level_range(const CompareOptions& options, const RunConfig& 
   return {first, last};
 }
 
+/// A solver of a large-deformation study: "OUTER/INNER" (trust-region or
+/// newton around a box solver), or a box solver alone (the file's outer loop).
+struct SolverName {
+  std::string outer, inner;
+};
+SolverName split_solver_name(const std::string& name) {
+  const auto slash = name.find('/');
+  if (slash == std::string::npos) return {"", name};
+  return {name.substr(0, slash), name.substr(slash + 1)};
+}
+
 /// The solvers of the libraries' registries (projected GS alone is too slow
 /// for a default study, and the PETSc peers need contactmg-petsc and PETSc:
-/// asked for by name only); unknown names are refused.
+/// asked for by name only); unknown names are refused. Large-deformation
+/// files take OUTER/INNER names, and by default compare both outer loops
+/// around TNNMG and pdas-mg: trust-region TNNMG against the load-stepped
+/// semi-smooth Newton method of finite-deformation codes.
 std::vector<std::string> solvers_to_compare(const CompareOptions& options, const RunConfig& cfg) {
   std::vector<std::string> names = cfg.constrained() ? solver::box_solver_names() : solver::linear_solver_names();
   if (cfg.constrained())  // run by contactmg-petsc (asked for by name only)
     for (const char* p : {"petsc-rsls", "petsc-ssls"})
       if (std::find(names.begin(), names.end(), p) == names.end()) names.push_back(p);
   std::vector<std::string> solvers = options.solvers;
+  if (solvers.empty() && cfg.large_deformation())
+    solvers = {"trust-region/tnnmg", "trust-region/pdas-mg", "newton/tnnmg", "newton/pdas-mg"};
   if (solvers.empty())
     for (const auto& name : names)
       if (name != "pgs" && name.rfind("petsc-", 0) != 0) solvers.push_back(name);
-  for (const auto& name : solvers)
-    if (std::find(names.begin(), names.end(), name) == names.end())
-      throw InputError(fmt::format("--solvers: '{}' is not a solver for a {} problem (known: {})", name, cfg.problem,
-                                   fmt::join(names, ", ")));
+  for (const auto& name : solvers) {
+    const SolverName n = split_solver_name(name);
+    if (!n.outer.empty() && !cfg.large_deformation())
+      throw InputError(fmt::format(
+          "--solvers: '{}' names an outer loop, which only large-deformation runs have (a [materials.NAME] model "
+          "= \"svk\" or \"neo-hooke\")",
+          name));
+    if (!n.outer.empty() && n.outer != "trust-region" && n.outer != "newton")
+      throw InputError(
+          fmt::format("--solvers: '{}': the outer loop '{}' is not one of trust-region, newton", name, n.outer));
+    if (std::find(names.begin(), names.end(), n.inner) == names.end())
+      throw InputError(fmt::format(
+          "--solvers: '{}' is not a solver for a {} problem (known: {}{})", name, cfg.problem, fmt::join(names, ", "),
+          cfg.large_deformation() ? "; or OUTER/INNER with OUTER trust-region or newton" : ""));
+  }
   return solvers;
 }
 
@@ -174,7 +201,7 @@ Json level_row(const Json& report, const Json& l, const std::string& s, std::str
   row["history"] = l.at("history");
   if (l.has("error_history")) row["error_history"] = l.at("error_history");
   if (l.has("reason")) row["reason"] = l.at("reason");
-  std::printf("%5.0f %10.0f %-13s %5s %6.0f %6.0f %7.3f %9.3f %9.3f %10.1f %8.0f %10.2e\n", row.at("level").number(),
+  std::printf("%5.0f %10.0f %-20s %5s %6.0f %6.0f %7.3f %9.3f %9.3f %10.1f %8.0f %10.2e\n", row.at("level").number(),
               row.at("dofs").number(), s.c_str(), row.at("converged").boolean() ? "yes" : "NO",
               row.at("iterations").number(), row.at("inner_iterations").number(), row.at("rate").number(),
               row.at("time_setup").number(), row.at("time_solve").number(), row.at("peak_memory_bytes").number() / 1e6,
@@ -195,7 +222,7 @@ int compare_command(const CompareOptions& options, const char* self) {
   const auto [first, last] = level_range(options, cfg);
   const std::vector<std::string> solvers = solvers_to_compare(options, cfg);
   std::vector<std::string> executables;  // per solver; before any run, so that a missing one fails fast
-  for (const auto& s : solvers) executables.push_back(executable_for(s, cfg, exe));
+  for (const auto& s : solvers) executables.push_back(executable_for(split_solver_name(s).inner, cfg, exe));
   const fs::path dir = options.output_directory;
   check_output_directory(dir.string(), "--output");
   fs::create_directories(dir);  // the children's logs go there
@@ -215,24 +242,28 @@ int compare_command(const CompareOptions& options, const char* self) {
   std::string csv =
       "level,dofs,solver,converged,iterations,inner_iterations,rate,time_setup,time_solve,peak_memory_bytes,"
       "active_dofs,energy_norm_difference\n";
-  std::printf("\n%5s %10s %-13s %5s %6s %6s %7s %9s %9s %10s %8s %10s\n", "level", "dofs", "solver", "conv", "iter",
+  std::printf("\n%5s %10s %-20s %5s %6s %6s %7s %9s %9s %10s %8s %10s\n", "level", "dofs", "solver", "conv", "iter",
               "inner", "rate", "setup[s]", "solve[s]", "peak[MB]", "active", "|x-x*|_A");
   int exit_status = 0;
   for (std::size_t k = 0; k < solvers.size(); ++k) {
     const std::string& s = solvers[k];
     std::vector<std::string> sets = base;
-    sets.push_back("solver.type=" + s);
+    const SolverName name = split_solver_name(s);
+    sets.push_back("solver.type=" + name.inner);
+    if (!name.outer.empty()) sets.push_back("solver.outer=\"" + name.outer + "\"");
     if (s == "pgs") sets.push_back("solver.max_iterations=20000");
-    const std::string json = (dir / (s + ".json")).string();
+    std::string file = s;  // the children's files: OUTER-INNER.json and .log
+    std::replace(file.begin(), file.end(), '/', '-');
+    const std::string json = (dir / (file + ".json")).string();
     const auto t0 = std::chrono::steady_clock::now();
     const int status =
         run_child(executables[k], options.parameter_file, sets, json, "--reference " + shell_quote(ref_bin),
-                  (dir / (s + ".log")).string(), options.max_memory);
+                  (dir / (file + ".log")).string(), options.max_memory);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Json report = read_json(json);
     if (report.is_null() || !report.has("levels")) {
       std::fprintf(stderr, "compare: %s failed (status %d) without a report, see %s\n", s.c_str(), status,
-                   (dir / (s + ".log")).c_str());
+                   (dir / (file + ".log")).c_str());
       exit_status = worst_status(exit_status, status == 0 || status == 1 ? 3 : status);
       continue;
     }

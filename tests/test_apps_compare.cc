@@ -9,10 +9,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "apps/compare_command.hh"
 #include "apps/json.hh"
+#include "apps/parameters.hh"
 
 using namespace cmg::apps;
 namespace fs = std::filesystem;
@@ -93,6 +95,26 @@ TEST(Compare, LargeDeformationInnerSolvers) {
     for (std::size_t i = 0; i < c.at("rows").size(); ++i)
       EXPECT_GT(c.at("rows").at(i).at("inner_iterations").number(), 0);
   }
+}
+
+// Both outer loops in one table (OUTER/INNER names): trust-region TNNMG and
+// semi-smooth Newton (inner pdas-mg) reach the same state.
+TEST(Compare, BothOuterLoopsInOneTable) {
+  const Json c =
+      compare("compression_neo_hooke.toml", "0:1", {}, {"trust-region/tnnmg", "newton/pdas-mg", "newton/tnnmg"});
+  expect_agreement(c, "compression, both outer loops");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < c.at("rows").size(); ++i) names.insert(c.at("rows").at(i).at("solver").string());
+  EXPECT_EQ(names, (std::set<std::string>{"trust-region/tnnmg", "newton/pdas-mg", "newton/tnnmg"}));
+  // An outer loop is for large-deformation files only, and must be one of the two.
+  CompareOptions o;
+  o.parameter_file = std::string(CONTACTMG_DATA_DIR) + "/hertz_cylinder.toml";
+  o.solvers = {"newton/tnnmg"};
+  o.output_directory = (scratch_directory("contactmg_test_compare") / "outer_linear").string();
+  EXPECT_THROW(compare_command(o, "contactmg"), cmg::apps::InputError);
+  o.parameter_file = std::string(CONTACTMG_DATA_DIR) + "/compression_neo_hooke.toml";
+  o.solvers = {"line-search/tnnmg"};
+  EXPECT_THROW(compare_command(o, "contactmg"), cmg::apps::InputError);
 }
 
 TEST(Bench, QuickSetWritesOneReport) {
