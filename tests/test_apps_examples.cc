@@ -68,14 +68,37 @@ TEST(Examples, EveryShippedExampleRuns) {
     const std::string name = entry.path().filename().string();
     SCOPED_TRACE(name);
     const std::string stem = entry.path().stem().string();
-    Json r = run(name, {"mesh.levels=1"}, stem);
-    EXPECT_TRUE(r.at("converged").boolean());
+    // An example may show how a run ends that cannot converge (its header
+    // says "(exit status 1)": compression_svk.toml, past an instability).
+    const int status = test::declared_exit_status(name);
+    Json r = run(name, {"mesh.levels=1"}, stem, status);
+    EXPECT_EQ(r.at("converged").boolean(), status == 0);
     // Its XDMF/HDF5 output (name = the parameter file's stem unless set).
     const auto dir = fs::temp_directory_path() / "contactmg_test_examples" / stem;
     bool xdmf = false;
     for (const auto& f : fs::directory_iterator(dir)) xdmf = xdmf || f.path().extension() == ".xdmf";
     EXPECT_TRUE(xdmf) << "no XDMF output in " << dir;
   }
+}
+
+// The SVK cube past its force peak: the completed load steps are the
+// homogeneous closed form P11 = E l1 (l1^2 - 1) / 2, then the loop stops
+// with the reason and the last converged load.
+TEST(Examples, StVenantKirchhoffPastItsPeakEndsWithAReport) {
+  ASSERT_EQ(test::declared_exit_status("compression_svk.toml"), 1);
+  const Json r = run("compression_svk.toml", {}, "compression_svk_report", 1);
+  EXPECT_EQ(r.at("status").string(), "not converged");
+  const Json& ld = r.at("levels").at(0).at("large_deformation");
+  EXPECT_NE(ld.at("reason").string().find("failed after 6 halvings"), std::string::npos) << ld.at("reason").string();
+  const Json& steps = ld.at("load_steps");
+  ASSERT_GE(steps.size(), 7u);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const double l1 = 1.0 - 0.5 * steps.at(k).at("load").number();
+    EXPECT_NEAR(steps.at(k).at("contact_force").at(2).number(), 0.5 * l1 * (l1 * l1 - 1.0),
+                1e-6);  // 2.3e-7 at the last
+  }
+  for (std::size_t k = 0; k < ld.at("history").size(); ++k)
+    if (ld.at("history").at(k).at("accepted").boolean()) EXPECT_FALSE(ld.at("history").at(k).at("energy").is_null());
 }
 
 TEST(Examples, OutputFilesWritten) {

@@ -115,7 +115,8 @@ TEST(PrintConfig, EveryShippedExampleGivesTheSameResultFromItsPrintedConfigurati
     const std::vector<std::string> sets{"mesh.levels=1"};
     const std::string copy = printed_copy(name, sets, name);
     expect_same_values(read_run_config(entry.path().string(), sets).effective, read_run_config(copy, {}).effective);
-    expect_same_result(test::run_parameters(name, sets), test::run_parameters(copy, {}));
+    const int status = test::declared_exit_status(name);
+    expect_same_result(test::run_parameters(name, sets, status), test::run_parameters(copy, {}, status));
   }
   EXPECT_GE(examples, 10);
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,19 @@ inline const std::string kData = CONTACTMG_DATA_DIR;
 /// A name in data/, or an absolute path.
 inline std::string parameter_path(const std::string& params) {
   return params.front() == '/' ? params : kData + "/" + params;
+}
+
+/// The exit status a shipped example declares in its header ("# Run: ...
+/// (exit status N)"), 0 if it declares none: an example may show how a run
+/// that cannot converge ends.
+inline int declared_exit_status(const std::string& params) {
+  std::ifstream in(parameter_path(params));
+  std::string line;
+  while (std::getline(in, line) && line.rfind("#", 0) == 0) {
+    const auto at = line.find("(exit status ");
+    if (line.rfind("# Run:", 0) == 0 && at != std::string::npos) return std::stoi(line.substr(at + 13));
+  }
+  return 0;
 }
 
 /// Runs `params` with the overrides and checks the exit status. Without an
