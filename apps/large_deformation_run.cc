@@ -84,6 +84,7 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
   contact::LargeDeformationOptions o;
   o.load_steps = cfg.load_steps;
   o.predictor = cfg.load_predictor;
+  o.obstacle_curvature = cfg.solver.obstacle_curvature;
   o.outer = cfg.solver.outer == "newton" ? contact::OuterLoop::newton : contact::OuterLoop::trust_region;
   o.max_outer = cfg.solver.max_iterations;
   o.inner_solver = out.inner_solver;

@@ -501,6 +501,9 @@ std::vector<KeyDecl> solver_keys() {
                  "large deformation: the outer loop, the trust-region SQP loop or load-stepped Newton (full "
                  "steps, damped only against inverted cells: the competitor)",
                  {"trust-region", "newton"}),
+      boolean_key("solver.obstacle_curvature", true,
+                  "large deformation: the obstacle's curvature in the outer model (the Hessian of the Lagrangian; "
+                  "quadratic convergence against curved obstacles), with rho and the filter on the Lagrangian"),
   };
 }
 
@@ -554,6 +557,7 @@ void read_solver(ParameterSection& top, RunConfig& c) {
   // other solvers do not use them.
   if (c.constrained()) read_tnnmg_keys(s, v);
   v.outer = s.string("outer");
+  v.obstacle_curvature = s.boolean("obstacle_curvature");
   s.check_all_used();
 }
 

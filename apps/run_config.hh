@@ -155,6 +155,7 @@ struct SolverInput {
   bool compare_linear = false;
   double pdas_c = 1.0;                 ///< pdas: the complementarity parameter (relative to diag A)
   std::string outer = "trust-region";  ///< large deformation: trust-region | newton
+  bool obstacle_curvature = true;      ///< large deformation: the obstacle's curvature in the model
 };
 
 /// [verification.hertz]: compare the finest level's contact with Hertz's

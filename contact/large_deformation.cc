@@ -146,10 +146,16 @@ double LargeDeformationProblem::infeasibility(const solver::Vector& u, double t)
   return theta;
 }
 
-void LargeDeformationProblem::linearise_contact(const solver::Vector& u, double t, std::vector<grid::Point>& normals,
-                                                std::vector<double>& gaps) const {
-  normals.clear();
-  gaps.clear();
+LargeDeformationProblem::Linearisation LargeDeformationProblem::linearise_contact(const solver::Vector& u, double t,
+                                                                                  bool with_curvature) const {
+  Linearisation l;
+  // The moved obstacle's Hessian R ∇²d(x) Rᵀ = Σ_ij ∇²d_ij (R e_i)(R e_j)ᵀ.
+  std::array<grid::Point, 3> axes;
+  for (int i = 0; i < 3; ++i) {
+    grid::Point e{0, 0, 0};
+    e[i] = 1.0;
+    axes[i] = motion_.rotate(e, t);
+  }
   for (int p : contact_nodes_) {
     const grid::Point y = deformed(mesh(), u, p, d_);
     const grid::Point x = motion_.to_reference(y, t);
@@ -161,9 +167,19 @@ void LargeDeformationProblem::linearise_contact(const solver::Vector& u, double 
           fmt::format("large deformation: the obstacle's distance has no gradient at the "
                       "deformed position ({:g}, {:g}, {:g}) of node {}",
                       y[0], y[1], y[2], p));
-    normals.push_back({-grad[0] / norm, -grad[1] / norm, -grad[2] / norm});
-    gaps.push_back(dist / norm);
+    l.normals.push_back({-grad[0] / norm, -grad[1] / norm, -grad[2] / norm});
+    l.gaps.push_back(dist / norm);
+    l.gradient_norms.push_back(norm);
+    if (!with_curvature) continue;
+    const std::array<double, 9> h = obstacle_->hessian(x);
+    std::array<double, 9> moved{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int a = 0; a < 3; ++a)
+          for (int c = 0; c < 3; ++c) moved[3 * a + c] += h[3 * i + j] * axes[i][a] * axes[j][c] / norm;
+    l.curvatures.push_back(moved);
   }
+  return l;
 }
 
 ContactState LargeDeformationProblem::contact_state(const solver::Vector& u, double t) const {
@@ -171,10 +187,8 @@ ContactState LargeDeformationProblem::contact_state(const solver::Vector& u, dou
   if (!obstacle_) return s;
   const grid::Mesh& m = mesh();
   const long n = u.size();
-  std::vector<grid::Point> normals;
-  std::vector<double> gaps;
-  linearise_contact(u, t, normals, gaps);
-  const SignoriniContact contact(m.n_nodes(), contact_nodes_, normals, gaps, contact_areas_, fixed_, d_);
+  const Linearisation l = linearise_contact(u, t, false);
+  const SignoriniContact contact(m.n_nodes(), contact_nodes_, l.normals, l.gaps, contact_areas_, fixed_, d_);
   // The reaction of the obstacle: the residual −∇E at the state, in the nodal frames.
   solver::Vector r = solver::Vector::Zero(n);
   add_hyperelastic_gradient(m, materials_, u, r);
@@ -210,6 +224,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
   // θ_max: the start's infeasibility (a moving obstacle may penetrate it)
   // or a thousandth of the body, whichever is larger.
   std::optional<Filter> filter;
+  std::vector<char> qp_active(contact_nodes_.size(), 0);  // contact nodes at their bound in the last model
   for (int it = 1; it <= o.max_outer; ++it) {
     const auto t_step = solver::Clock::now();
     double t_obstacle = 0.0;  // signed-distance queries of this step
@@ -222,10 +237,39 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       if (fixed_[i]) g[i] = 0.0;
     // The constraint linearised at the deformed contact nodes.
     auto t0 = solver::Clock::now();
-    std::vector<grid::Point> normals;
-    std::vector<double> gaps;
-    linearise_contact(u, t, normals, gaps);
+    const Linearisation lin = linearise_contact(u, t, o.obstacle_curvature);
+    const std::vector<grid::Point>& normals = lin.normals;
+    const std::vector<double>& gaps = lin.gaps;
     t_obstacle += solver::seconds_since(t0);
+    // The Hessian of the Lagrangian L = E − Σ λ_p d(y_p): the multiplier
+    // estimates λ_p ≥ 0 from the residual at the touching nodes (the
+    // obstacle's reaction along its normal: at a solution exactly the
+    // multiplier), and the obstacle's curvature −λ_p ∇²d(y_p) in the node's
+    // diagonal block. Without it the model misses how the contact force
+    // turns as a node slides over a curved obstacle, and the last outer
+    // steps converge linearly instead of quadratically.
+    std::vector<double> lambda(contact_nodes_.size(), 0.0);
+    if (o.obstacle_curvature) {
+      for (std::size_t i = 0; i < contact_nodes_.size(); ++i) {
+        // Touching: in the last model's active set (a node that slid along
+        // the tangent plane has lifted off by O(δ²) but carries the
+        // reaction) or on the obstacle now.
+        if (!qp_active[i] && gaps[i] > 1e-8 * extent_) continue;
+        const long p = contact_nodes_[i];
+        double r = 0.0;
+        for (int k = 0; k < d_; ++k) r -= g[p * d_ + k] * normals[i][k];
+        lambda[i] = std::max(r, 0.0);
+        if (lambda[i] == 0.0) continue;
+        for (int a = 0; a < d_; ++a)
+          for (int c = 0; c < d_; ++c)
+            if (!fixed_[p * d_ + a] && !fixed_[p * d_ + c] && lin.curvatures[i][3 * a + c] != 0.0)
+              H.coeffRef(p * d_ + a, p * d_ + c) -= lambda[i] * lin.curvatures[i][3 * a + c];
+      }
+    }
+    // The Lagrangian's multiplier term at u (−Σ λ_p d_p, d_p = gaps).
+    double multiplier_term = 0.0;
+    for (std::size_t i = 0; i < lambda.size(); ++i) multiplier_term -= lambda[i] * gaps[i];
+    const double L = E + multiplier_term;
     solver::Vector b = -g;
     apply_dirichlet(H, b, fixed_, zero);
     if (!filter)
@@ -241,6 +285,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     }
     solver::Vector lo, hi;
     contact.bounds(fixed_, zero, lo, hi);
+    const solver::Vector constraint_hi = hi;    // before the trust region
     const double box = newton ? kInf : radius;  // Newton: the linearised constraint alone
     for (long i = 0; i < n; ++i) {
       if (fixed_[i]) continue;
@@ -296,6 +341,15 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         return false;
       }
     }
+    for (std::size_t i = 0; i < contact_nodes_.size(); ++i) {
+      qp_active[i] = 0;
+      for (int k = 0; k < d_; ++k) {
+        const long j = static_cast<long>(contact_nodes_[i]) * d_ + k;
+        if (!fixed_[j] && std::isfinite(constraint_hi[j]) &&
+            delta[j] >= constraint_hi[j] - 1e-12 * std::max(1.0, std::abs(constraint_hi[j])))
+          qp_active[i] = 1;
+      }
+    }
     rec.inner_seconds = solver::seconds_since(t_inner);
     rec.model_seconds = t_model;
     rec.inner_iterations = inner.iterations;
@@ -315,6 +369,18 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     }
     t0 = solver::Clock::now();
     const double theta_trial = infeasibility(trial, t);
+    // The Lagrangian at the trial, and the model's decrease of it: pred
+    // (of the quadratic model) − Σ λ_p n_p·δ_p, the multiplier term's
+    // linear part (n_p = −∇d/|∇d|). For λ = 0 both are E's.
+    double L_trial = E_trial;
+    for (std::size_t i = 0; i < lambda.size(); ++i) {
+      if (lambda[i] == 0.0) continue;
+      const int p = contact_nodes_[i];
+      double nd = 0.0;
+      for (int k = 0; k < d_; ++k) nd += normals[i][k] * delta[static_cast<long>(p) * d_ + k];
+      pred -= lambda[i] * nd;
+      L_trial -= lambda[i] * distance(deformed(m, trial, p, d_), t) / lin.gradient_norms[i];
+    }
     t_obstacle += solver::seconds_since(t0);
     const double step_norm = delta.lpNorm<Eigen::Infinity>();
     const double scale = std::max(u.lpNorm<Eigen::Infinity>(), 1e-6 * extent_);
@@ -333,7 +399,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     rec.infeasibility = theta_trial;
     rec.step_norm = step_norm;
     rec.predicted = pred;
-    rec.rho = pred > 0.0 ? (E - E_trial) / pred : 0.0;
+    rec.rho = pred > 0.0 ? (L - L_trial) / pred : 0.0;
     bool accepted = false;
     if (newton) {
       // Full steps; a trial penetrating a curved obstacle is corrected by the next linearisation.
@@ -344,7 +410,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     } else if (small && theta_trial <= theta_tol) {
       accepted = true;  // the converging step: its ρ and energy change are round-off
       if (theta > theta_tol) rec.note = "restoration";
-    } else if (!filter->acceptable(theta_trial, E_trial, theta, E)) {
+    } else if (!filter->acceptable(theta_trial, L_trial, theta, L)) {
       rec.note = theta_trial > filter->max_infeasibility() ? "infeasible" : "filter";
     } else if (pred > 0.0 && (theta <= theta_tol || pred >= filter->force_scale() * theta)) {
       // f-type: the model's decrease outweighs the current infeasibility
@@ -357,7 +423,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       // current pair joins the filter, so the energy cannot climb back to it.
       accepted = true;
       rec.note = "restoration";
-      filter->add(theta, E);
+      filter->add(theta, L);
     }
     rec.accepted = accepted;
     rec.obstacle_seconds = t_obstacle;

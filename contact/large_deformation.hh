@@ -7,10 +7,20 @@
 // constraint of the seed `multibody-contact-monotone-multigrid-abstract.txt`.
 //
 // One outer step at the state u (Dirichlet dofs at their values):
-//  1. the model m(δ) = ∇E(u)ᵀδ + ½δᵀ∇²E(u)δ, E = stored energy − loads
-//     (hyperelastic_energy.hh), on the linear stiffness pattern (no
-//     curvature term of the obstacle: against a curved obstacle the loop
-//     converges linearly in its last steps);
+//  1. the model m(δ) = ∇E(u)ᵀδ + ½δᵀ∇²L(u)δ, E = stored energy − loads
+//     (hyperelastic_energy.hh), on the linear stiffness pattern, with the
+//     Hessian of the Lagrangian L = E − Σ_p λ_p d(y_p): ∇²E − Σ λ_p ∇²d,
+//     the obstacle's curvature in the diagonal blocks of the touching
+//     nodes (those of the last model's active set or on the obstacle),
+//     λ_p ≥ 0 the reaction along the normal from the residual at u (the
+//     multiplier at a solution). Without it the last outer steps against a
+//     curved obstacle converge linearly (a ball indenting and sliding over
+//     a cube: 35 outer iterations against 16, the last step over the one
+//     before 0.36 against 1.8e-5); ρ and the filter then measure L, not E,
+//     so that a step sliding along the tangent plane, which lifts a node
+//     off a convex obstacle by ½δᵀ∇²dδ, is judged by the function the
+//     model models (Ulbrich, Ulbrich & Vicente's Lagrangian filter against
+//     the Maratos effect). LargeDeformationOptions::obstacle_curvature;
 //  2. the constraint linearised at the deformed positions y_p = x_p + u_p
 //     of the contact nodes: d(y_p) + ∇d(y_p)·δ_p ≥ 0, i.e. n_p·δ_p ≤ g_p
 //     with n_p = −∇d/|∇d| and g_p = d/|∇d| in the nodal frame of n_p (the
@@ -31,7 +41,7 @@
 //     restoration step, e.g. a moving obstacle penetrating the body at the
 //     start of a load step) it is taken and the current pair joins the
 //     filter. Where the obstacle is not convex towards the body the
-//     linearisation is not conservative and an energy-decreasing step may
+//     linearisation is not conservative and a step decreasing L may
 //     penetrate by O(δ²/R): the filter takes it and the next linearisation
 //     repairs it, instead of shrinking Δ until the error is below θ_tol;
 //  6. Δ doubles after a very successful step that reached the boundary of
@@ -69,6 +79,7 @@
 // halving is reported in the result.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <map>
 #include <memory>
@@ -106,6 +117,11 @@ struct LargeDeformationOptions {
   /// Start each load step from the secant extrapolation of the last two
   /// converged states (a continuation predictor) instead of the last one.
   bool predictor = true;
+  /// The obstacle's curvature in the model (the Hessian of the Lagrangian,
+  /// −Σ λ_p ∇²d(y_p)) and ρ and the filter measured on the Lagrangian
+  /// E − Σ λ_p d(y_p); false: E's Hessian and E (linear convergence of the
+  /// last outer steps against curved obstacles).
+  bool obstacle_curvature = true;
 };
 
 /// One outer iteration.
@@ -213,9 +229,14 @@ class LargeDeformationProblem {
   bool attempt_load_step(double t, solver::Vector& u, double& radius, const LargeDeformationOptions& options,
                          LargeDeformationResult& result, LoadStepResult& step) const;
   double infeasibility(const solver::Vector& u, double t) const;
-  /// Outward normals n_p = −∇d/|∇d| and gaps d/|∇d| at the deformed contact nodes.
-  void linearise_contact(const solver::Vector& u, double t, std::vector<grid::Point>& normals,
-                         std::vector<double>& gaps) const;
+  /// The constraint at the deformed contact nodes: normals n_p = −∇d/|∇d|,
+  /// gaps d/|∇d|, |∇d|, and where asked the moved obstacle's ∇²d/|∇d|.
+  struct Linearisation {
+    std::vector<grid::Point> normals;
+    std::vector<double> gaps, gradient_norms;
+    std::vector<std::array<double, 9>> curvatures;
+  };
+  Linearisation linearise_contact(const solver::Vector& u, double t, bool with_curvature) const;
   double distance(const grid::Point& y, double t) const { return obstacle_->distance(motion_.to_reference(y, t)); }
 
   const grid::GridHierarchy& hierarchy_;

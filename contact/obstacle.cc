@@ -23,11 +23,27 @@ Point normalized(const Point& a, const char* what) {
 }
 std::string str(const Point& p) { return fmt::format("({:g}, {:g}, {:g})", p[0], p[1], p[2]); }
 
+/// ∇²|v| = (I − v̂v̂ᵀ)/|v| for the offset v of x from a centre (a ball), or
+/// from an axis along a (a cylinder: the axis direction removed too).
+std::array<double, 9> curvature(const Point& v, const Point* axis) {
+  const double r = std::sqrt(dot(v, v));
+  std::array<double, 9> h{};
+  if (!(r > 0)) return h;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double e = (i == j ? 1.0 : 0.0) - v[i] * v[j] / (r * r);
+      if (axis) e -= (*axis)[i] * (*axis)[j];
+      h[3 * i + j] = e / r;
+    }
+  return h;
+}
+
 class PlaneObstacle final : public Obstacle {
  public:
   PlaneObstacle(const Point& p, const Point& n) : p_(p), n_(normalized(n, "plane normal")) {}
   double distance(const Point& x) const override { return dot(sub(x, p_), n_); }
   Point gradient(const Point&) const override { return n_; }
+  std::array<double, 9> hessian(const Point&) const override { return {}; }
   std::string describe() const override { return fmt::format("plane through {} with normal {}", str(p_), str(n_)); }
 
  private:
@@ -45,6 +61,7 @@ class SphereObstacle final : public Obstacle {
     const double n = std::sqrt(dot(v, v));
     return n > 0 ? scaled(v, 1.0 / n) : Point{0, 0, 1};
   }
+  std::array<double, 9> hessian(const Point& x) const override { return curvature(sub(x, c_), nullptr); }
   std::string describe() const override { return fmt::format("sphere with centre {} and radius {:g}", str(c_), r_); }
 
  private:
@@ -70,6 +87,7 @@ class CylinderObstacle final : public Obstacle {
     const double n = std::sqrt(dot(v, v));
     return n > 0 ? scaled(v, 1.0 / n) : Point{0, 0, 1};
   }
+  std::array<double, 9> hessian(const Point& x) const override { return curvature(radial(x), &a_); }
   std::string describe() const override {
     return fmt::format("cylinder through {} along {} with radius {:g}", str(p_), str(a_), r_);
   }
@@ -173,6 +191,23 @@ Point Obstacle::gradient(const Point& x) const {
     g[k] = (distance(a) - distance(b)) / (2 * h);
   }
   return g;
+}
+
+std::array<double, 9> Obstacle::hessian(const Point& x) const {
+  // Differences of the gradient: its own (default) differences use 1e-7,
+  // so a wider step keeps their rounding out of the second derivative.
+  const double h = 1e-5;
+  std::array<double, 9> H;
+  for (int k = 0; k < 3; ++k) {
+    Point a = x, b = x;
+    a[k] += h;
+    b[k] -= h;
+    const Point ga = gradient(a), gb = gradient(b);
+    for (int i = 0; i < 3; ++i) H[3 * i + k] = (ga[i] - gb[i]) / (2 * h);
+  }
+  for (int i = 0; i < 3; ++i)  // symmetrised
+    for (int j = i + 1; j < 3; ++j) H[3 * i + j] = H[3 * j + i] = 0.5 * (H[3 * i + j] + H[3 * j + i]);
+  return H;
 }
 
 std::unique_ptr<Obstacle> make_plane_obstacle(const Point& point, const Point& normal) {

@@ -27,6 +27,11 @@ class Obstacle {
   virtual double distance(const grid::Point& x) const = 0;
   /// ∇d at x (|∇d| = 1 for a true distance). Default: central differences.
   virtual grid::Point gradient(const grid::Point& x) const;
+  /// ∇²d at x, row-major 3 × 3: the curvature of the obstacle's surface
+  /// (for a distance, (I − nnᵀ)/r for a ball of radius r; 0 for a plane),
+  /// which the Lagrangian of the large-deformation contact problem needs.
+  /// Default: central differences of gradient().
+  virtual std::array<double, 9> hessian(const grid::Point& x) const;
   /// One line for reports ("plane through (0,0,0) with normal (0,0,1)").
   virtual std::string describe() const = 0;
 };

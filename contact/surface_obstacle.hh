@@ -97,6 +97,9 @@ class TriangulatedSurfaceObstacle final : public Obstacle {
   /// For x on the surface (|x − c| < 1e-10 × bounding-box diagonal): the unit
   /// pseudonormal of the feature holding c.
   grid::Point gradient(const grid::Point& x) const override;
+  /// 0: the facets are flat, and the edges and vertices are kinks, not
+  /// curvature (a node resting on one has its reaction in the normal cone).
+  std::array<double, 9> hessian(const grid::Point&) const override { return {}; }
   /// Distance, gradient and closest point from a single tree query.
   SurfaceQuery query(const grid::Point& x) const;
   /// "triangulated surface <file> (N facets)".

@@ -357,5 +357,52 @@ TEST(LargeDeformation, TheFilterTakesPenetratingStepsAgainstAConcaveObstacle) {
       n.steps.back().contact_force[2]);
 }
 
+// The obstacle's curvature in the model (the Hessian of the Lagrangian):
+// a cube clamped at z = 0 pressed by a ball that also slides sideways, so
+// that the contact nodes slide over the curved surface. With the term the
+// last outer steps of every load step converge quadratically; without it
+// linearly (the model misses how the reaction turns as a node slides).
+// Both reach the same state. Measured: 16 outer iterations against 35; the
+// last step over the one before at most 1.8e-5 against 0.36.
+TEST(LargeDeformation, TheObstacleCurvatureMakesTheLastStepsQuadratic) {
+  std::vector<BoundaryCondition> bcs(1);
+  bcs[0].boundary = "front";
+  bcs[0].kind = BoundaryCondition::Kind::dirichlet;
+  for (int a = 0; a < 3; ++a) bcs[0].value[a] = Expression(0.0);
+  const std::map<int, HyperelasticMaterial> materials{{1, NeoHookeMaterial{1.0, 0.3}}};
+  const grid::GridHierarchy h(test::structured_mesh(CellType::hex8, 2), 1);
+  LargeDeformationProblem problem(h, 1, materials, bcs, VectorExpression());
+  problem.set_obstacle(make_sphere_obstacle({0.5, 0.5, 1.6}, 0.6), {"back"}, RigidMotion{{0.15, 0.0, -0.12}});
+  LargeDeformationOptions o;
+  o.load_steps = 4;
+  o.tolerance = 1e-12;
+  // The largest ratio of the last accepted step to the one before it, over the load steps.
+  auto worst_last_ratio = [](const LargeDeformationResult& r) {
+    double worst = 0.0;
+    for (std::size_t k = 1; k < r.history.size(); ++k) {
+      const auto &a = r.history[k - 1], &b = r.history[k];
+      const bool last_of_step = k + 1 == r.history.size() || r.history[k + 1].load_step != b.load_step;
+      if (last_of_step && a.load_step == b.load_step && a.accepted && b.accepted && a.step_norm > 1e-9)
+        worst = std::max(worst, b.step_norm / a.step_norm);
+    }
+    return worst;
+  };
+  const LargeDeformationResult with = problem.solve(o);
+  o.obstacle_curvature = false;
+  const LargeDeformationResult without = problem.solve(o);
+  ASSERT_TRUE(with.converged) << with.reason;
+  ASSERT_TRUE(without.converged) << without.reason;
+  // (Without the term the loop ends at the round-off of E while still
+  // converging linearly: about √1e-11 away in the energy norm; measured 5.9e-7.)
+  EXPECT_LT(relative_energy_difference(problem.mesh(), materials, with.u, without.u), 2e-6);
+  EXPECT_GT(with.steps.back().active_nodes, 2);
+  std::printf(
+      "curved obstacle: %zu outer iterations with its curvature (last step / the one before: at most %.2e), %zu "
+      "without (%.2e)\n",
+      with.history.size(), worst_last_ratio(with), without.history.size(), worst_last_ratio(without));
+  EXPECT_LT(worst_last_ratio(with), 1e-2);
+  EXPECT_LT(with.history.size() * 4, without.history.size() * 3);  // fewer by a quarter at least
+}
+
 }  // namespace
 }  // namespace cmg::contact

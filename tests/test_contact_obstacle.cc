@@ -78,5 +78,35 @@ TEST(RigidMotion, MovedPlaneHasTheRotatedNormal) {
   }
 }
 
+TEST(ObstacleHessian, CurvatureOfBallCylinderAndPlane) {
+  // ∇²d against central differences of the analytic gradient; for the
+  // ball the closed form (I − nnᵀ)/r: zero along the normal, 1/r across.
+  const auto ball = make_sphere_obstacle({0.1, -0.2, 0.3}, 0.7);
+  const auto cylinder = make_cylinder_obstacle({0.0, 0.0, 0.0}, {1.0, 1.0, 0.0}, 0.5);
+  const auto plane = make_plane_obstacle({0, 0, 1}, {0.0, 0.6, 0.8});
+  const grid::Point x{0.9, 0.4, -0.5};
+  for (const Obstacle* o : {ball.get(), cylinder.get(), plane.get()}) {
+    SCOPED_TRACE(o->describe());
+    const std::array<double, 9> H = o->hessian(x);
+    const double h = 1e-6;
+    for (int k = 0; k < 3; ++k) {
+      grid::Point a = x, b = x;
+      a[k] += h;
+      b[k] -= h;
+      const grid::Point ga = o->gradient(a), gb = o->gradient(b);
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(H[3 * i + k], (ga[i] - gb[i]) / (2 * h), 1e-7);
+    }
+  }
+  const grid::Point v{0.8, 0.6, -0.8};  // x − centre
+  const double r = std::sqrt(0.64 + 0.36 + 0.64);
+  const std::array<double, 9> H = ball->hessian(x);
+  double Hv[3] = {0, 0, 0};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) Hv[i] += H[3 * i + j] * v[j];
+  for (double c : Hv) EXPECT_NEAR(c, 0.0, 1e-14);   // no curvature along the normal
+  EXPECT_NEAR(H[0] + H[4] + H[8], 2.0 / r, 1e-14);  // two principal curvatures 1/r
+  for (double c : plane->hessian(x)) EXPECT_EQ(c, 0.0);
+}
+
 }  // namespace
 }  // namespace cmg::contact
