@@ -270,12 +270,14 @@ std::vector<KeyDecl> contact_keys() {
 std::vector<KeyDecl> obstacle_keys() {
   return {
       string_key("obstacle.type", std::nullopt,
-                 "signorini: the rigid obstacle (stl: the solid inside a closed triangulated surface; level-set: a "
-                 "sampled signed distance in a contactmg-level-set file)",
-                 {"plane", "sphere", "cylinder", "distance", "stl", "level-set"}),
+                 "signorini: the rigid obstacle (stl, surface: the solid inside a closed triangulated surface given "
+                 "as an .stl file or as a gmsh surface mesh; level-set: a sampled signed distance in a "
+                 "contactmg-level-set file)",
+                 {"plane", "sphere", "cylinder", "distance", "stl", "surface", "level-set"}),
       file_key("obstacle.file",
-               "stl: the .stl file (ASCII or binary; closed, manifold, not self-intersecting); level-set: the "
-               "contactmg-level-set file (contact/level_set_grid.hh); relative to the parameter file"),
+               "stl: the .stl file (ASCII or binary; closed, manifold, not self-intersecting); surface: a gmsh "
+               ".msh or .geo whose 3-node triangles form such a surface; level-set: the contactmg-level-set file "
+               "(contact/level_set_grid.hh); relative to the parameter file"),
       array_key("obstacle.grid_cells", 3, std::nullopt,
                 "sample the obstacle's signed distance on a Cartesian grid of this many cells per direction "
                 "(trilinear interpolation; 2D: [nx, ny, 0]) between grid_lower and grid_upper, for speed (integers)"),
@@ -357,7 +359,7 @@ void read_rigid_obstacle(ParameterSection& top, ParameterSection& k, RunConfig& 
     o.point = vec3("point");
     o.axis = vec3("axis");
     o.radius = s.number("radius");
-  } else if (o.type == "stl" || o.type == "level-set") {
+  } else if (o.type == "stl" || o.type == "surface" || o.type == "level-set") {
     o.file = s.file_path("file");
   } else {
     o.distance = s.string("distance");

@@ -231,9 +231,10 @@ std::unique_ptr<Obstacle> make_exact_obstacle(const ObstacleSpec& s) {
   if (s.type == "cylinder") return make_cylinder_obstacle(s.point, s.axis, s.radius);
   if (s.type == "distance") return make_expression_obstacle(Expression(s.distance), 1.0);
   if (s.type == "stl") return make_stl_obstacle(s.file);
+  if (s.type == "surface") return make_surface_mesh_obstacle(s.file);
   if (s.type == "level-set") return std::make_unique<LevelSetGridObstacle>(LevelSetGridObstacle::read(s.file));
   throw std::invalid_argument("unknown obstacle type '" + s.type +
-                              "' (known: plane, sphere, cylinder, distance, stl, level-set)");
+                              "' (known: plane, sphere, cylinder, distance, stl, surface, level-set)");
 }
 
 }  // namespace

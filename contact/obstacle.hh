@@ -79,8 +79,9 @@ std::unique_ptr<Obstacle> make_expression_obstacle(const Expression& distance, d
 /// An obstacle by name, for parameter files and comparison loops:
 /// "plane" (point, normal), "sphere" (centre, radius), "cylinder" (point,
 /// axis, radius) or "distance" (an expression d(x, y, z), positive outside).
-/// "stl" (file: a closed triangulated surface, surface_obstacle.hh) or
-/// "level-set" (file: a sampled distance, level_set_grid.hh). Any of them
+/// "stl" (file: a closed triangulated surface, surface_obstacle.hh),
+/// "surface" (the same given as a gmsh .msh or .geo) or "level-set" (file:
+/// a sampled distance, level_set_grid.hh). Any of them
 /// is sampled on a Cartesian grid (level_set_grid.hh) when grid_cells has
 /// a positive entry: trilinear interpolation instead of the exact distance,
 /// for speed.

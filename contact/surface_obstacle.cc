@@ -25,6 +25,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "grid/gmsh_reader.hh"
+
 namespace cmg::contact {
 namespace {
 
@@ -388,6 +390,23 @@ std::string TriangulatedSurfaceObstacle::describe() const {
 
 std::unique_ptr<Obstacle> make_stl_obstacle(const std::string& path) {
   return std::make_unique<TriangulatedSurfaceObstacle>(read_stl(path));
+}
+
+TriangulatedSurface read_surface_mesh(const std::string& path) {
+  grid::SurfaceTriangles t = grid::read_surface_triangles(path);
+  TriangulatedSurface s;
+  s.source = path;
+  s.triangles = std::move(t.triangles);
+  s.points = std::move(t.points);
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    for (double c : s.points[i])
+      if (!std::isfinite(c))
+        throw std::runtime_error(fmt::format("{}: node {} has a non-finite coordinate", path, t.file_tags[i]));
+  return s;
+}
+
+std::unique_ptr<Obstacle> make_surface_mesh_obstacle(const std::string& path) {
+  return std::make_unique<TriangulatedSurfaceObstacle>(read_surface_mesh(path));
 }
 
 }  // namespace cmg::contact

@@ -47,6 +47,14 @@ struct TriangulatedSurface {
 /// check closedness: see validate_closed_surface.
 TriangulatedSurface read_stl(const std::string& path);
 
+/// Reads the triangles of a gmsh surface mesh (.msh, or a .geo gmsh meshes:
+/// grid::read_surface_triangles), for a closed surface given as a mesh
+/// rather than as an STL file; facet numbers in messages are 1-based in
+/// the order gmsh lists the triangles. Throws std::runtime_error naming the
+/// file (what grid::read_surface_triangles refuses, non-finite coordinates).
+/// Does not check closedness: see validate_closed_surface.
+TriangulatedSurface read_surface_mesh(const std::string& path);
+
 /// Checks that `surface` bounds a solid: every vertex index valid, every
 /// coordinate finite, no zero-area facet, every edge shared by exactly two
 /// facets which traverse it in opposite directions, the facets around each
@@ -114,5 +122,7 @@ class TriangulatedSurfaceObstacle final : public Obstacle {
 
 /// read_stl + TriangulatedSurfaceObstacle.
 std::unique_ptr<Obstacle> make_stl_obstacle(const std::string& path);
+/// read_surface_mesh + TriangulatedSurfaceObstacle.
+std::unique_ptr<Obstacle> make_surface_mesh_obstacle(const std::string& path);
 
 }  // namespace cmg::contact

@@ -802,6 +802,47 @@ LoadedMesh load_mesh(const std::string& path, const MeshReadOptions& options) {
   return out;
 }
 
+SurfaceTriangles read_surface_triangles(const std::string& path, const MeshReadOptions& options) {
+  std::lock_guard lock(gmsh_mutex());
+  open_model(path, options);
+  SurfaceTriangles out;
+  try {
+    std::vector<int> types;
+    std::vector<std::vector<std::size_t>> etags, ntags;
+    gmsh::model::mesh::getElements(types, etags, ntags, 2, -1);
+    std::vector<std::size_t> triangle_nodes;
+    for (std::size_t i = 0; i < types.size(); ++i) {
+      if (types[i] != 2)
+        fail(path, "the surface has " + element_name(types[i]) + " elements: only 3-node triangles are supported");
+      triangle_nodes.insert(triangle_nodes.end(), ntags[i].begin(), ntags[i].end());
+    }
+    if (triangle_nodes.empty()) fail(path, "no triangles: not a surface mesh (2D elements)");
+    std::vector<std::size_t> tags;
+    std::vector<double> coords, par;
+    gmsh::model::mesh::getNodes(tags, coords, par, -1, -1, false, false);
+    std::unordered_map<std::size_t, std::size_t> where;  // gmsh tag -> position in tags
+    for (std::size_t i = 0; i < tags.size(); ++i) where[tags[i]] = i;
+    std::vector<std::size_t> used(triangle_nodes);
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    std::unordered_map<std::size_t, int> index;
+    for (std::size_t tag : used) {
+      const auto it = where.find(tag);
+      if (it == where.end()) fail(path, "a triangle refers to node " + std::to_string(tag) + ", which does not exist");
+      index[tag] = static_cast<int>(out.points.size());
+      out.points.push_back({coords[3 * it->second], coords[3 * it->second + 1], coords[3 * it->second + 2]});
+      out.file_tags.push_back(tag);
+    }
+    for (std::size_t k = 0; k + 2 < triangle_nodes.size(); k += 3)
+      out.triangles.push_back({index[triangle_nodes[k]], index[triangle_nodes[k + 1]], index[triangle_nodes[k + 2]]});
+  } catch (...) {
+    gmsh::model::remove();
+    throw;
+  }
+  gmsh::model::remove();
+  return out;
+}
+
 void convert_to_msh(const std::string& input, const std::string& output, const MeshReadOptions& options) {
   std::lock_guard lock(gmsh_mutex());
   open_model(input, options);

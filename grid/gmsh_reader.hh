@@ -19,6 +19,7 @@
 // persist into later loads, except those load_mesh sets itself.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <map>
 #include <memory>
@@ -92,6 +93,21 @@ struct LoadedMesh {
 /// degenerate cells, coincident nodes inside one connected body). Nodes,
 /// cells and facets are named by the file's tags (Mesh::node_file_tag, ...).
 LoadedMesh load_mesh(const std::string& path, const MeshReadOptions& options = {});
+
+/// The triangles of a surface mesh: every 3-node triangle of the model
+/// (a .msh, or a .geo meshed in its dimension: the boundary triangles of a
+/// volume, the triangles of a surface model), with its nodes (only those
+/// used, ascending gmsh tag; file_tags keeps the tags for messages).
+struct SurfaceTriangles {
+  std::vector<Point> points;
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<std::size_t> file_tags;
+};
+
+/// Throws std::runtime_error naming the file for what load_mesh refuses
+/// and for a model without triangles or with other surface elements
+/// (quadrangles, second-order triangles).
+SurfaceTriangles read_surface_triangles(const std::string& path, const MeshReadOptions& options = {});
 
 /// Mesh `input` (.geo, or read a .msh) with gmsh and write it as an ASCII
 /// .msh 4.1 file to `output` (only physical elements, gmsh's default).

@@ -94,6 +94,13 @@ def cases():
     add(Case("neo-Hooke poisson < 0", COMPRESSION, ["materials.body.poisson=-0.2"],
              tokens=["materials.body", "must be >= 0 for neo-Hooke"]))
     # ---- large deformation: obstacles, restarts
+    add(Case("gmsh surface open", PLATEN, ['obstacle.type="surface"', 'obstacle.file="{data}/bad/open_platen.geo"'],
+             tokens=["open_platen.geo", "open surface", "facet"]))
+    add(Case("gmsh surface of quadrangles", PLATEN,
+             ['obstacle.type="surface"', 'obstacle.file="{data}/bad/quad_platen.geo"'],
+             tokens=["quad_platen.geo", "Quadrilateral", "triangles"]))
+    add(Case("gmsh surface missing", PLATEN, ['obstacle.type="surface"', 'obstacle.file="{data}/bad/none.msh"'],
+             tokens=["none.msh", "does not exist"]))
     add(Case("stl open surface", PLATEN, ['obstacle.file="{data}/bad/open_platen.stl"'],
              tokens=["open_platen.stl", "open surface", "facet"]))
     add(Case("stl missing", PLATEN, ['obstacle.file="{scratch}/none.stl"'], tokens=["none.stl"]))

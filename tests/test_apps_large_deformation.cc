@@ -92,6 +92,22 @@ TEST(LargeDeformationRun, ASlidingCylinderLeavesNoMemory) {
   EXPECT_NEAR(steps.at(19).at("contact_force").at(2).number(), -0.129696, 1e-6);  // as measured on level 1
 }
 
+TEST(LargeDeformationRun, CompressionThroughAGmshSurfaceMesh) {
+  // The platen as a gmsh model (obstacles/platen.geo, meshed on reading):
+  // its boundary triangles are the obstacle; the same closed form.
+  const Json r = test::run_parameters("compression_neo_hooke_stl.toml", {"mesh.levels=1", "obstacle.type=\"surface\"",
+                                                                         "obstacle.file=\"obstacles/platen.geo\""});
+  ASSERT_TRUE(r.at("converged").boolean());
+  const Json& steps = r.at("levels").at(0).at("large_deformation").at("load_steps");
+  EXPECT_NEAR(steps.at(steps.size() - 1).at("contact_force").at(2).number(), -0.935352, 1e-6);
+  EXPECT_LT(r.at("result").at("verification").at("max_nodal_error").number(), 1e-6);
+  // An open gmsh surface is refused like an open .stl, naming its edge.
+  const std::string e = test::input_error_of("compression_neo_hooke_stl.toml",
+                                             {"obstacle.type=\"surface\"", "obstacle.file=\"bad/open_platen.geo\""});
+  EXPECT_NE(e.find("open_platen.geo"), std::string::npos) << e;
+  EXPECT_NE(e.find("open surface"), std::string::npos) << e;
+}
+
 TEST(LargeDeformationRun, BadObstaclesAreErrors) {
   // An open surface names its edge and facet.
   std::string e = test::input_error_of("compression_neo_hooke_stl.toml", {"obstacle.file=\"bad/open_platen.stl\""});
