@@ -198,6 +198,7 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
     hj["iteration"] = h.iteration;
     hj["radius"] = h.radius;
     hj["shift"] = h.shift;
+    hj["predicted"] = h.predicted;
     hj["rho"] = h.rho;
     hj["energy"] = h.energy;
     hj["infeasibility"] = h.infeasibility;

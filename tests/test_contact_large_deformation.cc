@@ -292,6 +292,19 @@ TEST(LargeDeformation, ARotatedCopyGivesTheSameEnergyAndRotatedDisplacements) {
               r0.steps.back().active_nodes);
 }
 
+// The neo-Hooke unit cube (hex8, level 1) clamped at z = 0 ("front"), its top ("back") free for contact.
+struct ClampedCube {
+  grid::GridHierarchy hierarchy{test::structured_mesh(CellType::hex8, 2), 1};
+  std::map<int, HyperelasticMaterial> materials{{1, NeoHookeMaterial{1.0, 0.3}}};
+  LargeDeformationProblem problem() const {
+    std::vector<BoundaryCondition> bcs(1);
+    bcs[0].boundary = "front";
+    bcs[0].kind = BoundaryCondition::Kind::dirichlet;
+    for (int a = 0; a < 3; ++a) bcs[0].value[a] = Expression(0.0);
+    return LargeDeformationProblem(hierarchy, 1, materials, bcs, VectorExpression());
+  }
+};
+
 // The inside of a ball as the body's room: the rigid material is outside
 // |x − c| = R, d(x) = R − |x − c|. Its wall is concave towards the body, so
 // the tangent-plane linearisation of the outer loop is not conservative: a
@@ -316,18 +329,14 @@ TEST(LargeDeformation, TheFilterTakesPenetratingStepsAgainstAConcaveObstacle) {
   // A neo-Hooke cube clamped at z = 0 whose top is pressed down by the
   // roof of a spherical cavity (R = 2, 0.2 above the top's centre, moving
   // down by 0.2; at 0.3 the symmetric state is unstable: the column
-  // shears sideways along the roof): the corners touch first and the top slides outwards
-  // along the curved roof. Trial states that satisfy the linearised
+  // shears sideways along the roof): the corners touch first and the top
+  // slides outwards along the curved roof. Trial states that satisfy the linearised
   // constraint penetrate the roof; the filter accepts those that improve
   // the energy (the next linearisation repairs them), and the load steps
   // converge to a feasible state that Newton, with full steps, agrees with.
-  std::vector<BoundaryCondition> bcs(1);
-  bcs[0].boundary = "front";
-  bcs[0].kind = BoundaryCondition::Kind::dirichlet;
-  for (int a = 0; a < 3; ++a) bcs[0].value[a] = Expression(0.0);
-  const std::map<int, HyperelasticMaterial> materials{{1, NeoHookeMaterial{1.0, 0.3}}};
-  const grid::GridHierarchy h(test::structured_mesh(CellType::hex8, 2), 1);
-  LargeDeformationProblem problem(h, 1, materials, bcs, VectorExpression());
+  const ClampedCube cube;
+  const std::map<int, HyperelasticMaterial>& materials = cube.materials;
+  LargeDeformationProblem problem = cube.problem();
   problem.set_obstacle(std::make_shared<CavityObstacle>(grid::Point{0.5, 0.5, -0.8}, 2.0), {"back"},
                        RigidMotion{{0.0, 0.0, -0.2}});
   LargeDeformationOptions o;
@@ -365,13 +374,9 @@ TEST(LargeDeformation, TheFilterTakesPenetratingStepsAgainstAConcaveObstacle) {
 // Both reach the same state. Measured: 16 outer iterations against 35; the
 // last step over the one before at most 1.8e-5 against 0.36.
 TEST(LargeDeformation, TheObstacleCurvatureMakesTheLastStepsQuadratic) {
-  std::vector<BoundaryCondition> bcs(1);
-  bcs[0].boundary = "front";
-  bcs[0].kind = BoundaryCondition::Kind::dirichlet;
-  for (int a = 0; a < 3; ++a) bcs[0].value[a] = Expression(0.0);
-  const std::map<int, HyperelasticMaterial> materials{{1, NeoHookeMaterial{1.0, 0.3}}};
-  const grid::GridHierarchy h(test::structured_mesh(CellType::hex8, 2), 1);
-  LargeDeformationProblem problem(h, 1, materials, bcs, VectorExpression());
+  const ClampedCube cube;
+  const std::map<int, HyperelasticMaterial>& materials = cube.materials;
+  LargeDeformationProblem problem = cube.problem();
   problem.set_obstacle(make_sphere_obstacle({0.5, 0.5, 1.6}, 0.6), {"back"}, RigidMotion{{0.15, 0.0, -0.12}});
   LargeDeformationOptions o;
   o.load_steps = 4;
