@@ -118,68 +118,7 @@ class ExpressionObstacle final : public Obstacle {
   double h_;
 };
 
-// Rodrigues' formula: v rotated by angle about the unit axis a.
-Point rodrigues(const Point& v, const Point& a, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle), ad = dot(a, v);
-  const Point cr{a[1] * v[2] - a[2] * v[1], a[2] * v[0] - a[0] * v[2], a[0] * v[1] - a[1] * v[0]};
-  return {v[0] * c + cr[0] * s + a[0] * ad * (1 - c), v[1] * c + cr[1] * s + a[1] * ad * (1 - c),
-          v[2] * c + cr[2] * s + a[2] * ad * (1 - c)};
-}
-
 }  // namespace
-
-bool RigidMotion::moves() const { return translation != Point{0, 0, 0} || angle != 0.0 || !path.empty(); }
-
-void RigidMotion::check_path() const {
-  double last = 0.0;
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    const auto& p = path[k];
-    if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && std::isfinite(p[3])))
-      throw std::invalid_argument(fmt::format("path knot {} is not finite", k + 1));
-    if (!(p[0] > last) || p[0] > 1.0)
-      throw std::invalid_argument(
-          fmt::format("path knot {} is at load {:g}: the loads must increase in (0, 1] (the previous knot is at {:g})",
-                      k + 1, p[0], last));
-    last = p[0];
-  }
-  if (!path.empty() && last != 1.0)
-    throw std::invalid_argument(fmt::format("the path ends at load {:g}: its last knot must be at load 1", last));
-}
-
-Point RigidMotion::translation_at(double t) const {
-  if (path.empty()) return {t * translation[0], t * translation[1], t * translation[2]};
-  double t0 = 0.0;
-  Point a{0, 0, 0};
-  for (const auto& k : path) {
-    const Point b{k[1], k[2], k[3]};
-    if (t <= k[0]) {
-      const double w = (t - t0) / (k[0] - t0);
-      return {a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1]), a[2] + w * (b[2] - a[2])};
-    }
-    t0 = k[0];
-    a = b;
-  }
-  return a;
-}
-
-Point RigidMotion::to_reference(const Point& y, double t) const {
-  const Point T = translation_at(t);
-  const Point v{y[0] - centre[0] - T[0], y[1] - centre[1] - T[1], y[2] - centre[2] - T[2]};
-  if (angle == 0.0) return {v[0] + centre[0], v[1] + centre[1], v[2] + centre[2]};
-  const Point r = rodrigues(v, normalized(axis, "rotation axis"), -t * angle);
-  return {r[0] + centre[0], r[1] + centre[1], r[2] + centre[2]};
-}
-
-Point RigidMotion::to_current(const Point& x, double t) const {
-  const Point r = rotate({x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]}, t);
-  const Point T = translation_at(t);
-  return {r[0] + centre[0] + T[0], r[1] + centre[1] + T[1], r[2] + centre[2] + T[2]};
-}
-
-Point RigidMotion::rotate(const Point& v, double t) const {
-  if (angle == 0.0) return v;
-  return rodrigues(v, normalized(axis, "rotation axis"), t * angle);
-}
 
 Point Obstacle::gradient(const Point& x) const {
   const double h = 1e-7;

@@ -34,7 +34,8 @@ target_include_directories(lib_expression PUBLIC ${ROOT})
 target_link_libraries(lib_expression PUBLIC muparser::muparser)
 
 add_library(lib_apps STATIC ${ROOT}/apps/parameters.cc ${ROOT}/apps/run_config.cc ${ROOT}/apps/json.cc
-                             ${ROOT}/apps/solution_file.cc ${ROOT}/apps/output_paths.cc)
+                             ${ROOT}/apps/solution_file.cc ${ROOT}/apps/output_paths.cc
+                             ${ROOT}/contact/rigid_motion.cc)
 target_include_directories(lib_apps PUBLIC ${ROOT})
 target_link_libraries(lib_apps PUBLIC lib_expression lib_grid toml11::toml11 fmt::fmt)
 
