@@ -190,10 +190,10 @@ std::vector<Field> displacement_field(const ProblemData& data, const grid::Mesh&
 
 std::vector<Field> solution_fields(const ProblemData& data, const grid::Mesh& mesh, const solver::Vector& x,
                                    const ConstrainedLevel* constrained, Json& result) {
-  std::vector<Field> fields = displacement_field(data, mesh, x);
   // Large deformation: the Cauchy stress (the small-strain one would be wrong).
-  if (data.elastic && !data.large_deformation) add_stress_fields(data, mesh, x, fields, result);
-  if (data.elastic && data.large_deformation && x.allFinite()) add_cauchy_stress_fields(data, mesh, x, fields, result);
+  if (data.large_deformation) return large_deformation_fields(data, mesh, x, nullptr, result);
+  std::vector<Field> fields = displacement_field(data, mesh, x);
+  if (data.elastic) add_stress_fields(data, mesh, x, fields, result);
   if (constrained) add_constraint_fields(mesh, constrained->solution, fields);
   Field mat{Field::Center::cell, "material_id", 1, {}};
   mat.values.assign(mesh.cell_material.begin(), mesh.cell_material.end());

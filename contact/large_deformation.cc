@@ -368,18 +368,20 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       rec.note = "damped";
     }
     t0 = solver::Clock::now();
-    const double theta_trial = infeasibility(trial, t);
-    // The Lagrangian at the trial, and the model's decrease of it: pred
-    // (of the quadratic model) − Σ λ_p n_p·δ_p, the multiplier term's
-    // linear part (n_p = −∇d/|∇d|). For λ = 0 both are E's.
-    double L_trial = E_trial;
-    for (std::size_t i = 0; i < lambda.size(); ++i) {
-      if (lambda[i] == 0.0) continue;
+    // θ at the trial; the Lagrangian there, and the model's decrease of it:
+    // pred (of the quadratic model) − Σ λ_p n_p·δ_p, the multiplier term's
+    // linear part (n_p = −∇d/|∇d|). For λ = 0 both are E's. One distance
+    // query per contact node.
+    double theta_trial = 0.0, L_trial = E_trial;
+    for (std::size_t i = 0; i < contact_nodes_.size(); ++i) {
       const int p = contact_nodes_[i];
+      const double dist = distance(deformed(m, trial, p, d_), t);
+      theta_trial = std::max(theta_trial, -dist);
+      if (lambda[i] == 0.0) continue;
       double nd = 0.0;
       for (int k = 0; k < d_; ++k) nd += normals[i][k] * delta[static_cast<long>(p) * d_ + k];
       pred -= lambda[i] * nd;
-      L_trial -= lambda[i] * distance(deformed(m, trial, p, d_), t) / lin.gradient_norms[i];
+      L_trial -= lambda[i] * dist / lin.gradient_norms[i];
     }
     t_obstacle += solver::seconds_since(t0);
     const double step_norm = delta.lpNorm<Eigen::Infinity>();
