@@ -29,18 +29,13 @@ void sweep_pass(const kernel::Csr& A, const double* b, double* x, int n_blocks, 
   for (int s = 0; s < n_blocks; ++s) {
     const int i = forward ? s : n_blocks - 1 - s;
     const int row0 = BS * i;
-    if (fixed) {
+    int n_fixed = 0;
+    if (fixed)
+      for (int a = 0; a < BS; ++a) n_fixed += fixed[row0 + a] != 0;
+    if (n_fixed == BS) continue;
+    if (n_fixed > 0) {
       // Residuals of fixed rows are not needed: their inverse rows are zero.
-      bool any_free = false;
-      for (int a = 0; a < BS; ++a) {
-        if (fixed[row0 + a]) {
-          r[a] = 0.0;
-        } else {
-          r[a] = kernel::row_residual(A, b, x, row0 + a);
-          any_free = true;
-        }
-      }
-      if (!any_free) continue;
+      for (int a = 0; a < BS; ++a) r[a] = fixed[row0 + a] ? 0.0 : kernel::row_residual(A, b, x, row0 + a);
     } else {
       kernel::block_residual<BS>(A, b, x, i, r);
     }

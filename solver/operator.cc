@@ -2,6 +2,8 @@
 
 #include <cassert>
 
+#include "solver/detail/sweep_kernel.hh"
+
 namespace cmg::solver {
 
 void multiply(const Matrix& A, const Vector& x, Vector& y) {
@@ -13,10 +15,31 @@ void multiply(const Matrix& A, const Vector& x, Vector& y) {
   const double* v = A.valuePtr();
   const double* xp = x.data();
   double* yp = y.data();
-  for (int i = 0; i < n; ++i) {
+  const kernel::Csr csr(A);
+  // Consecutive rows with one column list (the dofs of a node, node-major)
+  // are multiplied in one pass; the groups are found from the pattern, so
+  // any matrix works. After a failed attempt the next rows go one by one:
+  // in a scalar matrix, rows of equal length and end columns are common and
+  // trying each made the 2D membrane matvec 35 % slower.
+  constexpr int rows_before_retry = 32;
+  int single = 0;  // rows to take one by one before trying to group again
+  for (int i = 0; i < n;) {
+    if (single == 0) {
+      if (i + 3 <= n && kernel::may_share_columns(csr, i, 3) && kernel::shared_rows_product<3>(csr, xp, i, yp + i)) {
+        i += 3;
+        continue;
+      }
+      if (i + 2 <= n && kernel::may_share_columns(csr, i, 2) && kernel::shared_rows_product<2>(csr, xp, i, yp + i)) {
+        i += 2;
+        continue;
+      }
+      single = rows_before_retry;
+    }
     double s = 0.0;
     for (int k = o[i]; k < o[i + 1]; ++k) s += v[k] * xp[c[k]];
     yp[i] = s;
+    ++i;
+    --single;
   }
 }
 

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <initializer_list>
+#include <vector>
 
 #include "solver/gauss_seidel.hh"
 #include "solver/operator.hh"
@@ -106,6 +109,63 @@ TEST(GaussSeidel, ConvergesToSolution) {
   Vector Ax;
   multiply(p.A, x, Ax);
   EXPECT_LT((Ax - b).norm(), 1e-10 * b.norm());
+}
+
+// The matvec and the sweeps multiply the rows of a node in one pass when
+// they share their column list, and must notice when they only look alike.
+// 12 dofs, 4 nodes of 3, dense symmetric diagonal blocks: node 0's rows
+// share their columns, node 1 has an identity row (a fixed dof), node 2's
+// rows have the same length and end columns but another column in the
+// middle; rows 9 and 10 share theirs (a 2-row group in an 11-row matrix).
+Matrix nearly_blocked_matrix(int n) {
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
+  const auto set = [&](int i, std::initializer_list<int> cols) {
+    for (const int j : cols)
+      if (j < n) D(i, j) = i == j ? 10.0 : 0.1 * (1 + (i + j) % 5);
+  };
+  for (const int i : {0, 1, 2}) set(i, {0, 1, 2, 4, 9});
+  set(3, {3});
+  set(4, {0, 4, 5, 10});
+  set(5, {4, 5, 10});
+  set(6, {1, 3, 6, 7, 8, 10});
+  set(7, {1, 4, 6, 7, 8, 10});
+  set(8, {1, 5, 6, 7, 8, 10});
+  for (const int i : {9, 10}) set(i, {0, 9, 10});
+  if (n > 11) set(11, {11});
+  return from_dense(D);
+}
+
+TEST(GaussSeidel, RowsOfANodeMultipliedTogetherOnlyWhereTheyShareColumns) {
+  // Rows reordered so that the product meets each case before a failed
+  // group makes it take the following rows one by one: a 2-row group, a
+  // 3-row group, rows that only look alike.
+  const Eigen::MatrixXd D = nearly_blocked_matrix(11).toDense();
+  const std::vector<int> order{9, 10, 0, 1, 2, 6, 7, 8, 3, 4, 5};
+  Eigen::MatrixXd R(11, 11);
+  for (int k = 0; k < 11; ++k) R.row(k) = D.row(order[k]);
+  const Matrix A = from_dense(R);
+  Vector x(11);
+  for (int i = 0; i < 11; ++i) x[i] = std::sin(1.0 + 3.0 * i);
+  Vector y;
+  multiply(A, x, y);
+  const Vector expected = R * x;
+  EXPECT_LT((y - expected).lpNorm<Eigen::Infinity>(), 1e-14);
+}
+
+TEST(GaussSeidel, SweepOverNodesThatOnlyLookBlockedMatchesTheDenseSweep) {
+  const Matrix A = nearly_blocked_matrix(12);
+  const Eigen::MatrixXd D = A.toDense();
+  Vector b(12);
+  for (int i = 0; i < 12; ++i) b[i] = std::cos(2.0 * i);
+  Vector x = Vector::Zero(12);
+  const BlockDiagonal inv(A, 3);
+  block_gauss_seidel_sweep<3>(A, b, x, inv, nullptr, SweepDirection::forward);
+  Vector ref = Vector::Zero(12);
+  for (int node = 0; node < 4; ++node) {
+    const Eigen::Vector3d r = b.segment<3>(3 * node) - D.middleRows(3 * node, 3) * ref;
+    ref.segment<3>(3 * node) += D.block(3 * node, 3 * node, 3, 3).ldlt().solve(r);
+  }
+  EXPECT_LT((x - ref).lpNorm<Eigen::Infinity>(), 1e-14);
 }
 
 TEST(GaussSeidel, BadInputThrows) {
