@@ -68,20 +68,27 @@ double triad_bytes_per_second() {
 }
 
 /// The finest level's figures in finest-level matvecs (the unit that
-/// survives a noisy machine) and the matvec against the bandwidth limit:
-/// the bytes it must move (CSR values and indices, x read, y written) at
-/// the triad rate, over the measured time.
+/// survives a noisy machine; the whole run without `time_kernels`, the
+/// timing of the kernels for the report) and the matvec and the forward
+/// block Gauß–Seidel sweep against the bandwidth limit: the bytes either
+/// must move (CSR values and indices, two vectors: x read, y written, or b
+/// read, x updated) at the triad rate, over the measured time.
 std::string matvec_figures(const Json& report, const Json& l, double triad) {
-  const double mv = l.at("time").at("matvec").number();
+  const Json& t = l.at("time");
+  const double mv = t.at("matvec").number();
   if (!(mv > 0)) return "";
   const double dofs = l.at("dofs").number();
   const double bytes = l.has("matrix_memory_bytes") ? l.at("matrix_memory_bytes").number() + 16.0 * dofs : 0.0;
   const double limit = bytes / triad;
-  return fmt::format(
+  const double sweep = t.has("sweep") ? t.at("sweep").number() : 0.0;
+  const double kernels = report.has("time_kernels") ? report.at("time_kernels").number() : 0.0;
+  std::string s = fmt::format(
       "      whole run {:.0f} matvecs (assembly {:.1f}, setup {:.1f}, solve {:.1f} on the finest level); "
       "matvec {:.2f} ms = {:.2f} x the bandwidth limit",
-      report.at("time_total").number() / mv, l.at("time").at("assembly").number() / mv,
-      l.at("time").at("setup").number() / mv, l.at("time").at("solve").number() / mv, 1e3 * mv, mv / limit);
+      (report.at("time_total").number() - kernels) / mv, t.at("assembly").number() / mv, t.at("setup").number() / mv,
+      t.at("solve").number() / mv, 1e3 * mv, mv / limit);
+  if (sweep > 0) s += fmt::format(", sweep {:.2f} ms = {:.2f} x", 1e3 * sweep, sweep / limit);
+  return s;
 }
 
 /// The fixed set (`quick`: a small version of each case).

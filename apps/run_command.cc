@@ -27,8 +27,11 @@
 #include "grid/bodies.hh"
 #include "grid/gmsh_reader.hh"
 #include "grid/grid_hierarchy.hh"
+#include "solver/block_diagonal.hh"
 #include "solver/block_structure.hh"
+#include "solver/gauss_seidel.hh"
 #include "solver/linear_solver.hh"
+#include "solver/operator.hh"
 #include "solver/timer.hh"
 
 namespace cmg::apps {
@@ -37,18 +40,39 @@ namespace {
 using solver::Clock;
 using solver::seconds_since;
 
-/// Time of one product with A (best of a few, so that a noisy machine does
-/// not inflate it).
+/// Time of one product with A, the solvers' kernel (best of a few, so that
+/// a noisy machine does not inflate it).
 double time_matvec(const solver::Matrix& A) {
   solver::Vector x = solver::Vector::Ones(A.cols()), y(A.rows());
   double best = 1e300;
   for (int k = 0; k < 5; ++k) {
     auto t0 = Clock::now();
-    y.noalias() = A * x;
+    solver::multiply(A, x, y);
     best = std::min(best, seconds_since(t0));
     x[0] += 1e-3 * y[0];  // keep the product from being optimised away
   }
   return best;
+}
+
+/// Time of one forward block Gauß–Seidel pass over A, the smoothers' kernel
+/// (best of three; its block diagonal built outside the timing). 0 if A's
+/// diagonal blocks are not positive definite (a matrix the smoothers would
+/// refuse too; the solver then says why).
+double time_sweep(const solver::Matrix& A, int block_size) {
+  try {
+    const solver::BlockDiagonal D(A, block_size);
+    const solver::Vector b = solver::Vector::Zero(A.rows());
+    solver::Vector x = solver::Vector::Ones(A.cols());
+    double best = 1e300;
+    for (int k = 0; k < 3; ++k) {
+      auto t0 = Clock::now();
+      solver::block_gauss_seidel_sweep(block_size, A, b, x, D, nullptr, solver::SweepDirection::forward);
+      best = std::min(best, seconds_since(t0));
+    }
+    return best;
+  } catch (const std::runtime_error&) {
+    return 0.0;
+  }
 }
 
 /// One line of the iteration table (with its header before the first).
@@ -238,6 +262,8 @@ struct RunState {
   std::optional<contact::ContactState> last_contact;  ///< large deformation: at the last converged state
   bool load_step_files = false;                       ///< large deformation: the output is the load-step series
   int output_level = -1;                              ///< the level finish_run writes
+  int finest_solved_level = -1;                       ///< the level whose sweep is timed
+  double kernel_seconds = 0.0;                        ///< timing the matvec and the sweep for the report
   std::string run_id;
   std::optional<OutputSet> output;  ///< created at the first file written
 
@@ -272,12 +298,13 @@ contact::LinearSystem assemble_level(const RunState& st, const grid::Mesh& mesh,
 
 /// A level's times: the phases of assembly, set-up and solve, one matvec.
 void report_times(double t_assembly, const contact::AssemblyTiming& assembly, const LevelRun& run, double t_matvec,
-                  Json& lj) {
+                  double t_sweep, Json& lj) {
   Json& tj = lj["time"];
   tj["assembly"] = t_assembly;
   tj["setup"] = run.t_setup;
   tj["solve"] = run.t_solve;
   tj["matvec"] = t_matvec;
+  tj["sweep"] = t_sweep;
   // (after the writes through tj: a new key may move lj's members)
   Json& aj = lj["assembly_phases"];
   aj["pattern"] = assembly.pattern;
@@ -363,7 +390,13 @@ Json run_level(RunState& st, int level) {
   if (!st.options.quiet)
     std::printf("level %d: %ld dofs, %ld nonzeros, assembly %.3f s\n", level, n, static_cast<long>(sys.A.nonZeros()),
                 t_assembly);
+  // The kernels timed for the report (every level's matvec, the finest
+  // level's sweep), measurements of the run rather than part of it:
+  // time_kernels in the report.
+  const auto t_kernels = Clock::now();
   const double t_matvec = time_matvec(sys.A);
+  const double t_sweep = level == st.finest_solved_level ? time_sweep(sys.A, sys.block_size) : 0.0;
+  st.kernel_seconds += seconds_since(t_kernels);
   bool first_row = true;
   auto printer = [&](const solver::IterationRecord& r) {
     if (!st.verbose) return;
@@ -411,7 +444,7 @@ Json run_level(RunState& st, int level) {
   }
   if (!run.result.converged) std::fprintf(stderr, "contactmg: level %d: %s\n", level, run.result.reason.c_str());
   report_history(run.result, lj);
-  report_times(t_assembly, assembly_phases, run, t_matvec, lj);
+  report_times(t_assembly, assembly_phases, run, t_matvec, t_sweep, lj);
   lj["energy"] = run.energy;
   lj["peak_memory_bytes"] = peak_memory_bytes();
   lj["matrix_memory_bytes"] =
@@ -531,8 +564,24 @@ int run_command(const RunOptions& options, Json* report_out) {
   Json report = report_header(cfg, hierarchy, solve_levels.back());
   report["time_mesh"]["read"] = t_read;  // parameters, mesh, problem data
   report["time_mesh"]["refinement"] = t_refine;
-  RunState st{cfg, options, data,  hierarchy,           obstacle,      true, {}, {}, {}, -1,
-              {},  {},      false, solve_levels.back(), make_run_id(), {}};
+  RunState st{cfg,
+              options,
+              data,
+              hierarchy,
+              obstacle,
+              true,
+              {},
+              {},
+              {},
+              -1,
+              {},
+              {},
+              false,
+              solve_levels.back(),
+              solve_levels.back(),
+              0.0,
+              make_run_id(),
+              {}};
   report["run_id"] = st.run_id;
   st.verbose = cfg.solver.verbose && !options.quiet;
   if (!options.reference_in.empty()) {
@@ -556,6 +605,7 @@ int run_command(const RunOptions& options, Json* report_out) {
   report["status"] = all_converged ? "converged" : "not converged";
   report["peak_memory_bytes"] = peak_memory_bytes();
   report["time_total"] = seconds_since(t_start);
+  report["time_kernels"] = st.kernel_seconds;
   // The report joins the set when it lies in the output folder; the set is
   // published by one atomic switch (apps/output_set.hh), the report alone
   // (outside the folder) and the solution file by one rename each.
