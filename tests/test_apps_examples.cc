@@ -143,8 +143,13 @@ TEST(LevelIndependence, LShape2DTri3LaplaceSixLevels) {
 }
 
 TEST(LevelIndependence, Square2DTri3ElasticitySixLevels) {
-  Json r = run("square.toml", {"mesh.levels=6", "solver.levels=all", "solver.type=mg"}, "li_square");
-  expect_bounded_growth(level_rates(r, "square tri3 elasticity"), 0.5, 0.05);
+  // The V-cycle's rate grows (0.23 -> 0.46 over these levels); the W-cycle
+  // of the shipped file levels off (0.23 -> 0.32, +0.007 at the last level).
+  Json v =
+      run("square.toml", {"mesh.levels=6", "solver.levels=all", "solver.type=mg", "solver.cycle=V"}, "li_square_v");
+  expect_bounded_growth(level_rates(v, "square tri3 elasticity, V"), 0.5, 0.05);
+  Json w = run("square.toml", {"mesh.levels=6", "solver.levels=all", "solver.type=mg"}, "li_square");
+  expect_bounded_growth(level_rates(w, "square tri3 elasticity, W"), 0.33, 0.015);
 }
 
 TEST(LevelIndependence, Cube3DHex8ElasticityFiveLevels) {
@@ -154,12 +159,18 @@ TEST(LevelIndependence, Cube3DHex8ElasticityFiveLevels) {
 }
 
 TEST(LevelIndependence, Cube3DTet4ElasticityFiveLevels) {
-  Json r = run("cube.toml", {"mesh.parameters.N=1", "mesh.levels=5", "solver.levels=all", "solver.type=mg"}, "li_cube");
-  expect_bounded_growth(level_rates(r, "cube tet4 elasticity"), 0.8, 0.1);
-  // As a CG preconditioner the same cycle gives slowly growing iteration counts.
+  // From one coarse cube: the V-cycle's rate keeps growing (0.43 -> 0.73),
+  // the W-cycle of the shipped file levels off near 0.45, and CG with it
+  // takes 11 iterations on every level from the third (V: 13, 15, 16).
+  Json v = run("cube.toml",
+               {"mesh.parameters.N=1", "mesh.levels=5", "solver.levels=all", "solver.type=mg", "solver.cycle=V"},
+               "li_cube_v");
+  expect_bounded_growth(level_rates(v, "cube tet4 elasticity, V"), 0.8, 0.1);
+  Json w = run("cube.toml", {"mesh.parameters.N=1", "mesh.levels=5", "solver.levels=all", "solver.type=mg"}, "li_cube");
+  expect_bounded_growth(level_rates(w, "cube tet4 elasticity, W"), 0.5, 0.01);
   Json c = run("cube.toml", {"mesh.parameters.N=1", "mesh.levels=5", "solver.levels=all"}, "li_cube_cg");
   const Json& levels = c.at("levels");
-  for (std::size_t i = 0; i < levels.size(); ++i) EXPECT_LE(levels.at(i).at("iterations").number(), 20);
+  for (std::size_t i = 0; i < levels.size(); ++i) EXPECT_LE(levels.at(i).at("iterations").number(), 11);
 }
 
 // An analytic check through the whole pipeline: a solid sphere under

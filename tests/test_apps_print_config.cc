@@ -127,7 +127,7 @@ TEST(PrintConfig, SourcesAreMarked) {
   const std::string text = config_file_text(c);
   EXPECT_TRUE(ends_with(line_starting(text, "tolerance = 1e-09"), "# --set")) << text;
   EXPECT_TRUE(ends_with(line_starting(text, "y = -0.01"), "# --set")) << text;
-  EXPECT_TRUE(ends_with(line_starting(text, "cycle = \"V\""), "# default")) << text;
+  EXPECT_TRUE(ends_with(line_starting(text, "smoother = \"symmetric\""), "# default")) << text;
   EXPECT_TRUE(ends_with(line_starting(text, "first_level = 1"), "# default")) << text;
   // A key of the file names its line there.
   const std::string source = read_text(params);

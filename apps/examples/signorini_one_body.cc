@@ -32,8 +32,9 @@ int main(int argc, char** argv) {
   on_plane.signorini.search_distance = 0.3;
   problem.add_obstacle(contact::make_plane_obstacle({0, 0, 0}, {0, 1, 0}), on_plane);
 
-  solver::BoxSolverOptions tnnmg;  // V(3,3) inside TNNMG
+  solver::BoxSolverOptions tnnmg;  // W(3,3) inside TNNMG
   tnnmg.tnnmg.linear.pre_smoothing = tnnmg.tnnmg.linear.post_smoothing = 3;
+  tnnmg.tnnmg.linear.cycle_gamma = 2;
   contact::ContactSolveOptions stop;
   stop.tolerance = 1e-10;
   stop.max_iterations = 200;
