@@ -25,11 +25,13 @@ void multiply(const Matrix& A, const Vector& x, Vector& y) {
   int single = 0;  // rows to take one by one before trying to group again
   for (int i = 0; i < n;) {
     if (single == 0) {
-      if (i + 3 <= n && kernel::may_share_columns(csr, i, 3) && kernel::shared_rows_product<3>(csr, xp, i, yp + i)) {
+      if (i + 3 <= n && kernel::share_columns(csr, i, 3)) {
+        kernel::shared_rows_product<3>(csr, xp, i, yp + i);
         i += 3;
         continue;
       }
-      if (i + 2 <= n && kernel::may_share_columns(csr, i, 2) && kernel::shared_rows_product<2>(csr, xp, i, yp + i)) {
+      if (i + 2 <= n && kernel::share_columns(csr, i, 2)) {
+        kernel::shared_rows_product<2>(csr, xp, i, yp + i);
         i += 2;
         continue;
       }

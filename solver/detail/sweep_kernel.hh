@@ -3,6 +3,8 @@
 // is computed in a single pass over its rows, without Eigen temporaries.
 #pragma once
 
+#include <algorithm>
+
 #include "solver/types.hh"
 
 namespace cmg::solver::kernel {
@@ -22,54 +24,55 @@ inline double row_residual(const Csr& A, const double* b, const double* x, int r
   return s;
 }
 
-/// Whether rows row+1 .. row+count−1 may share the column list of row
-/// `row`: as many entries, the same first and last column (a cheap filter;
-/// shared_rows_product checks the rest).
-inline bool may_share_columns(const Csr& A, int row, int count) {
+/// Rows longer than this are multiplied one by one: grouping the 81-entry
+/// rows of hex8 elasticity made its matvec 20 % slower, while the 45-entry
+/// rows of tet4 elasticity gain 20 % (tet4 and hex8 cubes at 823,875 dofs;
+/// more concurrent streams than the prefetcher follows, presumably).
+inline constexpr int max_shared_row_length = 64;
+
+/// Whether rows row+1 .. row+count−1 have the column list of row `row`.
+/// The rows of one node of a node-major elasticity matrix do (they couple to
+/// the same nodes), unless Dirichlet rows were replaced by identity rows.
+/// Lengths and end columns first, so that the rows of a scalar matrix are
+/// turned down after a few comparisons.
+inline bool share_columns(const Csr& A, int row, int count) {
   const int begin = A.outer[row], len = A.outer[row + 1] - begin;
-  if (len == 0) return false;
+  if (len == 0 || len > max_shared_row_length) return false;
   for (int a = 1; a < count; ++a) {
     const int other = A.outer[row + a];
     if (A.outer[row + a + 1] - other != len || A.inner[other] != A.inner[begin] ||
         A.inner[other + len - 1] != A.inner[begin + len - 1])
       return false;
   }
+  for (int a = 1; a < count; ++a)
+    if (!std::equal(A.inner + begin, A.inner + begin + len, A.inner + A.outer[row + a])) return false;
   return true;
 }
 
-/// s[a] = Σ_k A(row+a, k) x_k for G rows of equal length, in one pass over
-/// row's columns, each x_k gathered once for all G rows; false (s undefined)
-/// if the rows' column lists differ after all. The rows of one node of a
-/// node-major elasticity matrix share their columns (unless Dirichlet rows
-/// were replaced by identity rows); one pass makes 3D elasticity's matvec
-/// and sweeps 20–25 % faster than G passes. The check runs inside the same
-/// loop: a separate comparison first costs as much as it saves (measured,
-/// tet4 cube at 823,875 dofs).
+/// s[a] = Σ_k A(row+a, k) x_k for G rows that share row's column list
+/// (share_columns): one pass over the columns, each x_k gathered once for
+/// all G rows: 3D tet4 elasticity's matvec and sweeps 20 % faster than G
+/// passes (tet4 cube, 823,875 dofs).
 template <int G>
-inline bool shared_rows_product(const Csr& A, const double* x, int row, double* s) {
+inline void shared_rows_product(const Csr& A, const double* x, int row, double* s) {
   const int begin = A.outer[row], len = A.outer[row + 1] - begin;
   const int* col = A.inner + begin;
-  const int* other[G];
   const double* v[G];
   for (int a = 0; a < G; ++a) {
-    other[a] = A.inner + A.outer[row + a];
     v[a] = A.value + A.outer[row + a];
     s[a] = 0.0;
   }
-  int differ = 0;
   for (int k = 0; k < len; ++k) {
-    const int c = col[k];
-    const double xk = x[c];
-    for (int a = 1; a < G; ++a) differ |= other[a][k] ^ c;
+    const double xk = x[col[k]];
     for (int a = 0; a < G; ++a) s[a] += v[a][k] * xk;
   }
-  return differ == 0;
 }
 
 /// Residual of block i (dofs BS·i .. BS·i+BS−1) into r[0..BS).
 template <int BS>
 inline void block_residual(const Csr& A, const double* b, const double* x, int i, double* r) {
-  if (BS > 1 && may_share_columns(A, BS * i, BS) && shared_rows_product<BS>(A, x, BS * i, r)) {
+  if (BS > 1 && share_columns(A, BS * i, BS)) {
+    shared_rows_product<BS>(A, x, BS * i, r);
     for (int a = 0; a < BS; ++a) r[a] = b[BS * i + a] - r[a];
     return;
   }
