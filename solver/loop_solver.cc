@@ -39,7 +39,17 @@ void IncrementalEnergyNorm::start(const Vector& x0) { multiply(A_, x0, Ax_); }
 double IncrementalEnergyNorm::diff(const Vector& x_old, const Vector& x) {
   Ax_old_.swap(Ax_);
   multiply(A_, x, Ax_);
-  // ‖x − x_old‖²_A = (x − x_old)ᵀ(Ax − Ax_old): no extra matrix-vector product.
+  return correction(x_old, x);
+}
+
+double IncrementalEnergyNorm::diff(const Vector& x_old, const Vector& x, const Vector& Ax) {
+  Ax_old_.swap(Ax_);
+  Ax_ = Ax;
+  return correction(x_old, x);
+}
+
+// ‖x − x_old‖²_A = (x − x_old)ᵀ(Ax − Ax_old): no extra matrix-vector product.
+double IncrementalEnergyNorm::correction(const Vector& x_old, const Vector& x) const {
   const double c2 = (x - x_old).dot(Ax_ - Ax_old_);
   if (std::isnan(c2)) return c2;
   return std::sqrt(std::max(c2, 0.0));
@@ -104,7 +114,8 @@ void LoopSolver::add_monitor(LoopMonitor& monitor) { monitors_.push_back(&monito
 IterationRecord LoopSolver::measure(int k, const Vector& x_old, const Vector& x, const SolveResult& result) {
   IterationRecord rec;
   rec.iteration = k;
-  rec.norm = norm_.diff(x_old, x);
+  const Vector* Ax = step_.product();
+  rec.norm = Ax ? norm_.diff(x_old, x, *Ax) : norm_.diff(x_old, x);
   rec.rate = result.history.empty() || result.history.back().norm == 0.0 ? 0.0 : rec.norm / result.history.back().norm;
   const LoopState state{k, x, &x_old, norm_.product()};
   for (LoopMonitor* m : monitors_) m->observe(state, rec);

@@ -30,6 +30,11 @@ class IterationStep {
   /// Wall time of the method's named phases, summed over all iterations so
   /// far (for reports); empty if the method does not time them.
   virtual std::vector<std::pair<std::string, double>> phase_seconds() const { return {}; }
+  /// A x of the iterate iterate() just returned, if the step has it without
+  /// a product of its own (TNNMG: b − r + α A c from its residual and its
+  /// line search), else null. Norms that keep A x take it instead of
+  /// multiplying (IncrementalEnergyNorm: one product per iteration saved).
+  virtual const Vector* product() const { return nullptr; }
 };
 
 /// ‖v‖_A = sqrt(vᵀ A v) for a symmetric positive (semi)definite A (lent).
@@ -93,6 +98,9 @@ class LoopNorm {
   virtual void start(const Vector& x0) {}
   /// ‖x − x_old‖ for the iteration x_old → x.
   virtual double diff(const Vector& x_old, const Vector& x) = 0;
+  /// The same, given Ax = A x of the new iterate (IterationStep::product).
+  /// Norms that keep A x use it; the others ignore it.
+  virtual double diff(const Vector& x_old, const Vector& x, const Vector& Ax) { return diff(x_old, x); }
   /// ‖x‖ of the iterate last passed to diff() (the relative_to_iterate criterion).
   virtual double norm(const Vector& x) = 0;
   /// A x of the iterate last passed to start() or diff(), if this norm keeps it.
@@ -127,11 +135,14 @@ class IncrementalEnergyNorm : public LoopNorm {
   explicit IncrementalEnergyNorm(Matrix&&) = delete;  // would dangle
   void start(const Vector& x0) override;
   double diff(const Vector& x_old, const Vector& x) override;
+  double diff(const Vector& x_old, const Vector& x, const Vector& Ax) override;
   double norm(const Vector& x) override;
   const Vector* product() const override { return &Ax_; }
   double distance(const Vector& x, const Vector& y) const override;
 
  private:
+  double correction(const Vector& x_old, const Vector& x) const;
+
   const Matrix& A_;
   Vector Ax_, Ax_old_;
 };

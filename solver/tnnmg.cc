@@ -73,7 +73,8 @@ void TNNMG::truncate(const Vector& x) {
 // frozen and fixed dofs; the correction never changes c there).
 void TNNMG::correct(const Vector& x) {
   const long n = problem_.size();
-  problem_.residual(x, r_);
+  multiply(problem_.matrix(), x, Ax_);  // kept: A x after the line search for the loop's norm
+  r_ = problem_.rhs() - Ax_;
   const DofMask& mask = mg_.hierarchy().mask(mg_.hierarchy().finest());
   for (long i = 0; i < n; ++i)
     if (mask[i]) r_[i] = 0.0;
@@ -104,11 +105,13 @@ void TNNMG::line_search(Vector& x) {
   info_.max_step = alpha_max;
   if (alpha > 0.0) {
     x += alpha * c_;
+    Ax_ += alpha * Ac_;
     problem_.project(x);  // round-off only: the step is feasible
   }
 }
 
 void TNNMG::iterate(Vector& x) {
+  has_product_ = false;
   auto t0 = Clock::now();
   smooth(x, options_.pre_smoothing);
   info_.smoothing_seconds = seconds_since(t0);
@@ -120,6 +123,7 @@ void TNNMG::iterate(Vector& x) {
   info_.linear_seconds = seconds_since(t0);
   t0 = Clock::now();
   line_search(x);
+  has_product_ = true;
   info_.line_search_seconds = seconds_since(t0);
   t0 = Clock::now();
   smooth(x, options_.post_smoothing);

@@ -90,6 +90,9 @@ class TNNMG : public IterationStep {
   TNNMG(BoxConstrainedProblem&&, std::vector<Matrix>, TnnmgOptions = {}) = delete;  // would dangle
   void iterate(Vector& x) override;
   std::string name() const override { return "TNNMG"; }
+  /// A x after iterate() without post-smoothing (b − r from the residual of
+  /// the correction, plus α A c from the line search), else null.
+  const Vector* product() const override { return options_.post_smoothing == 0 && has_product_ ? &Ax_ : nullptr; }
   /// smoothing, linear_cycle, truncation, line_search (phase_totals()), and
   /// truncation_coarse_factorization: the part of truncation spent
   /// refactorising the coarsest matrix.
@@ -125,7 +128,8 @@ class TNNMG : public IterationStep {
   TruncatedOperator truncated_;  // the truncated matrix, for the linear correction
   std::unique_ptr<LinearCorrection> correction_;
   DofMask frozen_;
-  Vector r_, c_, Ac_;
+  Vector r_, c_, Ac_, Ax_;
+  bool has_product_ = false;  // Ax_ belongs to the iterate last returned
   TnnmgStepInfo info_;
   TnnmgPhaseTotals totals_;
 };

@@ -134,8 +134,8 @@ TEST(LoopSolver, AssembledFromItsPartsItIsSolveBoxLoop) {
     EXPECT_EQ(rb.history[k].active_changes, ra.history[k].active_changes) << k;
   }
 
-  // With the norm of the difference the monitors form A x themselves: the
-  // same rows up to round-off.
+  // With the norm of the difference the monitors form A x themselves (not
+  // TNNMG's b − r + α A c): the same rows up to round-off.
   const EnergyNorm A_norm(p.matrix());
   EnergyLoopNorm diff(A_norm);
   EnergyMonitor energy_c(p.matrix(), p.rhs());
@@ -145,7 +145,7 @@ TEST(LoopSolver, AssembledFromItsPartsItIsSolveBoxLoop) {
   ASSERT_EQ(rc.history.size(), ra.history.size());
   for (size_t k = 0; k < rc.history.size(); ++k) {
     EXPECT_NEAR(rc.history[k].norm, ra.history[k].norm, 1e-6 * ra.history[k].norm + 1e-12) << k;
-    EXPECT_EQ(rc.history[k].energy, ra.history[k].energy) << k;
+    EXPECT_NEAR(rc.history[k].energy, ra.history[k].energy, 1e-13 * std::abs(ra.history[k].energy)) << k;
     EXPECT_EQ(rc.history[k].error, -1.0) << k;  // no reference monitor
   }
 }

@@ -161,6 +161,32 @@ TEST(Tnnmg, ElasticContactBlockProblems) {
   }
 }
 
+// The loop's norm takes A x from the step (one product per iteration
+// fewer): it must be A x of the iterate returned, to round-off, and absent
+// when post-smoothing moved x after the line search.
+TEST(Tnnmg, ProductOfTheIterateIsAx) {
+  const auto t = contact_problem(3, 3, 2, 0.1, 0.0);
+  const BoxConstrainedProblem p = t.problem();
+  for (int post : {0, 1}) {
+    TnnmgOptions options;
+    options.post_smoothing = post;
+    TNNMG tn(p, t.P, options);
+    EXPECT_EQ(tn.product(), nullptr);  // before the first iteration
+    Vector x = Vector::Zero(p.size());
+    p.project(x);
+    for (int k = 0; k < 4; ++k) {
+      tn.iterate(x);
+      if (post > 0) {
+        EXPECT_EQ(tn.product(), nullptr);
+        continue;
+      }
+      ASSERT_NE(tn.product(), nullptr);
+      const Vector Ax = p.matrix() * x;
+      EXPECT_LT((*tn.product() - Ax).lpNorm<Eigen::Infinity>(), 1e-13 * Ax.lpNorm<Eigen::Infinity>()) << k;
+    }
+  }
+}
+
 TEST(Tnnmg, UnconstrainedProblemIsLinearMultigrid) {
   auto t = obstacle_problem(3, 5);
   for (int i = 0; i < t.lo.size(); ++i)
