@@ -99,6 +99,16 @@ struct LocalProblem {
 
 template <int BS>
 void solve_local_box(const double* D, const double* r, const double* lo, const double* hi, double* x) {
+  if constexpr (BS == 1) {
+    // What the general path below computes for one dof, without its
+    // bookkeeping: the clamped minimiser of the parabola (a scalar projected
+    // sweep with every dof bounded: 24-27 ms against 40-41 ms at 1.4e6 dofs).
+    if (!(lo[0] < hi[0] && D[0] > 0.0)) return;
+    double d;
+    if (!small_dense::solve_spd(1, D, r, &d)) return;
+    x[0] = d < lo[0] - x[0] ? lo[0] : d > hi[0] - x[0] ? hi[0] : std::clamp(x[0] + d, lo[0], hi[0]);
+    return;
+  }
   int idx[BS];
   LocalProblem lp;
   int nb = 0, the_bounded = -1;
