@@ -26,7 +26,7 @@ inline double row_residual(const Csr& A, const double* b, const double* x, int r
 
 /// Rows longer than this are multiplied one by one: grouping the 81-entry
 /// rows of hex8 elasticity made its matvec 20 % slower, while the 45-entry
-/// rows of tet4 elasticity gain 20 % (tet4 and hex8 cubes at 823,875 dofs;
+/// rows of tet4 elasticity gain 15–20 % (tet4 and hex8 cubes at 823,875 dofs;
 /// more concurrent streams than the prefetcher follows, presumably).
 inline constexpr int max_shared_row_length = 64;
 
@@ -51,7 +51,7 @@ inline bool share_columns(const Csr& A, int row, int count) {
 
 /// s[a] = Σ_k A(row+a, k) x_k for G rows that share row's column list
 /// (share_columns): one pass over the columns, each x_k gathered once for
-/// all G rows: 3D tet4 elasticity's matvec and sweeps 20 % faster than G
+/// all G rows: 3D tet4 elasticity's matvec and sweeps 15–20 % faster than G
 /// passes (tet4 cube, 823,875 dofs).
 template <int G>
 inline void shared_rows_product(const Csr& A, const double* x, int row, double* s) {
