@@ -377,6 +377,57 @@ TEST(TransferMortar, CurvedInterfaceConverges) {
   }
 }
 
+// Objectivity, which the large-deformation coupling on the current
+// configuration relies on: moving both surfaces of a coupling by one rigid
+// motion changes no D, M, weighted gap or coverage, and turns the normals
+// and gap vectors with it. Curved and twisted faces, a master that has
+// moved by a non-rigid displacement first (a deformed state), and a
+// rotation out of the coordinate planes, so that the contact search's
+// boxes and the clipping planes all change.
+TEST(TransferMortar, ARigidMotionOfBothSurfacesChangesNoCoupling) {
+  const test::MapFn rigid = test::rigid_map(0.7, -1.1, {0.3, -2.0, 5.0});
+  const auto rotate = [](const grid::Point& v) {  // the linear part of `rigid`
+    const double c = std::cos(0.7), s = std::sin(0.7), ct = std::cos(-1.1), st = std::sin(-1.1);
+    const double x = c * v[0] - s * v[1], y = s * v[0] + c * v[1];
+    return grid::Point{x, ct * y - st * v[2], st * y + ct * v[2]};
+  };
+  for (const CellType type : {CellType::hex8, CellType::tet4}) {
+    const MortarCoupling reference = cylinder_coupling(type, 8, 13, 0.01, 0.4);
+    Surface slave = reference.slave(), master = reference.master();
+    for (grid::Point& x : master.x)  // a deformed master: a smooth non-rigid displacement
+      x = {x[0] + 0.004 * std::sin(3 * x[2]), x[1] - 0.003 * x[0] * x[2], x[2] + 0.002 * x[1]};
+    const MortarCoupling deformed(slave, master, reference.options());
+    for (grid::Point& x : slave.x) x = rigid(x);
+    for (grid::Point& x : master.x) x = rigid(x);
+    const MortarCoupling moved(slave, master, deformed.options());
+    ASSERT_GT(deformed.overlap_area(), 0.1);
+    EXPECT_NEAR(moved.overlap_area(), deformed.overlap_area(), 1e-12);
+    ASSERT_EQ(moved.D().nonZeros(), deformed.D().nonZeros());
+    ASSERT_EQ(moved.M().nonZeros(), deformed.M().nonZeros());
+    EXPECT_LT((moved.D() - deformed.D()).norm(), 1e-12 * deformed.D().norm()) << grid::name(type);
+    EXPECT_LT((moved.M() - deformed.M()).norm(), 1e-12 * deformed.M().norm()) << grid::name(type);
+    double scale = 0.0;
+    for (double g : deformed.weighted_gap()) scale = std::max(scale, std::fabs(g));
+    ASSERT_GT(scale, 0.0);
+    for (int p = 0; p < deformed.n_slave_nodes(); ++p) {
+      EXPECT_NEAR(moved.weighted_gap()[p], deformed.weighted_gap()[p], 1e-12 * scale) << p;
+      EXPECT_NEAR(moved.coverage()[p], deformed.coverage()[p], 1e-12) << p;
+      EXPECT_EQ(moved.has_multiplier()[p], deformed.has_multiplier()[p]) << p;
+      const grid::Point n = rotate(deformed.normals()[p]), g = rotate(deformed.weighted_gap_vector()[p]);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(moved.normals()[p][k], n[k], 1e-12) << p;
+        EXPECT_NEAR(moved.weighted_gap_vector()[p][k], g[k], 1e-12 * scale) << p;
+      }
+    }
+    // The deformation itself changed the coupling (the test would not see a
+    // coupling that ignores the coordinates).
+    double change = 0.0;
+    for (int p = 0; p < deformed.n_slave_nodes(); ++p)
+      change = std::max(change, std::fabs(deformed.weighted_gap()[p] - reference.weighted_gap()[p]));
+    EXPECT_GT(change, 1e-2 * scale) << grid::name(type);
+  }
+}
+
 TEST(TransferMortar, RejectsBadInput) {
   const grid::Mesh a = test::block_mesh(CellType::quad4, {2, 2, 0}, {0, 0, 0}, {1, 1, 0});
   const grid::Mesh b = test::block_mesh(CellType::hex8, {2, 2, 1}, {0, 0, 1}, {1, 1, 2});
