@@ -261,11 +261,10 @@ struct RunState {
   std::optional<ConstrainedLevel> last_constrained;
   std::optional<contact::ContactState> last_contact;  ///< large deformation: at the last converged state
   bool load_step_files = false;                       ///< large deformation: the output is the load-step series
-  int output_level = -1;                              ///< the level finish_run writes
-  int finest_solved_level = -1;                       ///< the level whose sweep is timed
-  double kernel_seconds = 0.0;                        ///< timing the matvec and the sweep for the report
+  int output_level = -1;  ///< the finest solved level: finish_run writes it, its sweep is timed
   std::string run_id;
   std::optional<OutputSet> output;  ///< created at the first file written
+  double kernel_seconds = 0.0;      ///< timing the matvec and the sweep for the report
 
   /// The run folder of the output set (created on first use).
   OutputSet& output_set() {
@@ -395,7 +394,7 @@ Json run_level(RunState& st, int level) {
   // time_kernels in the report.
   const auto t_kernels = Clock::now();
   const double t_matvec = time_matvec(sys.A);
-  const double t_sweep = level == st.finest_solved_level ? time_sweep(sys.A, sys.block_size) : 0.0;
+  const double t_sweep = level == st.output_level ? time_sweep(sys.A, sys.block_size) : 0.0;
   st.kernel_seconds += seconds_since(t_kernels);
   bool first_row = true;
   auto printer = [&](const solver::IterationRecord& r) {
@@ -529,6 +528,28 @@ void check_output_paths(const RunConfig& cfg, const RunOptions& options) {
   report_in_output_set(cfg, options);
 }
 
+/// The report, the output set and the solution file of a finished run.
+void publish_run(RunState& st, const Json& report, int finest, bool all_converged) {
+  const RunConfig& cfg = st.cfg;
+  const RunOptions& options = st.options;
+  // The report joins the set when it lies in the output folder; the set is
+  // published by one atomic switch (apps/output_set.hh), the report alone
+  // (outside the folder) and the solution file by one rename each.
+  const std::string report_name = report_in_output_set(cfg, options);
+  if (!report_name.empty()) {
+    write_text_file((std::filesystem::path(st.output_set().folder()) / report_name).string(), report.dump());
+    st.output_set().add(report_name);
+  }
+  if (st.output) {
+    st.output->publish();
+    if (!options.quiet)
+      std::printf("output: %s/%s.xdmf (run %s%s)\n", options.output_directory.c_str(), output_stem(cfg, finest).c_str(),
+                  st.run_id.c_str(), all_converged ? "" : ", NOT CONVERGED");
+  }
+  if (!options.json_report.empty() && report_name.empty()) write_text_file(options.json_report, report.dump());
+  if (!options.solutions_out.empty()) write_solutions(options.solutions_out, st.solutions);
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options, Json* report_out) {
@@ -564,24 +585,8 @@ int run_command(const RunOptions& options, Json* report_out) {
   Json report = report_header(cfg, hierarchy, solve_levels.back());
   report["time_mesh"]["read"] = t_read;  // parameters, mesh, problem data
   report["time_mesh"]["refinement"] = t_refine;
-  RunState st{cfg,
-              options,
-              data,
-              hierarchy,
-              obstacle,
-              true,
-              {},
-              {},
-              {},
-              -1,
-              {},
-              {},
-              false,
-              solve_levels.back(),
-              solve_levels.back(),
-              0.0,
-              make_run_id(),
-              {}};
+  RunState st{cfg, options, data,  hierarchy,           obstacle,      true, {}, {}, {}, -1,
+              {},  {},      false, solve_levels.back(), make_run_id(), {}};
   report["run_id"] = st.run_id;
   st.verbose = cfg.solver.verbose && !options.quiet;
   if (!options.reference_in.empty()) {
@@ -606,23 +611,7 @@ int run_command(const RunOptions& options, Json* report_out) {
   report["peak_memory_bytes"] = peak_memory_bytes();
   report["time_total"] = seconds_since(t_start);
   report["time_kernels"] = st.kernel_seconds;
-  // The report joins the set when it lies in the output folder; the set is
-  // published by one atomic switch (apps/output_set.hh), the report alone
-  // (outside the folder) and the solution file by one rename each.
-  const std::string report_name = report_in_output_set(cfg, options);
-  if (!report_name.empty()) {
-    write_text_file((std::filesystem::path(st.output_set().folder()) / report_name).string(), report.dump());
-    st.output_set().add(report_name);
-  }
-  if (st.output) {
-    st.output->publish();
-    if (!options.quiet)
-      std::printf("output: %s/%s.xdmf (run %s%s)\n", options.output_directory.c_str(),
-                  output_stem(cfg, solve_levels.back()).c_str(), st.run_id.c_str(),
-                  all_converged ? "" : ", NOT CONVERGED");
-  }
-  if (!options.json_report.empty() && report_name.empty()) write_text_file(options.json_report, report.dump());
-  if (!options.solutions_out.empty()) write_solutions(options.solutions_out, st.solutions);
+  publish_run(st, report, solve_levels.back(), all_converged);
   if (report_out) *report_out = std::move(report);
   return all_converged ? 0 : 1;
 }
