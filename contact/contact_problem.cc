@@ -102,7 +102,9 @@ void ContactProblem::build() {
   if (!pairs_.empty()) {
     const auto tm = Clock::now();
     build_pairs();  // checks the rigid modes with the glued pairs
-    build_coarse_glued_changes();
+    for (std::string& message :
+         add_coarse_glued_changes(hierarchy_, level_, pairs_, ts.pair_order_, block_size_, ts.prolongations_))
+      warn(ProblemPart::pairs, -1, std::move(message));
     info_.mortar_seconds = seconds_since(tm);
   } else {
     check_rigid_modes({});

@@ -28,6 +28,7 @@
 
 #include "contact/assembly.hh"
 #include "contact/expression.hh"
+#include "contact/mortar_pairs.hh"
 #include "contact/obstacle.hh"
 #include "contact/signorini.hh"
 #include "contact/transformed_system.hh"
@@ -73,20 +74,6 @@ struct ProblemWarning {
 struct ObstacleContactOptions {
   std::vector<std::string> boundaries;  ///< boundary (physical) names of the contact surface
   SignoriniOptions signorini;           ///< search distance, initial penetration
-};
-
-/// Two deformable bodies of the mesh coupled on non-matching surfaces.
-struct PairOptions {
-  PairOptions() = default;
-  PairOptions(std::string slave_boundary, std::string master_boundary, bool glued_interface = false,
-              transfer::MortarOptions mortar_options = {})
-      : slave(std::move(slave_boundary)),
-        master(std::move(master_boundary)),
-        glued(glued_interface),
-        mortar(mortar_options) {}
-  std::string slave, master;  ///< boundary names
-  bool glued = false;         ///< tied interface instead of contact
-  transfer::MortarOptions mortar;
 };
 
 struct ContactSolveOptions {
@@ -184,7 +171,6 @@ class ContactProblem {
   void build();
   void build_pairs();
   void check_rigid_modes(const std::vector<std::array<transfer::Surface, 2>>& surfaces) const;
-  void build_coarse_glued_changes();
   void build_obstacle();
   void build_bounds();
   void summarize(const solver::Vector& x, Solution& s) const;

@@ -153,45 +153,4 @@ void ContactProblem::build_pairs() {
   }
 }
 
-// Glued pairs: the same coupling and basis change on every coarse level,
-// P̂_l = T_l⁻¹ P_l T_{l−1} without the columns of the coarse glued slave
-// dofs. P_L's rows got T_L⁻¹ in build_pairs(). Contact pairs keep the change
-// on the finest level only (their slave dofs are free unless active).
-void ContactProblem::build_coarse_glued_changes() {
-  TransformedSystem& ts = *system_;
-  const int d = block_size_;
-  for (int l = level_ - 1; l >= 0; --l) {
-    const grid::Mesh& cmesh = hierarchy_.level(l);
-    std::vector<transfer::MortarBasisChange> changes;
-    try {
-      for (int k : ts.pair_order_) {
-        if (!pairs_[k].glued) continue;
-        transfer::MortarCoupling coupling(cmesh, {pairs_[k].slave}, cmesh, {pairs_[k].master}, pairs_[k].mortar);
-        if (coupling.overlap_area() <= 0) continue;
-        changes.emplace_back(coupling, transfer::same_mesh_layout(coupling, cmesh.n_nodes(), d),
-                             transfer::Interface::tied);
-      }
-    } catch (const std::exception& e) {
-      warn(ProblemPart::pairs, -1,
-           fmt::format("no mortar basis change on coarse level {} ({}); that level keeps "
-                       "the nodal basis",
-                       l, e.what()));
-      changes.clear();
-    }
-    if (changes.empty()) continue;
-    solver::Matrix& up = ts.prolongations_[l];  // level l -> l + 1
-    for (const auto& ch : changes) up = ch.transform_prolongation_columns(up);
-    std::vector<char> removed(up.cols(), 0);
-    for (const auto& ch : changes)
-      for (int p : ch.constrained_nodes())
-        for (int c = 0; c < d; ++c) removed[d * p + c] = 1;
-    up.prune([&](int, int col, double) { return !removed[col]; });
-    up.makeCompressed();
-    if (l > 0) {
-      solver::Matrix& down = ts.prolongations_[l - 1];  // level l - 1 -> l
-      for (const auto& ch : changes) down = ch.transform_prolongation(down);
-    }
-  }
-}
-
 }  // namespace cmg::contact

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "contact/contact_boundary.hh"
+#include "contact/contact_problem.hh"
 #include "contact/hyperelastic_energy.hh"
 #include "contact/signorini.hh"
 #include "contact/sparsity.hh"
@@ -131,6 +132,59 @@ void LargeDeformationProblem::set_obstacle(std::shared_ptr<const Obstacle> obsta
   }
 }
 
+void LargeDeformationProblem::set_pairs(std::vector<PairOptions> pairs, bool allow_initial_penetration) {
+  auto p = std::make_shared<const DeformedMortarPairs>(hierarchy_, level_, std::move(pairs), fixed_);
+  const PairLinearisation l = p->linearise(solver::Vector::Zero(static_cast<long>(mesh().n_nodes()) * d_));
+  if (l.infeasibility > 1e-6 * extent_ && !allow_initial_penetration) {
+    const grid::Point& x = mesh().nodes[l.deepest_node];
+    throw ProblemDataError(
+        ProblemPart::pair, l.deepest_pair, p->pair_name(l.deepest_pair),
+        fmt::format("the bodies overlap in the initial configuration by up to {:.6g} (the weighted gap along the "
+                    "slave normal), deepest at slave node {} ({:.6g}, {:.6g}, {:.6g}); move them apart or allow the "
+                    "initial penetration (the first load step then pushes them apart)",
+                    l.infeasibility, l.deepest_node, x[0], x[1], x[2]));
+  }
+  pairs_ = std::move(p);
+}
+
+// The pairs at a converged state: forces, touching nodes, and the touching
+// nodes of the last load step that no longer carry a constraint (a slave
+// surface that slid off the master or out of the search distance).
+void LargeDeformationProblem::summarize_pairs(const PairLinearisation& l, const solver::Vector& u, double t,
+                                              const std::vector<LoadStepResult>& done, LoadStepResult& step) const {
+  const double touch = 1e-9 * extent_;
+  solver::Vector r = solver::Vector::Zero(u.size());
+  add_hyperelastic_gradient(mesh(), materials_, u, r);
+  r = t * load_ - r;
+  pairs_->pair_forces(l, r, touch, step.pair_force, step.pair_touching);
+  const std::size_t n_pairs = pairs_->pairs().size();
+  step.pair_touching_nodes.assign(n_pairs, {});
+  std::vector<std::vector<int>> constrained(n_pairs);
+  for (std::size_t e = 0; e < l.constraints.size(); ++e) {
+    const int k = l.order[e];
+    for (const ContactNode& c : l.constraints[e].nodes()) {
+      constrained[k].push_back(c.node);
+      if (!pairs_->pairs()[k].glued && c.gap <= touch) step.pair_touching_nodes[k].push_back(c.node);
+    }
+    std::sort(constrained[k].begin(), constrained[k].end());
+  }
+  if (done.empty() || done.back().pair_touching_nodes.size() != n_pairs) return;
+  for (std::size_t k = 0; k < n_pairs; ++k) {
+    int lost = 0, first = -1;
+    for (int p : done.back().pair_touching_nodes[k])
+      if (!std::binary_search(constrained[k].begin(), constrained[k].end(), p)) {
+        if (lost++ == 0) first = p;
+      }
+    if (lost == 0) continue;
+    const grid::Point y = deformed(mesh(), u, first, d_);
+    step.warnings.push_back(fmt::format(
+        "{}: {} slave node(s) that touched the master at t = {:g} have left its search distance (or slid off "
+        "it) at t = {:g} and carry no constraint now, e.g. node {} at ({:.6g}, {:.6g}, {:.6g}); raise the pair's "
+        "search distance if they should still be in contact",
+        pairs_->pair_name(static_cast<int>(k)), lost, done.back().load, t, first, y[0], y[1], y[2]));
+  }
+}
+
 double LargeDeformationProblem::energy(const solver::Vector& u, double t) const {
   // An inverted cell makes the state inadmissible for every model (SVK's
   // W stays finite there, but such a state is no deformation): +∞, so that
@@ -221,6 +275,15 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
   double E = energy(u, t);
   if (!std::isfinite(E)) return false;  // the Dirichlet increment inverted a cell
   double theta = infeasibility(u, t);
+  // The mortar pairs at u: the coupling of the model's constraint, and θ.
+  std::optional<PairLinearisation> pairs_at_u;
+  if (pairs_) {
+    pairs_at_u = pairs_->linearise(u);
+    theta = std::max(theta, pairs_at_u->infeasibility);
+  }
+  // Δ within the range of the frozen-coupling linearisation of the pairs.
+  const double max_radius = pairs_ ? std::min(extent_, o.pair_radius_factor * pairs_->face_size()) : extent_;
+  radius = std::min(radius, max_radius);
   // θ_max: the start's infeasibility (a moving obstacle may penetrate it)
   // or a thousandth of the body, whichever is larger.
   std::optional<Filter> filter;
@@ -277,24 +340,35 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     const double t_model = solver::seconds_since(t_step) - t_obstacle;
     const auto t_inner = solver::Clock::now();
     const SignoriniContact contact(m.n_nodes(), contact_nodes_, normals, gaps, contact_areas_, fixed_, d_);
+    // The pairs' basis changes and frames first, then the obstacle's frames
+    // (the order of ContactProblem; obstacle and slave nodes are disjoint).
+    const std::vector<solver::Matrix>& P0 = pairs_ ? pairs_->prolongations() : prolongations_;
+    solver::Matrix finest = P0.empty() ? solver::Matrix() : P0.back();
+    OuterStepRecord rec;
+    if (pairs_) {
+      const auto t_pairs = solver::Clock::now();
+      pairs_->transform(*pairs_at_u, H, b, P0.empty() ? nullptr : &finest);
+      rec.mortar_transform_seconds = solver::seconds_since(t_pairs);
+    }
     contact.rotate_system(H, b);
-    std::vector<solver::Matrix> P(prolongations_.size());
+    std::vector<solver::Matrix> P(P0.size());
     for (std::size_t k = 0; k < P.size(); ++k) {
-      solver::Matrix copy = k + 1 == P.size() ? contact.rotate_prolongation(prolongations_[k]) : prolongations_[k];
+      solver::Matrix copy = k + 1 == P.size() ? contact.rotate_prolongation(finest) : P0[k];
       P[k].swap(copy);
     }
     solver::Vector lo, hi;
     contact.bounds(fixed_, zero, lo, hi);
+    solver::DofMask equality(n, 0);  // glued ties: exact equalities, outside the trust region
+    if (pairs_) pairs_->add_bounds(*pairs_at_u, u, lo, hi, equality);
     const solver::Vector constraint_hi = hi;    // before the trust region
     const double box = newton ? kInf : radius;  // Newton: the linearised constraint alone
     for (long i = 0; i < n; ++i) {
-      if (fixed_[i]) continue;
+      if (fixed_[i] || equality[i]) continue;
       lo[i] = std::max(lo[i], -box);
       hi[i] = std::min(hi[i], box);
       if (hi[i] < lo[i]) lo[i] = hi[i] = (hi[i] < -box ? -box : box);  // deeper than Δ: move by Δ
     }
     // The inner solve, with a proximal shift where the model is not convex enough to set it up.
-    OuterStepRecord rec;
     rec.load_step = attempt;
     rec.load = t;
     rec.iteration = it;
@@ -356,6 +430,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     rec.inner_converged = inner.converged;
     step.inner_iterations += inner.iterations;
     contact.to_global(delta);
+    if (pairs_) pairs_->to_global(*pairs_at_u, delta);
     solver::Vector trial = u + delta;
     double E_trial = energy(trial, t);
     if (newton && !std::isfinite(E_trial)) {
@@ -384,6 +459,14 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       L_trial -= lambda[i] * dist / lin.gradient_norms[i];
     }
     t_obstacle += solver::seconds_since(t0);
+    // The pairs re-evaluated at the trial (not at an inverted one): θ of the
+    // current surfaces, and the next model's coupling if the trial is taken.
+    std::optional<PairLinearisation> pairs_at_trial;
+    if (pairs_ && std::isfinite(E_trial)) {
+      pairs_at_trial = pairs_->linearise(trial);
+      theta_trial = std::max(theta_trial, pairs_at_trial->infeasibility);
+      rec.mortar_seconds = pairs_at_trial->seconds;
+    }
     const double step_norm = delta.lpNorm<Eigen::Infinity>();
     const double scale = std::max(u.lpNorm<Eigen::Infinity>(), 1e-6 * extent_);
     // At convergence the predicted decrease drops below the round-off of E
@@ -436,9 +519,10 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       u = trial;
       E = E_trial;
       theta = theta_trial;
+      if (pairs_at_trial) pairs_at_u = std::move(pairs_at_trial);
       last_relative_step = step_norm / scale;
       if (rec.note != "restoration" && rec.rho > 0.75 && step_norm >= 0.8 * radius)
-        radius = std::min(2.0 * radius, extent_);
+        radius = std::min(2.0 * radius, max_radius);
       else if (rec.note != "restoration" && rec.rho < 0.25 && !small)
         radius = std::max(0.5 * step_norm, 1e-3 * radius);
       if (small && theta_trial <= theta_tol) {
@@ -450,6 +534,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         step.radius = radius;
         step.contact_force = s.total_force;
         step.active_nodes = s.n_active;
+        if (pairs_) summarize_pairs(*pairs_at_u, u, t, result.steps, step);
         return true;
       }
     } else {
@@ -469,6 +554,15 @@ LargeDeformationResult LargeDeformationProblem::solve(const LargeDeformationOpti
         fmt::format("LargeDeformationProblem::solve: load_steps {} and max_outer {} must be >= 1, max_halvings {} "
                     ">= 0, tolerance {:g} > 0",
                     o.load_steps, o.max_outer, o.max_halvings, o.tolerance));
+  if (pairs_ && obstacle_)  // one frame per node: a slave node's constraint is its pair's
+    for (std::size_t k = 0; k < pairs_->pairs().size(); ++k)
+      for (int p : contact_nodes_)
+        if (!pairs_->pairs()[k].glued &&
+            std::binary_search(pairs_->slave_nodes(k).begin(), pairs_->slave_nodes(k).end(), p))
+          throw ProblemDataError(ProblemPart::pair, static_cast<int>(k), pairs_->pair_name(static_cast<int>(k)),
+                                 fmt::format("slave node {} is also on the obstacle's contact boundary; a node can "
+                                             "carry one contact constraint only",
+                                             p));
   LargeDeformationResult result;
   const long n = static_cast<long>(mesh().n_nodes()) * d_;
   solver::Vector u = solver::Vector::Zero(n);

@@ -87,6 +87,7 @@
 #include <vector>
 
 #include "contact/boundary_conditions.hh"
+#include "contact/deformed_mortar_pairs.hh"
 #include "contact/expression.hh"
 #include "contact/material.hh"
 #include "contact/obstacle.hh"
@@ -122,6 +123,10 @@ struct LargeDeformationOptions {
   /// E − Σ λ_p d(y_p); false: E's Hessian and E (linear convergence of the
   /// last outer steps against curved obstacles).
   bool obstacle_curvature = true;
+  /// With contact pairs: Δ ≤ pair_radius_factor × the mean face size of
+  /// their surfaces, the range of the frozen-coupling linearisation
+  /// (deformed_mortar_pairs.hh).
+  double pair_radius_factor = 1.0;
 };
 
 /// One outer iteration.
@@ -145,6 +150,10 @@ struct OuterStepRecord {
   /// the solver's set-up), the obstacle's signed-distance queries.
   double seconds = 0.0, model_seconds = 0.0, inner_seconds = 0.0, obstacle_seconds = 0.0;
   double inner_setup_seconds = 0.0;  ///< of inner_seconds: the box solver's set-up (Galerkin hierarchy)
+  /// Mortar pairs: the couplings and basis changes re-evaluated at the
+  /// trial state (for θ and the next model), and the model's transformation
+  /// (TᵀHT, the finest prolongation, the nodal frames).
+  double mortar_seconds = 0.0, mortar_transform_seconds = 0.0;
 };
 
 struct LoadStepResult {
@@ -153,6 +162,16 @@ struct LoadStepResult {
   double energy = 0.0, infeasibility = 0.0, radius = 0.0;
   grid::Point contact_force{0, 0, 0};  ///< total force of the obstacle on the body
   int active_nodes = 0;
+  /// Per mortar pair (ContactProblem's numbering): the force of the master
+  /// body on the slave body, the slave nodes touching (gap closed), and
+  /// which they are (mesh nodes); glued pairs: zero and empty.
+  std::vector<grid::Point> pair_force;
+  std::vector<int> pair_touching;
+  std::vector<std::vector<int>> pair_touching_nodes;
+  /// What the step noticed and did not stop for: slave nodes that touched
+  /// at the last load step and have left the master surface's search
+  /// distance (their constraint is gone), with the pair and a place.
+  std::vector<std::string> warnings;
 };
 
 struct LargeDeformationResult {
@@ -210,6 +229,16 @@ class LargeDeformationProblem {
                     const RigidMotion& motion = {}, double search_distance = 1e300,
                     bool allow_initial_penetration = false);
 
+  /// Contact (and glued) pairs between bodies of the mesh, on the current
+  /// configuration (deformed_mortar_pairs.hh). Bodies that overlap in the
+  /// initial configuration (the mortar's weighted gap) by more than 1e-6 ×
+  /// the mesh extent are an error (ProblemDataError with the pair, the
+  /// depth and the place) unless allowed: then the first load step pushes
+  /// them apart. Throws ProblemDataError for unknown surfaces, Dirichlet
+  /// data on constrained slave nodes, pairs that cannot be ordered.
+  void set_pairs(std::vector<PairOptions> pairs, bool allow_initial_penetration = false);
+  const DeformedMortarPairs* pairs() const { return pairs_.get(); }
+
   /// The load path from t = 0, or from `resume` (a state an observer was
   /// given by a run of the same problem and options). Throws
   /// std::invalid_argument for invalid options or a resume state of another size.
@@ -228,6 +257,8 @@ class LargeDeformationProblem {
  private:
   bool attempt_load_step(double t, solver::Vector& u, double& radius, const LargeDeformationOptions& options,
                          LargeDeformationResult& result, LoadStepResult& step) const;
+  void summarize_pairs(const PairLinearisation& l, const solver::Vector& u, double t,
+                       const std::vector<LoadStepResult>& done, LoadStepResult& step) const;
   double infeasibility(const solver::Vector& u, double t) const;
   /// The constraint at the deformed contact nodes: normals n_p = −∇d/|∇d|,
   /// gaps d/|∇d|, |∇d|, and where asked the moved obstacle's ∇²d/|∇d|.
@@ -253,6 +284,7 @@ class LargeDeformationProblem {
   RigidMotion motion_;
   std::vector<int> contact_nodes_;
   std::vector<double> contact_areas_;
+  std::shared_ptr<const DeformedMortarPairs> pairs_;
 };
 
 }  // namespace cmg::contact

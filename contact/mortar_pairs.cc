@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "transfer/basis_change.hh"
+
 namespace cmg::contact {
 
 std::vector<int> mortar_pair_order(const std::vector<PairNodes>& pairs, int n_nodes) {
@@ -52,6 +54,48 @@ std::vector<int> mortar_pair_order(const std::vector<PairNodes>& pairs, int n_no
     order.push_back(next);
   }
   return order;
+}
+
+// Contact pairs keep the change on the finest level only (their slave dofs
+// are free unless active); glued slave dofs are never free, so a coarse
+// function must satisfy the coarse tied condition, or it is cut at the fine
+// slave dofs (the V-cycle rate then grows with the levels).
+std::vector<std::string> add_coarse_glued_changes(const grid::GridHierarchy& hierarchy, int level,
+                                                  const std::vector<PairOptions>& pairs, const std::vector<int>& order,
+                                                  int block_size, std::vector<solver::Matrix>& prolongations) {
+  std::vector<std::string> messages;
+  const int d = block_size;
+  for (int l = level - 1; l >= 0; --l) {
+    const grid::Mesh& cmesh = hierarchy.level(l);
+    std::vector<transfer::MortarBasisChange> changes;
+    try {
+      for (int k : order) {
+        if (!pairs[k].glued) continue;
+        transfer::MortarCoupling coupling(cmesh, {pairs[k].slave}, cmesh, {pairs[k].master}, pairs[k].mortar);
+        if (coupling.overlap_area() <= 0) continue;
+        changes.emplace_back(coupling, transfer::same_mesh_layout(coupling, cmesh.n_nodes(), d),
+                             transfer::Interface::tied);
+      }
+    } catch (const std::exception& e) {
+      messages.push_back(
+          fmt::format("no mortar basis change on coarse level {} ({}); that level keeps the nodal basis", l, e.what()));
+      changes.clear();
+    }
+    if (changes.empty()) continue;
+    solver::Matrix& up = prolongations[l];  // level l -> l + 1
+    for (const auto& ch : changes) up = ch.transform_prolongation_columns(up);
+    std::vector<char> removed(up.cols(), 0);
+    for (const auto& ch : changes)
+      for (int p : ch.constrained_nodes())
+        for (int c = 0; c < d; ++c) removed[d * p + c] = 1;
+    up.prune([&](int, int col, double) { return !removed[col]; });
+    up.makeCompressed();
+    if (l > 0) {
+      solver::Matrix& down = prolongations[l - 1];  // level l - 1 -> l
+      for (const auto& ch : changes) down = ch.transform_prolongation(down);
+    }
+  }
+  return messages;
 }
 
 }  // namespace cmg::contact

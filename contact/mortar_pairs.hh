@@ -12,9 +12,28 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "grid/grid_hierarchy.hh"
+#include "solver/types.hh"
+#include "transfer/mortar_coupling.hh"
+
 namespace cmg::contact {
+
+/// Two deformable bodies of the mesh coupled on non-matching surfaces.
+struct PairOptions {
+  PairOptions() = default;
+  PairOptions(std::string slave_boundary, std::string master_boundary, bool glued_interface = false,
+              transfer::MortarOptions mortar_options = {})
+      : slave(std::move(slave_boundary)),
+        master(std::move(master_boundary)),
+        glued(glued_interface),
+        mortar(mortar_options) {}
+  std::string slave, master;  ///< boundary names
+  bool glued = false;         ///< tied interface instead of contact
+  transfer::MortarOptions mortar;
+};
 
 /// Node sets (system node numbers) of one pair's slave and master surfaces.
 struct PairNodes {
@@ -27,5 +46,18 @@ struct PairNodes {
 /// Throws std::runtime_error naming the pairs and a shared node if two slave
 /// sets intersect, or if the rule cannot be met (a cycle).
 std::vector<int> mortar_pair_order(const std::vector<PairNodes>& pairs, int n_nodes);
+
+/// Glued pairs on the coarse levels (transfer/basis_change.hh, "Coarse
+/// levels"): the coupling and tied basis change T_l of every glued pair in
+/// `order` on each level l < `level` of the hierarchy, each prolongation
+/// P_l (level l−1 → l, prolongations[l − 1], blocks expanded to block_size)
+/// turned into T_l⁻¹ P_l T_{l−1} without the columns of the coarse glued
+/// slave dofs. The finest prolongation gets only its columns changed: its
+/// rows are the caller's (T_L⁻¹ with all pairs of the finest level).
+/// Returns a message per level where a coupling failed (that level keeps
+/// the nodal basis).
+std::vector<std::string> add_coarse_glued_changes(const grid::GridHierarchy& hierarchy, int level,
+                                                  const std::vector<PairOptions>& pairs, const std::vector<int>& order,
+                                                  int block_size, std::vector<solver::Matrix>& prolongations);
 
 }  // namespace cmg::contact

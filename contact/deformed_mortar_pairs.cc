@@ -1,0 +1,232 @@
+#include "contact/deformed_mortar_pairs.hh"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "contact/contact_problem.hh"
+#include "solver/block_structure.hh"
+#include "solver/timer.hh"
+
+namespace cmg::contact {
+
+namespace {
+
+/// The mean over the faces of their longest edge.
+double mean_face_size(const transfer::Surface& s) {
+  const int npf = s.nodes_per_face();
+  double sum = 0.0;
+  for (int f = 0; f < s.n_faces(); ++f) {
+    double h = 0.0;
+    for (int a = 0; a < npf; ++a) {
+      const auto& x = s.x[s.face_node(f, a)];
+      const auto& y = s.x[s.face_node(f, (a + 1) % npf)];
+      h = std::max(
+          h, std::sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2])));
+    }
+    sum += h;
+  }
+  return s.n_faces() > 0 ? sum / s.n_faces() : std::numeric_limits<double>::infinity();
+}
+
+/// The surface moved to the state u: y = x + u at each node.
+transfer::Surface moved(transfer::Surface s, const solver::Vector& u, int d) {
+  for (int i = 0; i < s.n_nodes(); ++i)
+    for (int c = 0; c < d; ++c) s.x[i][c] += u[static_cast<long>(s.mesh_node[i]) * d + c];
+  return s;
+}
+
+}  // namespace
+
+DeformedMortarPairs::DeformedMortarPairs(const grid::GridHierarchy& hierarchy, int level,
+                                         std::vector<PairOptions> pairs, const solver::DofMask& fixed)
+    : hierarchy_(hierarchy),
+      level_(level),
+      d_(hierarchy.level(level).dim),
+      pairs_(std::move(pairs)),
+      fixed_(fixed),
+      face_size_(std::numeric_limits<double>::infinity()) {
+  const grid::Mesh& m = hierarchy.level(level);
+  std::vector<PairNodes> nodes;
+  for (int k = 0; k < static_cast<int>(pairs_.size()); ++k) {
+    const PairOptions& pair = pairs_[k];
+    if (pair.slave == pair.master)
+      throw ProblemDataError(ProblemPart::pair, k, pair_name(k),
+                             fmt::format("the slave and master surfaces are the same boundary '{}'", pair.slave));
+    if (pair.mortar.basis == transfer::MultiplierBasis::standard && !pair.glued)
+      throw ProblemDataError(ProblemPart::pair, k, pair_name(k),
+                             "basis = \"standard\" is for glued pairs only; use basis = \"dual\" for contact");
+    try {
+      surfaces_.push_back({transfer::make_surface(m, {pair.slave}), transfer::make_surface(m, {pair.master})});
+    } catch (const std::exception& e) {
+      throw ProblemDataError(ProblemPart::pair, k, pair_name(k), e.what());
+    }
+    nodes.push_back({surfaces_.back()[0].mesh_node, surfaces_.back()[1].mesh_node, pair_name(k)});
+    if (!pair.glued)
+      face_size_ = std::min({face_size_, mean_face_size(surfaces_.back()[0]), mean_face_size(surfaces_.back()[1])});
+  }
+  try {
+    order_ = mortar_pair_order(nodes, m.n_nodes());
+  } catch (const std::exception& e) {
+    throw ProblemDataError(ProblemPart::pairs, -1, "the contact pairs", e.what());
+  }
+  prolongations_.resize(level);
+  for (int k = 1; k <= level; ++k) {
+    solver::Matrix P = solver::expand_blocks(hierarchy.prolongation(k), d_);
+    prolongations_[k - 1].swap(P);
+  }
+  add_coarse_glued_changes(hierarchy, level, pairs_, order_, d_, prolongations_);
+  glued_index_.assign(pairs_.size(), -1);
+  for (int k : order_) {
+    if (!pairs_[k].glued) continue;
+    try {
+      const transfer::MortarCoupling coupling(surfaces_[k][0], surfaces_[k][1], pairs_[k].mortar);
+      if (coupling.overlap_area() <= 0)
+        throw std::runtime_error("the glued surfaces do not overlap within the search distance");
+      glued_index_[k] = static_cast<int>(glued_changes_.size());
+      glued_changes_.emplace_back(coupling, transfer::same_mesh_layout(coupling, m.n_nodes(), d_),
+                                  transfer::Interface::tied);
+    } catch (const std::exception& e) {
+      throw ProblemDataError(ProblemPart::pair, k, pair_name(k), e.what());
+    }
+  }
+}
+
+std::string DeformedMortarPairs::pair_name(int k) const {
+  return fmt::format("pair {} ({} / {})", k, pairs_[k].slave, pairs_[k].master);
+}
+
+PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u) const {
+  const auto t0 = solver::Clock::now();
+  const grid::Mesh& m = hierarchy_.level(level_);
+  PairLinearisation l;
+  for (int k : order_) {
+    const PairOptions& pair = pairs_[k];
+    try {
+      std::optional<transfer::MortarCoupling> coupling;
+      if (pair.glued) {
+        l.changes.push_back(glued_changes_[glued_index_[k]]);
+      } else {
+        coupling.emplace(moved(surfaces_[k][0], u, d_), moved(surfaces_[k][1], u, d_), pair.mortar);
+        l.changes.emplace_back(*coupling, transfer::same_mesh_layout(*coupling, m.n_nodes(), d_),
+                               transfer::Interface::contact);
+      }
+      const transfer::MortarBasisChange& ch = l.changes.back();
+      // D_pp (pressures) and Σ_q D_pq / D_pp (forces) of the constrained nodes.
+      const transfer::Surface& slave = surfaces_[k][0];
+      std::vector<double> areas, sums;
+      for (int p : ch.constrained_nodes()) {
+        for (int c = 0; c < d_; ++c)
+          if (fixed_[static_cast<long>(d_) * p + c])
+            throw std::runtime_error(
+                fmt::format("slave node {} of '{}' has Dirichlet data: make the other side the "
+                            "slave, move the Dirichlet boundary or set boundary = \"remove\"",
+                            p, pair.slave));
+        if (!coupling) {
+          areas.push_back(1.0);
+          sums.push_back(1.0);
+          continue;
+        }
+        const int i = static_cast<int>(std::lower_bound(slave.mesh_node.begin(), slave.mesh_node.end(), p) -
+                                       slave.mesh_node.begin());
+        const double dpp = coupling->d_diagonal()[i];
+        areas.push_back(dpp);
+        double row = 0.0;
+        for (transfer::Matrix::InnerIterator it(coupling->D(), i); it; ++it) row += it.value();
+        sums.push_back(row / dpp);
+      }
+      l.constraints.emplace_back(m.n_nodes(), ch.constrained_nodes(), ch.constraint_normals(), ch.normal_bound(), areas,
+                                 fixed_, d_, pair.glued);
+      l.d_diagonal_sums.push_back(std::move(sums));
+      l.statistics.push_back(coupling ? coupling->statistics() : transfer::MortarStatistics{});
+      l.order.push_back(k);
+      if (!pair.glued && l.constraints.back().max_penetration() > l.infeasibility) {
+        l.infeasibility = l.constraints.back().max_penetration();
+        l.deepest_pair = k;
+        l.deepest_node = l.constraints.back().deepest_node();
+      }
+    } catch (const ProblemDataError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw ProblemDataError(ProblemPart::pair, k, pair_name(k), e.what());
+    }
+  }
+  l.seconds = solver::seconds_since(t0);
+  return l;
+}
+
+void DeformedMortarPairs::transform(const PairLinearisation& l, solver::Matrix& H, solver::Vector& b,
+                                    solver::Matrix* finest) const {
+  for (const auto& ch : l.changes) {
+    solver::Matrix A = ch.transform_matrix(H);
+    H.swap(A);
+    b = ch.transform_rhs(b);
+    if (finest) {
+      solver::Matrix P = ch.transform_prolongation(*finest);
+      finest->swap(P);
+    }
+  }
+  for (const auto& pc : l.constraints) {
+    pc.rotate_system(H, b);
+    if (finest) {
+      solver::Matrix P = pc.rotate_prolongation(*finest);
+      finest->swap(P);
+    }
+  }
+}
+
+void DeformedMortarPairs::to_global(const PairLinearisation& l, solver::Vector& delta) const {
+  for (auto it = l.constraints.rbegin(); it != l.constraints.rend(); ++it) it->to_global(delta);
+  for (auto it = l.changes.rbegin(); it != l.changes.rend(); ++it) delta = it->to_original(delta);
+}
+
+void DeformedMortarPairs::add_bounds(const PairLinearisation& l, const solver::Vector& u, solver::Vector& lower,
+                                     solver::Vector& upper, solver::DofMask& equality) const {
+  solver::Vector v;  // u in the solver's coordinates, for the glued ties' violation
+  for (std::size_t e = 0; e < l.constraints.size(); ++e) {
+    const SignoriniContact& pc = l.constraints[e];
+    pc.add_bounds(lower, upper);
+    if (!pc.glued()) continue;
+    if (v.size() == 0) {
+      v = u;
+      for (const auto& ch : l.changes) v = ch.to_transformed(v);
+      for (const auto& c : l.constraints) c.to_local(v);
+    }
+    for (const auto& c : pc.nodes())
+      for (int k = 0; k < d_; ++k) {
+        const long j = static_cast<long>(d_) * c.node + k;
+        lower[j] = upper[j] = -v[j];
+        equality[j] = 1;
+      }
+  }
+}
+
+void DeformedMortarPairs::pair_forces(const PairLinearisation& l, const solver::Vector& residual,
+                                      double touch_tolerance, std::vector<grid::Point>& force,
+                                      std::vector<int>& touching) const {
+  // In the pairs' coordinates the residual r̃ = Tᵀ r at a constrained slave
+  // node p is the reaction of p's constraint alone; T⁻ᵀ = (I − E)ᵀ spreads
+  // it back as r̃_p on p, r̃_p D_pb / D_pp on the slave surface's removed
+  // rim nodes b and −r̃_p M_pk / D_pp on the master nodes k (Σ_k M_pk =
+  // Σ_q D_pq). So the master pushes the slave body with −Σ_p r̃_p Σ_q D_pq / D_pp
+  // (r = t f − ∇E: the body's internal forces balance loads and contact).
+  solver::Vector r = residual;
+  for (const auto& ch : l.changes) r = ch.transform_rhs(r);
+  force.assign(pairs_.size(), grid::Point{0, 0, 0});
+  touching.assign(pairs_.size(), 0);
+  for (std::size_t e = 0; e < l.constraints.size(); ++e) {
+    const int k = l.order[e];
+    if (pairs_[k].glued) continue;
+    const auto& nodes = l.constraints[e].nodes();
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const double s = l.d_diagonal_sums[e][i];
+      for (int c = 0; c < d_; ++c) force[k][c] -= r[static_cast<long>(d_) * nodes[i].node + c] * s;
+      if (nodes[i].gap <= touch_tolerance) ++touching[k];
+    }
+  }
+}
+
+}  // namespace cmg::contact

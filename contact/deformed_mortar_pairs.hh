@@ -1,0 +1,138 @@
+// The mortar pairs of a large-deformation problem (contact/large_deformation.hh)
+// on the current configuration: the finite-deformation mortar method of
+// Puso & Laursen (CMAME 193, 2004) and Popp, Gee & Wall (IJNME 79, 2009;
+// Popp et al., IJNME 83, 2010), as the seed `multibody-contact-monotone-
+// multigrid-abstract.txt` asks: "the incorporation of the discrete coupling
+// operator into the outer iteration".
+//
+// Contact pairs: at every state u of the outer loop the slave and master
+// surfaces are moved to y = x + u and the whole coupling of transfer/ is
+// evaluated there — contact search, projection along the current slave
+// normal field, clipping, D, M, the weighted gaps g̃_p = n_p·(Σ M_pk y_k −
+// Σ D_pq y_q) and the averaged normals n_p. No pairing is kept from one
+// state to the next, so slave nodes that slide onto other master faces, or
+// off the master surface, are handled by the re-evaluation (large sliding).
+// The constraint of the step δ is linearised with D, M and n frozen at u:
+//
+//   n_p·(Σ_q D_pq δ_q − Σ_k M_pk δ_k) ≤ g̃_p(u),
+//
+// which the basis change T(u) of transfer/basis_change.hh (rebuilt at every
+// state) turns into the box n_p·δ̃_p ≤ g̃_p(u)/D_pp of the nodal frame. Its
+// fixed point (δ = 0 solves the model at u) is the equilibrium of the
+// mortar contact forces Σ_p λ_p n_p (D_pq, −M_pk) on the current surfaces,
+// the residual Popp et al. linearise; freezing D, M, n only leaves out the
+// directional derivatives of the coupling from the model (a quasi-Newton
+// model of the contact terms: the outer convergence is fast where the
+// contact zone settles, not quadratic while it slides).
+//
+// How far that linearisation holds: within one slave or master face width
+// h the segments of a slave face change by at most the neighbouring master
+// faces, and the frozen M extends the master faces it has by their planes,
+// so the linearised gap is off by O(|δ|²/R) on a master of curvature 1/R
+// plus O(|δ| · the kink angle) where a node crosses onto the next facet
+// (that angle is O(h/R)). A step much longer than h would instead use a
+// pairing that no longer exists. So the trust region of the outer loop is
+// capped at the mean face size of the pair's surfaces
+// (max_step(): LargeDeformationOptions::pair_radius_factor × h), and the
+// filter measures the infeasibility θ with the coupling re-evaluated at the
+// trial state: a step that would let the bodies pass through each other
+// raises θ and is rejected and shrunk.
+//
+// Glued pairs: the tie holds material points together, D u_s = M u_m in the
+// reference coupling (a tied point stays tied to the master point it
+// started at), so their coupling and change are those of the reference
+// configuration, fixed for the whole run, with the coarse changes of
+// add_coarse_glued_changes on every level; the step's bound is the tie's
+// current violation −ũ_s (zero once it holds), exact because the tie is
+// linear in u.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "contact/mortar_pairs.hh"
+#include "contact/signorini.hh"
+#include "grid/grid_hierarchy.hh"
+#include "solver/types.hh"
+#include "transfer/basis_change.hh"
+#include "transfer/surface.hh"
+
+namespace cmg::contact {
+
+/// The pairs linearised at one state: their basis changes and constraints
+/// (in the order the changes compose, DESIGN.md), and what the
+/// re-evaluation found.
+struct PairLinearisation {
+  std::vector<int> order;                              ///< pair index of each entry below
+  std::vector<transfer::MortarBasisChange> changes;    ///< T_k (glued: the reference one)
+  std::vector<SignoriniContact> constraints;           ///< n_p·δ̃_p ≤ g̃_p/D_pp (glued: all components)
+  std::vector<std::vector<double>> d_diagonal_sums;    ///< Σ_q D_pq / D_pp per constrained node (force sums)
+  std::vector<transfer::MortarStatistics> statistics;  ///< per entry (contact pairs: of this state)
+  /// θ = max over the contact pairs' constrained nodes of max(0, −g̃_p/D_pp):
+  /// the penetration in the mortar's averaged measure.
+  double infeasibility = 0.0;
+  int deepest_pair = -1, deepest_node = -1;  ///< where θ is reached (mesh node), −1 if θ = 0
+  double seconds = 0.0;                      ///< couplings and basis changes
+};
+
+class DeformedMortarPairs {
+ public:
+  /// Surfaces and the pair order from the mesh of hierarchy.level(level);
+  /// glued pairs coupled once (reference configuration). `fixed` are the
+  /// Dirichlet dofs: a constrained slave node with one is an error (make
+  /// the other side the slave or use SurfaceBoundary::remove). Throws
+  /// ProblemDataError (contact_problem.hh's) naming the pair.
+  DeformedMortarPairs(const grid::GridHierarchy& hierarchy, int level, std::vector<PairOptions> pairs,
+                      const solver::DofMask& fixed);
+
+  bool empty() const { return pairs_.empty(); }
+  const std::vector<PairOptions>& pairs() const { return pairs_; }
+  std::string pair_name(int k) const;
+  /// Mesh nodes of pair k's slave surface (sorted).
+  const std::vector<int>& slave_nodes(int k) const { return surfaces_[k][0].mesh_node; }
+  /// The largest step the linearisation is trusted for at factor 1 (see top):
+  /// the smallest over the contact pairs of the mean face diameter of the
+  /// slave and master surfaces in the reference configuration; +∞ without
+  /// contact pairs.
+  double face_size() const { return face_size_; }
+
+  /// The prolongations (levels 1..L, blocks expanded) with the glued pairs'
+  /// coarse changes; the finest one's rows still in the nodal basis.
+  const std::vector<solver::Matrix>& prolongations() const { return prolongations_; }
+
+  /// Couplings and changes at the state u (global displacement).
+  PairLinearisation linearise(const solver::Vector& u) const;
+
+  /// The model in the pairs' coordinates: H ← TᵀHT, b ← Tᵀb, the finest
+  /// prolongation T⁻¹P, then the nodal frames of the constrained nodes.
+  void transform(const PairLinearisation& l, solver::Matrix& H, solver::Vector& b, solver::Matrix* finest) const;
+  /// δ from the solver's coordinates back to global ones (inverse of transform()).
+  void to_global(const PairLinearisation& l, solver::Vector& delta) const;
+  /// The bounds of the constrained dofs for a step from u (contact: the
+  /// linearised gap; glued: −ũ_s(u), the tie's current violation), and a
+  /// mask of the glued dofs (equalities, not part of a trust region).
+  void add_bounds(const PairLinearisation& l, const solver::Vector& u, solver::Vector& lower, solver::Vector& upper,
+                  solver::DofMask& equality) const;
+  /// The force of the master body on the slave body of each pair, from the
+  /// residual r = t f − ∇E in global coordinates at a converged state (see
+  /// the definition in large_deformation.cc), and the number of touching
+  /// constrained nodes.
+  void pair_forces(const PairLinearisation& l, const solver::Vector& residual, double touch_tolerance,
+                   std::vector<grid::Point>& force, std::vector<int>& touching) const;
+
+ private:
+  const grid::GridHierarchy& hierarchy_;
+  int level_;
+  int d_;
+  std::vector<PairOptions> pairs_;
+  std::vector<std::array<transfer::Surface, 2>> surfaces_;  // slave, master in the reference configuration
+  std::vector<int> order_;
+  std::vector<transfer::MortarBasisChange> glued_changes_;  // per pair in order_ (contact: unused)
+  std::vector<int> glued_index_;                            // pair -> index into glued_changes_, −1 for contact
+  std::vector<solver::Matrix> prolongations_;
+  solver::DofMask fixed_;
+  double face_size_;
+};
+
+}  // namespace cmg::contact
