@@ -143,11 +143,13 @@ PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u) const 
       l.d_diagonal_sums.push_back(std::move(sums));
       l.statistics.push_back(coupling ? coupling->statistics() : transfer::MortarStatistics{});
       l.order.push_back(k);
-      if (!pair.glued && l.constraints.back().max_penetration() > l.infeasibility) {
-        l.infeasibility = l.constraints.back().max_penetration();
-        l.deepest_pair = k;
-        l.deepest_node = l.constraints.back().deepest_node();
-      }
+      if (!pair.glued)
+        for (std::size_t c = 0; c < ch.normal_bound().size(); ++c)
+          if (-ch.normal_bound()[c] > l.infeasibility) {
+            l.infeasibility = -ch.normal_bound()[c];
+            l.deepest_pair = k;
+            l.deepest_node = ch.constrained_nodes()[c];
+          }
     } catch (const ProblemDataError&) {
       throw;
     } catch (const std::exception& e) {

@@ -377,13 +377,14 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     solver::BoxSolveResult inner;
     double pred = 0.0;  // −m(δ) of the model that was solved
     const solver::Vector diag = H.diagonal();
-    solver::Matrix shifted;  // H + σ|D|, only once a shift is needed
+    solver::Matrix shifted;   // H + σ|D|, only once a shift is needed
+    std::string setup_error;  // why the last shift was not enough
     for (double shift = 0.0;; shift = shift == 0.0 ? 1e-4 : 10.0 * shift) {
       if (shift > 10.0)
         throw std::runtime_error(fmt::format(
             "large deformation: the model at load {:g} is not convex enough for the inner solver even with a "
-            "proximal shift of 10 x its diagonal",
-            t));
+            "proximal shift of 10 x its diagonal ({})",
+            t, setup_error));
       if (shift > 0.0) {
         shifted = H;
         for (long i = 0; i < n; ++i)
@@ -406,7 +407,8 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         rec.shift = shift;
         pred = b.dot(delta) - 0.5 * delta.dot(Hs * delta);
         break;
-      } catch (const std::runtime_error&) {
+      } catch (const std::runtime_error& e) {
+        setup_error = e.what();
         if (!newton) continue;    // a diagonal block not positive definite: shift further
         rec.note = "indefinite";  // Newton's model has no minimiser: the load step fails
         rec.accepted = false;

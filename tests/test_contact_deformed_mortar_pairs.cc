@@ -17,6 +17,7 @@
 //  - the small-load limit: the two-cylinder Hertz problem (neo-Hooke) at
 //    three small loads against the linear mortar solution of ContactProblem
 //    on the same mesh: the relative difference halves with the load.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -201,6 +202,155 @@ TEST(DeformedMortarPairs, CompressedHexahedralBlocksLoseStabilityNearSevenTenths
   EXPECT_LT(coarse_070, -5e-5);
   EXPECT_GT(fine_070, 3e-4);
   EXPECT_GT(tet_070, 5e-4);
+}
+
+// ---- Glued interface ------------------------------------------------------------------------------------------------
+
+TEST(DeformedMortarPairs, GluedBlocksReproduceAHomogeneousLargeDeformation) {
+  // u = (F − I) x on every outer face, F a large homogeneous deformation
+  // (stretch, compression and shear, det F = 0.93): the exact solution of
+  // every hyperelastic material, across the tied interface too (one
+  // material in both blocks: with two, P·n would jump across it).
+  const double G[3][3] = {{0.2, 0.1, 0.0}, {-0.05, -0.25, 0.1}, {0.05, 0.0, 0.15}};
+  for (int recombine : {1, 0})
+    for (bool upper_is_slave : {true, false}) {
+      SCOPED_TRACE(std::string(recombine ? "hex8" : "tet4") + (upper_is_slave ? ", upper slave" : ", lower slave"));
+      const grid::GridHierarchy h(load("glued_blocks_3d.geo", {{"recombine", recombine}, {"N", 3}, {"M", 7}}), 1);
+      std::vector<BoundaryCondition> bcs;
+      for (const char* face : {"left", "right", "bottom", "top", "front", "back"}) {
+        BoundaryCondition bc{face, BoundaryCondition::Kind::dirichlet, {}};
+        for (int i = 0; i < 3; ++i)
+          bc.value[i] = Expression(fmt::format("{}*x + {}*y + {}*z", G[i][0], G[i][1], G[i][2]));
+        bcs.push_back(bc);
+      }
+      const std::map<int, HyperelasticMaterial> materials{{1, NeoHookeMaterial{1.0, 0.3}},
+                                                          {2, NeoHookeMaterial{1.0, 0.3}}};
+      LargeDeformationProblem p(h, 1, materials, bcs, VectorExpression());
+      PairOptions pair = upper_is_slave ? PairOptions{"upper_interface", "lower_interface", true}
+                                        : PairOptions{"lower_interface", "upper_interface", true};
+      pair.mortar.boundary = transfer::SurfaceBoundary::remove;
+      p.set_pairs({pair});
+      LargeDeformationOptions o;
+      o.load_steps = 3;
+      const LargeDeformationResult r = p.solve(o);
+      if (!r.converged) print_history(r);
+      ASSERT_TRUE(r.converged) << r.reason;
+      double worst = 0.0;
+      for (int q = 0; q < p.mesh().n_nodes(); ++q) {
+        const auto& x = p.mesh().nodes[q];
+        for (int i = 0; i < 3; ++i)
+          worst = std::max(worst, std::abs(r.u[3 * q + i] - (G[i][0] * x[0] + G[i][1] * x[1] + G[i][2] * x[2])));
+      }
+      int outer = 0;
+      for (const auto& step : r.steps) outer = std::max(outer, step.outer_iterations);
+      std::printf("glued, %s %s slave: nodal error %.2e, at most %d outer iterations per load step\n",
+                  recombine ? "hex8" : "tet4", upper_is_slave ? "upper" : "lower", worst, outer);
+      EXPECT_LT(worst, 1e-8);
+    }
+}
+
+// ---- Objectivity ----------------------------------------------------------------------------------------------------
+
+grid::Point rotated(const grid::Point& v) {
+  const grid::Point a{0.48, -0.6, 0.64};  // a unit axis
+  const double angle = 1.1, c = std::cos(angle), s = std::sin(angle), ad = a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
+  return {v[0] * c + (a[1] * v[2] - a[2] * v[1]) * s + a[0] * ad * (1 - c),
+          v[1] * c + (a[2] * v[0] - a[0] * v[2]) * s + a[1] * ad * (1 - c),
+          v[2] * c + (a[0] * v[1] - a[1] * v[0]) * s + a[2] * ad * (1 - c)};
+}
+
+TEST(DeformedMortarPairs, ARotatedCopyOfATwoBodyProblemGivesTheSameEnergy) {
+  // The lower block clamped at its bottom, the upper block's top moved down
+  // and sideways (it slides on the lower one without friction), and the same
+  // problem rotated as a whole. The nodal frames and the ∞-norm trust region
+  // are not rotation invariant: only the solutions must agree. Hexahedra:
+  // the refinement of tetrahedra picks each octahedron's diagonal by length,
+  // and the Kuhn meshes' ties fall differently once rotated (measured: the
+  // tet4 copies converge to energies 3e-5 apart, each path-independently).
+  const grid::Point move{0.04, -0.08, -0.02};
+  grid::Mesh base = load("glued_blocks_3d.geo", {{"recombine", 1}, {"N", 3}, {"M", 5}});
+  grid::Mesh turned = base;
+  for (auto& x : turned.nodes) x = rotated(x);
+  const grid::Point qmove = rotated(move);
+  const grid::GridHierarchy h0(std::move(base), 1), h1(std::move(turned), 1);
+  const std::map<int, HyperelasticMaterial> materials{{1, NeoHookeMaterial{1.0, 0.3}}, {2, NeoHookeMaterial{1.0, 0.3}}};
+  auto solve = [&](const grid::GridHierarchy& h, const grid::Point& top) {
+    const std::vector<BoundaryCondition> bcs = {dirichlet("bottom", {{0, 0.0}, {1, 0.0}, {2, 0.0}}),
+                                                dirichlet("top", {{0, top[0]}, {1, top[1]}, {2, top[2]}})};
+    LargeDeformationProblem p(h, 1, materials, bcs, VectorExpression());
+    p.set_pairs({PairOptions{"upper_interface", "lower_interface"}});
+    LargeDeformationOptions o;
+    o.load_steps = 3;
+    o.tolerance = 1e-12;
+    LargeDeformationResult r = p.solve(o);
+    if (!r.converged) print_history(r);
+    EXPECT_TRUE(r.converged) << r.reason;
+    return std::make_pair(p.energy(r.u, 1.0), r);
+  };
+  const auto [e0, r0] = solve(h0, move);
+  const auto [e1, r1] = solve(h1, qmove);
+  ASSERT_TRUE(r0.converged && r1.converged);
+  EXPECT_GT(r0.steps.back().pair_touching[0], 0);
+  EXPECT_NEAR(e1, e0, 1e-10 * std::abs(e0));
+  double worst = 0.0, size = 0.0;
+  for (long q = 0; q < r0.u.size() / 3; ++q) {
+    const grid::Point u0{r0.u[3 * q], r0.u[3 * q + 1], r0.u[3 * q + 2]}, qu0 = rotated(u0);
+    for (int i = 0; i < 3; ++i)
+      worst = std::max(worst, std::abs(r1.u[3 * q + i] - qu0[i])), size = std::max(size, std::abs(qu0[i]));
+  }
+  const grid::Point f0 = rotated(r0.steps.back().pair_force[0]), f1 = r1.steps.back().pair_force[0];
+  std::printf(
+      "two-body objectivity: energy %.15e vs %.15e, displacement difference %.2e of %.3f, force (%.9f, "
+      "%.9f, %.9f) vs (%.9f, %.9f, %.9f), %d touching\n",
+      e0, e1, worst, size, f0[0], f0[1], f0[2], f1[0], f1[1], f1[2], r0.steps.back().pair_touching[0]);
+  EXPECT_LT(worst, 1e-7 * size);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(f1[i], f0[i], 1e-7);
+}
+
+// ---- Small-load limit -----------------------------------------------------------------------------------------------
+
+TEST(DeformedMortarPairs, SmallLoadsApproachTheLinearMortarSolution) {
+  // The two cylinders of data/hertz_two_cylinders.toml pressed together by
+  // δ: neo-Hooke on the current configuration against linear elasticity
+  // with the reference coupling (ContactProblem). Both differ by O(δ²), so
+  // the relative difference must halve with δ.
+  grid::MeshReadOptions options;
+  grid::LoadedMesh loaded = grid::load_mesh(kData + "/hertz_two_cylinders.geo", options);
+  const grid::GridHierarchy h(std::move(loaded.mesh), 1, loaded.projector.get());
+  const int level = 1;
+  const grid::Mesh& mesh = h.level(level);
+  PairOptions pair{"upper_contact", "lower_contact"};
+  pair.mortar.search_distance = 0.2;
+  std::vector<double> differences;
+  for (double delta : {0.016, 0.008, 0.004}) {
+    const std::vector<BoundaryCondition> bcs = {dirichlet("upper_top", {{0, 0.0}, {1, -delta}}),
+                                                dirichlet("lower_bottom", {{0, 0.0}, {1, 0.0}})};
+    std::map<int, LinearElasticMaterial> linear;
+    std::map<int, HyperelasticMaterial> neo_hooke;
+    for (int id : {1, 2}) linear[id] = {1.0, 0.3}, neo_hooke[id] = NeoHookeMaterial{1.0, 0.3};
+    ContactProblem lp(h, level, assemble_elasticity(mesh, linear, VectorExpression(), bcs));
+    lp.add_pair(pair);
+    ContactSolveOptions stop;
+    stop.tolerance = 1e-13;
+    stop.max_iterations = 300;
+    const Solution ls = lp.solve("tnnmg", {}, stop);
+    ASSERT_TRUE(ls.result.converged) << ls.result.reason;
+    LargeDeformationProblem p(h, level, neo_hooke, bcs, VectorExpression());
+    p.set_pairs({pair});
+    LargeDeformationOptions o;
+    o.load_steps = 1;
+    o.tolerance = 1e-12;
+    const LargeDeformationResult r = p.solve(o);
+    if (!r.converged) print_history(r);
+    ASSERT_TRUE(r.converged) << r.reason;
+    differences.push_back((r.u - ls.u).lpNorm<Eigen::Infinity>() / ls.u.lpNorm<Eigen::Infinity>());
+    std::printf("delta %.4f: relative difference %.3e (%d touching, %d outer iterations)\n", delta, differences.back(),
+                r.steps.back().pair_touching[0], r.steps.back().outer_iterations);
+  }
+  for (std::size_t k = 1; k < differences.size(); ++k) {
+    EXPECT_LT(differences[k], 0.65 * differences[k - 1]);
+    EXPECT_GT(differences[k], 0.35 * differences[k - 1]);
+  }
 }
 
 }  // namespace
