@@ -16,18 +16,6 @@ grid::Point point3(const std::vector<double>& v) {
   return p;
 }
 
-contact::PairOptions pair_options(const PairInput& pin) {
-  contact::PairOptions po;
-  po.slave = pin.slave;
-  po.master = pin.master;
-  po.glued = pin.type == "glued";
-  po.mortar.basis = pin.basis == "standard" ? transfer::MultiplierBasis::standard : transfer::MultiplierBasis::dual;
-  po.mortar.boundary =
-      pin.crosspoints == "remove" ? transfer::SurfaceBoundary::remove : transfer::SurfaceBoundary::keep;
-  po.mortar.search_distance = pin.search_distance;
-  return po;
-}
-
 /// The key of the parameter file a part of the problem comes from.
 std::string key_of(const RunConfig& cfg, contact::ProblemPart part, int index) {
   switch (part) {
@@ -93,6 +81,18 @@ void add_constraints(const RunConfig& cfg, contact::ContactProblem& cp,
 }
 
 }  // namespace
+
+contact::PairOptions pair_options(const PairInput& pin) {
+  contact::PairOptions po;
+  po.slave = pin.slave;
+  po.master = pin.master;
+  po.glued = pin.type == "glued";
+  po.mortar.basis = pin.basis == "standard" ? transfer::MultiplierBasis::standard : transfer::MultiplierBasis::dual;
+  po.mortar.boundary =
+      pin.crosspoints == "remove" ? transfer::SurfaceBoundary::remove : transfer::SurfaceBoundary::keep;
+  po.mortar.search_distance = pin.search_distance;
+  return po;
+}
 
 std::shared_ptr<const contact::Obstacle> make_obstacle(const RunConfig& cfg) {
   if (cfg.problem != "signorini" || !cfg.has_obstacle()) return nullptr;

@@ -31,6 +31,8 @@ std::shared_ptr<const contact::Obstacle> make_obstacle(const RunConfig& cfg);
 
 /// The box solvers' options from [solver].
 solver::BoxSolverOptions box_solver_options(const SolverInput& s);
+/// [[contact.pair]] as the library's pair options.
+contact::PairOptions pair_options(const PairInput& pin);
 
 /// Whether solver `name` (of a constrained problem) runs in this executable;
 /// if not, the reason ("this build has no PETSc", or "run by contactmg-petsc").

@@ -60,12 +60,21 @@ class LoadStepSeries {
 std::string load_step_csv(const contact::LargeDeformationResult& result, const contact::RigidMotion& motion) {
   std::string csv =
       "load,obstacle_dx,obstacle_dy,obstacle_dz,force_x,force_y,force_z,energy,outer_iterations,inner_iterations,"
-      "rejected,active_nodes,infeasibility\n";
+      "rejected,active_nodes,infeasibility";
+  // Per [[contact.pair]]: the force of the master body on the slave body and the touching slave nodes.
+  const std::size_t n_pairs = result.steps.empty() ? 0 : result.steps.front().pair_force.size();
+  for (std::size_t k = 0; k < n_pairs; ++k)
+    csv += fmt::format(",pair{0}_force_x,pair{0}_force_y,pair{0}_force_z,pair{0}_touching", k);
+  csv += "\n";
   for (const auto& s : result.steps) {
     const grid::Point T = motion.translation_at(s.load);
-    csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.12g},{},{},{},{},{:.3g}\n", s.load,
+    csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.12g},{},{},{},{},{:.3g}", s.load,
                        T[0], T[1], T[2], s.contact_force[0], s.contact_force[1], s.contact_force[2], s.energy,
                        s.outer_iterations, s.inner_iterations, s.rejected, s.active_nodes, s.infeasibility);
+    for (std::size_t k = 0; k < n_pairs && k < s.pair_force.size(); ++k)
+      csv += fmt::format(",{:.10g},{:.10g},{:.10g},{}", s.pair_force[k][0], s.pair_force[k][1], s.pair_force[k][2],
+                         s.pair_touching[k]);
+    csv += "\n";
   }
   return csv;
 }
@@ -105,6 +114,18 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
         motion.path.push_back({ob.path[k], ob.path[k + 1], ob.path[k + 2], ob.path[k + 3]});
       problem.set_obstacle(obstacle, cfg.contact.boundaries, motion, cfg.contact.search_distance,
                            ob.allow_initial_penetration);
+    }
+    if (!cfg.contact.pairs.empty()) {
+      std::vector<contact::PairOptions> pairs;
+      for (const auto& pin : cfg.contact.pairs) pairs.push_back(pair_options(pin));
+      try {
+        problem.set_pairs(std::move(pairs));
+      } catch (const contact::ProblemDataError& e) {
+        const bool one = e.part() == contact::ProblemPart::pair && e.index() >= 0 &&
+                         e.index() < static_cast<int>(cfg.contact.pairs.size());
+        throw InputError(fmt::format("{}: {}: {}", cfg.file,
+                                     one ? cfg.contact.pairs[e.index()].where : "[[contact.pair]]", e.what()));
+      }
     }
     const long dofs = static_cast<long>(hierarchy.level(level).n_nodes()) * hierarchy.level(level).dim;
     const std::string config = config_file_text(cfg);
@@ -152,10 +173,11 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
   ld["reason"] = out.result.reason;
   long rejected = 0;
   for (const auto& h : out.result.history) rejected += h.accepted ? 0 : 1;
-  double model = 0.0, inner = 0.0, setup = 0.0, queries = 0.0, steps_total = 0.0;
+  double model = 0.0, inner = 0.0, setup = 0.0, queries = 0.0, steps_total = 0.0, mortar = 0.0, transform = 0.0;
   for (const auto& h : out.result.history) {
     model += h.model_seconds, inner += h.inner_seconds, setup += h.inner_setup_seconds;
     queries += h.obstacle_seconds, steps_total += h.seconds;
+    mortar += h.mortar_seconds, transform += h.mortar_transform_seconds;
   }
   Json phases = Json::object();  // the outer steps' wall time by part (the rest: trial energy, bookkeeping)
   phases["outer_steps"] = steps_total;
@@ -163,6 +185,8 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
   phases["inner_solve"] = inner;
   phases["inner_setup"] = setup;
   phases["obstacle_queries"] = queries;
+  phases["mortar_couplings"] = mortar;     // re-evaluated at every trial state
+  phases["mortar_transform"] = transform;  // T^T H T, the finest prolongation, the frames
   ld["phases"] = phases;
   ld["outer_iterations"] = static_cast<long>(out.result.history.size());
   ld["rejected_steps"] = rejected;
@@ -182,13 +206,36 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
     for (int i = 0; i < 3; ++i) force.push_back(s.contact_force[i]);
     sj["contact_force"] = force;
     sj["active_nodes"] = s.active_nodes;
+    if (!s.pair_force.empty()) {
+      Json pf = Json::array(), touching = Json::array();
+      for (std::size_t k = 0; k < s.pair_force.size(); ++k) {
+        Json f = Json::array();
+        for (int i = 0; i < 3; ++i) f.push_back(s.pair_force[k][i]);
+        pf.push_back(f);
+        touching.push_back(s.pair_touching[k]);
+      }
+      sj["pair_force"] = pf;  // of the master body on the slave body, per [[contact.pair]]
+      sj["pair_touching_nodes"] = touching;
+    }
+    Json warnings = Json::array();
+    for (const auto& w : s.warnings) warnings.push_back(w);
+    sj["warnings"] = warnings;
     steps.push_back(sj);
     if (!quiet)
-      std::printf(
-          "  load %.4f: %2d outer (%d rejected), %4d inner %s iterations, energy %.10e, force (%.6g, %.6g, "
-          "%.6g), %d active nodes\n",
-          s.load, s.outer_iterations, s.rejected, s.inner_iterations, out.inner_solver.c_str(), s.energy,
-          s.contact_force[0], s.contact_force[1], s.contact_force[2], s.active_nodes);
+      for (const auto& w : s.warnings) std::printf("  warning at load %.4f: %s\n", s.load, w.c_str());
+    if (!quiet) {
+      std::string contact = fmt::format("force ({:.6g}, {:.6g}, {:.6g}), {} active nodes", s.contact_force[0],
+                                        s.contact_force[1], s.contact_force[2], s.active_nodes);
+      if (!s.pair_force.empty()) {  // the pairs' forces instead of the (absent or idle) obstacle's
+        contact.clear();
+        for (std::size_t k = 0; k < s.pair_force.size(); ++k)
+          contact += fmt::format("{}pair {} force ({:.6g}, {:.6g}, {:.6g}), {} touching", k ? "; " : "", k,
+                                 s.pair_force[k][0], s.pair_force[k][1], s.pair_force[k][2], s.pair_touching[k]);
+      }
+      std::printf("  load %.4f: %2d outer (%d rejected), %4d inner %s iterations, energy %.10e, %s\n", s.load,
+                  s.outer_iterations, s.rejected, s.inner_iterations, out.inner_solver.c_str(), s.energy,
+                  contact.c_str());
+    }
   }
   ld["load_steps"] = steps;
   Json history = Json::array();  // every outer iteration, failed load steps included
@@ -212,6 +259,8 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
     hj["inner_seconds"] = h.inner_seconds;
     hj["inner_setup_seconds"] = h.inner_setup_seconds;
     hj["obstacle_seconds"] = h.obstacle_seconds;
+    hj["mortar_seconds"] = h.mortar_seconds;
+    hj["mortar_transform_seconds"] = h.mortar_transform_seconds;
     history.push_back(hj);
   }
   ld["history"] = history;

@@ -662,11 +662,6 @@ void check_large_deformation(const RunConfig& c) {
           c.file, c.solver.outer));
     return;
   }
-  if (!c.contact.pairs.empty())
-    throw InputError(
-        fmt::format("{}: [[contact.pair]]: two deformable bodies at large deformation are not "
-                    "supported yet (only a rigid [obstacle]); use model = \"linear\" for mortar pairs",
-                    c.file));
   if (c.solver.discretization_stop)
     throw InputError(
         fmt::format("{}: [solver]: tolerance = \"discretization\" is for linear problems; a "

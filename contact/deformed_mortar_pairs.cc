@@ -142,6 +142,7 @@ PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u) const 
                                  fixed_, d_, pair.glued);
       l.d_diagonal_sums.push_back(std::move(sums));
       l.statistics.push_back(coupling ? coupling->statistics() : transfer::MortarStatistics{});
+      l.overlap_areas.push_back(coupling ? coupling->overlap_area() : 0.0);
       l.order.push_back(k);
       if (!pair.glued)
         for (std::size_t c = 0; c < ch.normal_bound().size(); ++c)

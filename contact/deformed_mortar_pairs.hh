@@ -69,6 +69,7 @@ struct PairLinearisation {
   std::vector<SignoriniContact> constraints;           ///< n_p·δ̃_p ≤ g̃_p/D_pp (glued: all components)
   std::vector<std::vector<double>> d_diagonal_sums;    ///< Σ_q D_pq / D_pp per constrained node (force sums)
   std::vector<transfer::MortarStatistics> statistics;  ///< per entry (contact pairs: of this state)
+  std::vector<double> overlap_areas;                   ///< per entry: the covered slave area (glued: 0)
   /// θ = max over the contact pairs' constrained nodes of max(0, −g̃_p/D_pp):
   /// the penetration in the mortar's averaged measure.
   double infeasibility = 0.0;

@@ -135,6 +135,21 @@ void LargeDeformationProblem::set_obstacle(std::shared_ptr<const Obstacle> obsta
 void LargeDeformationProblem::set_pairs(std::vector<PairOptions> pairs, bool allow_initial_penetration) {
   auto p = std::make_shared<const DeformedMortarPairs>(hierarchy_, level_, std::move(pairs), fixed_);
   const PairLinearisation l = p->linearise(solver::Vector::Zero(static_cast<long>(mesh().n_nodes()) * d_));
+  // A contact pair that does not meet in the reference configuration would
+  // constrain nothing until its surfaces come within the search distance,
+  // which the contact search measures from the slave: bodies could pass
+  // through each other unnoticed on the way.
+  for (std::size_t e = 0; e < l.order.size(); ++e) {
+    const int k = l.order[e];
+    const PairOptions& pair = p->pairs()[k];
+    if (!pair.glued && l.overlap_areas[e] <= 0.0)
+      throw ProblemDataError(
+          ProblemPart::pair, k, p->pair_name(k),
+          fmt::format("the surfaces '{}' and '{}' never come within the search distance {:g} of each other along the "
+                      "slave normals in the initial configuration, so the pair would constrain nothing; check the "
+                      "surface names, or set a search distance larger than the initial gap",
+                      pair.slave, pair.master, pair.mortar.search_distance));
+  }
   if (l.infeasibility > 1e-6 * extent_ && !allow_initial_penetration) {
     const grid::Point& x = mesh().nodes[l.deepest_node];
     throw ProblemDataError(

@@ -4,6 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "apps/json.hh"
 #include "apps/parameters.hh"
@@ -44,9 +50,20 @@ TEST(LargeDeformationRun, WhatTheLoopCannotTakeIsAnError) {
   e = test::input_error_of("compression_neo_hooke.toml", {"materials.body.model=\"mooney\""});
   EXPECT_NE(e.find("model"), std::string::npos) << e;
   EXPECT_NE(e.find("neo-hooke"), std::string::npos) << e;
-  // Mortar pairs at large deformation are part 2.
-  e = test::input_error_of("hertz_two_cylinders.toml", {"materials.default.model=\"neo-hooke\""});
-  EXPECT_NE(e.find("not supported yet"), std::string::npos) << e;
+  // A pair whose surfaces are apart (the top face as slave): the pair's key and why.
+  std::ifstream in(std::string(CONTACTMG_DATA_DIR) + "/two_blocks_neo_hooke.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"slave = \"upper_interface\"", "slave = \"top\""},
+           {"file = \"", "file = \"" + std::string(CONTACTMG_DATA_DIR) + "/"}}) {
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    text.replace(text.find(from), from.size(), to);
+  }
+  const std::string variant = (std::filesystem::temp_directory_path() / "two_blocks_apart.toml").string();
+  std::ofstream(variant) << text;
+  e = test::input_error_of(variant, {});
+  EXPECT_NE(e.find("contact.pair[0]"), std::string::npos) << e;
+  EXPECT_NE(e.find("never come within the search distance"), std::string::npos) << e;
 }
 
 TEST(LargeDeformationRun, CompressionThroughAnStlPlatenAndALevelSetGrid) {

@@ -353,5 +353,63 @@ TEST(DeformedMortarPairs, SmallLoadsApproachTheLinearMortarSolution) {
   }
 }
 
+// ---- Bad input ----------------------------------------------------------------------------------------------------
+
+TEST(DeformedMortarPairs, BodiesPlacedIntoEachOtherAreAnErrorWithDepthAndPlace) {
+  grid::Mesh mesh = load("glued_blocks_3d.geo", {{"recombine", 1}, {"N", 3}, {"M", 5}});
+  // The upper block (material 2) moved down by 0.03 into the lower one.
+  std::vector<char> upper(mesh.nodes.size(), 0);
+  const int npc = grid::nodes_per_cell(mesh.cell_type);
+  for (std::size_t c = 0; c < mesh.cell_material.size(); ++c)
+    if (mesh.cell_material[c] == 2)
+      for (int a = 0; a < npc; ++a) upper[mesh.cells[c * npc + a]] = 1;
+  for (std::size_t q = 0; q < mesh.nodes.size(); ++q)
+    if (upper[q]) mesh.nodes[q][1] -= 0.03;
+  const grid::GridHierarchy h(std::move(mesh), 0);
+  LargeDeformationProblem p(h, 0, {{1, NeoHookeMaterial{1.0, 0.3}}, {2, NeoHookeMaterial{1.0, 0.3}}},
+                            {dirichlet("bottom", {{0, 0.0}, {1, 0.0}, {2, 0.0}})}, VectorExpression());
+  std::string message;
+  try {
+    p.set_pairs({PairOptions{"upper_interface", "lower_interface"}});
+  } catch (const ProblemDataError& e) {
+    message = e.what();
+    EXPECT_EQ(e.part(), ProblemPart::pair);
+    EXPECT_EQ(e.index(), 0);
+  }
+  std::printf("%s\n", message.c_str());
+  EXPECT_NE(message.find("overlap in the initial configuration by up to 0.03"), std::string::npos) << message;
+  EXPECT_NE(message.find("slave node"), std::string::npos) << message;
+  // Allowed, the first load step pushes them apart.
+  p.set_pairs({PairOptions{"upper_interface", "lower_interface"}}, true);
+}
+
+TEST(DeformedMortarPairs, SlaveNodesSlidingOffTheMasterAreReportedWithTheStep) {
+  // The upper block pressed lightly and slid by 0.3 along x over the lower
+  // one: its leading rows pass the lower block's edge x = 1 one by one and
+  // lose their constraint; each such load step says so.
+  const grid::GridHierarchy h(load("glued_blocks_3d.geo", {{"recombine", 1}, {"N", 3}, {"M", 5}}), 0);
+  LargeDeformationProblem p(
+      h, 0, {{1, NeoHookeMaterial{1.0, 0.3}}, {2, NeoHookeMaterial{1.0, 0.3}}},
+      {dirichlet("bottom", {{0, 0.0}, {1, 0.0}, {2, 0.0}}), dirichlet("top", {{0, 0.3}, {1, -0.03}, {2, 0.0}})},
+      VectorExpression());
+  p.set_pairs({PairOptions{"upper_interface", "lower_interface"}});
+  LargeDeformationOptions o;
+  o.load_steps = 4;
+  const LargeDeformationResult r = p.solve(o);
+  if (!r.converged) print_history(r);
+  ASSERT_TRUE(r.converged) << r.reason;
+  int reported = 0;
+  for (const auto& s : r.steps) {
+    for (const auto& w : s.warnings) std::printf("load %.3f: %s\n", s.load, w.c_str());
+    reported += static_cast<int>(s.warnings.size());
+    if (!s.warnings.empty()) {
+      EXPECT_NE(s.warnings[0].find("pair 0 (upper_interface / lower_interface)"), std::string::npos);
+      EXPECT_NE(s.warnings[0].find("have left its search distance"), std::string::npos);
+    }
+  }
+  EXPECT_GT(reported, 0);
+  EXPECT_GT(r.steps.back().pair_touching[0], 0);
+}
+
 }  // namespace
 }  // namespace cmg::contact
