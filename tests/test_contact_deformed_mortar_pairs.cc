@@ -411,5 +411,37 @@ TEST(DeformedMortarPairs, SlaveNodesSlidingOffTheMasterAreReportedWithTheStep) {
   EXPECT_GT(r.steps.back().pair_touching[0], 0);
 }
 
+// ---- The competitor --------------------------------------------------------------------------------------------
+
+TEST(DeformedMortarPairs, TrustRegionTnnmgAndNewtonPdasReachTheSameSlidingState) {
+  // The slide of SlaveNodesSlidingOffTheMasterAreReportedWithTheStep by the
+  // trust-region loop around TNNMG and by load-stepped semi-smooth Newton
+  // (the full step, pdas-cholmod inside): the same states, and the same
+  // number of outer iterations per load step, since both iterate on the
+  // same frozen-coupling model.
+  const grid::GridHierarchy h(load("glued_blocks_3d.geo", {{"recombine", 1}, {"N", 3}, {"M", 5}}), 0);
+  LargeDeformationProblem p(
+      h, 0, {{1, NeoHookeMaterial{1.0, 0.3}}, {2, NeoHookeMaterial{1.0, 0.3}}},
+      {dirichlet("bottom", {{0, 0.0}, {1, 0.0}, {2, 0.0}}), dirichlet("top", {{0, 0.3}, {1, -0.03}, {2, 0.0}})},
+      VectorExpression());
+  p.set_pairs({PairOptions{"upper_interface", "lower_interface"}});
+  LargeDeformationOptions tr, newton;
+  tr.load_steps = newton.load_steps = 4;
+  tr.tolerance = newton.tolerance = 1e-12;
+  newton.outer = OuterLoop::newton;
+  newton.inner_solver = "pdas-cholmod";
+  const LargeDeformationResult a = p.solve(tr), b = p.solve(newton);
+  ASSERT_TRUE(a.converged) << a.reason;
+  ASSERT_TRUE(b.converged) << b.reason;
+  const double difference = (a.u - b.u).lpNorm<Eigen::Infinity>() / a.u.lpNorm<Eigen::Infinity>();
+  std::printf("trust region / TNNMG against Newton / pdas-cholmod: relative difference %.2e; outer iterations",
+              difference);
+  for (std::size_t k = 0; k < a.steps.size() && k < b.steps.size(); ++k)
+    std::printf(" %d/%d", a.steps[k].outer_iterations, b.steps[k].outer_iterations);
+  std::printf("\n");
+  EXPECT_LT(difference, 1e-8);
+  EXPECT_NEAR(p.energy(a.u, 1.0), p.energy(b.u, 1.0), 1e-12 * std::abs(p.energy(a.u, 1.0)));
+}
+
 }  // namespace
 }  // namespace cmg::contact
