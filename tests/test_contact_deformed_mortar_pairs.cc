@@ -267,17 +267,17 @@ TEST(DeformedMortarPairs, ARotatedCopyOfATwoBodyProblemGivesTheSameEnergy) {
   // the refinement of tetrahedra picks each octahedron's diagonal by length,
   // and the Kuhn meshes' ties fall differently once rotated (measured: the
   // tet4 copies converge to energies 3e-5 apart, each path-independently).
-  const grid::Point move{0.04, -0.08, -0.02};
+  const grid::Point move{0.08, -0.1, -0.04};
   grid::Mesh base = load("glued_blocks_3d.geo", {{"recombine", 1}, {"N", 3}, {"M", 5}});
   grid::Mesh turned = base;
   for (auto& x : turned.nodes) x = rotated(x);
   const grid::Point qmove = rotated(move);
-  const grid::GridHierarchy h0(std::move(base), 1), h1(std::move(turned), 1);
+  const grid::GridHierarchy h0(std::move(base), 0), h1(std::move(turned), 0);
   const std::map<int, HyperelasticMaterial> materials{{1, NeoHookeMaterial{1.0, 0.3}}, {2, NeoHookeMaterial{1.0, 0.3}}};
   auto solve = [&](const grid::GridHierarchy& h, const grid::Point& top) {
     const std::vector<BoundaryCondition> bcs = {dirichlet("bottom", {{0, 0.0}, {1, 0.0}, {2, 0.0}}),
                                                 dirichlet("top", {{0, top[0]}, {1, top[1]}, {2, top[2]}})};
-    LargeDeformationProblem p(h, 1, materials, bcs, VectorExpression());
+    LargeDeformationProblem p(h, 0, materials, bcs, VectorExpression());
     p.set_pairs({PairOptions{"upper_interface", "lower_interface"}});
     LargeDeformationOptions o;
     o.load_steps = 3;
