@@ -383,16 +383,26 @@ TEST(DeformedMortarPairs, BodiesPlacedIntoEachOtherAreAnErrorWithDepthAndPlace) 
   p.set_pairs({PairOptions{"upper_interface", "lower_interface"}}, true);
 }
 
+/// The 3 : 5 hexahedral blocks (level 0), the lower one clamped at its
+/// bottom, the upper one's top pressed down by 0.03 and moved by 0.3 along x:
+/// the upper block slides over the lower one's edge x = 1.
+struct SlidingBlocks {
+  grid::GridHierarchy hierarchy{load("glued_blocks_3d.geo", {{"recombine", 1}, {"N", 3}, {"M", 5}}), 0};
+  LargeDeformationProblem problem{
+      hierarchy,
+      0,
+      {{1, NeoHookeMaterial{1.0, 0.3}}, {2, NeoHookeMaterial{1.0, 0.3}}},
+      {dirichlet("bottom", {{0, 0.0}, {1, 0.0}, {2, 0.0}}), dirichlet("top", {{0, 0.3}, {1, -0.03}, {2, 0.0}})},
+      VectorExpression()};
+  SlidingBlocks() { problem.set_pairs({PairOptions{"upper_interface", "lower_interface"}}); }
+};
+
 TEST(DeformedMortarPairs, SlaveNodesSlidingOffTheMasterAreReportedWithTheStep) {
   // The upper block pressed lightly and slid by 0.3 along x over the lower
   // one: its leading rows pass the lower block's edge x = 1 one by one and
   // lose their constraint; each such load step says so.
-  const grid::GridHierarchy h(load("glued_blocks_3d.geo", {{"recombine", 1}, {"N", 3}, {"M", 5}}), 0);
-  LargeDeformationProblem p(
-      h, 0, {{1, NeoHookeMaterial{1.0, 0.3}}, {2, NeoHookeMaterial{1.0, 0.3}}},
-      {dirichlet("bottom", {{0, 0.0}, {1, 0.0}, {2, 0.0}}), dirichlet("top", {{0, 0.3}, {1, -0.03}, {2, 0.0}})},
-      VectorExpression());
-  p.set_pairs({PairOptions{"upper_interface", "lower_interface"}});
+  const SlidingBlocks blocks;
+  const LargeDeformationProblem& p = blocks.problem;
   LargeDeformationOptions o;
   o.load_steps = 4;
   const LargeDeformationResult r = p.solve(o);
@@ -419,12 +429,8 @@ TEST(DeformedMortarPairs, TrustRegionTnnmgAndNewtonPdasReachTheSameSlidingState)
   // (the full step, pdas-cholmod inside): the same states, and the same
   // number of outer iterations per load step, since both iterate on the
   // same frozen-coupling model.
-  const grid::GridHierarchy h(load("glued_blocks_3d.geo", {{"recombine", 1}, {"N", 3}, {"M", 5}}), 0);
-  LargeDeformationProblem p(
-      h, 0, {{1, NeoHookeMaterial{1.0, 0.3}}, {2, NeoHookeMaterial{1.0, 0.3}}},
-      {dirichlet("bottom", {{0, 0.0}, {1, 0.0}, {2, 0.0}}), dirichlet("top", {{0, 0.3}, {1, -0.03}, {2, 0.0}})},
-      VectorExpression());
-  p.set_pairs({PairOptions{"upper_interface", "lower_interface"}});
+  const SlidingBlocks blocks;
+  const LargeDeformationProblem& p = blocks.problem;
   LargeDeformationOptions tr, newton;
   tr.load_steps = newton.load_steps = 4;
   tr.tolerance = newton.tolerance = 1e-12;
