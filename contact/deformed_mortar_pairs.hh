@@ -21,9 +21,14 @@
 // fixed point (δ = 0 solves the model at u) is the equilibrium of the
 // mortar contact forces Σ_p λ_p n_p (D_pq, −M_pk) on the current surfaces,
 // the residual Popp et al. linearise; freezing D, M, n only leaves out the
-// directional derivatives of the coupling from the model (a quasi-Newton
-// model of the contact terms: the outer convergence is fast where the
-// contact zone settles, not quadratic while it slides).
+// directional derivatives of the coupling from the model: the Hessian of
+// the Lagrangian lacks Σ_p λ_p ∇²g̃_p, the mortar counterpart of the
+// obstacle's curvature term. Measured: quadratic convergence where the
+// interface does not slide (the compression patch tests), linear, about
+// 0.8 per outer step, while it slides (two blocks pressed and slid; Newton
+// around pdas-cholmod takes the same number of outer steps, so it is the
+// model, not the trust region). Replacing n_p by the master's normal in
+// the constraint did not change that rate.
 //
 // How far that linearisation holds: within one slave or master face width
 // h the segments of a slave face change by at most the neighbouring master
@@ -32,8 +37,8 @@
 // plus O(|δ| · the kink angle) where a node crosses onto the next facet
 // (that angle is O(h/R)). A step much longer than h would instead use a
 // pairing that no longer exists. So the trust region of the outer loop is
-// capped at the mean face size of the pair's surfaces
-// (max_step(): LargeDeformationOptions::pair_radius_factor × h), and the
+// capped at the mean face size h of the pairs' surfaces
+// (LargeDeformationOptions::pair_radius_factor × face_size()), and the
 // filter measures the infeasibility θ with the coupling re-evaluated at the
 // trial state: a step that would let the bodies pass through each other
 // raises θ and is rejected and shrunk.
