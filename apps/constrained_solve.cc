@@ -33,12 +33,6 @@ std::string key_of(const RunConfig& cfg, contact::ProblemPart part, int index) {
   return "";
 }
 
-[[noreturn]] void rethrow_with_key(const RunConfig& cfg, const contact::ProblemDataError& e) {
-  const std::string key = key_of(cfg, e.part(), e.index());
-  throw InputError(key.empty() ? fmt::format("{}: {}", cfg.file, e.message())
-                               : fmt::format("{}: [{}]: {}", cfg.file, key, e.message()));
-}
-
 void print_warnings(const RunConfig& cfg, const std::vector<contact::ProblemWarning>& warnings) {
   for (const auto& w : warnings) {
     const std::string key = w.part == contact::ProblemPart::pair ? key_of(cfg, w.part, w.index) : "";
@@ -81,6 +75,12 @@ void add_constraints(const RunConfig& cfg, contact::ContactProblem& cp,
 }
 
 }  // namespace
+
+[[noreturn]] void rethrow_with_key(const RunConfig& cfg, const contact::ProblemDataError& e) {
+  const std::string key = key_of(cfg, e.part(), e.index());
+  throw InputError(key.empty() ? fmt::format("{}: {}", cfg.file, e.message())
+                               : fmt::format("{}: [{}]: {}", cfg.file, key, e.message()));
+}
 
 contact::PairOptions pair_options(const PairInput& pin) {
   contact::PairOptions po;

@@ -33,6 +33,9 @@ std::shared_ptr<const contact::Obstacle> make_obstacle(const RunConfig& cfg);
 solver::BoxSolverOptions box_solver_options(const SolverInput& s);
 /// [[contact.pair]] as the library's pair options.
 contact::PairOptions pair_options(const PairInput& pin);
+/// A ProblemDataError as an InputError naming the file and the key of the
+/// part it concerns ([[contact.pair]] entry, [contact], [obstacle]).
+[[noreturn]] void rethrow_with_key(const RunConfig& cfg, const contact::ProblemDataError& e);
 
 /// Whether solver `name` (of a constrained problem) runs in this executable;
 /// if not, the reason ("this build has no PETSc", or "run by contactmg-petsc").

@@ -94,6 +94,7 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
   o.load_steps = cfg.load_steps;
   o.predictor = cfg.load_predictor;
   o.obstacle_curvature = cfg.solver.obstacle_curvature;
+  o.projection_derivative = cfg.solver.projection_derivative;
   o.outer = cfg.solver.outer == "newton" ? contact::OuterLoop::newton : contact::OuterLoop::trust_region;
   o.max_outer = cfg.solver.max_iterations;
   o.inner_solver = out.inner_solver;
@@ -121,10 +122,7 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
       try {
         problem.set_pairs(std::move(pairs));
       } catch (const contact::ProblemDataError& e) {
-        const bool one = e.part() == contact::ProblemPart::pair && e.index() >= 0 &&
-                         e.index() < static_cast<int>(cfg.contact.pairs.size());
-        throw InputError(fmt::format("{}: {}: {}", cfg.file,
-                                     one ? cfg.contact.pairs[e.index()].where : "[[contact.pair]]", e.what()));
+        rethrow_with_key(cfg, e);
       }
     }
     const long dofs = static_cast<long>(hierarchy.level(level).n_nodes()) * hierarchy.level(level).dim;
@@ -159,6 +157,8 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
       const std::string png = files->name + "_force.png";
       if (plot_load_steps(files->folder, csv, png)) out.files.push_back(png);
     }
+  } catch (const InputError&) {
+    throw;  // already names the file and the key
   } catch (const std::invalid_argument& e) {
     throw InputError(fmt::format("{}: {}", cfg.file, e.what()));
   } catch (const std::runtime_error& e) {

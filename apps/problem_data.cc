@@ -72,6 +72,7 @@ contact::BoundaryCondition resolve_boundary(const RunConfig& c, const grid::Mesh
   bc.boundary = b.name;
   bc.kind =
       b.type == "dirichlet" ? contact::BoundaryCondition::Kind::dirichlet : contact::BoundaryCondition::Kind::neumann;
+  bc.motion = b.motion;
   for (std::size_t k = 0; k < b.components.size() && k < 3; ++k) {
     if (!b.components[k]) continue;
     if (static_cast<int>(k) >= block_size && bc.kind == contact::BoundaryCondition::Kind::dirichlet) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -163,11 +164,75 @@ std::vector<KeyDecl> boundary_keys() {
                                           "elasticity, signorini (at least one of x, y, z)",
                                           k))
                        .note("absent: free"));
+  keys.push_back(array_key("boundary.N.path", 4 * 64, std::nullopt,
+                           "dirichlet, instead of x, y, z: the boundary moves rigidly along a piecewise-linear path "
+                           "of its translation, knots of four numbers (load t, dx, dy, dz; t increasing, the last "
+                           "at 1), every component fixed; large deformation follows it with the load, linear "
+                           "problems take t = 1")
+                     .note("absent: no translation"));
+  keys.push_back(number_key("boundary.N.rotation_angle", std::nullopt,
+                            "dirichlet, instead of x, y, z: the boundary rotates rigidly by this angle at full load "
+                            "(degrees, growing with the load) about rotation_axis through rotation_centre, before "
+                            "the path's translation",
+                            closed_interval(-36000, 36000))
+                     .note("absent: no rotation"));
+  keys.push_back(array_key("boundary.N.rotation_axis", 3, std::vector<ScalarInput>{0.0, 0.0, 1.0},
+                           "with rotation_angle: the axis (numbers)"));
+  keys.push_back(array_key("boundary.N.rotation_centre", 3, std::vector<ScalarInput>{0.0, 0.0, 0.0},
+                           "with rotation_angle: a point of the axis (numbers)"));
   keys.push_back(scalar_key("boundary.N.value", 0.0, "dirichlet: the prescribed value; laplace, obstacle"));
   keys.push_back(array_key("boundary.N.traction", 3, std::nullopt,
                            "neumann: the surface traction vector (numbers or expressions); elasticity, signorini"));
   keys.push_back(scalar_key("boundary.N.flux", std::nullopt, "neumann: the prescribed flux; laplace, obstacle"));
   return keys;
+}
+
+/// Up to three finite numbers of `key`, padded with zeros.
+std::vector<double> numbers3(ParameterSection& s, const char* key) {
+  std::vector<double> v;
+  for (auto& e : s.scalar_array(key)) {
+    if (!std::holds_alternative<double>(e)) s.fail(key, "expected numbers");
+    if (!std::isfinite(std::get<double>(e))) s.fail(key, "expected finite numbers");
+    v.push_back(std::get<double>(e));
+  }
+  while (v.size() < 3) v.push_back(0.0);
+  return v;
+}
+
+/// Knots of four numbers (t, dx, dy, dz) of `key`, checked (RigidMotion::check_path).
+std::vector<std::array<double, 4>> read_path(ParameterSection& s, const char* key) {
+  std::vector<double> numbers;
+  for (auto& e : s.scalar_array(key)) {
+    if (!std::holds_alternative<double>(e)) s.fail(key, "expected numbers");
+    numbers.push_back(std::get<double>(e));
+  }
+  if (numbers.size() % 4 != 0)
+    s.fail(key, fmt::format("{} numbers: expected knots of four (t, dx, dy, dz)", numbers.size()));
+  contact::RigidMotion motion;
+  for (std::size_t k = 0; k < numbers.size(); k += 4)
+    motion.path.push_back({numbers[k], numbers[k + 1], numbers[k + 2], numbers[k + 3]});
+  try {
+    motion.check_path();
+  } catch (const std::invalid_argument& e) {
+    s.fail(key, e.what());
+  }
+  return motion.path;
+}
+
+/// A boundary's rigid motion: path, rotation_angle (degrees), rotation_axis, rotation_centre.
+contact::RigidMotion read_motion(ParameterSection& b) {
+  contact::RigidMotion motion;
+  if (b.has("path")) motion.path = read_path(b, "path");
+  if (b.has("rotation_angle")) {
+    motion.angle = b.number("rotation_angle") * M_PI / 180.0;
+    const auto axis = numbers3(b, "rotation_axis");
+    const auto centre = numbers3(b, "rotation_centre");
+    if (axis == std::vector<double>{0.0, 0.0, 0.0})
+      b.fail("rotation_axis", "the rotation axis must be a non-zero vector");
+    motion.axis = {axis[0], axis[1], axis[2]};
+    motion.centre = {centre[0], centre[1], centre[2]};
+  }
+  return motion;
 }
 
 void read_boundaries(ParameterSection& top, RunConfig& c) {
@@ -184,7 +249,16 @@ void read_boundaries(ParameterSection& top, RunConfig& c) {
         in.components.push_back(b.has(k) ? std::optional<ScalarInput>(b.scalar(k)) : std::nullopt);
       bool any = false;
       for (auto& comp : in.components) any = any || comp.has_value();
-      if (!any) b.fail("x", "a dirichlet boundary needs at least one of x, y, z");
+      if (b.has("path") || b.has("rotation_angle")) {
+        if (any)
+          b.fail(b.has("path") ? "path" : "rotation_angle",
+                 "give either the displacement components x, y, z or a rigid motion (path, rotation_angle), not "
+                 "both");
+        in.motion = read_motion(b);
+        in.components.assign(3, std::nullopt);
+      } else if (!any) {
+        b.fail("x", "a dirichlet boundary needs at least one of x, y, z (or a rigid motion: path, rotation_angle)");
+      }
     } else if (scalar) {
       in.components.push_back(b.scalar("flux"));
     } else {
@@ -206,7 +280,7 @@ void read_boundaries(ParameterSection& top, RunConfig& c) {
       const BoundaryInput& neu = in.type == "dirichlet" ? other : in;
       for (std::size_t k = 0; k < neu.components.size() && k < dir.components.size(); ++k) {
         const auto* zero = neu.components[k] ? std::get_if<double>(&*neu.components[k]) : nullptr;
-        if (!dir.components[k] || !neu.components[k] || (zero && *zero == 0.0)) continue;
+        if ((!dir.components[k] && !dir.motion) || !neu.components[k] || (zero && *zero == 0.0)) continue;
         b.fail("type", fmt::format("the neumann data of '{}' ({}) act on what its dirichlet data fix ({}){}: they "
                                    "would be ignored; drop one of them",
                                    in.name, neu.where, dir.where,
@@ -339,16 +413,7 @@ void read_rigid_obstacle(ParameterSection& top, ParameterSection& k, RunConfig& 
   auto s = top.section("obstacle");
   auto& o = c.obstacle;
   o.type = s.string("type");
-  auto vec3 = [&](const char* key) {
-    std::vector<double> v;
-    for (auto& e : s.scalar_array(key)) {
-      if (!std::holds_alternative<double>(e)) s.fail(key, "expected numbers");
-      if (!std::isfinite(std::get<double>(e))) s.fail(key, "expected finite numbers");
-      v.push_back(std::get<double>(e));
-    }
-    while (v.size() < 3) v.push_back(0.0);
-    return v;
-  };
+  auto vec3 = [&](const char* key) { return numbers3(s, key); };
   if (o.type == "plane") {
     o.point = vec3("point");
     o.normal = vec3("normal");
@@ -379,20 +444,7 @@ void read_rigid_obstacle(ParameterSection& top, ParameterSection& k, RunConfig& 
   if (s.has("path")) {
     if (o.translation != std::vector<double>{0.0, 0.0, 0.0})
       s.fail("path", "give either a translation or a path, not both");
-    contact::RigidMotion motion;
-    for (auto& e : s.scalar_array("path")) {
-      if (!std::holds_alternative<double>(e)) s.fail("path", "expected numbers");
-      o.path.push_back(std::get<double>(e));
-    }
-    if (o.path.size() % 4 != 0)
-      s.fail("path", fmt::format("{} numbers: expected knots of four (t, dx, dy, dz)", o.path.size()));
-    for (std::size_t k = 0; k < o.path.size(); k += 4)
-      motion.path.push_back({o.path[k], o.path[k + 1], o.path[k + 2], o.path[k + 3]});
-    try {
-      motion.check_path();
-    } catch (const std::invalid_argument& e) {
-      s.fail("path", e.what());
-    }
+    for (const auto& knot : read_path(s, "path")) o.path.insert(o.path.end(), knot.begin(), knot.end());
   }
   o.rotation_axis = vec3("rotation_axis");
   o.rotation_angle = s.number("rotation_angle");
@@ -503,6 +555,10 @@ std::vector<KeyDecl> solver_keys() {
                  "large deformation: the outer loop, the trust-region SQP loop or load-stepped Newton (full "
                  "steps, damped only against inverted cells: the competitor)",
                  {"trust-region", "newton"}),
+      boolean_key("solver.projection_derivative", true,
+                  "large deformation with [[contact.pair]]: constrain each slave node along the mortar "
+                  "projection's derivative (the master normals over (n·m), contact/deformed_mortar_pairs.hh) "
+                  "instead of its frozen slave normal"),
       boolean_key("solver.obstacle_curvature", true,
                   "large deformation: the obstacle's curvature in the outer model (the Hessian of the Lagrangian; "
                   "quadratic convergence against curved obstacles), with rho and the filter on the Lagrangian"),
@@ -560,6 +616,7 @@ void read_solver(ParameterSection& top, RunConfig& c) {
   if (c.constrained()) read_tnnmg_keys(s, v);
   v.outer = s.string("outer");
   v.obstacle_curvature = s.boolean("obstacle_curvature");
+  v.projection_derivative = s.boolean("projection_derivative");
   s.check_all_used();
 }
 

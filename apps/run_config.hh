@@ -29,7 +29,9 @@
 //   [materials.NAME]   per gmsh physical name of a volume (or "default"):
 //               young, poisson (elasticity), conductivity (laplace)
 //   [[boundary]] name, type = "dirichlet" | "neumann",
-//               x/y/z (dirichlet, per fixed component; laplace: value),
+//               x/y/z (dirichlet, per fixed component; laplace: value)
+//               or a rigid motion of the boundary (path, rotation_angle,
+//               rotation_axis, rotation_centre: all components fixed),
 //               traction = [..] (neumann; laplace: flux)
 //   [load]      body_force = [..] (elasticity), source (laplace)
 //   [solver]    type, tolerance, max_iterations, pre_smoothing,
@@ -51,6 +53,7 @@
 
 #include "apps/parameters.hh"
 #include "contact/expression.hh"
+#include "contact/rigid_motion.hh"
 
 namespace cmg::apps {
 
@@ -66,6 +69,7 @@ struct BoundaryInput {
   std::string name;
   std::string type;                                    ///< dirichlet | neumann
   std::vector<std::optional<ScalarInput>> components;  ///< dirichlet: x,y,z (or value); neumann: traction
+  std::optional<contact::RigidMotion> motion;          ///< dirichlet: the boundary moved rigidly instead
   std::string where;                                   ///< file:line for messages
 };
 
@@ -156,6 +160,7 @@ struct SolverInput {
   double pdas_c = 1.0;                 ///< pdas: the complementarity parameter (relative to diag A)
   std::string outer = "trust-region";  ///< large deformation: trust-region | newton
   bool obstacle_curvature = true;      ///< large deformation: the obstacle's curvature in the model
+  bool projection_derivative = true;   ///< large deformation: pairs constrained along c_p (not n_p)
 };
 
 /// [verification.hertz]: compare the finest level's contact with Hertz's

@@ -28,6 +28,13 @@ void check_finite(double v, const char* what, const std::string& where, int comp
 const char* component_name(int c) { return c == 0 ? "x" : (c == 1 ? "y" : "z"); }
 
 void check_components(const BoundaryCondition& bc, int block_size) {
+  if (bc.motion && bc.kind != BoundaryCondition::Kind::dirichlet)
+    throw std::runtime_error("boundary \"" + bc.boundary + "\": a rigid motion is Dirichlet data, not Neumann data");
+  if (bc.motion && (bc.value[0] || bc.value[1] || bc.value[2]))
+    throw std::runtime_error("boundary \"" + bc.boundary +
+                             "\": give either the displacement components or a rigid motion, not both");
+  if (bc.motion && block_size == 1)
+    throw std::runtime_error("boundary \"" + bc.boundary + "\": a rigid motion needs a displacement field");
   for (int c = block_size; c < 3; ++c)
     if (bc.value[c])
       throw std::runtime_error("boundary \"" + bc.boundary + "\": component " + component_name(c) +
@@ -50,6 +57,7 @@ DirichletData dirichlet_data(const grid::Mesh& mesh, const std::vector<BoundaryC
   DirichletData d;
   d.fixed.assign(dofs.n_dofs(), 0);
   d.values = solver::Vector::Zero(dofs.n_dofs());
+  d.source.assign(dofs.n_dofs(), -1);
 
   // Nodes of no cell: nothing but this determines them.
   std::vector<char> used(mesh.n_nodes(), 0);
@@ -73,8 +81,13 @@ DirichletData dirichlet_data(const grid::Mesh& mesh, const std::vector<BoundaryC
         mark[node] = static_cast<int>(k);
         const grid::Point& p = mesh.nodes[node];
         for (int c = 0; c < block_size; ++c)
-          if (bc.value[c]) {
+          if (bc.motion) {
             d.fixed[dofs.dof(node, c)] = 1;
+            d.source[dofs.dof(node, c)] = static_cast<int>(k);
+            d.values[dofs.dof(node, c)] = rigid_displacement(*bc.motion, p, 1.0, c);
+          } else if (bc.value[c]) {
+            d.fixed[dofs.dof(node, c)] = 1;
+            d.source[dofs.dof(node, c)] = static_cast<int>(k);
             d.values[dofs.dof(node, c)] = (*bc.value[c])(p[0], p[1], p[2]);
             check_finite(d.values[dofs.dof(node, c)], "the Dirichlet data of", "'" + bc.boundary + "'",
                          block_size == 1 ? -1 : c, *bc.value[c], p);
@@ -83,6 +96,10 @@ DirichletData dirichlet_data(const grid::Mesh& mesh, const std::vector<BoundaryC
     }
   }
   return d;
+}
+
+double rigid_displacement(const RigidMotion& motion, const grid::Point& x, double t, int c) {
+  return motion.to_current(x, t)[c] - x[c];
 }
 
 void add_neumann_load(const grid::Mesh& mesh, const std::vector<BoundaryCondition>& bcs, int block_size,

@@ -99,7 +99,7 @@ std::string DeformedMortarPairs::pair_name(int k) const {
   return fmt::format("pair {} ({} / {})", k, pairs_[k].slave, pairs_[k].master);
 }
 
-PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u) const {
+PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u, bool projection_derivative) const {
   const auto t0 = solver::Clock::now();
   const grid::Mesh& m = hierarchy_.level(level_);
   PairLinearisation l;
@@ -118,7 +118,11 @@ PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u) const 
       // D_pp (pressures) and Σ_q D_pq / D_pp (forces) of the constrained nodes.
       const transfer::Surface& slave = surfaces_[k][0];
       std::vector<double> areas, sums;
+      std::vector<grid::Point> directions = ch.constraint_normals();
+      std::vector<double> bounds = ch.normal_bound();
+      int index = 0;
       for (int p : ch.constrained_nodes()) {
+        const int c_index = index++;
         for (int c = 0; c < d_; ++c)
           if (fixed_[static_cast<long>(d_) * p + c])
             throw std::runtime_error(
@@ -136,10 +140,19 @@ PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u) const 
         areas.push_back(dpp);
         double row = 0.0;
         for (transfer::Matrix::InnerIterator it(coupling->D(), i); it; ++it) row += it.value();
+        if (projection_derivative) {
+          // c_p / Σ_q D_pq: the mean of m/(n·m) over p's support (see top).
+          const grid::Point& c = coupling->constraint_directions()[i];
+          const double len = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+          if (len > 0.0) {
+            directions[c_index] = {c[0] / len, c[1] / len, c[2] / len};
+            bounds[c_index] = coupling->weighted_gap()[i] / dpp * (row / len);
+          }
+        }
         sums.push_back(row / dpp);
       }
-      l.constraints.emplace_back(m.n_nodes(), ch.constrained_nodes(), ch.constraint_normals(), ch.normal_bound(), areas,
-                                 fixed_, d_, pair.glued);
+      l.constraints.emplace_back(m.n_nodes(), ch.constrained_nodes(), directions, bounds, areas, fixed_, d_,
+                                 pair.glued);
       l.d_diagonal_sums.push_back(std::move(sums));
       l.statistics.push_back(coupling ? coupling->statistics() : transfer::MortarStatistics{});
       l.overlap_areas.push_back(coupling ? coupling->overlap_area() : 0.0);

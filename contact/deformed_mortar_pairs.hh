@@ -107,8 +107,10 @@ class DeformedMortarPairs {
   /// coarse changes; the finest one's rows still in the nodal basis.
   const std::vector<solver::Matrix>& prolongations() const { return prolongations_; }
 
-  /// Couplings and changes at the state u (global displacement).
-  PairLinearisation linearise(const solver::Vector& u) const;
+  /// Couplings and changes at the state u (global displacement); the
+  /// contact constraints along the projection's derivative c_p, or along
+  /// the frozen n_p (see top).
+  PairLinearisation linearise(const solver::Vector& u, bool projection_derivative = true) const;
 
   /// The model in the pairs' coordinates: H ← TᵀHT, b ← Tᵀb, the finest
   /// prolongation T⁻¹P, then the nodal frames of the constrained nodes.

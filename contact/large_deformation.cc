@@ -84,6 +84,8 @@ LargeDeformationProblem::LargeDeformationProblem(const grid::GridHierarchy& hier
   DirichletData dd = dirichlet_data(m, bcs, d_);
   fixed_.swap(dd.fixed);
   dirichlet_.swap(dd.values);
+  for (const BoundaryCondition& bc : bcs) motions_.push_back(bc.motion);
+  dirichlet_source_.swap(dd.source);
   load_ = solver::Vector::Zero(static_cast<long>(m.n_nodes()) * d_);
   add_volume_load(m, body_force, d_, load_);
   add_neumann_load(m, bcs, d_, load_);
@@ -270,6 +272,12 @@ ContactState LargeDeformationProblem::contact_state(const solver::Vector& u, dou
   return s;
 }
 
+double LargeDeformationProblem::dirichlet_value(long i, double t) const {
+  const int s = dirichlet_source_[i];
+  if (s < 0 || !motions_[s]) return t * dirichlet_[i];
+  return rigid_displacement(*motions_[s], mesh().nodes[i / d_], t, static_cast<int>(i % d_));
+}
+
 bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, double& radius,
                                                 const LargeDeformationOptions& o, LargeDeformationResult& result,
                                                 LoadStepResult& step) const {
@@ -277,7 +285,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
   const long n = u.size();
   const int attempt = static_cast<int>(result.steps.size()) + step.halvings_before + 1;
   for (long i = 0; i < n; ++i)
-    if (fixed_[i]) u[i] = t * dirichlet_[i];
+    if (fixed_[i]) u[i] = dirichlet_value(i, t);
   const double theta_tol = 1e-10 * extent_;
   const solver::Vector zero = solver::Vector::Zero(n);
   const bool newton = o.outer == OuterLoop::newton;
@@ -293,7 +301,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
   // The mortar pairs at u: the coupling of the model's constraint, and θ.
   std::optional<PairLinearisation> pairs_at_u;
   if (pairs_) {
-    pairs_at_u = pairs_->linearise(u);
+    pairs_at_u = pairs_->linearise(u, o.projection_derivative);
     theta = std::max(theta, pairs_at_u->infeasibility);
   }
   // Δ within the range of the frozen-coupling linearisation of the pairs.
@@ -480,7 +488,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     // current surfaces, and the next model's coupling if the trial is taken.
     std::optional<PairLinearisation> pairs_at_trial;
     if (pairs_ && std::isfinite(E_trial)) {
-      pairs_at_trial = pairs_->linearise(trial);
+      pairs_at_trial = pairs_->linearise(trial, o.projection_derivative);
       theta_trial = std::max(theta_trial, pairs_at_trial->infeasibility);
       rec.mortar_seconds = pairs_at_trial->seconds;
     }

@@ -83,6 +83,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -127,6 +128,11 @@ struct LargeDeformationOptions {
   /// their surfaces, the range of the frozen-coupling linearisation
   /// (deformed_mortar_pairs.hh).
   double pair_radius_factor = 1.0;
+  /// With contact pairs: the constraint of slave node p along c_p, the
+  /// projection's derivative (transfer::MortarCoupling::
+  /// constraint_directions()); false: along the frozen slave normal n_p
+  /// (deformed_mortar_pairs.hh).
+  bool projection_derivative = true;
 };
 
 /// One outer iteration.
@@ -209,7 +215,9 @@ using LoadStepObserver = std::function<void(const LoadPathState&)>;
 
 /// Ownership: the hierarchy is lent (must outlive the problem); the
 /// obstacle is shared. Loads (Dirichlet values, tractions, body force) and
-/// the obstacle's translation are those at t = 1 and scale linearly with t.
+/// the obstacle's translation are those at t = 1 and scale linearly with t;
+/// a boundary moved rigidly (BoundaryCondition::motion) follows its motion
+/// at t instead (pressed in and slid, or rotated to large angles).
 class LargeDeformationProblem {
  public:
   /// Throws std::runtime_error for unknown boundary names or invalid materials.
@@ -276,7 +284,11 @@ class LargeDeformationProblem {
   std::map<int, HyperelasticMaterial> materials_;
   solver::DofMask fixed_;
   solver::Vector dirichlet_;  ///< values at t = 1
-  solver::Vector load_;       ///< f at t = 1 (body force and tractions)
+  /// The value of fixed dof i at load t (t × dirichlet_, or its boundary's motion).
+  double dirichlet_value(long i, double t) const;
+  std::vector<std::optional<RigidMotion>> motions_;  ///< per boundary condition
+  std::vector<int> dirichlet_source_;                ///< per dof: the condition fixing it (−1: none)
+  solver::Vector load_;                              ///< f at t = 1 (body force and tractions)
   std::vector<solver::Matrix> prolongations_;
   solver::Matrix pattern_;
   double extent_ = 1.0;

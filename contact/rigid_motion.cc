@@ -14,7 +14,7 @@ double dot(const Point& a, const Point& b) { return a[0] * b[0] + a[1] * b[1] + 
 
 Point unit_axis(const Point& a) {
   const double n = std::sqrt(dot(a, a));
-  if (!(n > 0)) throw std::runtime_error("obstacle: the rotation axis must be a non-zero vector");
+  if (!(n > 0)) throw std::runtime_error("rigid motion: the rotation axis must be a non-zero vector");
   return {a[0] / n, a[1] / n, a[2] / n};
 }
 

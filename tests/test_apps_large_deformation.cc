@@ -109,6 +109,33 @@ TEST(LargeDeformationRun, ASlidingCylinderLeavesNoMemory) {
   EXPECT_NEAR(steps.at(19).at("contact_force").at(2).number(), -0.129696, 1e-6);  // as measured on level 1
 }
 
+TEST(LargeDeformationRun, IroningPressesInAndSlidesThroughEveryLoadStep) {
+  // ironing_neo_hooke.toml on a coarse mesh: the die is pressed in until
+  // t = 0.2 (centre at x = 3) and slid to x = 6 at t = 1, the mirror image
+  // about the slab's middle x = 4.5. Frictionless contact has no memory, so
+  // the two states are mirror images up to the unstructured meshes'
+  // asymmetry: the same vertical force and energy, opposite horizontal
+  // forces (the slab's short side pushes back).
+  const Json r = test::run_parameters("ironing_neo_hooke.toml",
+                                      {"mesh.parameters={h = 1.0, hd = 1.2, xc = 3, gap = 0.01}", "load.steps=10"});
+  ASSERT_TRUE(r.at("converged").boolean());
+  const Json& steps = r.at("levels").at(0).at("large_deformation").at("load_steps");
+  ASSERT_EQ(steps.size(), 10u);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    EXPECT_EQ(steps.at(k).at("halvings_before").number(), 0) << "load step " << k;
+    EXPECT_LE(steps.at(k).at("outer_iterations").number(), 40) << "load step " << k;  // measured: at most 29
+    EXPECT_GT(steps.at(k).at("pair_touching_nodes").at(0).number(), 10) << "load step " << k;
+  }
+  const Json &pressed = steps.at(1), &slid = steps.at(9);
+  ASSERT_NEAR(pressed.at("load").number(), 0.2, 1e-12);
+  const double fz = pressed.at("pair_force").at(0).at(2).number();
+  EXPECT_LT(fz, -5.0);  // the die pushes the slab down (measured: -6.34)
+  EXPECT_NEAR(slid.at("pair_force").at(0).at(2).number(), fz, 0.02 * std::abs(fz));
+  EXPECT_NEAR(slid.at("energy").number(), pressed.at("energy").number(), 0.02 * pressed.at("energy").number());
+  EXPECT_GT(pressed.at("pair_force").at(0).at(0).number(), 0.0);
+  EXPECT_LT(slid.at("pair_force").at(0).at(0).number(), 0.0);
+}
+
 TEST(LargeDeformationRun, CompressionThroughAGmshSurfaceMesh) {
   // The platen as a gmsh model (obstacles/platen.geo, meshed on reading):
   // its boundary triangles are the obstacle; the same closed form.
@@ -123,6 +150,21 @@ TEST(LargeDeformationRun, CompressionThroughAGmshSurfaceMesh) {
                                              {"obstacle.type=\"surface\"", "obstacle.file=\"bad/open_platen.geo\""});
   EXPECT_NE(e.find("open_platen.geo"), std::string::npos) << e;
   EXPECT_NE(e.find("open surface"), std::string::npos) << e;
+}
+
+// A boundary moved rigidly (the ironing die's top): its keys are checked
+// where they are read, naming the entry.
+TEST(LargeDeformationRun, ABoundaryMotionIsCheckedByName) {
+  std::string e = test::input_error_of("ironing_neo_hooke.toml", {"boundary.1.x=0.0"});
+  EXPECT_NE(e.find("boundary[1]"), std::string::npos) << e;
+  EXPECT_NE(e.find("either the displacement components x, y, z or a rigid motion"), std::string::npos) << e;
+  e = test::input_error_of("ironing_neo_hooke.toml", {"boundary.1.path=[0.2, 0, 0]"});
+  EXPECT_NE(e.find("3 numbers: expected knots of four"), std::string::npos) << e;
+  e = test::input_error_of("ironing_neo_hooke.toml", {"boundary.1.path=[0.5, 0, 0, -1, 0.9, 1, 0, -1]"});
+  EXPECT_NE(e.find("its last knot must be at load 1"), std::string::npos) << e;
+  e = test::input_error_of("ironing_neo_hooke.toml",
+                           {"boundary.1.rotation_angle=30", "boundary.1.rotation_axis=[0,0,0]"});
+  EXPECT_NE(e.find("the rotation axis must be a non-zero vector"), std::string::npos) << e;
 }
 
 TEST(LargeDeformationRun, BadObstaclesAreErrors) {

@@ -270,6 +270,47 @@ TEST(ContactDirichlet, EliminationIsSymmetricAndEnergyOffsetExact) {
   }
 }
 
+// A boundary moved rigidly: every component fixed at R(x − c) + c + T − x
+// (t = 1), the later condition winning on shared nodes, the source of each
+// fixed dof recorded; bad combinations refused by name.
+TEST(ContactDirichlet, ARigidMotionFixesEveryComponentAtTheMovedPoint) {
+  const grid::Mesh m = test::structured_mesh(CellType::hex8, 2);
+  RigidMotion motion;
+  motion.angle = M_PI / 2;
+  motion.axis = {0, 0, 1};
+  motion.centre = {0.5, 0.5, 0};
+  motion.path = {{0.5, 0, 0, -0.1}, {1.0, 0.3, 0, -0.1}};
+  BoundaryCondition top{"back", Kind::dirichlet, {}};  // z = 1
+  top.motion = motion;
+  const std::vector<BoundaryCondition> bcs = {top, {"left", Kind::dirichlet, {Expression(0.0), {}, {}}}};
+  const DirichletData d = dirichlet_data(m, bcs, 3);
+  int moved = 0;
+  for (int p = 0; p < m.n_nodes(); ++p) {
+    const auto& x = m.nodes[p];
+    if (std::abs(x[2] - 1.0) > 1e-12) continue;
+    // (x, y) turned a quarter about (0.5, 0.5): (1 − y, x); then T(1) = (0.3, 0, −0.1).
+    const double expect[3] = {1.0 - x[1] + 0.3 - x[0], x[0] - x[1], -0.1};
+    for (int c = 0; c < 3; ++c) {
+      const int i = 3 * p + c;
+      ASSERT_TRUE(d.fixed[i]);
+      if (x[0] == 0.0 && c == 0) {  // the later condition ("left", x = 0) wins on shared nodes
+        EXPECT_EQ(d.values[i], 0.0);
+        EXPECT_EQ(d.source[i], 1);
+        continue;
+      }
+      EXPECT_NEAR(d.values[i], expect[c], 1e-14);
+      EXPECT_EQ(d.source[i], 0);
+    }
+    ++moved;
+  }
+  EXPECT_EQ(moved, 9);
+  EXPECT_NEAR(rigid_displacement(motion, {1, 0, 1}, 0.25, 2), -0.05, 1e-15);  // half way down, not yet turned far
+  BoundaryCondition both = top;
+  both.value[0] = Expression(0.0);
+  EXPECT_THROW(dirichlet_data(m, {both}, 3), std::runtime_error);
+  EXPECT_THROW(dirichlet_data(test::structured_mesh(CellType::quad4, 2), {top}, 1), std::runtime_error);
+}
+
 TEST(ContactLoads, TotalsOfConstantLoads) {
   for (CellType t : all_types) {
     const grid::Mesh m = test::structured_mesh(t, 3, 0.3);

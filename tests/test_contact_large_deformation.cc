@@ -135,6 +135,40 @@ double relative_energy_difference(const grid::Mesh& mesh, const std::map<int, Hy
   return std::sqrt(std::abs(e.dot(H * e)) / b.dot(H * b));
 }
 
+// Every boundary of a neo-Hooke cube follows one rigid motion (a turn by
+// 120° about the diagonal, while the path lowers and shifts it): the body
+// must follow rigidly at every load step, with no strain energy. Scaling
+// the values at t = 1 linearly with t instead would squeeze the body
+// through shrunken positions (R(t) x is not t R x).
+TEST(LargeDeformation, ABoundaryMovedRigidlyCarriesTheBodyAlongAtEveryLoadStep) {
+  const grid::GridHierarchy hierarchy(test::structured_mesh(CellType::hex8, 3), 0);
+  RigidMotion motion;
+  motion.angle = 2 * M_PI / 3;
+  motion.axis = {1, 1, 1};
+  motion.centre = {0.5, 0.5, 0.5};
+  motion.path = {{0.5, 0, 0, -0.4}, {1.0, 0.6, 0, -0.4}};
+  std::vector<BoundaryCondition> bcs;
+  for (const char* name : {"left", "right", "bottom", "top", "front", "back"}) {
+    BoundaryCondition bc{name, BoundaryCondition::Kind::dirichlet, {}};
+    bc.motion = motion;
+    bcs.push_back(bc);
+  }
+  const LargeDeformationProblem problem(hierarchy, 0, {{1, NeoHookeMaterial{1.0, 0.3}}}, bcs, VectorExpression());
+  LargeDeformationOptions o;
+  o.load_steps = 4;
+  const LargeDeformationResult r = problem.solve(o);
+  ASSERT_TRUE(r.converged) << r.reason;
+  ASSERT_GE(r.steps.size(), 4u);  // a turn of 30° per step may be halved
+  EXPECT_EQ(r.steps.back().load, 1.0);
+  for (const auto& s : r.steps) EXPECT_LT(std::abs(s.energy), 1e-12) << "load " << s.load;
+  const grid::Mesh& m = problem.mesh();
+  double worst = 0.0;
+  for (int p = 0; p < m.n_nodes(); ++p)
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(r.u[3 * p + c] - rigid_displacement(motion, m.nodes[p], 1.0, c)));
+  EXPECT_LT(worst, 1e-9);  // the interior node too
+}
+
 TEST(LargeDeformation, NewtonAndInnerPdasReachTheTrustRegionState) {
   // Both outer loops, each with inner TNNMG and inner pdas-mg, reach the
   // same state; Newton needs no more load steps here (no indefiniteness).

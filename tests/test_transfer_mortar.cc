@@ -428,6 +428,50 @@ TEST(TransferMortar, ARigidMotionOfBothSurfacesChangesNoCoupling) {
   }
 }
 
+// constraint_directions() is the derivative of the weighted gaps: moving
+// the slave surface by ε e changes g̃_p by −ε c_p·e (and moving the master
+// by +ε c_p·e) at the fully covered nodes, checked by central differences
+// of re-evaluated couplings on the curved, twisted, non-matching cylinder
+// pair. The frozen direction D_pp n_p misses it where the faces are
+// inclined to the slave normals (asserted: it is off there).
+TEST(TransferMortar, ConstraintDirectionsAreTheDerivativeOfTheWeightedGaps) {
+  const grid::Point e{0.6, -0.8, 0.3};
+  const double eps = 1e-6;
+  for (const CellType type : {CellType::hex8, CellType::tet4}) {
+    const MortarCoupling c = cylinder_coupling(type, 16, 13, 0.01, 0.4);
+    const auto shifted = [&](double s, bool slave_side) {
+      Surface slave = c.slave(), master = c.master();
+      for (grid::Point& x : slave_side ? slave.x : master.x)
+        for (int k = 0; k < 3; ++k) x[k] += s * e[k];
+      return MortarCoupling(slave, master, c.options());
+    };
+    for (const bool slave_side : {true, false}) {
+      const MortarCoupling plus = shifted(eps, slave_side), minus = shifted(-eps, slave_side);
+      int checked = 0;
+      double worst = 0.0, frozen_worst = 0.0;
+      for (int p = 0; p < c.n_slave_nodes(); ++p) {
+        if (!c.has_multiplier()[p] || std::fabs(c.coverage()[p] - 1.0) > 1e-6 ||
+            std::fabs(plus.coverage()[p] - 1.0) > 1e-6 || std::fabs(minus.coverage()[p] - 1.0) > 1e-6)
+          continue;
+        const double fd = (plus.weighted_gap()[p] - minus.weighted_gap()[p]) / (2 * eps);
+        const grid::Point& cp = c.constraint_directions()[p];
+        const grid::Point& np = c.normals()[p];
+        const double sign = slave_side ? -1.0 : 1.0, dpp = c.d_diagonal()[p];
+        const double predicted = sign * (cp[0] * e[0] + cp[1] * e[1] + cp[2] * e[2]);
+        const double frozen = sign * dpp * (np[0] * e[0] + np[1] * e[1] + np[2] * e[2]);
+        worst = std::max(worst, std::fabs(fd - predicted) / dpp);
+        frozen_worst = std::max(frozen_worst, std::fabs(fd - frozen) / dpp);
+        ++checked;
+      }
+      std::printf("%s, %s moved: %d nodes, |dg/de - c.e| / D_pp at most %.2e (frozen D_pp n.e: %.2e)\n",
+                  grid::name(type), slave_side ? "slave" : "master", checked, worst, frozen_worst);
+      EXPECT_GT(checked, 10);
+      EXPECT_LT(worst, 2e-5) << grid::name(type);  // hex8: 5.7e-6 (segments of warped faces), tet4: 9e-8
+      EXPECT_GT(frozen_worst, 1e-3) << grid::name(type);
+    }
+  }
+}
+
 TEST(TransferMortar, RejectsBadInput) {
   const grid::Mesh a = test::block_mesh(CellType::quad4, {2, 2, 0}, {0, 0, 0}, {1, 1, 0});
   const grid::Mesh b = test::block_mesh(CellType::hex8, {2, 2, 1}, {0, 0, 1}, {1, 1, 2});

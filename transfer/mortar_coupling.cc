@@ -31,6 +31,11 @@ struct IntegrationPoint {
   int master;
   Vec2 eta;
   Vec3 gap;
+  /// m/(n·m): how the gap along the unit projection direction n changes
+  /// with the relative motion of the surfaces, m the master face's unit
+  /// normal at η (see MortarCoupling::constraint_directions()).
+  Vec3 rate;
+  Vec3 n;  ///< the unit projection direction (the slave's normal field at ξ)
 };
 
 /// The segment integration of one slave face against its candidate master
@@ -82,7 +87,14 @@ class SegmentIntegrator {
       ++stats_.lost_points;
       return false;
     }
-    out.push_back({xi, w, m, pm.xi, geometry_[m].point(pm.xi) - xs});
+    const Vec3 n = nh.normalized();
+    const Vec3 mn = geometry_[m].normal(pm.xi).normalized();
+    // Where the faces meet at a grazing angle (|n·m| < 0.2, about 78°)
+    // the projection's derivative blows up; the frozen direction n is the
+    // tamer linearisation there.
+    const double c = n.dot(mn);
+    const Vec3 rate = std::fabs(c) >= 0.2 ? Vec3(mn / c) : n;
+    out.push_back({xi, w, m, pm.xi, geometry_[m].point(pm.xi) - xs, rate, n});
     return true;
   }
 
@@ -303,6 +315,7 @@ class FaceNeighbours {
 struct MortarSums {
   std::vector<Eigen::Triplet<double>> dt, mt;  // entries of D and M
   std::vector<Vec3> gap;                       // ∫φ_p (Φ(x) − x) dΓ per slave node
+  std::vector<Vec3> direction;                 // ∫φ_p (n_p·n) m/(n·m) dΓ per slave node
   std::vector<double> covered;                 // ∫_covered N_p dΓ per slave node
   double overlap_area = 0.0;                   // Σ |ω| over the covered faces
 };
@@ -313,10 +326,11 @@ struct MortarSums {
 /// D, M, the weighted gaps and the coverage.
 class FaceAssembly {
  public:
-  FaceAssembly(const Surface& slave, const Surface& master, const MortarOptions& options, SegmentIntegrator& integrator,
-               std::size_t n_pairs)
+  FaceAssembly(const Surface& slave, const Surface& master, const std::vector<grid::Point>& normals,
+               const MortarOptions& options, SegmentIntegrator& integrator, std::size_t n_pairs)
       : slave_(slave),
         master_(master),
+        normals_(normals),
         dual_(options.basis == MultiplierBasis::dual),
         min_relative_area_(options.min_relative_area),
         integrator_(integrator),
@@ -328,6 +342,7 @@ class FaceAssembly {
     sums_.dt.reserve(static_cast<std::size_t>(npf_) * ns);
     sums_.mt.reserve(n_pairs * npf_);  // about a quarter of the candidates overlap
     sums_.gap.assign(ns, Vec3::Zero());
+    sums_.direction.assign(ns, Vec3::Zero());
     sums_.covered.assign(ns, 0.0);
   }
 
@@ -407,6 +422,8 @@ class FaceAssembly {
           phi[r] = 0;
           for (int b = 0; b < npf_; ++b) phi[r] += A(r, b) * N[b];
           sums_.gap[row_node[r]] += q.w * phi[r] * q.gap;
+          const grid::Point& np = normals_[row_node[r]];
+          sums_.direction[row_node[r]] += q.w * phi[r] * (np[0] * q.n[0] + np[1] * q.n[1] + np[2] * q.n[2]) * q.rate;
           for (int b = 0; b < mpf_; ++b) block_(r, b) += q.w * phi[r] * Nm[b];
         }
       }
@@ -418,6 +435,7 @@ class FaceAssembly {
 
   const Surface& slave_;
   const Surface& master_;
+  const std::vector<grid::Point>& normals_;  // n_p of the slave nodes
   const bool dual_;
   const double min_relative_area_;
   SegmentIntegrator& integrator_;
@@ -550,7 +568,7 @@ void MortarCoupling::build() {
 
   t0 = Clock::now();
   SegmentIntegrator integrator(slave_, master_, normals_, options_, search_distance_, stats_);
-  FaceAssembly assembly(slave_, master_, options_, integrator, pairs.size());
+  FaceAssembly assembly(slave_, master_, normals_, options_, integrator, pairs.size());
   const std::vector<RimFace> rim_only = assemble_faces(pairs, slave_, options_, on_boundary_, assembly, stats_);
   if (!rim_only.empty()) assemble_rim_faces(rim_only, slave_, on_boundary_, assembly, stats_);
   const MortarSums& sums = assembly.sums();
@@ -564,12 +582,15 @@ void MortarCoupling::build() {
   for (int p = 0; p < ns; ++p) d_diag_[p] = D_.coeff(p, p);
   gap_.assign(ns, 0.0);
   gap_vector_.assign(ns, grid::Point{0, 0, 0});
+  constraint_direction_.assign(ns, grid::Point{0, 0, 0});
   coverage_.assign(ns, 0.0);
   has_multiplier_.assign(ns, 0);
   for (int p = 0; p < ns; ++p) {
     const auto& n = normals_[p];
     const Vec3& g = sums.gap[p];
     gap_vector_[p] = {g[0], g[1], g[2]};
+    const Vec3& r = sums.direction[p];
+    constraint_direction_[p] = {r[0], r[1], r[2]};
     gap_[p] = n[0] * g[0] + n[1] * g[1] + n[2] * g[2];
     coverage_[p] = area_[p] > 0 ? sums.covered[p] / area_[p] : 0.0;
     has_multiplier_[p] = d_diag_[p] > 0 && !(remove && on_boundary_[p]);

@@ -136,6 +136,15 @@ class MortarCoupling {
   const std::vector<double>& weighted_gap() const { return gap_; }
   /// The vector ∫φ_p (Φ(x) − x) dΓ (g̃_p is its n_p component).
   const std::vector<grid::Point>& weighted_gap_vector() const { return gap_vector_; }
+  /// c_p = ∫φ_p (n_p·n) m/(n·m) dΓ per slave node (n the projection
+  /// direction, m the master face's unit normal at the projected point):
+  /// the first-order change of g̃_p with the surfaces' motion, δg̃_p ≈
+  /// c_p·(Σ_k M_pk δ_k − Σ_q D_pq δ_q)/D_pp where they touch (Popp et al.,
+  /// IJNME 83, 2010, the projection's derivative; with D, M and n frozen
+  /// the direction would be D_pp n_p, which misses how a slave point slides
+  /// along a master face inclined to n). Equal to D_pp n_p on matching
+  /// normals; n where |n·m| < 0.2 (a grazing projection).
+  const std::vector<grid::Point>& constraint_directions() const { return constraint_direction_; }
   /// Averaged unit outer normals n_p of the slave surface (the normal field).
   const std::vector<grid::Point>& normals() const { return normals_; }
   /// ∫N_p dΓ over the whole slave surface.
@@ -173,7 +182,7 @@ class MortarCoupling {
   MortarOptions options_;
   Matrix D_, M_;
   std::vector<double> d_diag_, gap_, area_, coverage_;
-  std::vector<grid::Point> gap_vector_, normals_;
+  std::vector<grid::Point> gap_vector_, normals_, constraint_direction_;
   std::vector<char> on_boundary_, has_multiplier_;
   double overlap_area_ = 0.0;
   double search_distance_ = 0.0;
