@@ -129,7 +129,10 @@ TEST(Parameters, UnknownKeyNamesFileLineAndKey) {
   // An entry of a [[...]] list gets the keys of its entries; a word far from all gets no guess.
   const std::string b = error_of(f, {"boundary.0.tracton=[1, 0]"});
   EXPECT_NE(b.find("did you mean 'traction'?"), std::string::npos) << b;
-  EXPECT_NE(b.find("the keys of [boundary[0]]: flux, name, path, rotation_angle, rotation_axis, rotation_centre, traction, type, value, x, y, z"), std::string::npos) << b;
+  EXPECT_NE(b.find("the keys of [boundary[0]]: flux, name, path, rotation_angle, rotation_axis, rotation_centre, "
+                   "traction, type, value, x, y, z"),
+            std::string::npos)
+      << b;
   const std::string far = error_of(f, {"solver.zzzzzz=1"});
   EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;
   EXPECT_NE(far.find("--set solver.zzzzzz=1: unknown key"), std::string::npos) << far;
