@@ -136,6 +136,25 @@ TEST(LargeDeformationRun, IroningPressesInAndSlidesThroughEveryLoadStep) {
   EXPECT_LT(slid.at("pair_force").at(0).at(0).number(), 0.0);
 }
 
+TEST(LargeDeformationRun, AGluedTwoMaterialBeamBendsToAQuarterCircle) {
+  // glued_bending_neo_hooke.toml: the right end plate turned by 90° along
+  // the arc of pure bending; the tie of the non-matching interface holds
+  // (glued pairs are equalities of the inner problem, not trust-region
+  // bounded), so every load step converges quadratically.
+  const Json r = test::run_parameters("glued_bending_neo_hooke.toml", {});
+  ASSERT_TRUE(r.at("converged").boolean());
+  const Json& steps = r.at("levels").at(0).at("large_deformation").at("load_steps");
+  ASSERT_EQ(steps.size(), 12u);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    EXPECT_LE(steps.at(k).at("outer_iterations").number(), 8) << "load step " << k;  // measured: 4-6
+    EXPECT_EQ(steps.at(k).at("halvings_before").number(), 0) << "load step " << k;
+  }
+  // Measured: 0.0531085 (3 : 5 divisions), 0.0524570 (5 : 5), 0.0517041
+  // (5 : 8); Euler-Bernoulli's E I κ² L / 2 for the composite section, 0.047,
+  // leaves out the end plates' constraint on the cross-section.
+  EXPECT_NEAR(steps.at(11).at("energy").number(), 0.0531085, 1e-6);
+}
+
 TEST(LargeDeformationRun, CompressionThroughAGmshSurfaceMesh) {
   // The platen as a gmsh model (obstacles/platen.geo, meshed on reading):
   // its boundary triangles are the obstacle; the same closed form.
