@@ -155,6 +155,27 @@ TEST(LargeDeformationRun, AGluedTwoMaterialBeamBendsToAQuarterCircle) {
   EXPECT_NEAR(steps.at(11).at("energy").number(), 0.0531085, 1e-6);
 }
 
+TEST(LargeDeformationRun, TwoHemispheresPressedTogether) {
+  // two_hemispheres_neo_hooke.toml at a small approach on a coarse mesh
+  // (the shipped large compression takes minutes: see the file): the force
+  // is along the axis of symmetry up to the meshes' asymmetry.
+  const Json r =
+      test::run_parameters("two_hemispheres_neo_hooke.toml",
+                           {"mesh.parameters={h = 0.4, hl = 0.35, gap = 0.01}", "boundary.1.z=-0.1", "load.steps=3"});
+  ASSERT_TRUE(r.at("converged").boolean());
+  const Json& steps = r.at("levels").at(0).at("large_deformation").at("load_steps");
+  ASSERT_EQ(steps.size(), 3u);
+  double last = 0.0;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const Json& f = steps.at(k).at("pair_force").at(0);
+    const double fz = f.at(2).number();
+    EXPECT_LT(fz, last) << "load step " << k;  // the force grows with the approach (measured: -0.019 at the end)
+    EXPECT_LT(std::hypot(f.at(0).number(), f.at(1).number()), 0.05 * std::abs(fz)) << "load step " << k;
+    EXPECT_GE(steps.at(k).at("pair_touching_nodes").at(0).number(), 1) << "load step " << k;
+    last = fz;
+  }
+}
+
 TEST(LargeDeformationRun, CompressionThroughAGmshSurfaceMesh) {
   // The platen as a gmsh model (obstacles/platen.geo, meshed on reading):
   // its boundary triangles are the obstacle; the same closed form.
