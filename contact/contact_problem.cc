@@ -51,15 +51,12 @@ void ContactProblem::add_obstacle(std::shared_ptr<const Obstacle> obstacle, Obst
 void ContactProblem::add_pair(PairOptions pair) {
   require_unbuilt("add_pair");
   const int k = static_cast<int>(pairs_.size());
-  if (pair.slave == pair.master)
+  try {
+    check_pair_options(pair);
+  } catch (const std::exception& e) {
     throw ProblemDataError(ProblemPart::pair, k, fmt::format("pair {} ({} / {})", k, pair.slave, pair.master),
-                           fmt::format("the slave and master surfaces are the same boundary '{}'; a pair couples "
-                                       "two different surfaces",
-                                       pair.slave));
-  if (pair.mortar.basis == transfer::MultiplierBasis::standard && !pair.glued)
-    throw ProblemDataError(ProblemPart::pair, k, fmt::format("pair {} ({} / {})", k, pair.slave, pair.master),
-                           "basis = \"standard\" is for glued pairs only (the weak non-penetration condition does "
-                           "not decouple into one box per node); use basis = \"dual\" for contact");
+                           e.what());
+  }
   pairs_.push_back(std::move(pair));
 }
 

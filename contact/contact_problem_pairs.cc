@@ -39,13 +39,7 @@ double slave_face_size_at(const transfer::Surface& s, int node) {
   for (int f = 0; f < s.n_faces(); ++f) {
     bool has = false;
     for (int a = 0; a < npf; ++a) has = has || s.face_node(f, a) == p;
-    if (!has) continue;
-    for (int a = 0; a < npf; ++a) {
-      const auto& x = s.x[s.face_node(f, a)];
-      const auto& y = s.x[s.face_node(f, (a + 1) % npf)];
-      h = std::max(
-          h, std::sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2])));
-    }
+    if (has) h = std::max(h, transfer::longest_edge(s, f));
   }
   return h;
 }
@@ -95,24 +89,11 @@ void ContactProblem::build_pairs() {
       transfer::MortarCoupling coupling(std::move(surfaces[k][0]), std::move(surfaces[k][1]), pair.mortar);
       info_.coupling_seconds += seconds_since(tc);
       info_.mortar_summaries.push_back(coupling.summary());
-      // A pair that never meets constrains nothing: solving without it would
-      // let the bodies pass through each other unnoticed.
-      if (coupling.overlap_area() <= 0)
-        throw std::runtime_error(
-            fmt::format("the surfaces '{}' and '{}' never come within the search distance {:g} of each other along the "
-                        "slave normals, so the pair would constrain nothing; check the surface names or raise the "
-                        "search distance",
-                        pair.slave, pair.master, pair.mortar.search_distance));
+      check_pair_meets(pair, coupling.overlap_area());
       const transfer::DofLayout layout = transfer::same_mesh_layout(coupling, m.n_nodes(), d);
       ts.changes_.emplace_back(coupling, layout, pair.glued ? transfer::Interface::tied : transfer::Interface::contact);
       const auto& ch = ts.changes_.back();
-      for (int p : ch.constrained_nodes())
-        for (int c = 0; c < d; ++c)
-          if (ts.sys_.fixed[d * p + c])
-            throw std::runtime_error(
-                fmt::format("slave node {} of '{}' has Dirichlet data: make the other side "
-                            "the slave or move the Dirichlet boundary",
-                            p, pair.slave));
+      check_slave_nodes_free(pair, ch.constrained_nodes(), ts.sys_.fixed, d);
       solver::Matrix At = ch.transform_matrix(ts.sys_.A);
       ts.sys_.A.swap(At);
       ts.sys_.b = ch.transform_rhs(ts.sys_.b);

@@ -17,18 +17,8 @@ namespace {
 
 /// The mean over the faces of their longest edge.
 double mean_face_size(const transfer::Surface& s) {
-  const int npf = s.nodes_per_face();
   double sum = 0.0;
-  for (int f = 0; f < s.n_faces(); ++f) {
-    double h = 0.0;
-    for (int a = 0; a < npf; ++a) {
-      const auto& x = s.x[s.face_node(f, a)];
-      const auto& y = s.x[s.face_node(f, (a + 1) % npf)];
-      h = std::max(
-          h, std::sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2])));
-    }
-    sum += h;
-  }
+  for (int f = 0; f < s.n_faces(); ++f) sum += transfer::longest_edge(s, f);
   return s.n_faces() > 0 ? sum / s.n_faces() : std::numeric_limits<double>::infinity();
 }
 
@@ -53,13 +43,8 @@ DeformedMortarPairs::DeformedMortarPairs(const grid::GridHierarchy& hierarchy, i
   std::vector<PairNodes> nodes;
   for (int k = 0; k < static_cast<int>(pairs_.size()); ++k) {
     const PairOptions& pair = pairs_[k];
-    if (pair.slave == pair.master)
-      throw ProblemDataError(ProblemPart::pair, k, pair_name(k),
-                             fmt::format("the slave and master surfaces are the same boundary '{}'", pair.slave));
-    if (pair.mortar.basis == transfer::MultiplierBasis::standard && !pair.glued)
-      throw ProblemDataError(ProblemPart::pair, k, pair_name(k),
-                             "basis = \"standard\" is for glued pairs only; use basis = \"dual\" for contact");
     try {
+      check_pair_options(pair);
       surfaces_.push_back({transfer::make_surface(m, {pair.slave}), transfer::make_surface(m, {pair.master})});
     } catch (const std::exception& e) {
       throw ProblemDataError(ProblemPart::pair, k, pair_name(k), e.what());
@@ -121,14 +106,9 @@ PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u, bool p
       std::vector<grid::Point> directions = ch.constraint_normals();
       std::vector<double> bounds = ch.normal_bound();
       int index = 0;
+      check_slave_nodes_free(pair, ch.constrained_nodes(), fixed_, d_);
       for (int p : ch.constrained_nodes()) {
         const int c_index = index++;
-        for (int c = 0; c < d_; ++c)
-          if (fixed_[static_cast<long>(d_) * p + c])
-            throw std::runtime_error(
-                fmt::format("slave node {} of '{}' has Dirichlet data: make the other side the "
-                            "slave, move the Dirichlet boundary or set boundary = \"remove\"",
-                            p, pair.slave));
         if (!coupling) {
           areas.push_back(1.0);
           sums.push_back(1.0);

@@ -12,23 +12,32 @@
 // Σ D_pq y_q) and the averaged normals n_p. No pairing is kept from one
 // state to the next, so slave nodes that slide onto other master faces, or
 // off the master surface, are handled by the re-evaluation (large sliding).
-// The constraint of the step δ is linearised with D, M and n frozen at u:
+// The constraint of the step δ is linearised at u with D and M frozen and
+// along the projection's derivative (MortarCoupling::constraint_directions):
 //
-//   n_p·(Σ_q D_pq δ_q − Σ_k M_pk δ_k) ≤ g̃_p(u),
+//   (c_p / S_p)·(Σ_q D_pq δ_q − Σ_k M_pk δ_k) ≤ g̃_p(u),   S_p = Σ_q D_pq,
 //
-// which the basis change T(u) of transfer/basis_change.hh (rebuilt at every
-// state) turns into the box n_p·δ̃_p ≤ g̃_p(u)/D_pp of the nodal frame. Its
-// fixed point (δ = 0 solves the model at u) is the equilibrium of the
-// mortar contact forces Σ_p λ_p n_p (D_pq, −M_pk) on the current surfaces,
-// the residual Popp et al. linearise; freezing D, M, n only leaves out the
-// directional derivatives of the coupling from the model: the Hessian of
+// c_p = ∫φ_p (n_p·n) m/(n·m) dΓ, n the projection direction and m the
+// master face's normal at the projected point: a slave point sliding along
+// a master face inclined to n changes its gap, which the frozen direction
+// n_p misses (g̃_p's derivative along c_p is exact for rigid translations,
+// tests/test_transfer_mortar.cc; c_p = D_pp n_p where the normals match).
+// The basis change T(u) of transfer/basis_change.hh (rebuilt at every
+// state) turns it into the box ĉ_p·δ̃_p ≤ g̃_p S_p/(D_pp |c_p|) of the nodal
+// frame of ĉ_p = c_p/|c_p|. Measured on the ironing example (level 0):
+// the linearised gap of a step is off by about 1 % of the step against 10 %
+// with n_p frozen, and the run takes 402 outer iterations without a
+// rejected step against 552 with 21 (LargeDeformationOptions::
+// projection_derivative = false gives the frozen n_p). Its fixed point is
+// the constrained minimiser of the energy with g̃_p(u) ≥ 0; the Hessian of
 // the Lagrangian lacks Σ_p λ_p ∇²g̃_p, the mortar counterpart of the
-// obstacle's curvature term. Measured: quadratic convergence where the
-// interface does not slide (the compression patch tests), linear, about
-// 0.8 per outer step, while it slides (two blocks pressed and slid; Newton
-// around pdas-cholmod takes the same number of outer steps, so it is the
-// model, not the trust region). Replacing n_p by the master's normal in
-// the constraint did not change that rate.
+// obstacle's curvature term, of relative size about the contact pressure
+// over the stiffness (the area change and rotation of the surfaces under
+// pressure). Measured: quadratic convergence where the interface does not
+// slide (the compression patch tests), linear while it slides under
+// pressure (two blocks: about 0.8 per outer step; ironing, p ≈ 0.3 E: about
+// 0.3; Newton around pdas-cholmod takes the same outer steps, so it is the
+// model, not the trust region).
 //
 // How far that linearisation holds: within one slave or master face width
 // h the segments of a slave face change by at most the neighbouring master

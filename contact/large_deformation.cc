@@ -144,13 +144,11 @@ void LargeDeformationProblem::set_pairs(std::vector<PairOptions> pairs, bool all
   for (std::size_t e = 0; e < l.order.size(); ++e) {
     const int k = l.order[e];
     const PairOptions& pair = p->pairs()[k];
-    if (!pair.glued && l.overlap_areas[e] <= 0.0)
-      throw ProblemDataError(
-          ProblemPart::pair, k, p->pair_name(k),
-          fmt::format("the surfaces '{}' and '{}' never come within the search distance {:g} of each other along the "
-                      "slave normals in the initial configuration, so the pair would constrain nothing; check the "
-                      "surface names, or set a search distance larger than the initial gap",
-                      pair.slave, pair.master, pair.mortar.search_distance));
+    try {
+      check_pair_meets(pair, l.overlap_areas[e], " in the initial configuration");
+    } catch (const std::exception& e) {
+      throw ProblemDataError(ProblemPart::pair, k, p->pair_name(k), e.what());
+    }
   }
   if (l.infeasibility > 1e-6 * extent_ && !allow_initial_penetration) {
     const grid::Point& x = mesh().nodes[l.deepest_node];

@@ -8,6 +8,36 @@
 
 namespace cmg::contact {
 
+void check_pair_options(const PairOptions& pair) {
+  if (pair.slave == pair.master)
+    throw std::runtime_error(fmt::format(
+        "the slave and master surfaces are the same boundary '{}'; a pair couples two different surfaces", pair.slave));
+  if (pair.mortar.basis == transfer::MultiplierBasis::standard && !pair.glued)
+    throw std::runtime_error(
+        "basis = \"standard\" is for glued pairs only (the weak non-penetration condition does not decouple into "
+        "one box per node); use basis = \"dual\" for contact");
+}
+
+void check_pair_meets(const PairOptions& pair, double overlap_area, const std::string& when) {
+  if (pair.glued || overlap_area > 0) return;
+  throw std::runtime_error(fmt::format(
+      "the surfaces '{}' and '{}' never come within the search distance {:g} of each other along the slave "
+      "normals{}, so the pair would constrain nothing; check the surface names or raise the search distance "
+      "above the gap",
+      pair.slave, pair.master, pair.mortar.search_distance, when));
+}
+
+void check_slave_nodes_free(const PairOptions& pair, const std::vector<int>& constrained_nodes,
+                            const solver::DofMask& fixed, int d) {
+  for (int p : constrained_nodes)
+    for (int c = 0; c < d; ++c)
+      if (fixed[static_cast<long>(d) * p + c])
+        throw std::runtime_error(fmt::format(
+            "slave node {} of '{}' has Dirichlet data: make the other side the slave, move the Dirichlet boundary "
+            "or set crosspoints = \"remove\"",
+            p, pair.slave));
+}
+
 std::vector<int> mortar_pair_order(const std::vector<PairNodes>& pairs, int n_nodes) {
   const int m = static_cast<int>(pairs.size());
   // The pair whose slave set holds each node.

@@ -35,6 +35,22 @@ struct PairOptions {
   transfer::MortarOptions mortar;
 };
 
+/// The rules a pair's options must keep (different surfaces; the dual
+/// basis for contact); std::runtime_error saying which is broken.
+void check_pair_options(const PairOptions& pair);
+
+/// A contact pair whose surfaces do not overlap within the search distance
+/// (`overlap_area` ≤ 0, MortarCoupling::overlap_area()) constrains nothing:
+/// solving without it would let the bodies pass through each other
+/// unnoticed. std::runtime_error naming the surfaces, `when` ("" or e.g.
+/// " in the initial configuration") after "of each other".
+void check_pair_meets(const PairOptions& pair, double overlap_area, const std::string& when = "");
+
+/// Constrained slave nodes (system nodes) may not carry Dirichlet data
+/// (`fixed`, per dof of block size d): std::runtime_error naming the node.
+void check_slave_nodes_free(const PairOptions& pair, const std::vector<int>& constrained_nodes,
+                            const solver::DofMask& fixed, int d);
+
 /// Node sets (system node numbers) of one pair's slave and master surfaces.
 struct PairNodes {
   std::vector<int> slave, master;

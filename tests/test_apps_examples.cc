@@ -71,6 +71,10 @@ TEST(Examples, EveryShippedExampleRuns) {
     // An example may show how a run ends that cannot converge (its header
     // says "(exit status 1)": compression_svk.toml, past an instability).
     const int status = test::declared_exit_status(name);
+    if (!test::declared_test(name).empty()) {
+      std::printf("%s: run by %s\n", name.c_str(), test::declared_test(name).c_str());
+      continue;
+    }
     Json r = run(name, {"mesh.levels=1"}, stem, status);
     EXPECT_EQ(r.at("converged").boolean(), status == 0);
     // Its XDMF/HDF5 output (name = the parameter file's stem unless set).

@@ -115,6 +115,9 @@ TEST(PrintConfig, EveryShippedExampleGivesTheSameResultFromItsPrintedConfigurati
     const std::vector<std::string> sets{"mesh.levels=1"};
     const std::string copy = printed_copy(name, sets, name);
     expect_same_values(read_run_config(entry.path().string(), sets).effective, read_run_config(copy, {}).effective);
+    // Examples that take minutes at level 1 (their header names the test
+    // that runs them cheaper): the printed configuration is compared above.
+    if (!test::declared_test(name).empty()) continue;
     const int status = test::declared_exit_status(name);
     expect_same_result(test::run_parameters(name, sets, status), test::run_parameters(copy, {}, status));
   }

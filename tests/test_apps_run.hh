@@ -34,6 +34,17 @@ inline int declared_exit_status(const std::string& params) {
   return 0;
 }
 
+/// The test an example names in its header ("# Tested by: Suite.Name"):
+/// one that runs it on a cheaper variant with checks of its own, because
+/// the example at mesh.levels = 1 takes minutes. Empty if none.
+inline std::string declared_test(const std::string& params) {
+  std::ifstream in(parameter_path(params));
+  std::string line;
+  while (std::getline(in, line) && line.rfind("#", 0) == 0)
+    if (line.rfind("# Tested by: ", 0) == 0) return line.substr(13);
+  return "";
+}
+
 /// Runs `params` with the overrides and checks the exit status. Without an
 /// output directory nothing is written (output.write = false).
 inline Json run_parameters(const std::string& params, std::vector<std::string> sets, int expected_status = 0,

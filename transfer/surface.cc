@@ -212,6 +212,17 @@ void integrate_face(const FaceGeometry& g, Fn fn) {
 
 }  // namespace
 
+double longest_edge(const Surface& s, int f) {
+  const int npf = s.nodes_per_face();
+  double h = 0.0;
+  for (int a = 0; a < npf; ++a) {
+    const grid::Point& x = s.x[s.face_node(f, a)];
+    const grid::Point& y = s.x[s.face_node(f, (a + 1) % npf)];
+    h = std::max(h, std::hypot(x[0] - y[0], x[1] - y[1], x[2] - y[2]));
+  }
+  return h;
+}
+
 double face_area(const Surface& s, int f) {
   double a = 0;
   integrate_face(FaceGeometry::of(s, f), [&](const double*, double w, const Vec3&) { a += w; });

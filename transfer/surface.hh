@@ -74,4 +74,8 @@ std::vector<char> boundary_nodes(const Surface& s);
 /// Area (length in 2D) of face f, by Gauss quadrature exact for flat faces.
 double face_area(const Surface& s, int f);
 
+/// The longest edge of face f (in 2D its length): the mesh size h of the
+/// face for step and search bounds.
+double longest_edge(const Surface& s, int f);
+
 }  // namespace cmg::transfer
