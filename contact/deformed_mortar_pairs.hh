@@ -35,9 +35,10 @@
 // over the stiffness (the area change and rotation of the surfaces under
 // pressure). Measured: quadratic convergence where the interface does not
 // slide (the compression patch tests), linear while it slides under
-// pressure (two blocks: about 0.8 per outer step; ironing, p ≈ 0.3 E: about
-// 0.3; Newton around pdas-cholmod takes the same outer steps, so it is the
-// model, not the trust region).
+// pressure (two blocks: about 0.8 per outer step; ironing, p ≈ 0.3 E,
+// estimated as the die force over its contact patch: the step norms fall
+// by about 0.25 per outer step; Newton around pdas-cholmod takes the same
+// outer steps, so it is the model, not the trust region).
 //
 // How far that linearisation holds: within one slave or master face width
 // h the segments of a slave face change by at most the neighbouring master
