@@ -126,6 +126,7 @@ solver::BoxSolverOptions box_solver_options(const SolverInput& s) {
   o.tnnmg.linear_correction = s.linear_correction == "pcg" ? solver::TnnmgOptions::LinearCorrection::pcg
                                                            : solver::TnnmgOptions::LinearCorrection::cycles;
   o.tnnmg.linear_cycles = s.linear_steps;
+  o.tnnmg.coarse_cg_steps = s.coarse_cg_steps;
   o.mmg.pre_smoothing = s.pre_smoothing;
   o.mmg.post_smoothing = s.post_smoothing;
   o.pdas.c = s.pdas_c;

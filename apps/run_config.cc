@@ -551,6 +551,11 @@ std::vector<KeyDecl> solver_keys() {
                  {"cycle", "pcg"}),
       integer_key("solver.linear_steps", solver::TnnmgOptions{}.linear_cycles,
                   "tnnmg: cycles (or CG iterations) per iteration", closed_interval(1, 100)),
+      integer_key("solver.coarse_cg_steps", solver::TnnmgOptions{}.coarse_cg_steps,
+                  "tnnmg (linear_correction = \"cycle\"): after a change of the truncation, the coarsest "
+                  "level is solved by CG preconditioned by its old Cholesky factor, and the factor is renewed only "
+                  "when that needs more than this many steps (0: a new factor at every change)",
+                  closed_interval(0, 1000)),
       string_key("solver.outer", "trust-region",
                  "large deformation: the outer loop, the trust-region SQP loop or load-stepped Newton (full "
                  "steps, damped only against inverted cells: the competitor)",
@@ -570,6 +575,7 @@ void read_tnnmg_keys(ParameterSection& s, SolverInput& v) {
   v.nonlinear_post_smoothing = static_cast<int>(s.integer("nonlinear_post_smoothing"));
   v.linear_correction = s.string("linear_correction");
   v.linear_steps = static_cast<int>(s.integer("linear_steps"));
+  v.coarse_cg_steps = static_cast<int>(s.integer("coarse_cg_steps"));
   if (v.linear_correction == "pcg" && (v.smoother != "symmetric" || v.pre_smoothing != v.post_smoothing))
     s.fail("linear_correction",
            "pcg needs a symmetric cycle: smoother = \"symmetric\" and pre_smoothing = "

@@ -38,7 +38,7 @@
 //               post_smoothing, cycle, smoother, coarsest_dofs, levels,
 //               nested, verbose;
 //               tnnmg: nonlinear_pre/post_smoothing, linear_correction =
-//               "cycle" | "pcg", linear_steps
+//               "cycle" | "pcg", linear_steps, coarse_cg_steps
 //   [verification]  exact = [...], gradient = [...] (exact solution);
 //               [verification.hertz] radius, counter_radius (signorini:
 //               the Hertz comparison of the one contact)
@@ -153,6 +153,9 @@ struct SolverInput {
   /// each ("pcg"; needs a symmetric cycle).
   std::string linear_correction = "cycle";
   int linear_steps = 1;
+  /// tnnmg: CG steps with the old coarsest factor after a truncation change
+  /// before the factor is renewed (solver::TnnmgOptions::coarse_cg_steps).
+  int coarse_cg_steps = 8;
   /// Constrained runs: also solve the same problem without its constraints
   /// by linear multigrid (same hierarchy, cycle and tolerance) and report
   /// both times: the benchmark of "what does contact cost".

@@ -416,6 +416,10 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         const solver::BoxConstrainedProblem qp(Hs, b, lo, hi, d_);
         solver::BoxSolverOptions io = o.inner;
         io.tnnmg.linear.coarse_solver.shift_indefinite = true;
+        // An indefinite coarsest matrix has a shifted factor, which CG with
+        // that factor cannot use (it needs A_0 positive definite); and each
+        // model is solved afresh, so the factor is new anyway.
+        io.tnnmg.coarse_cg_steps = 0;
         io.pdas.linear.coarse_solver.shift_indefinite = true;
         io.pdas.relative_to_initial = true;  // the tolerance below is a relative reduction, as TNNMG's
         auto box = solver::make_box_solver(o.inner_solver, qp, P, io);

@@ -29,6 +29,19 @@ struct DirectSolverOptions {
   /// coarse correction only has to be a direction that TNNMG's line search
   /// checks; with it the fine model stays exact.
   bool shift_indefinite = false;
+  /// Read by the multigrid hierarchy, not by DirectSolver: when the
+  /// truncation of TNNMG, monotone multigrid or PDAS changes the coarsest
+  /// matrix, its factor is not renewed at once. The coarse solves run CG
+  /// preconditioned by the old factor, at most this many steps to a
+  /// relative residual of stale_factor_tolerance, and only a solve that needs
+  /// more renews the factor. 0: a new factor at every change. The coarse
+  /// solve inside a cycle need not be exact: at 1e-2 TNNMG's rates on the
+  /// resolved 3D Hertz mesh equal those with a fresh factor to three digits
+  /// (one CG step, or 0.3, made them worse: 0.176 → 0.349, 0.188). It makes
+  /// the cycle a slightly nonlinear map, so it is for cycles followed by a
+  /// line search, not for preconditioners of CG.
+  int stale_factor_steps = 0;
+  double stale_factor_tolerance = 1e-2;
 };
 
 /// CHOLMOD LLᵀ of a symmetric positive definite matrix (64-bit indices, so

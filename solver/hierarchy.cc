@@ -42,6 +42,13 @@ void single_level_values(const Matrix& fine, const DofMask& mask, Matrix& M) {
     }
 }
 
+// Adds the time until the end of its scope to `total`, on every return path.
+struct AddElapsed {
+  double& total;
+  Clock::time_point t0 = Clock::now();
+  ~AddElapsed() { total += seconds_since(t0); }
+};
+
 double max_abs_row_sum(const Matrix& P) {
   double m = 0.0;
   for (int i = 0; i < P.rows(); ++i) {
@@ -59,7 +66,11 @@ const char* name(TruncationUpdate u) { return u == TruncationUpdate::dirty_rows 
 GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vector<Matrix> prolongations,
                                      int block_size, DirectSolverOptions coarse_options,
                                      const AlgebraicCoarsening& algebraic)
-    : fine_(&fine), fixed_(std::move(fixed)), bs_(block_size), coarse_(coarse_options) {
+    : fine_(&fine),
+      fixed_(std::move(fixed)),
+      bs_(block_size),
+      coarse_(coarse_options),
+      stale_steps_(coarse_options.stale_factor_steps) {
   if (fine.rows() != fine.cols() || !fine.isCompressed())
     throw std::invalid_argument("GalerkinHierarchy: fine matrix must be square and compressed");
   if (block_size < 1 || block_size > 3 || fine.rows() % block_size != 0)
@@ -206,13 +217,9 @@ void GalerkinHierarchy::fix_dead_rows(int l, std::span<const int> rows) {
 }
 
 void GalerkinHierarchy::refactorize() {
-  const auto t0 = std::chrono::steady_clock::now();
+  const AddElapsed add{timings_.coarse_refactorization_seconds};
   ++timings_.coarse_refactorizations;
-  struct Add {
-    double& total;
-    std::chrono::steady_clock::time_point t0;
-    ~Add() { total += seconds_since(t0); }
-  } add{timings_.coarse_refactorization_seconds, t0};
+  stale_ = false;
   const Matrix& A0 = finest() == 0 ? single_level_ : matrix(0);
   if (coarse_.factorize(A0)) return;
   // A singular A_0 = P̂ᵀ A P̂ (P̂ the composite prolongation with the fixed
@@ -311,7 +318,6 @@ void GalerkinHierarchy::recompute_all() {
     diag_[l - 1].update_blocks(matrix(l - 1), blocks_of(rows, bs_), nullptr);
     timings_.rows_recomputed += static_cast<long>(rows.size());
   }
-  refactorize();
 }
 
 void GalerkinHierarchy::dirty_update(const std::vector<int>& changed) {
@@ -339,7 +345,7 @@ void GalerkinHierarchy::dirty_update(const std::vector<int>& changed) {
     diag_[l - 1].update_blocks(matrix(l - 1), blocks_of(dirty, bs_), nullptr);
     timings_.rows_recomputed += static_cast<long>(dirty.size());
     if (l == 1) {
-      refactorize();
+      coarsest_changed();
       break;
     }
     // Changed entries of A_{l−1} lie in dirty rows and columns only, so the
@@ -369,9 +375,10 @@ void GalerkinHierarchy::set_truncation(const DofMask& frozen, TruncationUpdate m
   diag_[L].update_blocks(*fine_, blocks_of(changed, bs_), &m);
   if (L == 0) {
     single_level_values(*fine_, m, single_level_);
-    refactorize();
+    coarsest_changed();
   } else if (mode == TruncationUpdate::full) {
     recompute_all();
+    coarsest_changed();
   } else {
     dirty_update(changed);
   }
@@ -386,6 +393,7 @@ void GalerkinHierarchy::update_fine_values() {
     refactorize();
   } else {
     recompute_all();
+    refactorize();
   }
 }
 
@@ -420,7 +428,61 @@ void GalerkinHierarchy::prolongate_add(int l, const Vector& xc, Vector& x) const
   }
 }
 
-void GalerkinHierarchy::coarse_correct(const Vector& b, Vector& x) const {
+void GalerkinHierarchy::coarsest_changed() {
+  // With one level the coarse solve is the whole truncated problem and stays exact.
+  if (stale_steps_ > 0 && coarse_.ok() && finest() > 0)
+    stale_ = true;  // refactorised by coarse_correct() when the old factor no longer serves
+  else
+    refactorize();
+}
+
+// CG on A_0 c = r preconditioned by the factor of an earlier A_0 (before the
+// last truncation changes). A change of the truncation alters A_0 in the
+// rows of the few coarse functions that touch the changed fine dofs, so the
+// preconditioned matrix is the identity plus a perturbation of low rank and
+// CG needs about as many steps as that rank: a handful once the active set
+// has settled, more than stale_factor_steps in the first iterations, where
+// the factor is then renewed. False if CG did not reach the tolerance (or
+// broke down on an indefinite A_0), with c undefined.
+bool GalerkinHierarchy::stale_factor_solve(const Matrix& A0, const Vector& r, Vector& c) {
+  const DirectSolverOptions& o = coarse_.options();
+  const AddElapsed add{timings_.stale_coarse_seconds};
+  ++timings_.stale_coarse_solves;
+  c.setZero(r.size());
+  const double r0 = r.norm();
+  if (r0 == 0.0) return true;
+  Vector& res = stale_res_;
+  Vector& z = stale_z_;
+  Vector& p = stale_p_;
+  Vector& q = stale_q_;
+  res = r;
+  coarse_.solve(res, z);
+  p = z;
+  double rz = res.dot(z);
+  for (int k = 0; k < stale_steps_; ++k) {
+    ++timings_.stale_coarse_steps;
+    multiply(A0, p, q);
+    const double pq = p.dot(q);
+    if (!(pq > 0.0) || !(rz > 0.0)) return false;
+    const double alpha = rz / pq;
+    c += alpha * p;
+    res -= alpha * q;
+    if (res.norm() <= o.stale_factor_tolerance * r0) return true;
+    coarse_.solve(res, z);
+    const double rz_next = res.dot(z);
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+  return false;
+}
+
+void GalerkinHierarchy::set_stale_factor_steps(int steps) {
+  if (steps < 0) throw std::invalid_argument("GalerkinHierarchy::set_stale_factor_steps: negative");
+  stale_steps_ = steps;
+  if (steps == 0 && stale_) refactorize();
+}
+
+void GalerkinHierarchy::coarse_correct(const Vector& b, Vector& x) {
   const bool single = finest() == 0;
   const Matrix& A0 = single ? single_level_ : matrix(0);
   multiply(A0, x, coarse_r_);
@@ -428,7 +490,15 @@ void GalerkinHierarchy::coarse_correct(const Vector& b, Vector& x) const {
   if (single)
     for (long i = 0; i < coarse_r_.size(); ++i)
       if (mask_[0][i]) coarse_r_[i] = 0.0;
-  coarse_.solve(coarse_r_, coarse_c_);
+  bool solved = false;
+  if (stale_) {
+    solved = stale_factor_solve(A0, coarse_r_, coarse_c_);
+    if (!solved) {
+      refactorize();
+      stale_ = false;
+    }
+  }
+  if (!solved) coarse_.solve(coarse_r_, coarse_c_);
   x += coarse_c_;
 }
 

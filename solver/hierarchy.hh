@@ -13,6 +13,11 @@
 // support of the A-neighbourhood of the changed dofs, below that the coarse
 // support of the dirty set of the level above.
 //
+// A change of the truncation changes the coarsest matrix too; with
+// DirectSolverOptions::stale_factor_steps its factor is renewed only when CG
+// preconditioned by the old factor no longer reaches the tolerance in that
+// many steps (coarse_correct()).
+//
 // Dead coarse dofs: a coarse basis function whose fine children are all
 // frozen is zero; so is one whose column of P_l is zero to begin with (the
 // mortar basis change removes the coarse glued slave dofs that way,
@@ -52,6 +57,9 @@ struct HierarchyTimings {
   long regularized_coarse_factorizations = 0;   ///< coarse matrices with dependent truncated functions (shifted)
   long coarse_refactorizations = 0;             ///< coarsest factorisations after setup (truncation, new values)
   double coarse_refactorization_seconds = 0.0;  ///< their time (part of truncation_seconds in TNNMG)
+  long stale_coarse_solves = 0;                 ///< coarse solves by CG with an earlier factor
+  long stale_coarse_steps = 0;                  ///< CG steps of those
+  double stale_coarse_seconds = 0.0;            ///< their time (part of the cycles in TNNMG)
 };
 
 /// Algebraic levels below the coarsest given level (smoothed_aggregation.hh):
@@ -108,8 +116,15 @@ class GalerkinHierarchy {
   void restrict_vector(int l, const Vector& r, Vector& rc) const;
   /// x += P̂_l xc (masked dofs of level l left unchanged).
   void prolongate_add(int l, const Vector& xc, Vector& x) const;
-  /// x += A_0⁻¹ (b − A_0 x) on the coarsest level (masked dofs unchanged if L = 0).
-  void coarse_correct(const Vector& b, Vector& x) const;
+  /// x += A_0⁻¹ (b − A_0 x) on the coarsest level (masked dofs unchanged if
+  /// L = 0). After a truncation change with DirectSolverOptions::
+  /// stale_factor_steps > 0, A_0⁻¹ is CG preconditioned by the last factor
+  /// (to a relative residual of stale_factor_tolerance), and the factor is
+  /// renewed only when that CG needs more steps.
+  void coarse_correct(const Vector& b, Vector& x);
+  /// Changes DirectSolverOptions::stale_factor_steps from now on (0 renews
+  /// an outdated factor at once).
+  void set_stale_factor_steps(int steps);
 
   const HierarchyTimings& timings() const { return timings_; }
 
@@ -119,6 +134,8 @@ class GalerkinHierarchy {
   void add_algebraic_levels(const AlgebraicCoarsening& algebraic);
   void fix_dead_rows(int l, std::span<const int> rows);
   void refactorize();
+  void coarsest_changed();
+  bool stale_factor_solve(const Matrix& A0, const Vector& r, Vector& c);
   bool coarse_functions_dependent() const;
   void recompute_all();
   void dirty_update(const std::vector<int>& changed);
@@ -135,7 +152,10 @@ class GalerkinHierarchy {
   Matrix single_level_;  // L = 0: the fine matrix with identity rows at masked dofs
   DirectSolver coarse_;
   std::vector<std::vector<unsigned char>> marker_;
-  mutable Vector coarse_r_, coarse_c_;
+  Vector coarse_r_, coarse_c_;
+  int stale_steps_ = 0;
+  bool stale_ = false;  // A_0 changed since the factor was computed
+  Vector stale_res_, stale_z_, stale_p_, stale_q_;
   HierarchyTimings timings_;
 };
 

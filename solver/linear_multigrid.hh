@@ -61,6 +61,8 @@ class LinearMultigrid : public Preconditioner {
   void set_truncation(const DofMask& frozen, TruncationUpdate mode = TruncationUpdate::dirty_rows) {
     h_.set_truncation(frozen, mode);
   }
+  /// CG steps with an outdated coarsest factor (DirectSolverOptions::stale_factor_steps).
+  void set_stale_factor_steps(int steps) { h_.set_stale_factor_steps(steps); }
   /// The values of A changed (same pattern): recompute the hierarchy.
   void update_matrix_values() { h_.update_fine_values(); }
 

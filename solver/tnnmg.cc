@@ -15,6 +15,10 @@ namespace {
 MultigridOptions inner_options(const TnnmgOptions& o, int block_size) {
   MultigridOptions m = o.linear;
   m.block_size = block_size;
+  // CG inside the cycle makes it a (slightly) nonlinear preconditioner,
+  // which the outer CG of the pcg correction would not tolerate.
+  m.coarse_solver.stale_factor_steps =
+      o.linear_correction == TnnmgOptions::LinearCorrection::cycles ? o.coarse_cg_steps : 0;
   return m;
 }
 
@@ -34,6 +38,7 @@ TNNMG::TNNMG(const BoxConstrainedProblem& problem, std::vector<Matrix> prolongat
       truncated_(problem.matrix(), mg_.hierarchy().mask(mg_.hierarchy().finest())) {
   frozen_.assign(problem.size(), 0);
   if (options_.linear_cycles < 1) throw std::invalid_argument("TNNMG: linear_cycles < 1");
+  if (options_.coarse_cg_steps < 0) throw std::invalid_argument("TNNMG: coarse_cg_steps < 0");
   if (options_.linear_correction == TnnmgOptions::LinearCorrection::pcg &&
       (options_.linear.smoother != SweepDirection::symmetric ||
        options_.linear.pre_smoothing != options_.linear.post_smoothing))
@@ -54,6 +59,7 @@ void TNNMG::set_diagonal(BlockDiagonal D) {
 void TNNMG::set_linear_correction(std::unique_ptr<LinearCorrection> correction) {
   if (!correction) throw std::invalid_argument("TNNMG::set_linear_correction: null correction");
   correction_ = std::move(correction);
+  mg_.set_stale_factor_steps(0);  // a correction of its own may need the cycle to be a fixed linear map
 }
 
 void TNNMG::smooth(Vector& x, int sweeps) {
@@ -140,6 +146,7 @@ std::vector<std::pair<std::string, double>> TNNMG::phase_seconds() const {
           {"linear_cycle", totals_.linear},
           {"truncation", totals_.truncation},
           {"truncation_coarse_factorization", mg_.timings().coarse_refactorization_seconds},
+          {"truncation_coarse_cg", mg_.timings().stale_coarse_seconds},
           {"line_search", totals_.line_search}};
 }
 

@@ -58,6 +58,15 @@ struct TnnmgOptions {
   LinearCorrection linear_correction = LinearCorrection::cycles;
   int linear_cycles = 1;  ///< cycles (or preconditioned CG iterations) per iteration
   TruncationUpdate truncation_update = TruncationUpdate::dirty_rows;
+  /// After a change of the truncation the coarsest factor is kept: the
+  /// coarse solves run CG preconditioned by it, and only one that needs more
+  /// than this many steps renews it (DirectSolverOptions::
+  /// stale_factor_steps; cycles correction only; 0: a new factor at every
+  /// change). On a coarse mesh that resolves the body (data/
+  /// hertz_sphere_resolved.toml, level 0) this made the solve about 1.6 ×
+  /// faster at the same rate: 4 factorisations of its 2,900-dof coarsest
+  /// matrix against 0 and 12 solves with 52 CG steps.
+  int coarse_cg_steps = 8;
 };
 
 /// Statistics of the last iteration.

@@ -279,6 +279,45 @@ TEST(LinearMultigrid, TruncationDirtyRowsEqualsFullRecompute) {
   EXPECT_LT(dirty.timings().rows_recomputed, full.timings().rows_recomputed / 3);
 }
 
+TEST(LinearMultigrid, AnOutdatedCoarseFactorPreconditionsCgUntilItNoLongerServes) {
+  // After each truncation change the coarsest matrix differs from the one
+  // factorised. With stale_factor_steps the coarse solve is CG with the old
+  // factor: to a tight tolerance the cycle must equal the one with a fresh
+  // factor, without any refactorisation; allowed too few CG steps, the
+  // factor is renewed and the cycle is exact again.
+  const auto p = make_problem(2, Pde::elasticity, 3, 4, true);
+  MultigridOptions exact_o, cg_o, short_o;
+  exact_o.block_size = cg_o.block_size = short_o.block_size = 2;
+  cg_o.coarse_solver.stale_factor_steps = 200;
+  cg_o.coarse_solver.stale_factor_tolerance = 1e-11;
+  short_o.coarse_solver.stale_factor_steps = 1;
+  short_o.coarse_solver.stale_factor_tolerance = 1e-11;
+  LinearMultigrid exact(p.A, p.fixed, p.P, exact_o), cg(p.A, p.fixed, p.P, cg_o), one_step(p.A, p.fixed, p.P, short_o);
+  const Grid& g = p.grid;
+  const Vector b = random_vector(p.A.rows(), 5);
+  for (int round = 0; round < 3; ++round) {
+    DofMask frozen(p.A.rows(), 0);
+    for (long node = 0; node < g.nodes(); ++node) {
+      const auto c = g.coords(node);
+      if (c[1] == g.n - 1 && c[0] >= 4 * round && c[0] < 4 * round + 14) frozen[2 * node + 1] = 1;
+    }
+    for (LinearMultigrid* mg : {&exact, &cg, &one_step}) mg->set_truncation(frozen);
+    Vector xe = Vector::Zero(p.A.rows()), xc = xe, x1 = xe;
+    exact.cycle(b, xe);
+    cg.cycle(b, xc);
+    one_step.cycle(b, x1);
+    EXPECT_LT((xc - xe).norm(), 1e-9 * xe.norm()) << "round " << round;
+    EXPECT_LT((x1 - xe).norm(), 1e-12 * xe.norm()) << "round " << round;
+  }
+  EXPECT_EQ(exact.timings().coarse_refactorizations, 3);
+  EXPECT_EQ(cg.timings().coarse_refactorizations, 0);
+  EXPECT_EQ(cg.timings().stale_coarse_solves, 3);
+  EXPECT_GE(cg.timings().stale_coarse_steps, 6);  // the changes are not of rank 1
+  EXPECT_EQ(one_step.timings().coarse_refactorizations, 3);
+  std::printf("outdated coarse factor: %ld CG steps in 3 coarse solves, 0 refactorisations (exact: 3)\n",
+              cg.timings().stale_coarse_steps);
+}
+
 TEST(LinearMultigrid, ZeroProlongationColumnsAreDeadCoarseDofs) {
   // A coarse dof whose column of P_l is zero (the mortar basis change drops
   // the coarse glued slave dofs that way, apps/constrained_solve.cc) is
