@@ -294,7 +294,17 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
   double last_relative_step = 1.0;
   // E and θ at u, carried from the accepted trial to the next step.
   double E = energy(u, t);
-  if (!std::isfinite(E)) return false;  // the Dirichlet increment inverted a cell
+  // The Dirichlet increment inverted a cell: a failed attempt, in the
+  // history so that the halving that follows has its reason.
+  if (!std::isfinite(E)) {
+    OuterStepRecord rec;
+    rec.load_step = attempt;
+    rec.load = t;
+    rec.energy = E;
+    rec.note = "inverted start";
+    result.history.push_back(rec);
+    return false;
+  }
   double theta = infeasibility(u, t);
   // The mortar pairs at u: the coupling of the model's constraint, and θ.
   std::optional<PairLinearisation> pairs_at_u;

@@ -169,6 +169,44 @@ TEST(LargeDeformation, ABoundaryMovedRigidlyCarriesTheBodyAlongAtEveryLoadStep) 
   EXPECT_LT(worst, 1e-9);  // the interior node too
 }
 
+// The back face of a cube of 4 × 4 × 4 cells (h = 0.25) is pushed in by 0.4
+// in one load step: moving the boundary values alone turns the cells next
+// to it inside out before the first outer iteration. The attempt is in the
+// history as an "inverted start" (the reason of the failure names it); with
+// halvings allowed the load path gets there in smaller steps, to the
+// homogeneous state.
+TEST(LargeDeformation, ALoadStepWhoseBoundaryIncrementInvertsACellIsHalvedWithItsReason) {
+  const CompressedCube cube;
+  std::vector<BoundaryCondition> bcs = cube.bcs;
+  BoundaryCondition back{"back", BoundaryCondition::Kind::dirichlet, {}};
+  back.value[2] = Expression(-0.4);
+  bcs.push_back(back);
+  const LargeDeformationProblem problem(cube.hierarchy, 1, {{1, NeoHookeMaterial{1.0, 0.3}}}, bcs, VectorExpression());
+  LargeDeformationOptions o;
+  o.load_steps = 1;
+  o.max_halvings = 0;
+  const LargeDeformationResult once = problem.solve(o);
+  EXPECT_FALSE(once.converged);
+  ASSERT_EQ(once.history.size(), 1u);
+  EXPECT_EQ(once.history[0].note, "inverted start");
+  EXPECT_FALSE(std::isfinite(once.history[0].energy));
+  EXPECT_NE(once.reason.find("1 inverted start"), std::string::npos) << once.reason;
+
+  o.max_halvings = 3;
+  const LargeDeformationResult r = problem.solve(o);
+  ASSERT_TRUE(r.converged) << r.reason;
+  EXPECT_GE(r.steps[0].halvings_before, 1);
+  EXPECT_EQ(r.history.front().note, "inverted start");
+  // The homogeneous state: u_z = −0.4 z and one lateral stretch everywhere.
+  const grid::Mesh& m = problem.mesh();
+  const double stretch = r.u[3 * 1] / m.nodes[1][0];  // node 1 lies on the x axis
+  for (int p = 0; p < m.n_nodes(); ++p) {
+    EXPECT_NEAR(r.u[3 * p + 2], -0.4 * m.nodes[p][2], 1e-8) << "node " << p;
+    EXPECT_NEAR(r.u[3 * p + 0], stretch * m.nodes[p][0], 1e-8) << "node " << p;
+  }
+  EXPECT_GT(stretch, 0.05);  // the cube bulges sideways
+}
+
 TEST(LargeDeformation, NewtonAndInnerPdasReachTheTrustRegionState) {
   // Both outer loops, each with inner TNNMG and inner pdas-mg, reach the
   // same state; Newton needs no more load steps here (no indefiniteness).
