@@ -150,7 +150,10 @@ struct OuterStepRecord {
   int inner_iterations = 0;
   bool inner_converged = false;
   bool accepted = false;
-  std::string note;  ///< why rejected ("inverted", "rho", "infeasible", "indefinite"), or "restoration", "damped"
+  /// Why rejected ("inverted", "rho", "infeasible", "indefinite"; "inverted
+  /// start": the load step's Dirichlet increment inverted a cell before the
+  /// first outer iteration, a record with iteration 0), or "restoration", "damped".
+  std::string note;
   /// Wall time of the step, and of its parts: the model (energy, gradient,
   /// Hessian), the inner solve (with the rotation into the nodal frames and
   /// the solver's set-up), the obstacle's signed-distance queries.
