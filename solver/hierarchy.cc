@@ -7,6 +7,7 @@
 #include <string>
 
 #include "solver/block_structure.hh"
+#include "solver/cg.hh"
 #include "solver/operator.hh"
 #include "solver/smoothed_aggregation.hh"
 #include "solver/timer.hh"
@@ -445,35 +446,21 @@ void GalerkinHierarchy::coarsest_changed() {
 // the factor is then renewed. False if CG did not reach the tolerance (or
 // broke down on an indefinite A_0), with c undefined.
 bool GalerkinHierarchy::stale_factor_solve(const Matrix& A0, const Vector& r, Vector& c) {
-  const DirectSolverOptions& o = coarse_.options();
+  // The old factor as CG's preconditioner (pcg stops on a breakdown too).
+  struct OldFactor : Preconditioner {
+    const DirectSolver& factor;
+    explicit OldFactor(const DirectSolver& f) : factor(f) {}
+    void apply(const Vector& res, Vector& z) override { factor.solve(res, z); }
+  } old_factor(coarse_);
   const AddElapsed add{timings_.stale_coarse_seconds};
   ++timings_.stale_coarse_solves;
   c.setZero(r.size());
-  const double r0 = r.norm();
-  if (r0 == 0.0) return true;
-  Vector& res = stale_res_;
-  Vector& z = stale_z_;
-  Vector& p = stale_p_;
-  Vector& q = stale_q_;
-  res = r;
-  coarse_.solve(res, z);
-  p = z;
-  double rz = res.dot(z);
-  for (int k = 0; k < stale_steps_; ++k) {
-    ++timings_.stale_coarse_steps;
-    multiply(A0, p, q);
-    const double pq = p.dot(q);
-    if (!(pq > 0.0) || !(rz > 0.0)) return false;
-    const double alpha = rz / pq;
-    c += alpha * p;
-    res -= alpha * q;
-    if (res.norm() <= o.stale_factor_tolerance * r0) return true;
-    coarse_.solve(res, z);
-    const double rz_next = res.dot(z);
-    p = z + (rz_next / rz) * p;
-    rz = rz_next;
-  }
-  return false;
+  CgOptions o;
+  o.max_iterations = stale_steps_;
+  o.tolerance = coarse_.options().stale_factor_tolerance;
+  const SolveResult result = pcg(MatrixOperator(A0), r, c, &old_factor, o);
+  timings_.stale_coarse_steps += result.iterations;
+  return result.converged;
 }
 
 void GalerkinHierarchy::set_stale_factor_steps(int steps) {

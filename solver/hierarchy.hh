@@ -155,7 +155,6 @@ class GalerkinHierarchy {
   Vector coarse_r_, coarse_c_;
   int stale_steps_ = 0;
   bool stale_ = false;  // A_0 changed since the factor was computed
-  Vector stale_res_, stale_z_, stale_p_, stale_q_;
   HierarchyTimings timings_;
 };
 
