@@ -95,6 +95,7 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
   o.predictor = cfg.load_predictor;
   o.obstacle_curvature = cfg.solver.obstacle_curvature;
   o.projection_derivative = cfg.solver.projection_derivative;
+  o.pair_curvature = cfg.solver.pair_curvature;
   o.outer = cfg.solver.outer == "newton" ? contact::OuterLoop::newton : contact::OuterLoop::trust_region;
   o.max_outer = cfg.solver.max_iterations;
   o.inner_solver = out.inner_solver;
@@ -252,6 +253,8 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
     hj["step"] = h.step_norm;
     hj["inner_iterations"] = h.inner_iterations;
     hj["inner_converged"] = h.inner_converged;
+    hj["pair_curvature"] = h.pair_curvature;
+    hj["discarded_inner_iterations"] = h.discarded_inner_iterations;
     hj["accepted"] = h.accepted;
     hj["note"] = h.note;
     hj["seconds"] = h.seconds;

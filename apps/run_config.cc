@@ -567,6 +567,12 @@ std::vector<KeyDecl> solver_keys() {
       boolean_key("solver.obstacle_curvature", true,
                   "large deformation: the obstacle's curvature in the outer model (the Hessian of the Lagrangian; "
                   "quadratic convergence against curved obstacles), with rho and the filter on the Lagrangian"),
+      boolean_key("solver.pair_curvature", false,
+                  "large deformation with [[contact.pair]]: the multiplier part of the Hessian of the Lagrangian "
+                  "(-sum lambda_p times the second derivative of the weighted gap: the surfaces' rotation, "
+                  "stretch and sliding under pressure) in the outer model, with rho and the filter on the "
+                  "Lagrangian; fewer outer iterations on sliding and curved contacts, off by default (see "
+                  "contact/large_deformation.hh)"),
   };
 }
 
@@ -623,6 +629,7 @@ void read_solver(ParameterSection& top, RunConfig& c) {
   v.outer = s.string("outer");
   v.obstacle_curvature = s.boolean("obstacle_curvature");
   v.projection_derivative = s.boolean("projection_derivative");
+  v.pair_curvature = s.boolean("pair_curvature");
   s.check_all_used();
 }
 

@@ -164,6 +164,7 @@ struct SolverInput {
   std::string outer = "trust-region";  ///< large deformation: trust-region | newton
   bool obstacle_curvature = true;      ///< large deformation: the obstacle's curvature in the model
   bool projection_derivative = true;   ///< large deformation: pairs constrained along c_p (not n_p)
+  bool pair_curvature = false;         ///< large deformation: −Σ λ_p ∇²g̃_p of the pairs in the model
 };
 
 /// [verification.hertz]: compare the finest level's contact with Hertz's

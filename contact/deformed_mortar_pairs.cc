@@ -84,25 +84,29 @@ std::string DeformedMortarPairs::pair_name(int k) const {
   return fmt::format("pair {} ({} / {})", k, pairs_[k].slave, pairs_[k].master);
 }
 
-PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u, bool projection_derivative) const {
+PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u, bool projection_derivative,
+                                                 bool keep_points) const {
   const auto t0 = solver::Clock::now();
   const grid::Mesh& m = hierarchy_.level(level_);
   PairLinearisation l;
   for (int k : order_) {
     const PairOptions& pair = pairs_[k];
     try {
-      std::optional<transfer::MortarCoupling> coupling;
+      std::shared_ptr<const transfer::MortarCoupling> coupling;
       if (pair.glued) {
         l.changes.push_back(glued_changes_[glued_index_[k]]);
       } else {
-        coupling.emplace(moved(surfaces_[k][0], u, d_), moved(surfaces_[k][1], u, d_), pair.mortar);
+        transfer::MortarOptions mo = pair.mortar;
+        mo.keep_integration_points = keep_points;
+        coupling = std::make_shared<const transfer::MortarCoupling>(moved(surfaces_[k][0], u, d_),
+                                                                    moved(surfaces_[k][1], u, d_), mo);
         l.changes.emplace_back(*coupling, transfer::same_mesh_layout(*coupling, m.n_nodes(), d_),
                                transfer::Interface::contact);
       }
       const transfer::MortarBasisChange& ch = l.changes.back();
       // D_pp (pressures) and Σ_q D_pq / D_pp (forces) of the constrained nodes.
       const transfer::Surface& slave = surfaces_[k][0];
-      std::vector<double> areas, sums;
+      std::vector<double> areas, sums, scales;
       std::vector<grid::Point> directions = ch.constraint_normals();
       std::vector<double> bounds = ch.normal_bound();
       int index = 0;
@@ -112,6 +116,7 @@ PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u, bool p
         if (!coupling) {
           areas.push_back(1.0);
           sums.push_back(1.0);
+          scales.push_back(1.0);
           continue;
         }
         const int i = static_cast<int>(std::lower_bound(slave.mesh_node.begin(), slave.mesh_node.end(), p) -
@@ -120,6 +125,7 @@ PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u, bool p
         areas.push_back(dpp);
         double row = 0.0;
         for (transfer::Matrix::InnerIterator it(coupling->D(), i); it; ++it) row += it.value();
+        double scale = 1.0 / dpp;
         if (projection_derivative) {
           // c_p / Σ_q D_pq: the mean of m/(n·m) over p's support (see top).
           const grid::Point& c = coupling->constraint_directions()[i];
@@ -127,13 +133,17 @@ PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u, bool p
           if (len > 0.0) {
             directions[c_index] = {c[0] / len, c[1] / len, c[2] / len};
             bounds[c_index] = coupling->weighted_gap()[i] / dpp * (row / len);
+            scale = row / (dpp * len);
           }
         }
         sums.push_back(row / dpp);
+        scales.push_back(scale);
       }
       l.constraints.emplace_back(m.n_nodes(), ch.constrained_nodes(), directions, bounds, areas, fixed_, d_,
                                  pair.glued);
       l.d_diagonal_sums.push_back(std::move(sums));
+      l.gap_scales.push_back(std::move(scales));
+      l.couplings.push_back(coupling);
       l.statistics.push_back(coupling ? coupling->statistics() : transfer::MortarStatistics{});
       l.overlap_areas.push_back(coupling ? coupling->overlap_area() : 0.0);
       l.order.push_back(k);
@@ -152,6 +162,75 @@ PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u, bool p
   }
   l.seconds = solver::seconds_since(t0);
   return l;
+}
+
+solver::Matrix DeformedMortarPairs::multiplier_hessian(const PairLinearisation& l, const solver::Vector& residual,
+                                                       const std::vector<char>& active, double touch_tolerance,
+                                                       std::vector<std::vector<double>>& mu) const {
+  const long n = residual.size();
+  solver::Vector r = residual;
+  for (const auto& ch : l.changes) r = ch.transform_rhs(r);
+  std::vector<Eigen::Triplet<double>> t;
+  mu.assign(l.constraints.size(), {});
+  for (std::size_t e = 0; e < l.constraints.size(); ++e) {
+    const auto& nodes = l.constraints[e].nodes();
+    mu[e].assign(nodes.size(), 0.0);
+    const int k = l.order[e];
+    if (pairs_[k].glued) continue;
+    const transfer::MortarCoupling& c = *l.couplings[e];
+    const transfer::Surface& slave = surfaces_[k][0];
+    const transfer::Surface& master = surfaces_[k][1];
+    std::vector<double> lambda(slave.n_nodes(), 0.0);
+    bool any = false;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const ContactNode& cn = nodes[i];
+      if (!active[cn.node] && cn.gap > touch_tolerance) continue;
+      double m = 0.0;
+      for (int a = 0; a < d_; ++a) m += r[static_cast<long>(d_) * cn.node + a] * cn.normal[a];
+      if (!(m > 0.0)) continue;
+      mu[e][i] = m;
+      const int s = static_cast<int>(std::lower_bound(slave.mesh_node.begin(), slave.mesh_node.end(), cn.node) -
+                                     slave.mesh_node.begin());
+      lambda[s] = m * l.gap_scales[e][i];
+      any = true;
+    }
+    if (!any) continue;
+    const transfer::WeightedGapDerivatives dv = c.weighted_gap_derivatives(lambda);
+    const int ns = slave.n_nodes();
+    auto dof = [&](int i) {
+      const int node = i / d_;
+      return static_cast<long>(d_) * (node < ns ? slave.mesh_node[node] : master.mesh_node[node - ns]) + i % d_;
+    };
+    for (int row = 0; row < dv.hessian.outerSize(); ++row)
+      for (transfer::Matrix::InnerIterator it(dv.hessian, row); it; ++it)
+        t.emplace_back(static_cast<int>(dof(row)), static_cast<int>(dof(it.col())), -it.value());
+  }
+  solver::Matrix K(n, n);
+  K.setFromTriplets(t.begin(), t.end());
+  return K;
+}
+
+solver::Matrix DeformedMortarPairs::transform_multiplier_hessian(const PairLinearisation& l, const solver::Matrix& K,
+                                                                 const std::vector<std::vector<double>>& mu,
+                                                                 const solver::DofMask& fixed) const {
+  solver::Matrix A = K;
+  for (int r = 0; r < A.outerSize(); ++r)
+    for (solver::Matrix::InnerIterator it(A, r); it; ++it)
+      if (fixed[r] || fixed[it.col()]) it.valueRef() = 0.0;
+  solver::Vector b = solver::Vector::Zero(A.rows());
+  for (const auto& ch : l.changes) {
+    solver::Matrix T = ch.transform_matrix(A);
+    A.swap(T);
+  }
+  for (const auto& pc : l.constraints) pc.rotate_system(A, b);
+  solver::DofMask cut(A.rows(), 0);
+  for (std::size_t e = 0; e < l.constraints.size(); ++e)
+    if (!l.constraints[e].glued())
+      for (const ContactNode& c : l.constraints[e].nodes()) cut[static_cast<long>(d_) * c.node + c.component] = 1;
+  for (int r = 0; r < A.outerSize(); ++r)
+    for (solver::Matrix::InnerIterator it(A, r); it; ++it)
+      if (cut[r] || cut[it.col()]) it.valueRef() = 0.0;
+  return A;
 }
 
 void DeformedMortarPairs::transform(const PairLinearisation& l, solver::Matrix& H, solver::Vector& b,

@@ -39,6 +39,16 @@
 // estimated as the die force over its contact patch: the step norms fall
 // by about 0.25 per outer step; Newton around pdas-cholmod takes the same
 // outer steps, so it is the model, not the trust region).
+// multiplier_hessian() supplies that term (LargeDeformationOptions::
+// pair_curvature, off by default): −Σ λ_p ∇²g̃_p from the forward-mode
+// second derivatives of the coupling's integration points, λ_p = μ_p s_p
+// from the residual, added in the pairs' coordinates without the
+// constrained components (their coupling with the surfaces' stretch, the
+// follower-pressure terms, is indefinite; the bound fixes them anyway).
+// Measured: two hemispheres 1883 → 237 outer iterations, the ironing
+// 402 → 296 (level 0), the sliding blocks of the tests 35 → 16; and the
+// compressed blocks with the coarse, rim-removed slave made nearly singular
+// along the rim's motion — why it is off.
 //
 // How far that linearisation holds: within one slave or master face width
 // h the segments of a slave face change by at most the neighbouring master
@@ -63,6 +73,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -85,6 +96,12 @@ struct PairLinearisation {
   std::vector<std::vector<double>> d_diagonal_sums;    ///< Σ_q D_pq / D_pp per constrained node (force sums)
   std::vector<transfer::MortarStatistics> statistics;  ///< per entry (contact pairs: of this state)
   std::vector<double> overlap_areas;                   ///< per entry: the covered slave area (glued: 0)
+  /// s_p per constrained node: the bound is s_p g̃_p (S_p / (D_pp |c_p|)
+  /// along c_p, 1 / D_pp along the frozen n_p; glued: 1).
+  std::vector<std::vector<double>> gap_scales;
+  /// Per entry the contact coupling of this state, with its integration
+  /// points if linearise() was asked to keep them (null for glued pairs).
+  std::vector<std::shared_ptr<const transfer::MortarCoupling>> couplings;
   /// θ = max over the contact pairs' constrained nodes of max(0, −g̃_p/D_pp):
   /// the penetration in the mortar's averaged measure.
   double infeasibility = 0.0;
@@ -120,11 +137,41 @@ class DeformedMortarPairs {
   /// Couplings and changes at the state u (global displacement); the
   /// contact constraints along the projection's derivative c_p, or along
   /// the frozen n_p (see top).
-  PairLinearisation linearise(const solver::Vector& u, bool projection_derivative = true) const;
+  /// keep_points: the couplings keep their integration points, for
+  /// multiplier_hessian().
+  PairLinearisation linearise(const solver::Vector& u, bool projection_derivative = true,
+                              bool keep_points = false) const;
+
+  /// The multiplier part of the Hessian of the Lagrangian L = E − Σ_p λ_p g̃_p,
+  /// −Σ_p λ_p ∇²g̃_p over the contact pairs (mesh dofs, n × n, full d × d
+  /// blocks; transfer::MortarCoupling::weighted_gap_derivatives), which the
+  /// re-evaluated coupling alone leaves out: how the constraint turns as
+  /// the surfaces rotate, stretch and slide under pressure. The multipliers
+  /// come from the residual r = t f − ∇E at the state: μ_p = r̃_p·ĉ_p in
+  /// the pairs' coordinates (at a solution exactly the multiplier of the
+  /// bound ĉ_p·δ̃_p ≤ s_p g̃_p) and λ_p = max(μ_p, 0) s_p, at the constrained
+  /// nodes that touch (`active` by mesh node, or a bound ≤ touch_tolerance);
+  /// 0 elsewhere. `mu` gets the μ_p used (0 where not touching), per entry
+  /// and constrained node. Needs linearise(…, keep_points = true).
+  solver::Matrix multiplier_hessian(const PairLinearisation& l, const solver::Vector& residual,
+                                    const std::vector<char>& active, double touch_tolerance,
+                                    std::vector<std::vector<double>>& mu) const;
 
   /// The model in the pairs' coordinates: H ← TᵀHT, b ← Tᵀb, the finest
   /// prolongation T⁻¹P, then the nodal frames of the constrained nodes.
   void transform(const PairLinearisation& l, solver::Matrix& H, solver::Vector& b, solver::Matrix* finest) const;
+  /// multiplier_hessian()'s K in the pairs' coordinates (as transform()
+  /// does it to H, after the Dirichlet dofs' rows and columns are cut),
+  /// without the rows and columns of the constrained components ĉ_p·δ̃_p of
+  /// the nodes that carry a multiplier (μ_p > 0): only its part on the
+  /// tangent space of the touching constraints, the part an SQP step needs
+  /// (on that space the bound fixes ĉ_p·δ̃_p). The rest — the coupling of
+  /// the normal motion with the surface's stretch (follower-pressure terms)
+  /// — is indefinite and would make the model nonconvex (measured on the
+  /// ironing: every inner set-up needed a coarse shift of 0.1).
+  solver::Matrix transform_multiplier_hessian(const PairLinearisation& l, const solver::Matrix& K,
+                                              const std::vector<std::vector<double>>& mu,
+                                              const solver::DofMask& fixed) const;
   /// δ from the solver's coordinates back to global ones (inverse of transform()).
   void to_global(const PairLinearisation& l, solver::Vector& delta) const;
   /// The bounds of the constrained dofs for a step from u (contact: the

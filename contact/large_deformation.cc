@@ -309,7 +309,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
   // The mortar pairs at u: the coupling of the model's constraint, and θ.
   std::optional<PairLinearisation> pairs_at_u;
   if (pairs_) {
-    pairs_at_u = pairs_->linearise(u, o.projection_derivative);
+    pairs_at_u = pairs_->linearise(u, o.projection_derivative, o.pair_curvature);
     theta = std::max(theta, pairs_at_u->infeasibility);
   }
   // Δ within the range of the frozen-coupling linearisation of the pairs.
@@ -319,6 +319,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
   // or a thousandth of the body, whichever is larger.
   std::optional<Filter> filter;
   std::vector<char> qp_active(contact_nodes_.size(), 0);  // contact nodes at their bound in the last model
+  std::vector<char> pair_active(m.n_nodes(), 0);          // constrained slave nodes (mesh) at their bound in it
   for (int it = 1; it <= o.max_outer; ++it) {
     const auto t_step = solver::Clock::now();
     double t_obstacle = 0.0;  // signed-distance queries of this step
@@ -363,6 +364,17 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     // The Lagrangian's multiplier term at u (−Σ λ_p d_p, d_p = gaps).
     double multiplier_term = 0.0;
     for (std::size_t i = 0; i < lambda.size(); ++i) multiplier_term -= lambda[i] * gaps[i];
+    // The same for the pairs: −Σ μ_p h_p with h_p = s_p g̃_p the bound of
+    // the constraint ĉ_p·δ̃_p ≤ h_p, and the Hessian term −Σ λ_p ∇²g̃_p.
+    std::vector<std::vector<double>> pair_mu;
+    solver::Matrix pair_hessian;  // in the pairs' coordinates, added after their transform
+    if (pairs_ && o.pair_curvature) {
+      const solver::Matrix K = pairs_->multiplier_hessian(*pairs_at_u, -g, pair_active, 1e-8 * extent_, pair_mu);
+      if (K.nonZeros() > 0) pair_hessian = pairs_->transform_multiplier_hessian(*pairs_at_u, K, pair_mu, fixed_);
+      for (std::size_t e = 0; e < pair_mu.size(); ++e)
+        for (std::size_t i = 0; i < pair_mu[e].size(); ++i)
+          multiplier_term -= pair_mu[e][i] * pairs_at_u->constraints[e].nodes()[i].gap;
+    }
     const double L = E + multiplier_term;
     solver::Vector b = -g;
     apply_dirichlet(H, b, fixed_, zero);
@@ -382,6 +394,13 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       rec.mortar_transform_seconds = solver::seconds_since(t_pairs);
     }
     contact.rotate_system(H, b);
+    // The model with the pairs' multiplier Hessian, if there is one.
+    solver::Matrix H_curved;
+    if (pair_hessian.nonZeros() > 0) {
+      solver::Vector unused = solver::Vector::Zero(n);
+      contact.rotate_system(pair_hessian, unused);
+      H_curved = H + pair_hessian;
+    }
     std::vector<solver::Matrix> P(P0.size());
     for (std::size_t k = 0; k < P.size(); ++k) {
       solver::Matrix copy = k + 1 == P.size() ? contact.rotate_prolongation(finest) : P0[k];
@@ -407,49 +426,68 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     solver::Vector delta = solver::Vector::Zero(n);
     solver::BoxSolveResult inner;
     double pred = 0.0;  // −m(δ) of the model that was solved
-    const solver::Vector diag = H.diagonal();
-    solver::Matrix shifted;   // H + σ|D|, only once a shift is needed
-    std::string setup_error;  // why the last shift was not enough
-    for (double shift = 0.0;; shift = shift == 0.0 ? 1e-4 : 10.0 * shift) {
-      if (shift > 10.0)
-        throw std::runtime_error(fmt::format(
-            "large deformation: the model at load {:g} is not convex enough for the inner solver even with a "
-            "proximal shift of 10 x its diagonal ({})",
-            t, setup_error));
-      if (shift > 0.0) {
-        shifted = H;
-        for (long i = 0; i < n; ++i)
-          if (!fixed_[i]) shifted.coeffRef(i, i) += shift * std::abs(diag[i]);
+    // First the model with the pairs' multiplier Hessian; if that turns out
+    // to bend the model down along its own step (δᵀKδ < −½ δᵀ∇²E δ: the
+    // pressure terms outweigh half the elastic stiffness there, and the
+    // model runs to the trust region's edge along a direction the true
+    // Lagrangian does not have — measured on the compressed blocks at
+    // λ = 0.7, where the first-order constraint error and the segments'
+    // motion are not in K), the same model without it.
+    const bool curved = H_curved.nonZeros() > 0;
+    for (int model = curved ? 0 : 1; model < 2; ++model) {
+      const solver::Matrix& Hm = model == 0 ? H_curved : H;
+      const solver::Vector diag = Hm.diagonal();
+      solver::Matrix shifted;   // H + σ|D|, only once a shift is needed
+      std::string setup_error;  // why the last shift was not enough
+      for (double shift = 0.0;; shift = shift == 0.0 ? 1e-4 : 10.0 * shift) {
+        if (shift > 10.0)
+          throw std::runtime_error(fmt::format(
+              "large deformation: the model at load {:g} is not convex enough for the inner solver even with a "
+              "proximal shift of 10 x its diagonal ({})",
+              t, setup_error));
+        if (shift > 0.0) {
+          shifted = Hm;
+          for (long i = 0; i < n; ++i)
+            if (!fixed_[i]) shifted.coeffRef(i, i) += shift * std::abs(diag[i]);
+        }
+        const solver::Matrix& Hs = shift > 0.0 ? shifted : Hm;
+        try {
+          const solver::BoxConstrainedProblem qp(Hs, b, lo, hi, d_);
+          solver::BoxSolverOptions io = o.inner;
+          io.tnnmg.linear.coarse_solver.shift_indefinite = true;
+          // An indefinite coarsest matrix has a shifted factor, which CG with
+          // that factor cannot use (it needs A_0 positive definite); and each
+          // model is solved afresh, so the factor is new anyway.
+          io.tnnmg.coarse_cg_steps = 0;
+          io.pdas.linear.coarse_solver.shift_indefinite = true;
+          io.pdas.relative_to_initial = true;  // the tolerance below is a relative reduction, as TNNMG's
+          auto box = solver::make_box_solver(o.inner_solver, qp, P, io);
+          solver::BoxLoopOptions bo;
+          bo.loop.tolerance = std::clamp(last_relative_step, o.inner_tolerance, std::max(o.inner_tolerance, 1e-3));
+          bo.loop.max_iterations = o.inner_max_iterations;
+          delta.setZero();
+          rec.inner_setup_seconds += box->setup_seconds();
+          inner = box->solve(delta, bo);
+          rec.shift = shift;
+          pred = b.dot(delta) - 0.5 * delta.dot(Hs * delta);
+          break;
+        } catch (const std::runtime_error& e) {
+          setup_error = e.what();
+          if (!newton) continue;    // a diagonal block not positive definite: shift further
+          rec.note = "indefinite";  // Newton's model has no minimiser: the load step fails
+          rec.accepted = false;
+          result.history.push_back(rec);
+          ++step.outer_iterations;
+          return false;
+        }
       }
-      const solver::Matrix& Hs = shift > 0.0 ? shifted : H;
-      try {
-        const solver::BoxConstrainedProblem qp(Hs, b, lo, hi, d_);
-        solver::BoxSolverOptions io = o.inner;
-        io.tnnmg.linear.coarse_solver.shift_indefinite = true;
-        // An indefinite coarsest matrix has a shifted factor, which CG with
-        // that factor cannot use (it needs A_0 positive definite); and each
-        // model is solved afresh, so the factor is new anyway.
-        io.tnnmg.coarse_cg_steps = 0;
-        io.pdas.linear.coarse_solver.shift_indefinite = true;
-        io.pdas.relative_to_initial = true;  // the tolerance below is a relative reduction, as TNNMG's
-        auto box = solver::make_box_solver(o.inner_solver, qp, P, io);
-        solver::BoxLoopOptions bo;
-        bo.loop.tolerance = std::clamp(last_relative_step, o.inner_tolerance, std::max(o.inner_tolerance, 1e-3));
-        bo.loop.max_iterations = o.inner_max_iterations;
-        delta.setZero();
-        rec.inner_setup_seconds = box->setup_seconds();
-        inner = box->solve(delta, bo);
-        rec.shift = shift;
-        pred = b.dot(delta) - 0.5 * delta.dot(Hs * delta);
-        break;
-      } catch (const std::runtime_error& e) {
-        setup_error = e.what();
-        if (!newton) continue;    // a diagonal block not positive definite: shift further
-        rec.note = "indefinite";  // Newton's model has no minimiser: the load step fails
-        rec.accepted = false;
-        result.history.push_back(rec);
-        ++step.outer_iterations;
-        return false;
+      if (model == 0) {
+        const double bend = delta.dot(pair_hessian * delta), stiff = delta.dot(H * delta);
+        if (!(bend < -0.5 * stiff)) {
+          rec.pair_curvature = true;
+          break;
+        }
+        rec.discarded_inner_iterations = inner.iterations;
       }
     }
     for (std::size_t i = 0; i < contact_nodes_.size(); ++i) {
@@ -459,6 +497,24 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         if (!fixed_[j] && std::isfinite(constraint_hi[j]) &&
             delta[j] >= constraint_hi[j] - 1e-12 * std::max(1.0, std::abs(constraint_hi[j])))
           qp_active[i] = 1;
+      }
+    }
+    // The pairs' constrained nodes at their bound in this model, and the
+    // multiplier term's linear part −Σ μ_p ĉ_p·δ̃_p (δ in the pairs' frames:
+    // the constrained component, with its sign, is ĉ_p·δ̃_p).
+    if (pairs_) {
+      solver::Vector local = delta;
+      contact.to_global(local);  // the obstacle's frames off: the pairs' coordinates remain
+      std::fill(pair_active.begin(), pair_active.end(), 0);
+      for (std::size_t e = 0; e < pairs_at_u->constraints.size(); ++e) {
+        const SignoriniContact& pc = pairs_at_u->constraints[e];
+        if (pc.glued()) continue;
+        for (std::size_t i = 0; i < pc.nodes().size(); ++i) {
+          const ContactNode& c = pc.nodes()[i];
+          const double cv = c.sign * local[static_cast<long>(d_) * c.node + c.component];
+          if (cv >= c.gap - 1e-12 * std::max(1.0, std::abs(c.gap))) pair_active[c.node] = 1;
+          if (!pair_mu.empty()) pred -= pair_mu[e][i] * cv;
+        }
       }
     }
     rec.inner_seconds = solver::seconds_since(t_inner);
@@ -500,9 +556,19 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     // current surfaces, and the next model's coupling if the trial is taken.
     std::optional<PairLinearisation> pairs_at_trial;
     if (pairs_ && std::isfinite(E_trial)) {
-      pairs_at_trial = pairs_->linearise(trial, o.projection_derivative);
+      pairs_at_trial = pairs_->linearise(trial, o.projection_derivative, o.pair_curvature);
       theta_trial = std::max(theta_trial, pairs_at_trial->infeasibility);
       rec.mortar_seconds = pairs_at_trial->seconds;
+      // −Σ μ_p h_p at the trial: its bounds are s_p g̃_p there (by mesh node;
+      // a node that lost its multiplier has left the master: h_p > 0, not
+      // measured, left out).
+      std::vector<double> trial_gap;
+      for (std::size_t e = 0; e < pair_mu.size(); ++e) {
+        trial_gap.assign(m.n_nodes(), 0.0);
+        for (const ContactNode& c : pairs_at_trial->constraints[e].nodes()) trial_gap[c.node] = c.gap;
+        const auto& at_u = pairs_at_u->constraints[e].nodes();
+        for (std::size_t i = 0; i < at_u.size(); ++i) L_trial -= pair_mu[e][i] * trial_gap[at_u[i].node];
+      }
     }
     const double step_norm = delta.lpNorm<Eigen::Infinity>();
     const double scale = std::max(u.lpNorm<Eigen::Infinity>(), 1e-6 * extent_);
@@ -516,7 +582,12 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     // (Not for a shifted model: its steps converge linearly, and a step at
     // the round-off of E can still be far from the tolerance.)
     const bool round_off = rec.shift == 0.0 && std::abs(pred) <= 1e-11 * std::max(std::abs(E), 1e-300);
-    const bool small = step_norm <= o.tolerance * scale || round_off;
+    // A step cut short by the trust region is no Newton step, however small
+    // the region has become (after rejections): it does not end the load
+    // step (it used to, and a collapsed region then stopped far from the
+    // solution; found with a nonconvex model).
+    const bool at_edge = !newton && step_norm >= 0.99 * radius;
+    const bool small = (step_norm <= o.tolerance * scale || round_off) && !at_edge;
     rec.energy = E_trial;
     rec.infeasibility = theta_trial;
     rec.step_norm = step_norm;

@@ -133,6 +133,17 @@ struct LargeDeformationOptions {
   /// constraint_directions()); false: along the frozen slave normal n_p
   /// (deformed_mortar_pairs.hh).
   bool projection_derivative = true;
+  /// With contact pairs: the multiplier part of the Hessian of the
+  /// Lagrangian, −Σ_p λ_p ∇²g̃_p (DeformedMortarPairs::multiplier_hessian),
+  /// in the model (dropped for a step along which it bends the model down,
+  /// OuterStepRecord::pair_curvature), and ρ and the filter on the
+  /// Lagrangian E − Σ_p μ_p s_p g̃_p; false: E's Hessian and E. Off by
+  /// default: it cuts the outer iterations of sliding and curved contacts
+  /// (two hemispheres 1883 → 237, ironing 402 → 296), but on the compressed
+  /// blocks with the coarse, rim-removed slave it makes the model nearly
+  /// singular along the rim's motion and the load step crawls
+  /// (test_contact_deformed_mortar_pairs).
+  bool pair_curvature = false;
 };
 
 /// One outer iteration.
@@ -159,6 +170,11 @@ struct OuterStepRecord {
   /// the solver's set-up), the obstacle's signed-distance queries.
   double seconds = 0.0, model_seconds = 0.0, inner_seconds = 0.0, obstacle_seconds = 0.0;
   double inner_setup_seconds = 0.0;  ///< of inner_seconds: the box solver's set-up (Galerkin hierarchy)
+  /// The model had the pairs' multiplier Hessian (pair_curvature); false
+  /// also where it was dropped for bending the model down along its step,
+  /// whose inner iterations are then discarded_inner_iterations.
+  bool pair_curvature = false;
+  int discarded_inner_iterations = 0;
   /// Mortar pairs: the couplings and basis changes re-evaluated at the
   /// trial state (for θ and the next model), and the model's transformation
   /// (TᵀHT, the finest prolongation, the nodal frames).

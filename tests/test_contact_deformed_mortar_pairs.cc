@@ -449,5 +449,36 @@ TEST(DeformedMortarPairs, TrustRegionTnnmgAndNewtonPdasReachTheSameSlidingState)
   EXPECT_NEAR(p.energy(a.u, 1.0), p.energy(b.u, 1.0), 1e-12 * std::abs(p.energy(a.u, 1.0)));
 }
 
+// ---- The multiplier Hessian ------------------------------------------------------------------------------------
+
+TEST(DeformedMortarPairs, TheMultiplierHessianReachesTheSameSlidingStateInFewerOuterIterations) {
+  // The slide above with −Σ λ_p ∇²g̃_p in the outer model
+  // (LargeDeformationOptions::pair_curvature): the same state, and fewer
+  // outer iterations, because the model now knows how the constraint turns
+  // as the upper block's slave surface stretches and slides.
+  const SlidingBlocks blocks;
+  const LargeDeformationProblem& p = blocks.problem;
+  LargeDeformationOptions plain, curved;
+  plain.load_steps = curved.load_steps = 4;
+  plain.tolerance = curved.tolerance = 1e-12;
+  curved.pair_curvature = true;
+  const LargeDeformationResult a = p.solve(plain), b = p.solve(curved);
+  if (!b.converged) print_history(b);
+  ASSERT_TRUE(a.converged) << a.reason;
+  ASSERT_TRUE(b.converged) << b.reason;
+  int outer_a = 0, outer_b = 0, with_curvature = 0;
+  for (const auto& s : a.steps) outer_a += s.outer_iterations;
+  for (const auto& s : b.steps) outer_b += s.outer_iterations;
+  for (const auto& h : b.history) with_curvature += h.pair_curvature;
+  const double difference = (a.u - b.u).lpNorm<Eigen::Infinity>() / a.u.lpNorm<Eigen::Infinity>();
+  std::printf(
+      "multiplier Hessian: relative difference %.2e, outer iterations %d against %d (%d of %d models with it)\n",
+      difference, outer_b, outer_a, with_curvature, static_cast<int>(b.history.size()));
+  EXPECT_LT(difference, 1e-8);
+  EXPECT_NEAR(p.energy(a.u, 1.0), p.energy(b.u, 1.0), 1e-9 * std::abs(p.energy(a.u, 1.0)));  // measured 1.4e-10
+  EXPECT_LT(outer_b, outer_a);                                                               // measured 16 against 35
+  EXPECT_GT(with_curvature, 0);
+}
+
 }  // namespace
 }  // namespace cmg::contact

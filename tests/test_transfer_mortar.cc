@@ -14,6 +14,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <random>
+#include <tuple>
 
 #include "grid/gmsh_reader.hh"
 #include "grid/grid_hierarchy.hh"
@@ -469,6 +471,121 @@ TEST(TransferMortar, ConstraintDirectionsAreTheDerivativeOfTheWeightedGaps) {
       EXPECT_LT(worst, 2e-5) << grid::name(type);  // hex8: 5.7e-6 (segments of warped faces), tet4: 9e-8
       EXPECT_GT(frozen_worst, 1e-3) << grid::name(type);
     }
+  }
+}
+
+namespace {
+
+// Φ = Σ_p λ_p g̃_p of a re-evaluated coupling, and the surfaces moved by s·v
+// (v: d values per slave node, then per master node).
+struct Perturbed {
+  const MortarCoupling& base;
+  std::vector<double> lambda;
+  std::vector<double> v;
+
+  MortarCoupling at(double s) const {
+    Surface slave = base.slave(), master = base.master();
+    const int d = slave.dim, ns = slave.n_nodes();
+    for (int i = 0; i < ns; ++i)
+      for (int c = 0; c < d; ++c) slave.x[i][c] += s * v[d * i + c];
+    for (int k = 0; k < master.n_nodes(); ++k)
+      for (int c = 0; c < d; ++c) master.x[k][c] += s * v[d * (ns + k) + c];
+    return MortarCoupling(slave, master, base.options());
+  }
+  double phi(const MortarCoupling& c) const {
+    double sum = 0.0;
+    for (int p = 0; p < c.n_slave_nodes(); ++p) sum += lambda[p] * c.weighted_gap()[p];
+    return sum;
+  }
+};
+
+// λ smooth and positive on the fully covered nodes (so that every point with
+// λ_r φ_r ≠ 0 lies on a fully covered face), zero elsewhere; v random.
+Perturbed perturbation(const MortarCoupling& c, unsigned seed) {
+  Perturbed p{c, {}, {}};
+  for (int i = 0; i < c.n_slave_nodes(); ++i) {
+    const grid::Point& x = c.slave().x[i];
+    p.lambda.push_back(c.has_multiplier()[i] && std::fabs(c.coverage()[i] - 1.0) < 1e-9
+                           ? 1.0 + 0.5 * std::sin(3 * x[0]) * std::cos(2 * x[1] + x[2])
+                           : 0.0);
+  }
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int d = c.slave().dim;
+  p.v.resize(static_cast<std::size_t>(c.n_slave_nodes() + c.n_master_nodes()) * d);
+  for (double& x : p.v) x = u(gen);
+  return p;
+}
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+
+}  // namespace
+
+// The derivatives of Φ = Σ λ_p g̃_p (detail/gap_derivatives.hh) against
+// central differences of re-evaluated couplings, along random motions of
+// every slave and master node:
+//  * on a closed, flat, non-matching, tilted interface (tri3 / tri3 and
+//    tri3 / quad4 faces; the slave's rim kept or removed) the gradient and the second directional derivative
+//    vᵀ∇²Φ v are exact, as the header says (every neglected term multiplies
+//    the gap, a normal's change normal to itself or a jump of the master
+//    normal), so they agree to the differences' own error;
+//  * on the curved, twisted cylinder pair 0.01 apart they are not: the
+//    gradient misses the normals' rotation times the gap (8e-4 of it on
+//    tri3, 2 % on the warped quads, whose dual basis also moves), the
+//    Hessian the master's curvature, which on faceted surfaces sits at the
+//    master edges (measured: 22 % and 34 % of vᵀ∇²Φ v). Asserted loosely:
+//    a sign or a factor lost would fail it.
+TEST(TransferMortar, WeightedGapDerivativesAreExactOnAClosedInterface) {
+  for (const auto& [ts, tm, boundary] : {std::tuple{CellType::tet4, CellType::tet4, SurfaceBoundary::keep},
+                                         std::tuple{CellType::tet4, CellType::hex8, SurfaceBoundary::keep},
+                                         std::tuple{CellType::tet4, CellType::tet4, SurfaceBoundary::remove}}) {
+    MortarOptions o;
+    o.keep_integration_points = true;
+    o.boundary = boundary;
+    const Flat f = flat_interface(ts, tm, 4, 13, {-0.07, -0.11, 0}, {1.09, 1.05, 0}, 0.0);
+    const MortarCoupling c(f.slave, f.slave_side, f.master, f.master_side, o);
+    const Perturbed p = perturbation(c, 7);
+    const WeightedGapDerivatives dv = c.weighted_gap_derivatives(p.lambda);
+    const double eps = 1e-4;
+    const MortarCoupling plus = p.at(eps), minus = p.at(-eps);
+    const double f0 = p.phi(c), fp = p.phi(plus), fm = p.phi(minus);
+    const double first = (fp - fm) / (2 * eps), second = (fp - 2 * f0 + fm) / (eps * eps);
+    const Eigen::Map<const Eigen::VectorXd> v(p.v.data(), static_cast<long>(p.v.size()));
+    const double grad_v = dot(dv.gradient, p.v), vHv = v.dot(dv.hessian * v);
+    std::printf("%s/%s closed, rim %s: dPhi/ds %.10e (AD %.10e), d2Phi/ds2 %.8e (AD %.8e)\n", grid::name(ts),
+                grid::name(tm), boundary == SurfaceBoundary::keep ? "kept" : "removed", first, grad_v, second, vHv);
+    EXPECT_NEAR(grad_v, first, 1e-6 * std::fabs(first));
+    EXPECT_NEAR(vHv, second, 1e-5 * std::fabs(second));
+    // Symmetric, and a rigid translation of both surfaces changes nothing.
+    const Matrix Ht = dv.hessian.transpose();
+    EXPECT_LT((dv.hessian - Ht).norm(), 1e-12 * dv.hessian.norm());
+    Eigen::VectorXd shift = Eigen::VectorXd::Zero(v.size());
+    for (long i = 0; i < shift.size(); i += 3) shift[i] = 0.3, shift[i + 1] = -0.5, shift[i + 2] = 0.8;
+    EXPECT_LT((dv.hessian * shift).norm(), 1e-12 * dv.hessian.norm() * shift.norm());
+  }
+  for (const CellType type : {CellType::tet4, CellType::hex8}) {
+    const MortarCoupling c0 = cylinder_coupling(type, 16, 13, 0.01, 0.4);
+    const MortarCoupling c(c0.slave(), c0.master(), [&] {
+      MortarOptions oc = c0.options();
+      oc.keep_integration_points = true;
+      return oc;
+    }());
+    const Perturbed p = perturbation(c, 11);
+    const WeightedGapDerivatives dv = c.weighted_gap_derivatives(p.lambda);
+    const double eps = 1e-4;
+    const MortarCoupling plus = p.at(eps), minus = p.at(-eps);
+    const double f0 = p.phi(c), fp = p.phi(plus), fm = p.phi(minus);
+    const double first = (fp - fm) / (2 * eps), second = (fp - 2 * f0 + fm) / (eps * eps);
+    const Eigen::Map<const Eigen::VectorXd> v(p.v.data(), static_cast<long>(p.v.size()));
+    const double grad_v = dot(dv.gradient, p.v), vHv = v.dot(dv.hessian * v);
+    std::printf("%s cylinders 0.01 apart: dPhi/ds %.10e (AD %.10e), d2Phi/ds2 %.8e (AD %.8e)\n", grid::name(type),
+                first, grad_v, second, vHv);
+    EXPECT_NEAR(grad_v, first, (type == CellType::tet4 ? 2e-3 : 3e-2) * std::fabs(first));
+    EXPECT_NEAR(vHv, second, 0.4 * std::fabs(second));
   }
 }
 

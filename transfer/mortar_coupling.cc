@@ -12,6 +12,7 @@
 #include "transfer/detail/contact_search.hh"
 #include "transfer/detail/dual_basis.hh"
 #include "transfer/detail/face_geometry.hh"
+#include "transfer/detail/gap_derivatives.hh"
 #include "transfer/detail/polygon_clipping.hh"
 
 namespace cmg::transfer {
@@ -391,7 +392,11 @@ class FaceAssembly {
       for (int b = 0; b < npf_; ++b)
         if (De_(r, b) != 0.0) sums_.dt.emplace_back(row_node[r], slave_.face_node(s, b), De_(r, b));
     assemble_master_blocks(A, row_node);
+    if (points_out_) record_points(s, A, row_node);
   }
+
+  /// Where the integration points go (keep_integration_points), or null.
+  void keep_points(std::vector<GapPoint>* out) { points_out_ = out; }
 
   /// Coverage: a face whose segments add up to its area is fully covered
   /// (exact on flat faces, where ∫_ω N_a itself carries quadrature error
@@ -433,6 +438,25 @@ class FaceAssembly {
     }
   }
 
+  void record_points(int s, const LocalMatrix& A, const int* row_node) {
+    double N[4];
+    for (const auto& q : points_) {
+      face_shape(shape_, q.xi, N);
+      GapPoint p;
+      p.slave_face = s;
+      p.master_face = q.master;
+      p.xi = {q.xi[0], q.xi[1]};
+      p.eta = {q.eta[0], q.eta[1]};
+      p.w = q.w;
+      p.n_rows = static_cast<int>(A.rows());
+      for (int r = 0; r < A.rows(); ++r) {
+        p.row[r] = row_node[r];
+        for (int b = 0; b < npf_; ++b) p.phi[r] += A(r, b) * N[b];
+      }
+      points_out_->push_back(p);
+    }
+  }
+
   const Surface& slave_;
   const Surface& master_;
   const std::vector<grid::Point>& normals_;  // n_p of the slave nodes
@@ -446,6 +470,7 @@ class FaceAssembly {
   LocalVector de_;
   double face_nodal_[4] = {0, 0, 0, 0};
   MortarSums sums_;
+  std::vector<GapPoint>* points_out_ = nullptr;
 };
 
 /// A covered face whose nodes all lie on the removed rim, with its candidate
@@ -569,6 +594,7 @@ void MortarCoupling::build() {
   t0 = Clock::now();
   SegmentIntegrator integrator(slave_, master_, normals_, options_, search_distance_, stats_);
   FaceAssembly assembly(slave_, master_, normals_, options_, integrator, pairs.size());
+  if (options_.keep_integration_points) assembly.keep_points(&points_);
   const std::vector<RimFace> rim_only = assemble_faces(pairs, slave_, options_, on_boundary_, assembly, stats_);
   if (!rim_only.empty()) assemble_rim_faces(rim_only, slave_, on_boundary_, assembly, stats_);
   const MortarSums& sums = assembly.sums();
@@ -602,6 +628,15 @@ void MortarCoupling::build() {
     }
   }
   stats_.integration_seconds = seconds_since(t0);
+}
+
+WeightedGapDerivatives MortarCoupling::weighted_gap_derivatives(const std::vector<double>& lambda) const {
+  if (!options_.keep_integration_points)
+    throw std::logic_error("MortarCoupling::weighted_gap_derivatives: built without keep_integration_points");
+  if (lambda.size() != static_cast<std::size_t>(slave_.n_nodes()))
+    throw std::invalid_argument("MortarCoupling::weighted_gap_derivatives: " + std::to_string(lambda.size()) +
+                                " multipliers for " + std::to_string(slave_.n_nodes()) + " slave nodes");
+  return transfer::weighted_gap_derivatives(slave_, master_, normals_, points_, lambda);
 }
 
 std::string MortarCoupling::summary() const {

@@ -42,6 +42,7 @@
 // for a new configuration, no linearisation w.r.t. the geometry).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,34 @@ struct MortarOptions {
   /// Integration triangles (intervals) smaller than this fraction of the
   /// slave face are dropped; faces covered by less are left out.
   double min_relative_area = 1e-12;
+  /// Keep the integration points (about 100 bytes each) for
+  /// MortarCoupling::weighted_gap_derivatives().
+  bool keep_integration_points = false;
+};
+
+/// One integration point as the coupling assembled it (kept with
+/// keep_integration_points): the slave face and ξ on it, the master face
+/// and η, the weight (with the slave area element), and the multipliers
+/// that are nonzero there (φ_r(ξ) of slave node row[r]).
+struct GapPoint {
+  int slave_face = -1;
+  int master_face = -1;
+  std::array<double, 2> xi{};
+  std::array<double, 2> eta{};
+  double w = 0.0;
+  int n_rows = 0;
+  std::array<int, 4> row{};
+  std::array<double, 4> phi{};
+};
+
+/// The gradient and Hessian of Φ = Σ_p λ_p g̃_p with respect to the node
+/// coordinates, slave node i at the dofs d·i + c, master node k at
+/// d·(n_slave + k) + c (see detail/gap_derivatives.hh for what is held
+/// fixed: exact on a closed flat contact; on curved ones the master's
+/// curvature at its edges is missing).
+struct WeightedGapDerivatives {
+  std::vector<double> gradient;
+  Matrix hessian;  ///< symmetric, full d×d blocks
 };
 
 struct MortarStatistics {
@@ -145,6 +174,10 @@ class MortarCoupling {
   /// along a master face inclined to n). Equal to D_pp n_p on matching
   /// normals; n where |n·m| < 0.2 (a grazing projection).
   const std::vector<grid::Point>& constraint_directions() const { return constraint_direction_; }
+  /// Φ = Σ_p λ_p g̃_p's derivatives (λ per slave node, λ_p φ_p = 0 skips
+  /// p's support). Throws std::logic_error unless the coupling was built
+  /// with keep_integration_points.
+  WeightedGapDerivatives weighted_gap_derivatives(const std::vector<double>& lambda) const;
   /// Averaged unit outer normals n_p of the slave surface (the normal field).
   const std::vector<grid::Point>& normals() const { return normals_; }
   /// ∫N_p dΓ over the whole slave surface.
@@ -184,6 +217,7 @@ class MortarCoupling {
   std::vector<double> d_diag_, gap_, area_, coverage_;
   std::vector<grid::Point> gap_vector_, normals_, constraint_direction_;
   std::vector<char> on_boundary_, has_multiplier_;
+  std::vector<GapPoint> points_;  // with keep_integration_points
   double overlap_area_ = 0.0;
   double search_distance_ = 0.0;
   MortarStatistics stats_;

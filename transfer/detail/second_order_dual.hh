@@ -1,0 +1,126 @@
+// Forward-mode second-order automatic differentiation: a value with its
+// gradient and Hessian with respect to N independent variables, carried
+// through +, −, ×, ÷ and √ by the chain rule. Used where a small scalar
+// function of a few node coordinates must be differentiated twice exactly
+// (the weighted gap at one integration point, gap_derivatives.cc); N is a
+// compile-time size so that the loops unroll (N ≤ 36 there).
+#pragma once
+
+#include <array>
+#include <cmath>
+
+namespace cmg::transfer {
+
+template <int N>
+struct Dual2 {
+  double v = 0.0;
+  std::array<double, N> g{};      ///< ∂v/∂x_i
+  std::array<double, N * N> h{};  ///< ∂²v/∂x_i∂x_j, row-major (symmetric)
+
+  static Dual2 constant(double c) {
+    Dual2 d;
+    d.v = c;
+    return d;
+  }
+  static Dual2 variable(double x, int i) {
+    Dual2 d;
+    d.v = x;
+    d.g[i] = 1.0;
+    return d;
+  }
+
+  Dual2& operator+=(const Dual2& b) {
+    v += b.v;
+    for (int i = 0; i < N; ++i) g[i] += b.g[i];
+    for (int i = 0; i < N * N; ++i) h[i] += b.h[i];
+    return *this;
+  }
+  Dual2& operator-=(const Dual2& b) {
+    v -= b.v;
+    for (int i = 0; i < N; ++i) g[i] -= b.g[i];
+    for (int i = 0; i < N * N; ++i) h[i] -= b.h[i];
+    return *this;
+  }
+  Dual2& operator*=(double c) {
+    v *= c;
+    for (int i = 0; i < N; ++i) g[i] *= c;
+    for (int i = 0; i < N * N; ++i) h[i] *= c;
+    return *this;
+  }
+  /// this += c·b (saves the temporaries of linear combinations).
+  void add_scaled(double c, const Dual2& b) {
+    v += c * b.v;
+    for (int i = 0; i < N; ++i) g[i] += c * b.g[i];
+    for (int i = 0; i < N * N; ++i) h[i] += c * b.h[i];
+  }
+};
+
+template <int N>
+Dual2<N> operator+(Dual2<N> a, const Dual2<N>& b) {
+  return a += b;
+}
+template <int N>
+Dual2<N> operator-(Dual2<N> a, const Dual2<N>& b) {
+  return a -= b;
+}
+template <int N>
+Dual2<N> operator*(double c, Dual2<N> a) {
+  return a *= c;
+}
+
+template <int N>
+Dual2<N> operator*(const Dual2<N>& a, const Dual2<N>& b) {
+  Dual2<N> r;
+  r.v = a.v * b.v;
+  for (int i = 0; i < N; ++i) r.g[i] = a.v * b.g[i] + b.v * a.g[i];
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j)
+      r.h[i * N + j] = a.v * b.h[i * N + j] + b.v * a.h[i * N + j] + a.g[i] * b.g[j] + b.g[i] * a.g[j];
+  return r;
+}
+
+/// f(a) for a scalar function with f(a.v) = f0, f'(a.v) = f1, f''(a.v) = f2.
+template <int N>
+Dual2<N> apply(const Dual2<N>& a, double f0, double f1, double f2) {
+  Dual2<N> r;
+  r.v = f0;
+  for (int i = 0; i < N; ++i) r.g[i] = f1 * a.g[i];
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) r.h[i * N + j] = f1 * a.h[i * N + j] + f2 * a.g[i] * a.g[j];
+  return r;
+}
+
+template <int N>
+Dual2<N> inverse(const Dual2<N>& a) {
+  const double x = 1.0 / a.v;
+  return apply(a, x, -x * x, 2.0 * x * x * x);
+}
+
+template <int N>
+Dual2<N> operator/(const Dual2<N>& a, const Dual2<N>& b) {
+  return a * inverse(b);
+}
+
+template <int N>
+Dual2<N> sqrt(const Dual2<N>& a) {
+  const double s = std::sqrt(a.v);
+  return apply(a, s, 0.5 / s, -0.25 / (s * a.v));
+}
+
+/// Three components (a point, a tangent, a normal).
+template <int N>
+using Dual2Vec = std::array<Dual2<N>, 3>;
+
+template <int N>
+Dual2<N> dot(const Dual2Vec<N>& a, const Dual2Vec<N>& b, int dim) {
+  Dual2<N> r = a[0] * b[0];
+  for (int c = 1; c < dim; ++c) r += a[c] * b[c];
+  return r;
+}
+
+template <int N>
+Dual2Vec<N> cross(const Dual2Vec<N>& a, const Dual2Vec<N>& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+}  // namespace cmg::transfer
