@@ -499,6 +499,26 @@ struct Perturbed {
   }
 };
 
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+
+// dΦ/ds and d²Φ/ds² along v by central differences (ε = 1e-4) of
+// re-evaluated couplings, and the same from the derivatives at s = 0.
+struct Directional {
+  double first, second, grad_v, vHv;
+};
+
+Directional directional(const Perturbed& p, const WeightedGapDerivatives& dv) {
+  const double eps = 1e-4;
+  const MortarCoupling plus = p.at(eps), minus = p.at(-eps);
+  const double f0 = p.phi(p.base), fp = p.phi(plus), fm = p.phi(minus);
+  const Eigen::Map<const Eigen::VectorXd> v(p.v.data(), static_cast<long>(p.v.size()));
+  return {(fp - fm) / (2 * eps), (fp - 2 * f0 + fm) / (eps * eps), dot(dv.gradient, p.v), v.dot(dv.hessian * v)};
+}
+
 // λ smooth and positive on the fully covered nodes (so that every point with
 // λ_r φ_r ≠ 0 lies on a fully covered face), zero elsewhere; v random.
 Perturbed perturbation(const MortarCoupling& c, unsigned seed) {
@@ -515,12 +535,6 @@ Perturbed perturbation(const MortarCoupling& c, unsigned seed) {
   p.v.resize(static_cast<std::size_t>(c.n_slave_nodes() + c.n_master_nodes()) * d);
   for (double& x : p.v) x = u(gen);
   return p;
-}
-
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-  return s;
 }
 
 }  // namespace
@@ -550,12 +564,7 @@ TEST(TransferMortar, WeightedGapDerivativesAreExactOnAClosedInterface) {
     const MortarCoupling c(f.slave, f.slave_side, f.master, f.master_side, o);
     const Perturbed p = perturbation(c, 7);
     const WeightedGapDerivatives dv = c.weighted_gap_derivatives(p.lambda);
-    const double eps = 1e-4;
-    const MortarCoupling plus = p.at(eps), minus = p.at(-eps);
-    const double f0 = p.phi(c), fp = p.phi(plus), fm = p.phi(minus);
-    const double first = (fp - fm) / (2 * eps), second = (fp - 2 * f0 + fm) / (eps * eps);
-    const Eigen::Map<const Eigen::VectorXd> v(p.v.data(), static_cast<long>(p.v.size()));
-    const double grad_v = dot(dv.gradient, p.v), vHv = v.dot(dv.hessian * v);
+    const auto [first, second, grad_v, vHv] = directional(p, dv);
     std::printf("%s/%s closed, rim %s: dPhi/ds %.10e (AD %.10e), d2Phi/ds2 %.8e (AD %.8e)\n", grid::name(ts),
                 grid::name(tm), boundary == SurfaceBoundary::keep ? "kept" : "removed", first, grad_v, second, vHv);
     EXPECT_NEAR(grad_v, first, 1e-6 * std::fabs(first));
@@ -563,7 +572,7 @@ TEST(TransferMortar, WeightedGapDerivativesAreExactOnAClosedInterface) {
     // Symmetric, and a rigid translation of both surfaces changes nothing.
     const Matrix Ht = dv.hessian.transpose();
     EXPECT_LT((dv.hessian - Ht).norm(), 1e-12 * dv.hessian.norm());
-    Eigen::VectorXd shift = Eigen::VectorXd::Zero(v.size());
+    Eigen::VectorXd shift = Eigen::VectorXd::Zero(static_cast<long>(p.v.size()));
     for (long i = 0; i < shift.size(); i += 3) shift[i] = 0.3, shift[i + 1] = -0.5, shift[i + 2] = 0.8;
     EXPECT_LT((dv.hessian * shift).norm(), 1e-12 * dv.hessian.norm() * shift.norm());
   }
@@ -576,12 +585,7 @@ TEST(TransferMortar, WeightedGapDerivativesAreExactOnAClosedInterface) {
     }());
     const Perturbed p = perturbation(c, 11);
     const WeightedGapDerivatives dv = c.weighted_gap_derivatives(p.lambda);
-    const double eps = 1e-4;
-    const MortarCoupling plus = p.at(eps), minus = p.at(-eps);
-    const double f0 = p.phi(c), fp = p.phi(plus), fm = p.phi(minus);
-    const double first = (fp - fm) / (2 * eps), second = (fp - 2 * f0 + fm) / (eps * eps);
-    const Eigen::Map<const Eigen::VectorXd> v(p.v.data(), static_cast<long>(p.v.size()));
-    const double grad_v = dot(dv.gradient, p.v), vHv = v.dot(dv.hessian * v);
+    const auto [first, second, grad_v, vHv] = directional(p, dv);
     std::printf("%s cylinders 0.01 apart: dPhi/ds %.10e (AD %.10e), d2Phi/ds2 %.8e (AD %.8e)\n", grid::name(type),
                 first, grad_v, second, vHv);
     EXPECT_NEAR(grad_v, first, (type == CellType::tet4 ? 2e-3 : 3e-2) * std::fabs(first));
