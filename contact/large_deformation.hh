@@ -141,8 +141,8 @@ struct LargeDeformationOptions {
   /// default: it cuts the outer iterations of sliding and curved contacts
   /// (two hemispheres 1883 → 237, ironing 402 → 296), but on the compressed
   /// blocks with the coarse, rim-removed slave it makes the model nearly
-  /// singular along the rim's motion and the load step crawls
-  /// (test_contact_deformed_mortar_pairs).
+  /// singular along the rim's motion, and the load steps crawl or stop short
+  /// of the solution (test_contact_deformed_mortar_pairs).
   bool pair_curvature = false;
 };
 
