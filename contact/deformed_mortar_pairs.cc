@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 #include "contact/contact_problem.hh"
 #include "solver/block_structure.hh"
@@ -143,7 +144,7 @@ PairLinearisation DeformedMortarPairs::linearise(const solver::Vector& u, bool p
                                  pair.glued);
       l.d_diagonal_sums.push_back(std::move(sums));
       l.gap_scales.push_back(std::move(scales));
-      l.couplings.push_back(coupling);
+      l.couplings.push_back(keep_points ? coupling : nullptr);  // only multiplier_hessian() needs it
       l.statistics.push_back(coupling ? coupling->statistics() : transfer::MortarStatistics{});
       l.overlap_areas.push_back(coupling ? coupling->overlap_area() : 0.0);
       l.order.push_back(k);
@@ -177,6 +178,8 @@ solver::Matrix DeformedMortarPairs::multiplier_hessian(const PairLinearisation& 
     mu[e].assign(nodes.size(), 0.0);
     const int k = l.order[e];
     if (pairs_[k].glued) continue;
+    if (!l.couplings[e])
+      throw std::logic_error("DeformedMortarPairs::multiplier_hessian: linearise() did not keep the points");
     const transfer::MortarCoupling& c = *l.couplings[e];
     const transfer::Surface& slave = surfaces_[k][0];
     const transfer::Surface& master = surfaces_[k][1];

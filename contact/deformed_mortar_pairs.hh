@@ -99,8 +99,9 @@ struct PairLinearisation {
   /// s_p per constrained node: the bound is s_p g̃_p (S_p / (D_pp |c_p|)
   /// along c_p, 1 / D_pp along the frozen n_p; glued: 1).
   std::vector<std::vector<double>> gap_scales;
-  /// Per entry the contact coupling of this state, with its integration
-  /// points if linearise() was asked to keep them (null for glued pairs).
+  /// Per entry the contact coupling of this state with its integration
+  /// points, if linearise() was asked to keep them (else, and for glued
+  /// pairs, null).
   std::vector<std::shared_ptr<const transfer::MortarCoupling>> couplings;
   /// θ = max over the contact pairs' constrained nodes of max(0, −g̃_p/D_pp):
   /// the penetration in the mortar's averaged measure.

@@ -1,9 +1,10 @@
 // Forward-mode second-order automatic differentiation: a value with its
 // gradient and Hessian with respect to N independent variables, carried
-// through +, −, ×, ÷ and √ by the chain rule. Used where a small scalar
+// through +, −, × and √ by the chain rule. Used where a small scalar
 // function of a few node coordinates must be differentiated twice exactly
-// (the weighted gap at one integration point, gap_derivatives.cc); N is a
-// compile-time size so that the loops unroll (N ≤ 36 there).
+// (a face's area element and normal as functions of its node coordinates,
+// gap_derivatives.cc); N is a compile-time size so that the loops unroll
+// (12 there: four nodes × three coordinates).
 #pragma once
 
 #include <array>
@@ -16,18 +17,6 @@ struct Dual2 {
   double v = 0.0;
   std::array<double, N> g{};      ///< ∂v/∂x_i
   std::array<double, N * N> h{};  ///< ∂²v/∂x_i∂x_j, row-major (symmetric)
-
-  static Dual2 constant(double c) {
-    Dual2 d;
-    d.v = c;
-    return d;
-  }
-  static Dual2 variable(double x, int i) {
-    Dual2 d;
-    d.v = x;
-    d.g[i] = 1.0;
-    return d;
-  }
 
   Dual2& operator+=(const Dual2& b) {
     v += b.v;
@@ -46,12 +35,6 @@ struct Dual2 {
     for (int i = 0; i < N; ++i) g[i] *= c;
     for (int i = 0; i < N * N; ++i) h[i] *= c;
     return *this;
-  }
-  /// this += c·b (saves the temporaries of linear combinations).
-  void add_scaled(double c, const Dual2& b) {
-    v += c * b.v;
-    for (int i = 0; i < N; ++i) g[i] += c * b.g[i];
-    for (int i = 0; i < N * N; ++i) h[i] += c * b.h[i];
   }
 };
 
@@ -88,17 +71,6 @@ Dual2<N> apply(const Dual2<N>& a, double f0, double f1, double f2) {
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) r.h[i * N + j] = f1 * a.h[i * N + j] + f2 * a.g[i] * a.g[j];
   return r;
-}
-
-template <int N>
-Dual2<N> inverse(const Dual2<N>& a) {
-  const double x = 1.0 / a.v;
-  return apply(a, x, -x * x, 2.0 * x * x * x);
-}
-
-template <int N>
-Dual2<N> operator/(const Dual2<N>& a, const Dual2<N>& b) {
-  return a * inverse(b);
 }
 
 template <int N>
