@@ -575,7 +575,8 @@ int run_command(const RunOptions& options, Json* report_out) {
   auto t0 = Clock::now();
   const grid::GridHierarchy hierarchy(
       std::move(loaded.mesh), cfg.levels, loaded.projector.get(),
-      cfg.tet_refinement == "bey" ? grid::TetRefinement::bey : grid::TetRefinement::shortest_diagonal);
+      cfg.tet_refinement == "bey" ? grid::TetRefinement::bey : grid::TetRefinement::shortest_diagonal,
+      cfg.node_ordering == "refinement" ? grid::NodeOrdering::refinement : grid::NodeOrdering::breadth_first);
   const double t_refine = seconds_since(t0);
   if (!options.quiet)
     std::printf("contactmg: %s, %dD %s, %d levels, finest %d nodes (refinement %.2f s)\n", cfg.problem.c_str(),

@@ -52,6 +52,10 @@ std::vector<KeyDecl> mesh_keys() {
                   closed_interval(0, 12)),
       string_key("mesh.tet_refinement", grid::name(grid::TetRefinement{}),
                  "how a tetrahedron is split into 8 (grid/refinement.hh)", {"bey", "shortest-diagonal"}),
+      string_key("mesh.node_ordering", grid::name(grid::NodeOrdering{}),
+                 "how the refined levels' nodes are numbered (grid/node_ordering.hh): breadth-first for memory "
+                 "locality, or as refinement makes them",
+                 {"breadth-first", "refinement"}),
       number_key("mesh.parameters.NAME", std::nullopt, "the value of the .geo file's DefineConstant NAME"),
       string_key("body.N.name", std::nullopt, "the body's name: its physical names become \"name/physical\""),
       file_key("body.N.file", "the body's gmsh mesh (.geo or .msh), relative to the parameter file"),
@@ -87,6 +91,7 @@ void read_mesh(ParameterSection& top, RunConfig& c) {
   c.mesh_size = s.number("size");
   c.levels = static_cast<int>(s.integer("levels"));
   c.tet_refinement = s.string("tet_refinement");
+  c.node_ordering = s.string("node_ordering");
   c.geo_parameters = read_geo_parameters(s);
   s.check_all_used();
   std::set<std::string> names;

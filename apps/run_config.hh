@@ -19,7 +19,7 @@
 //               transfer/basis_change.hh), crosspoints = "keep" | "remove",
 //               search_distance
 //   [mesh]      file (relative to the parameter file), size, levels,
-//               tet_refinement, parameters = { N = 4 } (a .geo's
+//               tet_refinement, node_ordering, parameters = { N = 4 } (a .geo's
 //               DefineConstant values)
 //   [[body]]    instead of [mesh] file: one entry per body, name, file,
 //               size (default: [mesh] size), parameters, material (a
@@ -186,6 +186,7 @@ struct RunConfig {
   int levels = 0;                                    ///< refinements of the gmsh mesh
   std::map<std::string, double> geo_parameters;      ///< overrides of a .geo's DefineConstant values
   std::string tet_refinement = "shortest-diagonal";  ///< shortest-diagonal | bey (see grid/refinement.hh)
+  std::string node_ordering = "breadth-first";       ///< breadth-first | refinement (grid/node_ordering.hh)
   std::vector<MaterialInput> materials;
   std::vector<BoundaryInput> boundaries;
   std::vector<ScalarInput> body_force;  ///< elasticity

@@ -48,8 +48,9 @@ const std::map<int, LinearElasticMaterial> materials{{1, {1.0, 0.3}}};
 /// The unit square (tri3, 8×8 cells, refined `levels` times) pushed down by
 /// 0.05 at its top onto a plane through (0, −0.01) tilted by `slope`.
 struct TiltedPlane {
-  explicit TiltedPlane(int levels, double slope = 0.3)
-      : hierarchy(test::structured_mesh(grid::CellType::tri3, 8), levels),
+  explicit TiltedPlane(int levels, double slope = 0.3, grid::NodeOrdering ordering = grid::NodeOrdering::breadth_first)
+      : hierarchy(test::structured_mesh(grid::CellType::tri3, 8), levels, nullptr,
+                  grid::TetRefinement::shortest_diagonal, ordering),
         obstacle(make_plane_obstacle({0.0, -0.01, 0.0}, {slope, 1.0, 0.0})) {
     top.boundary = "top";
     top.value = {Expression(0.0), Expression(-0.05), std::nullopt};
@@ -108,6 +109,28 @@ TEST(ContactProblem, EveryRegisteredSolverReachesTheSameSolution) {
     EXPECT_GE(s.result.history.back().error, 0.0) << name;  // the reference monitor ran
   }
   EXPECT_THROW(p->make_solver("newton"), std::invalid_argument);
+}
+
+// The refined levels' numbering (grid/node_ordering.hh) changes the order
+// of the Gauß–Seidel sweeps, not the problem: the same energy, active set
+// and contact force in either numbering.
+TEST(ContactProblem, EitherNodeNumberingGivesTheSameSolution) {
+  const TiltedPlane bfs(3), refinement(3, 0.3, grid::NodeOrdering::refinement);
+  const Solution a = bfs.problem(3)->solve("tnnmg", {}, tight());
+  const Solution b = refinement.problem(3)->solve("tnnmg", {}, tight());
+  ASSERT_TRUE(a.result.converged && b.result.converged);
+  EXPECT_NEAR(a.energy, b.energy, 1e-11 * std::fabs(b.energy));
+  EXPECT_EQ(a.contact->n_active, b.contact->n_active);
+  for (int c = 0; c < 2; ++c)
+    EXPECT_NEAR(a.contact->total_force[c], b.contact->total_force[c], 1e-9 * std::fabs(b.contact->total_force[1]));
+  EXPECT_LE(std::abs(a.result.iterations - b.result.iterations), 2);
+  // The displacement is the same field: equal at every cell's nodes.
+  const grid::Mesh &ma = bfs.hierarchy.level(3), &mb = refinement.hierarchy.level(3);
+  double diff = 0.0;
+  for (std::size_t k = 0; k < ma.cells.size(); ++k)
+    for (int c = 0; c < 2; ++c) diff = std::max(diff, std::abs(a.u[2 * ma.cells[k] + c] - b.u[2 * mb.cells[k] + c]));
+  EXPECT_LT(diff, 1e-9 * b.u.lpNorm<Eigen::Infinity>());
+  EXPECT_NE(ma.cells, mb.cells);  // the numberings do differ
 }
 
 TEST(ContactProblem, NestedStartFromTheCoarserLevel) {
