@@ -169,12 +169,15 @@ int bench_command(const BenchOptions& options, const char* self) {
   std::printf("bench: %s, %ld cores, STREAM triad %.2f GB/s\n", m.at("cpu").string().c_str(),
               static_cast<long>(m.at("cores").number()), triad / 1e9);
   report["quick"] = options.quick;
+  report["overrides"] = Json::array();
+  for (const auto& s : options.overrides) report["overrides"].push_back(s);
   report["cases"] = Json::array();
   int exit_status = 0;  // the most severe of the cases': 3 > 2 > 1 > 0
   for (const auto& c : cases) {
     std::string cmd = quote(exe) + " run " + quote((fs::path(data) / c.file).string()) + " --quiet --json " +
                       quote((work / (c.name + ".json")).string()) + " --set output.write=false";
     for (const auto& s : c.sets) cmd += " --set " + quote(s);
+    for (const auto& s : options.overrides) cmd += " --set " + quote(s);
     cmd += " > " + quote((work / (c.name + ".log")).string()) + " 2>&1";
     const auto t0 = std::chrono::steady_clock::now();
     const int status = std::system(cmd.c_str());

@@ -29,8 +29,9 @@ struct CompareOptions {
 struct BenchOptions {
   bool quick = false;
   std::string output_file = "out/bench.json";
-  std::string data_directory;  ///< default: the source tree's data/
-  std::string executable;      ///< the contactmg program for the runs; empty: this program
+  std::string data_directory;          ///< default: the source tree's data/
+  std::string executable;              ///< the contactmg program for the runs; empty: this program
+  std::vector<std::string> overrides;  ///< --set for every case, after the case's own
 };
 
 /// `self` = argv[0] (the runs are started as child processes of this program).

@@ -4,7 +4,7 @@
 //   contactmg run PARAMS.toml [--set ...] --print-config   (the effective configuration, as a parameter file)
 //   contactmg help [KEY]   (the parameter file's keys: type, default, range, help; KEY may be a prefix)
 //   contactmg compare PARAMS.toml --solvers tnnmg,mmg,pdas-cholmod,pdas-mg --levels 2:6 [--output DIR]
-//   contactmg bench [--quick] [--output bench.json]
+//   contactmg bench [--quick] [--output bench.json] [--set section.key=value ...]
 //
 // Exit status: 0 success, 1 a solver did not converge, 2 bad input, 3 other errors.
 //
@@ -71,6 +71,10 @@ CLI::App* add_bench_command(CLI::App& app, cmg::apps::BenchOptions& bench) {
   bench_cmd->add_flag("--quick", bench.quick, "a small version (under a minute)");
   bench_cmd->add_option("--output", bench.output_file, "the JSON file");
   bench_cmd->add_option("--data", bench.data_directory, "the directory of the shipped examples");
+  bench_cmd->add_option("--set", bench.overrides,
+                        "an override for every case, after the case's own (section.key=value; repeatable), e.g. "
+                        "mesh.node_ordering=refinement to measure a change side by side");
+  bench_cmd->add_option("--executable", bench.executable, "the contactmg program the cases run (default: this one)");
   return bench_cmd;
 }
 

@@ -37,7 +37,7 @@ void sweep_pass(const kernel::Csr& A, const double* b, double* x, int n_blocks, 
       // Residuals of fixed rows are not needed: their inverse rows are zero.
       for (int a = 0; a < BS; ++a) r[a] = fixed[row0 + a] ? 0.0 : kernel::row_residual(A, b, x, row0 + a);
     } else {
-      kernel::block_residual<BS>(A, b, x, i, r);
+      kernel::block_residual<BS>(A, b, x, i, r, forward);
     }
     kernel::block_apply<BS>(D.inverse(i), r, dx);
     for (int a = 0; a < BS; ++a) x[row0 + a] += dx[a];

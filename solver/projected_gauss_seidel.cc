@@ -176,7 +176,7 @@ void projected_pass(const kernel::Csr& A, const double* b, double* x, int n_bloc
       if (l != h) all_fixed = false;
     }
     if (all_fixed) continue;
-    kernel::block_residual<BS>(A, b, x, i, r);
+    kernel::block_residual<BS>(A, b, x, i, r, forward);
     if (unbounded) {
       kernel::block_apply<BS>(D.inverse(i), r, dx);
       for (int a = 0; a < BS; ++a) x[row0 + a] += dx[a];

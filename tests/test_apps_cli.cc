@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace {
@@ -75,3 +77,23 @@ TEST(CommandLine, HelpIsSuccess) {
 }
 
 }  // namespace
+
+// bench --set reaches every case: a value no case accepts makes each of
+// them a bad-input run (status 2), named in the JSON file's overrides.
+TEST(CommandLine, BenchOverridesReachEveryCase) {
+  const std::string dir = "/tmp/contactmg_cli_bench_" + std::to_string(getpid());
+  EXPECT_EQ(status_of("bench --quick --output " + dir + "/bench.json --data " + CONTACTMG_DATA_DIR +
+                      " --set mesh.node_ordering=sideways"),
+            2);
+  std::ifstream in(dir + "/bench.json");
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("mesh.node_ordering=sideways"), std::string::npos);
+  std::size_t cases = 0, bad = 0;
+  for (std::size_t p = json.find("\"status\""); p != std::string::npos; p = json.find("\"status\"", p + 1)) {
+    ++cases;
+    if (json.compare(json.find_first_not_of(": ", p + 8), 1, "2") == 0) ++bad;
+  }
+  EXPECT_GE(cases, 10u);
+  EXPECT_EQ(bad, cases);
+  std::filesystem::remove_all(dir);
+}

@@ -22,12 +22,24 @@ namespace {
 
 std::string data(const std::string& f) { return std::string(CONTACTMG_DATA_DIR) + "/" + f; }
 
+/// One folder per process (CTest runs the tests of this file in parallel),
+/// removed when the process ends.
+struct ScratchFolder {
+  std::filesystem::path dir;
+  ~ScratchFolder() {
+    std::error_code ec;
+    if (!dir.empty()) std::filesystem::remove_all(dir, ec);
+  }
+};
+ScratchFolder scratch_folder;
+
 std::string scratch(const std::string& f) {
-  // One folder per process: CTest runs the tests of this file in parallel.
-  const std::filesystem::path dir =
-      std::filesystem::path(CONTACTMG_BINARY_DIR) / ("test_grid_scratch_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / f).string();
+  if (scratch_folder.dir.empty()) {
+    scratch_folder.dir =
+        std::filesystem::path(CONTACTMG_BINARY_DIR) / ("test_grid_scratch_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(scratch_folder.dir);
+  }
+  return (scratch_folder.dir / f).string();
 }
 
 // Expect load_mesh(path) to throw a runtime_error whose message contains the

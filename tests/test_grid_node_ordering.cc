@@ -9,9 +9,9 @@
 // below started.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
-#include <algorithm>
 #include <stdexcept>
 
 #include "grid/gmsh_reader.hh"
@@ -143,8 +143,7 @@ TEST(NodeOrdering, HierarchiesInEitherNumberingAreTheSame) {
     std::map<std::string, double> p;
     if (std::string(file).rfind("cube", 0) == 0) p = {{"N", 2}};
     LoadedMesh lm = load_mesh(data(file), {.parameters = p});
-    const GridHierarchy a(lm.mesh, 3, lm.projector.get(), TetRefinement::shortest_diagonal,
-                          NodeOrdering::refinement);
+    const GridHierarchy a(lm.mesh, 3, lm.projector.get(), TetRefinement::shortest_diagonal, NodeOrdering::refinement);
     const GridHierarchy b(lm.mesh, 3, lm.projector.get());  // breadth-first, the default
     Eigen::VectorXd ua = Eigen::VectorXd::LinSpaced(a.level(0).n_nodes(), 0.0, 1.0).array().sin();
     Eigen::VectorXd ub = ua;

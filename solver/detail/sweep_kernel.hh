@@ -24,6 +24,32 @@ inline double row_residual(const Csr& A, const double* b, const double* x, int r
   return s;
 }
 
+/// The same residual for a Gauß–Seidel sweep, with the entries the sweep
+/// has just updated subtracted last: in a forward sweep the columns below
+/// the row in ascending order (so x_{row−1} comes last), in a backward one
+/// those above it in descending order. In a numbering that keeps
+/// neighbours close (grid/node_ordering.hh) the previous row is a
+/// neighbour, and a sum that needs its new value early waits for it: the
+/// sweep then runs at the latency of one row after another instead of the
+/// bandwidth. Measured on the scalar 2D membrane matrix at 1.4e6 dofs,
+/// breadth-first: forward sweep 17.5 ms in column order, 11.3 ms so
+/// (refinement numbering, column order: 14.5 ms). Columns sorted.
+template <bool Forward>
+inline double sweep_row_residual(const Csr& A, const double* b, const double* x, int row) {
+  const int begin = A.outer[row], end = A.outer[row + 1];
+  int split = begin;  // the first column >= row
+  while (split < end && A.inner[split] < row) ++split;
+  double s = b[row];
+  if (Forward) {
+    for (int k = split; k < end; ++k) s -= A.value[k] * x[A.inner[k]];
+    for (int k = begin; k < split; ++k) s -= A.value[k] * x[A.inner[k]];
+  } else {
+    for (int k = begin; k < split; ++k) s -= A.value[k] * x[A.inner[k]];
+    for (int k = end - 1; k >= split; --k) s -= A.value[k] * x[A.inner[k]];
+  }
+  return s;
+}
+
 /// Rows longer than this are multiplied one by one: grouping the 81-entry
 /// rows of hex8 elasticity made its matvec 20 % slower, while the 45-entry
 /// rows of tet4 elasticity gain 15–20 % (tet4 and hex8 cubes at 823,875 dofs;
@@ -68,10 +94,16 @@ inline void shared_rows_product(const Csr& A, const double* x, int row, double* 
   }
 }
 
-/// Residual of block i (dofs BS·i .. BS·i+BS−1) into r[0..BS).
+/// Residual of block i (dofs BS·i .. BS·i+BS−1) into r[0..BS), for a sweep
+/// in the given direction (scalar rows: sweep_row_residual; the blocks of
+/// 2 or 3 rows carry enough independent work per row to hide the wait).
 template <int BS>
-inline void block_residual(const Csr& A, const double* b, const double* x, int i, double* r) {
-  if (BS > 1 && share_columns(A, BS * i, BS)) {
+inline void block_residual(const Csr& A, const double* b, const double* x, int i, double* r, bool forward) {
+  if (BS == 1) {
+    r[0] = forward ? sweep_row_residual<true>(A, b, x, i) : sweep_row_residual<false>(A, b, x, i);
+    return;
+  }
+  if (share_columns(A, BS * i, BS)) {
     shared_rows_product<BS>(A, x, BS * i, r);
     for (int a = 0; a < BS; ++a) r[a] = b[BS * i + a] - r[a];
     return;
