@@ -10,9 +10,6 @@ void multiply(const Matrix& A, const Vector& x, Vector& y) {
   assert(A.isCompressed() && x.size() == A.cols());
   const int n = static_cast<int>(A.rows());
   if (y.size() != n) y.resize(n);
-  const int* o = A.outerIndexPtr();
-  const int* c = A.innerIndexPtr();
-  const double* v = A.valuePtr();
   const double* xp = x.data();
   double* yp = y.data();
   const kernel::Csr csr(A);
@@ -37,9 +34,7 @@ void multiply(const Matrix& A, const Vector& x, Vector& y) {
       }
       single = rows_before_retry;
     }
-    double s = 0.0;
-    for (int k = o[i]; k < o[i + 1]; ++k) s += v[k] * xp[c[k]];
-    yp[i] = s;
+    yp[i] = kernel::row_product(csr, xp, i);
     ++i;
     --single;
   }
