@@ -263,8 +263,9 @@ struct RunState {
   bool load_step_files = false;                       ///< large deformation: the output is the load-step series
   int output_level = -1;  ///< the finest solved level: finish_run writes it, its sweep is timed
   std::string run_id;
-  std::optional<OutputSet> output;  ///< created at the first file written
-  double kernel_seconds = 0.0;      ///< timing the matvec and the sweep for the report
+  std::optional<OutputSet> output;                                 ///< created at the first file written
+  double kernel_seconds = 0.0;                                     ///< timing the matvec and the sweep for the report
+  std::map<int, std::uint64_t> reference_meshes, solution_meshes;  ///< mesh_fingerprint per level
 
   /// The run folder of the output set (created on first use).
   OutputSet& output_set() {
@@ -430,7 +431,10 @@ Json run_level(RunState& st, int level) {
                              st.last_level, printer);
     if (ref) lj["reference_error"] = relative_reference_error(cfg, level, run.x, *ref, sys.A);
   }
-  if (!st.options.solutions_out.empty()) st.solutions[level] = run.x;
+  if (!st.options.solutions_out.empty()) {
+    st.solutions[level] = run.x;
+    st.solution_meshes[level] = mesh_fingerprint(st.hierarchy.level(level));
+  }
   if (!st.options.quiet)
     std::printf(
         "level %d: %s %s after %d iterations (rate %.3f), setup %.3f s, solve %.3f s, matvec %.4f s, "
@@ -547,7 +551,7 @@ void publish_run(RunState& st, const Json& report, int finest, bool all_converge
                   st.run_id.c_str(), all_converged ? "" : ", NOT CONVERGED");
   }
   if (!options.json_report.empty() && report_name.empty()) write_text_file(options.json_report, report.dump());
-  if (!options.solutions_out.empty()) write_solutions(options.solutions_out, st.solutions);
+  if (!options.solutions_out.empty()) write_solutions(options.solutions_out, st.solutions, st.solution_meshes);
 }
 
 }  // namespace
@@ -592,10 +596,18 @@ int run_command(const RunOptions& options, Json* report_out) {
   st.verbose = cfg.solver.verbose && !options.quiet;
   if (!options.reference_in.empty()) {
     try {
-      st.references = read_solutions(options.reference_in);
+      st.references = read_solutions(options.reference_in, &st.reference_meshes);
     } catch (const InputError& e) {
       throw InputError(fmt::format("--reference: {}", e.what()));
     }
+    // Before any work: a reference of another mesh or node numbering of the
+    // same size would be compared with the wrong nodes.
+    for (const auto& [level, mesh] : st.reference_meshes)
+      if (mesh != 0 && level < hierarchy.n_levels() && mesh != mesh_fingerprint(hierarchy.level(level)))
+        throw InputError(fmt::format(
+            "--reference {}: level {} was computed on another mesh or node numbering (the mesh file, size and "
+            "node_ordering must be those of this run)",
+            options.reference_in, level));
   }
 
   bool all_converged = true;

@@ -10,11 +10,12 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string file = cmg::fuzz::scratch_file({reinterpret_cast<const char*>(data), size}, ".sol");
   cmg::fuzz::expect_clean<cmg::apps::InputError>("solution", [&] {
-    const auto solutions = cmg::apps::read_solutions(file);
+    std::map<int, std::uint64_t> meshes, meshes_again;
+    const auto solutions = cmg::apps::read_solutions(file, &meshes);
     const std::string copy = file + ".copy";
-    cmg::apps::write_solutions(copy, solutions);
-    const auto again = cmg::apps::read_solutions(copy);
-    if (again.size() != solutions.size()) std::abort();
+    cmg::apps::write_solutions(copy, solutions, meshes);
+    const auto again = cmg::apps::read_solutions(copy, &meshes_again);
+    if (again.size() != solutions.size() || meshes_again != meshes) std::abort();
     for (const auto& [level, x] : solutions)
       if (!again.count(level) || again.at(level).size() != x.size()) std::abort();
   });

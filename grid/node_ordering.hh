@@ -10,10 +10,12 @@
 // keeps neighbours within one front of about n^((d-1)/d) nodes, whose
 // entries stay in cache while the front passes.
 //
-// Measured on the 3D hemisphere at 2.6e6 dofs (tet4, 113e6 nonzeros, the
-// same matvec, interleaved runs): 124 ms in the refinement numbering, 102 ms
-// breadth-first; the mean column distance |i − j| falls from 590,000 to
-// 14,000.
+// Measured (interleaved in one process, the same kernels): 3D hemisphere,
+// tet4 elasticity at 836,667 dofs, matvec 35.5 → 30.1 ms, forward block
+// sweep 34.0 → 30.0 ms, assembly 1.58 → 1.39 s; scalar 2D membrane at
+// 1.4e6 dofs, matvec 12.7 → 9.6 ms, Galerkin product 0.41 → 0.18 s. On
+// a cube refined four times (35,937 nodes) the mean index distance
+// between the nodes of a cell falls from 8,769 to 439.
 //
 // The degree sort of Cuthill–McKee is left out: it narrows the bandwidth
 // (which a band solver needs) but not the front (which the cache needs).

@@ -314,11 +314,11 @@ def write_special(path, kind):
         out += ["$EndElements"]
         open(path, "w").write("\n".join(out) + "\n")
     elif kind == "HUGE":  # one level whose header claims 2^33 values
-        open(path, "wb").write(b"CMGSOL1\x00" + (1).to_bytes(8, "little") + (1).to_bytes(8, "little") +
-                               (2 ** 33).to_bytes(8, "little") + b"\x00" * 64)
+        open(path, "wb").write(b"CMGSOL2\x00" + (1).to_bytes(8, "little") + (1).to_bytes(8, "little") +
+                               (2 ** 33).to_bytes(8, "little") + (0).to_bytes(8, "little") + b"\x00" * 64)
     elif kind == "WRONGSIZE":  # level 1 with 3 values
-        open(path, "wb").write(b"CMGSOL1\x00" + (1).to_bytes(8, "little") + (1).to_bytes(8, "little") +
-                               (3).to_bytes(8, "little") + b"\x00" * 24)
+        open(path, "wb").write(b"CMGSOL2\x00" + (1).to_bytes(8, "little") + (1).to_bytes(8, "little") +
+                               (3).to_bytes(8, "little") + (0).to_bytes(8, "little") + b"\x00" * 24)
 
 
 def run_case(exe, case, scratch):

@@ -20,12 +20,12 @@ import time
 def solutions(path):
     with open(path, "rb") as f:
         data = f.read()
-    assert data[:8] == b"CMGSOL1\0", path
+    assert data[:8] == b"CMGSOL2\0", path
     (count,) = struct.unpack_from("<q", data, 8)
     pos, out = 16, {}
     for _ in range(count):
-        level, size = struct.unpack_from("<qq", data, pos)
-        pos += 16
+        level, size, _mesh = struct.unpack_from("<qqQ", data, pos)
+        pos += 24
         out[level] = struct.unpack_from("<%dd" % size, data, pos)
         pos += 8 * size
     return out

@@ -52,6 +52,10 @@ TEST(CommandLine, AReferenceOfTheWrongSizeIsAnInputError) {
   ASSERT_EQ(status_of("run " + square + " --set mesh.levels=1 --set solver.levels=all --solutions-out " + dir + ".bin"),
             0);
   EXPECT_EQ(status_of("run " + square + " --set mesh.levels=1 --set solver.levels=all --reference " + dir + ".bin"), 0);
+  // The same mesh in the other node numbering: the same sizes, other nodes.
+  EXPECT_EQ(status_of("run " + square + " --set mesh.levels=1 --set solver.levels=all " +
+                      "--set mesh.node_ordering=refinement --reference " + dir + ".bin"),
+            2);
   // The same level of a finer mesh: other sizes, which must not be ignored.
   EXPECT_EQ(status_of("run " + square + " --set mesh.levels=1 --set mesh.size=0.05 --set solver.levels=all " +
                       "--reference " + dir + ".bin"),
