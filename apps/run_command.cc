@@ -373,6 +373,29 @@ LevelRun solve_large_deformation_level(RunState& st, int level, const contact::L
   return run;
 }
 
+/// A level with contact or bounds (linear material): solved from the last
+/// constrained level's solution when nested; reported into lj.
+LevelRun solve_contact_level(RunState& st, int level, contact::LinearSystem sys, const solver::Vector* ref,
+                             const std::function<void(const solver::IterationRecord&)>& printer, Json& lj) {
+  const RunConfig& cfg = st.cfg;
+  const contact::Solution* start = cfg.solver.nested && st.last_constrained ? &st.last_constrained->solution : nullptr;
+  ConstrainedLevel cl =
+      solve_constrained_level(cfg, st.hierarchy, level, std::move(sys), st.obstacle, start, ref, printer);
+  if (ref) lj["reference_error"] = cl.solution.reference_error;
+  report_constrained(cfg, st.options, st.verbose, level, cl, lj);
+  LevelRun run;
+  run.result = cl.solution.result;
+  run.t_setup = cl.t_setup;
+  lj["setup_phases"]["constraints"] = cl.t_problem;
+  lj["setup_phases"]["solver"] = cl.t_setup - cl.t_problem;
+  run.t_solve = cl.solution.solve_seconds;
+  run.x = cl.solution.u;
+  run.energy = cl.solution.energy;
+  run.matrix_nonzeros = cl.solver_nonzeros;
+  st.last_constrained = std::move(cl);
+  return run;
+}
+
 /// Assembles and solves one level; returns its report entry.
 Json run_level(RunState& st, int level) {
   const RunConfig& cfg = st.cfg;
@@ -411,21 +434,7 @@ Json run_level(RunState& st, int level) {
   if (st.data.large_deformation) {
     run = solve_large_deformation_level(st, level, sys, ref, lj);
   } else if (cfg.constrained()) {
-    const contact::Solution* start =
-        cfg.solver.nested && st.last_constrained ? &st.last_constrained->solution : nullptr;
-    ConstrainedLevel cl =
-        solve_constrained_level(cfg, st.hierarchy, level, std::move(sys), st.obstacle, start, ref, printer);
-    if (ref) lj["reference_error"] = cl.solution.reference_error;
-    report_constrained(cfg, st.options, st.verbose, level, cl, lj);
-    run.result = cl.solution.result;
-    run.t_setup = cl.t_setup;
-    lj["setup_phases"]["constraints"] = cl.t_problem;
-    lj["setup_phases"]["solver"] = cl.t_setup - cl.t_problem;
-    run.t_solve = cl.solution.solve_seconds;
-    run.x = cl.solution.u;
-    run.energy = cl.solution.energy;
-    run.matrix_nonzeros = cl.solver_nonzeros;
-    st.last_constrained = std::move(cl);
+    run = solve_contact_level(st, level, std::move(sys), ref, printer, lj);
   } else {
     run = solve_linear_level(cfg, st.hierarchy, level, sys, sys.dirichlet_values, st.last ? &*st.last : nullptr,
                              st.last_level, printer);
@@ -433,7 +442,7 @@ Json run_level(RunState& st, int level) {
   }
   if (!st.options.solutions_out.empty()) {
     st.solutions[level] = run.x;
-    st.solution_meshes[level] = mesh_fingerprint(st.hierarchy.level(level));
+    st.solution_meshes[level] = mesh_fingerprint(mesh);
   }
   if (!st.options.quiet)
     std::printf(

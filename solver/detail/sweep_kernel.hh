@@ -55,7 +55,7 @@ inline double row_residual(const Csr& A, const double* b, const double* x, int r
 /// neighbour, and a sum that needs its new value early waits for it: the
 /// sweep then runs at the latency of one row after another instead of the
 /// bandwidth. Measured on the scalar 2D membrane matrix at 1.4e6 dofs,
-/// breadth-first: forward sweep 17.5 ms in column order, 11.3 ms so
+/// breadth-first: forward sweep 17.5 ms in column order, 11.8–12.1 ms so
 /// (refinement numbering, column order: 14.5 ms). Columns sorted.
 template <bool Forward>
 inline double sweep_row_residual(const Csr& A, const double* b, const double* x, int row) {
