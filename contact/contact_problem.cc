@@ -187,7 +187,8 @@ void TransformedSystem::finish() {
       throw ProblemDataError(ProblemPart::data, -1, "",
                              fmt::format("the {} at dof {} (node {}) is not a number: check the obstacle and load data",
                                          !std::isfinite(sys_.b[i]) ? "load" : "obstacle bound", i, i / d));
-  problem_ = std::make_unique<solver::BoxConstrainedProblem>(sys_.A, sys_.b, lo_, hi_, d);
+  problem_ =
+      std::make_unique<solver::BoxConstrainedProblem>(sys_.A, std::move(sys_.b), std::move(lo_), std::move(hi_), d);
 }
 
 solver::Vector TransformedSystem::to_solver(const solver::Vector& u) const {

@@ -32,12 +32,12 @@ class TransformedSystem {
   TransformedSystem& operator=(const TransformedSystem&) = delete;
 
   int block_size() const { return sys_.block_size; }
-  long n_dofs() const { return static_cast<long>(sys_.b.size()); }
+  long n_dofs() const { return static_cast<long>(sys_.A.rows()); }
   /// Ã, b̃ and the bounds (solver coordinates).
   const solver::Matrix& matrix() const { return sys_.A; }
-  const solver::Vector& rhs() const { return sys_.b; }
-  const solver::Vector& lower() const { return lo_; }
-  const solver::Vector& upper() const { return hi_; }
+  const solver::Vector& rhs() const { return problem_->rhs(); }
+  const solver::Vector& lower() const { return problem_->lower(); }
+  const solver::Vector& upper() const { return problem_->upper(); }
   /// Dirichlet dofs and their values: the same in both coordinates (no
   /// frame rotates or changes a fixed dof).
   const solver::DofMask& fixed() const { return sys_.fixed; }
@@ -67,7 +67,9 @@ class TransformedSystem {
   TransformedSystem() = default;
   void finish();  // bounds checks, the BoxConstrainedProblem
 
-  LinearSystem sys_;  // transformed in place
+  // Transformed in place; finish() moves b̃ and the bounds into problem_
+  // (one copy of each: three vectors of the problem's size saved).
+  LinearSystem sys_;
   solver::Vector lo_, hi_;
   std::vector<solver::Matrix> prolongations_;
   // u = T_1 T_2 ⋯ R x̃: the pairs' changes and rotations in pair_order_,

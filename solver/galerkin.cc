@@ -28,6 +28,12 @@ void GalerkinProduct::swap(GalerkinProduct& other) noexcept {
   touched_.swap(other.touched_);
   acc_.swap(other.acc_);
   std::swap(stamp_, other.stamp_);
+  transpose_.swap(other.transpose_);
+  pending_.swap(other.pending_);
+  p_.swap(other.p_);
+  in_p_.swap(other.in_p_);
+  in_rows_.swap(other.in_rows_);
+  in_y_.swap(other.in_y_);
 }
 
 GalerkinProduct::GalerkinProduct(Matrix&& P, const Matrix& A, const DofMask* row_mask) {
@@ -189,6 +195,117 @@ void GalerkinProduct::update(const Matrix& A) {
 void GalerkinProduct::update_rows(const Matrix& A, std::span<const int> coarse_rows) {
   check(A);
   for (int I : coarse_rows) numeric_row(I, A);
+}
+
+// Rows of C are visited in increasing order, so the entries C_JI of row J
+// are met in increasing column I: the next free slot of row J is C_JI's.
+bool GalerkinProduct::build_transpose_positions() {
+  const int nc = static_cast<int>(C_.rows());
+  const int *co = C_.outerIndexPtr(), *ci = C_.innerIndexPtr();
+  std::vector<int> next(co, co + nc);
+  std::vector<int> t(static_cast<size_t>(C_.nonZeros()));
+  for (int I = 0; I < nc; ++I)
+    for (int q = co[I]; q < co[I + 1]; ++q) {
+      const int J = ci[q];
+      if (next[J] >= co[J + 1] || ci[next[J]] != I) return false;  // C_JI is not where symmetry puts it
+      t[q] = next[J]++;
+    }
+  transpose_.swap(t);
+  return true;
+}
+
+bool GalerkinProduct::update_mask_changes(const Matrix& A, std::span<const int> changed, std::vector<int>& rows) {
+  check(A);
+  if (!mask_) throw std::logic_error("GalerkinProduct::update_mask_changes: no row mask is set");
+  if (transpose_.size() != static_cast<size_t>(C_.nonZeros()) && !build_transpose_positions()) return false;
+  const auto nf = static_cast<size_t>(P_.rows()), nc = static_cast<size_t>(P_.cols());
+  if (pending_.size() != nf) pending_.assign(nf, 0);
+  if (p_.size() != nc) {
+    p_.assign(nc, 0.0);
+    in_p_.assign(nc, 0);
+    in_rows_.assign(nc, 0);
+    in_y_.assign(nc, 0);
+  }
+  const char* mask = mask_->data();
+  const int *ao = A.outerIndexPtr(), *ai = A.innerIndexPtr();
+  const double* av = A.valuePtr();
+  const int *po = P_.outerIndexPtr(), *pi = P_.innerIndexPtr();
+  const double* pv = P_.valuePtr();
+  const int *co = C_.outerIndexPtr(), *ci = C_.innerIndexPtr();
+  double* cv = C_.valuePtr();
+  double* y = acc_.data();  // the coarse accumulator, zero between rows
+  const size_t first_row = rows.size();
+  std::vector<int> y_support;
+  for (int m : changed) pending_[m] = 1;
+  for (int m : changed) {
+    // P̂ as after the dofs before m and before the ones after it: k counts
+    // as masked when its mask says so, unless its change is still pending.
+    pending_[m] = 0;
+    const double s = mask[m] ? -1.0 : 1.0;
+    double amm = 0.0;
+    y_support.clear();
+    for (int t = ao[m]; t < ao[m + 1]; ++t) {
+      const int k = ai[t];
+      if (k == m) {
+        amm = av[t];
+        continue;
+      }
+      if ((mask[k] != 0) != (pending_[k] != 0)) continue;
+      for (int q = po[k]; q < po[k + 1]; ++q) {
+        const int J = pi[q];
+        if (!in_y_[J]) {
+          in_y_[J] = 1;
+          y_support.push_back(J);
+        }
+        y[J] += av[t] * pv[q];
+      }
+    }
+    for (int q = po[m]; q < po[m + 1]; ++q) {
+      p_[pi[q]] = pv[q];
+      in_p_[pi[q]] = 1;
+    }
+    // The rows K of supp(p) take every term; an entry C_JK with J outside
+    // supp(p) has only y_J p_K, added through its mirror C_KJ.
+    for (int q = po[m]; q < po[m + 1]; ++q) {
+      const int K = pi[q];
+      const double pK = pv[q], yK = y[K];
+      for (int e = co[K]; e < co[K + 1]; ++e) {
+        const int J = ci[e];
+        const double pJ = p_[J], yJ = y[J];
+        cv[e] += s * (pK * yJ + yK * pJ + amm * pK * pJ);
+        if (!in_p_[J] && yJ != 0.0) cv[transpose_[e]] += s * yJ * pK;
+      }
+      if (!in_rows_[K]) {
+        in_rows_[K] = 1;
+        rows.push_back(K);
+      }
+    }
+    for (int J : y_support) {
+      if (!in_rows_[J] && y[J] != 0.0) {
+        in_rows_[J] = 1;
+        rows.push_back(J);
+      }
+      y[J] = 0.0;
+      in_y_[J] = 0;
+    }
+    for (int q = po[m]; q < po[m + 1]; ++q) {
+      p_[pi[q]] = 0.0;
+      in_p_[pi[q]] = 0;
+    }
+  }
+  for (size_t i = first_row; i < rows.size(); ++i) in_rows_[rows[i]] = 0;
+  return true;
+}
+
+void GalerkinProduct::zero_row_and_column(int I) {
+  if (transpose_.size() != static_cast<size_t>(C_.nonZeros()) && !build_transpose_positions())
+    throw std::logic_error("GalerkinProduct::zero_row_and_column: the pattern of C is not symmetric");
+  const int* co = C_.outerIndexPtr();
+  double* cv = C_.valuePtr();
+  for (int e = co[I]; e < co[I + 1]; ++e) {
+    cv[transpose_[e]] = 0.0;
+    cv[e] = 0.0;
+  }
 }
 
 void GalerkinProduct::set_row_mask(const DofMask* mask) {

@@ -67,6 +67,21 @@ class GalerkinProduct {
   /// the truncation at fine dofs F, those of the A-neighbours of F as well.
   void update_rows(const Matrix& A, std::span<const int> coarse_rows);
 
+  /// The row mask changed at the fine dofs `changed` (each listed once; the
+  /// lent mask already holds the new state). Updates the values by the exact
+  /// change of one dof m at a time: with p = P_m,: and y = Σ A_mk P̂_k,:
+  /// over the unmasked k ≠ m, masking m subtracts p yᵀ + y pᵀ + A_mm p pᵀ and
+  /// unmasking it adds the same. That costs |P_m,:| rows of C per changed dof
+  /// instead of recomputing every coarse row near it (update_rows), which
+  /// for a wide prolongation (smoothed aggregation) is most of the work of a
+  /// TNNMG truncation change. A must be symmetric and the one the values
+  /// were computed with. Appends the coarse rows whose values changed to
+  /// `rows` (no duplicates within the call). False, with nothing changed,
+  /// if the pattern of C is not symmetric.
+  bool update_mask_changes(const Matrix& A, std::span<const int> changed, std::vector<int>& rows);
+  /// Sets row and column I of C to zero (a coarse function that the mask
+  /// made zero; exact, where update_mask_changes() leaves round-off).
+  void zero_row_and_column(int I);
   /// Fine dofs whose P rows count as zero from now on (nullptr: none).
   /// Takes effect at the next update; does not recompute anything.
   void set_row_mask(const DofMask* mask);
@@ -84,9 +99,14 @@ class GalerkinProduct {
   void numeric_row(int I, const Matrix& A);
   void check(const Matrix& A) const;
   unsigned next_stamp();
+  bool build_transpose_positions();
 
   Matrix P_, R_, C_;
-  long a_rows_ = 0, a_nnz_ = 0;  // of the A the pattern was built for
+  std::vector<int> transpose_;               // position of C_JI for each stored C_IJ (built on first use)
+  std::vector<char> pending_;                // fine: changed dofs not yet applied by update_mask_changes
+  std::vector<double> p_;                    // coarse: P_m,: scattered, zero between dofs
+  std::vector<char> in_p_, in_rows_, in_y_;  // coarse markers, zero between calls
+  long a_rows_ = 0, a_nnz_ = 0;              // of the A the pattern was built for
   const DofMask* mask_ = nullptr;
   std::vector<double> w_;       // fine accumulator
   std::vector<unsigned> mark_;  // fine marker (stamp per row)

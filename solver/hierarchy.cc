@@ -62,7 +62,17 @@ double max_abs_row_sum(const Matrix& P) {
 
 }  // namespace
 
-const char* name(TruncationUpdate u) { return u == TruncationUpdate::dirty_rows ? "dirty_rows" : "full"; }
+const char* name(TruncationUpdate u) {
+  switch (u) {
+    case TruncationUpdate::incremental:
+      return "incremental";
+    case TruncationUpdate::dirty_rows:
+      return "dirty_rows";
+    case TruncationUpdate::full:
+      return "full";
+  }
+  return "?";
+}
 
 GalerkinHierarchy::GalerkinHierarchy(const Matrix& fine, DofMask fixed, std::vector<Matrix> prolongations,
                                      int block_size, DirectSolverOptions coarse_options,
@@ -321,8 +331,20 @@ void GalerkinHierarchy::recompute_all() {
   }
 }
 
-void GalerkinHierarchy::dirty_update(const std::vector<int>& changed) {
+void GalerkinHierarchy::dirty_update(const std::vector<int>& changed, TruncationUpdate mode) {
   const int L = finest();
+  std::vector<int> dirty;
+  if (mode == TruncationUpdate::incremental && incremental_finest(changed, dirty)) {
+    if (dirty.empty()) return;
+    if (L == 1) {
+      coarsest_changed();
+      return;
+    }
+    std::vector<int> next;
+    support(L - 1, dirty, next);
+    propagate_dirty(L - 1, std::move(next));
+    return;
+  }
   // A change of the truncation at fine dof m alters the terms P̂_mI A_mk P̂_kJ
   // for all A-neighbours k of m: the dirty coarse rows are the coarse support
   // of the A-neighbourhood of the changed dofs.
@@ -338,9 +360,15 @@ void GalerkinHierarchy::dirty_update(const std::vector<int>& changed) {
       }
     }
   for (int j : neighbourhood) mark[j] = 0;
-  std::vector<int> dirty, next;
   support(L, neighbourhood, dirty);
-  for (int l = L; l >= 1 && !dirty.empty(); --l) {
+  propagate_dirty(L, std::move(dirty));
+}
+
+// Recomputes the given rows of A_{l−1} (from P_l and A_l), then the rows of
+// the coarser levels they reach.
+void GalerkinHierarchy::propagate_dirty(int l, std::vector<int> dirty) {
+  std::vector<int> next;
+  for (; l >= 1 && !dirty.empty(); --l) {
     products_[l].update_rows(matrix(l), dirty);
     fix_dead_rows(l - 1, dirty);
     diag_[l - 1].update_blocks(matrix(l - 1), blocks_of(dirty, bs_), nullptr);
@@ -354,6 +382,47 @@ void GalerkinHierarchy::dirty_update(const std::vector<int>& changed) {
     support(l - 1, dirty, next);
     dirty.swap(next);
   }
+}
+
+// A_{L−1} by rank-two updates. Its dead dofs cannot be found by an exact
+// zero diagonal any more (the updates leave round-off), so they are counted:
+// a coarse dof is dead when no unmasked fine dof has a nonzero in its column
+// of P. A dof that dies gets its row and column zeroed exactly and the unit
+// diagonal; one that comes back loses the unit diagonal before the updates,
+// whose sum then builds its row from zero. False if the product cannot
+// update incrementally (an unsymmetric pattern): nothing changed then.
+bool GalerkinHierarchy::incremental_finest(const std::vector<int>& changed, std::vector<int>& dirty) {
+  const int L = finest();
+  GalerkinProduct& product = products_[L];
+  const Matrix& R = product.restriction();
+  const DofMask& fine_mask = mask_[L];
+  DofMask& dead = mask_[L - 1];
+  std::vector<int> parents, revived, dying;
+  support(L, changed, parents);
+  for (int I : parents) {
+    bool live = false;
+    for (int q = R.outerIndexPtr()[I]; q < R.outerIndexPtr()[I + 1] && !live; ++q)
+      live = R.valuePtr()[q] != 0.0 && !fine_mask[R.innerIndexPtr()[q]];
+    if (dead[I] && live)
+      revived.push_back(I);
+    else if (!dead[I] && !live)
+      dying.push_back(I);
+  }
+  double* values = coarse_result(L - 1).valuePtr();
+  for (int I : revived) values[diag_pos_[L - 1][I]] = 0.0;
+  if (!product.update_mask_changes(*fine_, changed, dirty)) {
+    for (int I : revived) values[diag_pos_[L - 1][I]] = 1.0;
+    return false;
+  }
+  for (int I : revived) dead[I] = 0;
+  for (int I : dying) {
+    product.zero_row_and_column(I);
+    values[diag_pos_[L - 1][I]] = 1.0;
+    dead[I] = 1;
+  }
+  diag_[L - 1].update_blocks(matrix(L - 1), blocks_of(dirty, bs_), nullptr);
+  timings_.incremental_changes += static_cast<long>(changed.size());
+  return true;
 }
 
 void GalerkinHierarchy::set_truncation(const DofMask& frozen, TruncationUpdate mode) {
@@ -381,7 +450,7 @@ void GalerkinHierarchy::set_truncation(const DofMask& frozen, TruncationUpdate m
     recompute_all();
     coarsest_changed();
   } else {
-    dirty_update(changed);
+    dirty_update(changed, mode);
   }
   timings_.truncation_seconds += seconds_since(t0);
 }

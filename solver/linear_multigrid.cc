@@ -23,11 +23,16 @@ LinearMultigrid::LinearMultigrid(const Matrix& A, DofMask fixed, std::vector<Mat
   x_.resize(levels);
   b_.resize(levels);
   r_.resize(levels);
+  // The cycle on level l works on the caller's x and b (finest) or on
+  // x_[l], b_[l] (coarser), and keeps its residual in r_[l] (l ≥ 1): no
+  // finest-level copies of x and b, no coarsest residual.
   for (int l = 0; l < levels; ++l) {
     const long n = h_.matrix(l).rows();
-    x_[l] = Vector::Zero(n);
-    b_[l] = Vector::Zero(n);
-    r_[l] = Vector::Zero(n);
+    if (l < levels - 1) {
+      x_[l] = Vector::Zero(n);
+      b_[l] = Vector::Zero(n);
+    }
+    if (l > 0) r_[l] = Vector::Zero(n);
   }
 }
 

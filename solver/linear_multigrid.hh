@@ -58,7 +58,7 @@ class LinearMultigrid : public Preconditioner {
   /// Truncation (TNNMG): the dofs marked in `frozen` are treated like fixed
   /// ones from now on (rows of P_L cut, never smoothed); coarse matrices are
   /// brought up to date by recomputing the dirty rows only by default.
-  void set_truncation(const DofMask& frozen, TruncationUpdate mode = TruncationUpdate::dirty_rows) {
+  void set_truncation(const DofMask& frozen, TruncationUpdate mode = TruncationUpdate::incremental) {
     h_.set_truncation(frozen, mode);
   }
   /// CG steps with an outdated coarsest factor (DirectSolverOptions::stale_factor_steps).

@@ -53,7 +53,7 @@ struct MonotoneMultigridOptions {
   SweepDirection smoother = SweepDirection::forward;
   int coarse_sweeps = 10;  ///< projected GS on the coarsest level when t·w* is cut back
   ObstacleRestriction restriction = ObstacleRestriction::automatic;
-  TruncationUpdate truncation_update = TruncationUpdate::dirty_rows;
+  TruncationUpdate truncation_update = TruncationUpdate::incremental;
   DirectSolverOptions coarse_solver;
 };
 

@@ -90,7 +90,7 @@ struct PdasOptions {
   /// The preconditioning cycle (block_size is taken from the problem). Keep
   /// it symmetric (symmetric sweeps, pre = post) for CG.
   MultigridOptions linear;
-  TruncationUpdate truncation_update = TruncationUpdate::dirty_rows;
+  TruncationUpdate truncation_update = TruncationUpdate::incremental;
   /// With inexact solves a step does not depend on the active set alone, so
   /// one revisit of an earlier set is not yet proof of a cycle: the set must
   /// come back this many times. (With exact solves the first revisit is.)

@@ -57,7 +57,7 @@ struct TnnmgOptions {
   enum class LinearCorrection { cycles, pcg };
   LinearCorrection linear_correction = LinearCorrection::cycles;
   int linear_cycles = 1;  ///< cycles (or preconditioned CG iterations) per iteration
-  TruncationUpdate truncation_update = TruncationUpdate::dirty_rows;
+  TruncationUpdate truncation_update = TruncationUpdate::incremental;
   /// After a change of the truncation the coarsest factor is kept: the
   /// coarse solves run CG preconditioned by it, and only one that needs more
   /// than this many steps renews it (DirectSolverOptions::

@@ -244,38 +244,73 @@ TEST(LinearMultigrid, IndefiniteCoarseMatrixShiftedOnRequest) {
   EXPECT_TRUE(x.allFinite());
 }
 
-TEST(LinearMultigrid, TruncationDirtyRowsEqualsFullRecompute) {
+TEST(LinearMultigrid, TruncationUpdatesEqualFullRecompute) {
+  // The rank-two updates (incremental) and the dirty rows must give the
+  // matrices, dead coarse dofs and cycles of a full recomputation, through
+  // windows that freeze whole nodes (so that coarse functions die) and
+  // release them again (so that they come back).
   const auto p = make_problem(2, Pde::elasticity, 3, 4, true);
+  // D A D with a random diagonal D: values that do not cancel exactly in
+  // binary, so that round-off left in a dead row would show.
+  const Vector d = (random_vector(p.A.rows(), 21).array().abs() + 0.5).matrix();
+  Matrix A = d.asDiagonal() * p.A * d.asDiagonal();
+  A.makeCompressed();
   MultigridOptions o;
   o.block_size = 2;
-  LinearMultigrid dirty(p.A, p.fixed, p.P, o), full(p.A, p.fixed, p.P, o);
+  LinearMultigrid incremental(A, p.fixed, p.P, o), dirty(A, p.fixed, p.P, o), full(A, p.fixed, p.P, o);
   const Grid& g = p.grid;
-  Vector b = random_vector(p.A.rows(), 8);
-  for (int round = 0; round < 4; ++round) {
-    // Freeze the normal dofs of a moving window of the top face.
+  Vector b = random_vector(A.rows(), 8);
+  long deaths = 0, revivals = 0;
+  std::vector<DofMask> dead_before(full.n_levels());
+  for (int round = 0; round < 6; ++round) {
+    // Rounds 0-2: the normal dofs of a moving window of the top face; 3-4:
+    // every dof of a moving square inside; 5: nothing frozen.
     DofMask frozen(p.A.rows(), 0);
     for (long node = 0; node < g.nodes(); ++node) {
       const auto c = g.coords(node);
-      if (c[1] == g.n - 1 && c[0] >= 3 * round && c[0] < 3 * round + 12) frozen[2 * node + 1] = 1;
+      if (round < 3 && c[1] == g.n - 1 && c[0] >= 3 * round && c[0] < 3 * round + 12) frozen[2 * node + 1] = 1;
+      const int x0 = round == 3 ? 4 : 9;
+      if ((round == 3 || round == 4) && c[0] >= x0 && c[0] < x0 + 9 && c[1] >= 6 && c[1] < 15)
+        frozen[2 * node] = frozen[2 * node + 1] = 1;
     }
-    if (round == 3) std::fill(frozen.begin(), frozen.end(), 0);
+    incremental.set_truncation(frozen, TruncationUpdate::incremental);
     dirty.set_truncation(frozen, TruncationUpdate::dirty_rows);
     full.set_truncation(frozen, TruncationUpdate::full);
-    for (int l = 0; l < dirty.n_levels(); ++l) {
-      const Matrix D = dirty.hierarchy().matrix(l) - full.hierarchy().matrix(l);
-      EXPECT_LT(D.cwiseAbs().sum(), 1e-12 * full.hierarchy().matrix(l).cwiseAbs().sum())
-          << "round " << round << " level " << l;
-    }
-    Vector xd = Vector::Zero(p.A.rows()), xf = xd;
-    dirty.cycle(b, xd);
-    full.cycle(b, xf);
-    EXPECT_LT((xd - xf).norm(), 1e-12 * xf.norm());
-    for (long i = 0; i < xd.size(); ++i) {
-      if (frozen[i] || p.fixed[i]) {
-        ASSERT_EQ(xd[i], 0.0);
+    for (int l = 0; l < full.n_levels(); ++l) {
+      const Matrix& F = full.hierarchy().matrix(l);
+      for (const LinearMultigrid* mg : {&incremental, &dirty}) {
+        const Matrix D = mg->hierarchy().matrix(l) - F;
+        EXPECT_LT(D.cwiseAbs().sum(), 1e-12 * F.cwiseAbs().sum()) << "round " << round << " level " << l;
+        EXPECT_EQ(mg->hierarchy().mask(l), full.hierarchy().mask(l)) << "round " << round << " level " << l;
+      }
+      if (l < full.n_levels() - 1) {
+        // A dead coarse function's row is the unit row, exactly (no round-off
+        // left by the updates for CHOLMOD to pivot on).
+        const Matrix& M = incremental.hierarchy().matrix(l);
+        for (int I = 0; I < M.rows(); ++I)
+          if (incremental.hierarchy().mask(l)[I])
+            for (Matrix::InnerIterator it(M, I); it; ++it) ASSERT_EQ(it.value(), it.col() == I ? 1.0 : 0.0);
+        const DofMask& now = full.hierarchy().mask(l);
+        for (size_t i = 0; i < now.size() && !dead_before[l].empty(); ++i) {
+          deaths += now[i] && !dead_before[l][i];
+          revivals += !now[i] && dead_before[l][i];
+        }
+        dead_before[l] = now;
       }
     }
+    Vector xf = Vector::Zero(p.A.rows());
+    full.cycle(b, xf);
+    for (LinearMultigrid* mg : {&incremental, &dirty}) {
+      Vector x = Vector::Zero(p.A.rows());
+      mg->cycle(b, x);
+      EXPECT_LT((x - xf).norm(), 1e-12 * xf.norm()) << "round " << round;
+      for (long i = 0; i < x.size(); ++i)
+        if (frozen[i] || p.fixed[i]) ASSERT_EQ(x[i], 0.0);
+    }
   }
+  EXPECT_GT(deaths, 0);
+  EXPECT_GT(revivals, 0);
+  EXPECT_GT(incremental.timings().incremental_changes, 0);
   EXPECT_LT(dirty.timings().rows_recomputed, full.timings().rows_recomputed / 3);
 }
 
