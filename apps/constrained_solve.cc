@@ -127,6 +127,10 @@ solver::BoxSolverOptions box_solver_options(const SolverInput& s) {
                                                            : solver::TnnmgOptions::LinearCorrection::cycles;
   o.tnnmg.linear_cycles = s.linear_steps;
   o.tnnmg.coarse_cg_steps = s.coarse_cg_steps;
+  const solver::TruncationUpdate update = s.truncation_update == "full"         ? solver::TruncationUpdate::full
+                                          : s.truncation_update == "dirty-rows" ? solver::TruncationUpdate::dirty_rows
+                                                                                : solver::TruncationUpdate::incremental;
+  o.tnnmg.truncation_update = o.mmg.truncation_update = o.pdas.truncation_update = update;
   o.mmg.pre_smoothing = s.pre_smoothing;
   o.mmg.post_smoothing = s.post_smoothing;
   o.pdas.c = s.pdas_c;

@@ -599,8 +599,8 @@ int run_command(const RunOptions& options, Json* report_out) {
   Json report = report_header(cfg, hierarchy, solve_levels.back());
   report["time_mesh"]["read"] = t_read;  // parameters, mesh, problem data
   report["time_mesh"]["refinement"] = t_refine;
-  RunState st{cfg, options, data,  hierarchy,           obstacle,      true, {}, {}, {}, -1,
-              {},  {},      false, solve_levels.back(), make_run_id(), {}};
+  RunState st{cfg, options, data,  hierarchy,           obstacle,      true, {},  {}, {}, -1,
+              {},  {},      false, solve_levels.back(), make_run_id(), {},   0.0, {}, {}};
   report["run_id"] = st.run_id;
   st.verbose = cfg.solver.verbose && !options.quiet;
   if (!options.reference_in.empty()) {

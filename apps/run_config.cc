@@ -561,6 +561,12 @@ std::vector<KeyDecl> solver_keys() {
                   "level is solved by CG preconditioned by its old Cholesky factor, and the factor is renewed only "
                   "when that needs more than this many steps (0: a new factor at every change)",
                   closed_interval(0, 1000)),
+      string_key("solver.truncation_update", "incremental",
+                 "tnnmg, mmg, pdas-mg: how a change of the truncation reaches the coarse matrices: the first "
+                 "coarse matrix by exact rank-two updates per changed dof and the levels below by their affected "
+                 "rows (incremental), the affected rows on every level (dirty-rows), or everything (full); the same "
+                 "matrices to round-off, for comparison studies",
+                 {"incremental", "dirty-rows", "full"}),
       string_key("solver.outer", "trust-region",
                  "large deformation: the outer loop, the trust-region SQP loop or load-stepped Newton (full "
                  "steps, damped only against inverted cells: the competitor)",
@@ -587,6 +593,7 @@ void read_tnnmg_keys(ParameterSection& s, SolverInput& v) {
   v.linear_correction = s.string("linear_correction");
   v.linear_steps = static_cast<int>(s.integer("linear_steps"));
   v.coarse_cg_steps = static_cast<int>(s.integer("coarse_cg_steps"));
+  v.truncation_update = s.string("truncation_update");
   if (v.linear_correction == "pcg" && (v.smoother != "symmetric" || v.pre_smoothing != v.post_smoothing))
     s.fail("linear_correction",
            "pcg needs a symmetric cycle: smoother = \"symmetric\" and pre_smoothing = "

@@ -214,9 +214,8 @@ bool GalerkinProduct::build_transpose_positions() {
   return true;
 }
 
-bool GalerkinProduct::update_mask_changes(const Matrix& A, std::span<const int> changed, std::vector<int>& rows) {
-  check(A);
-  if (!mask_) throw std::logic_error("GalerkinProduct::update_mask_changes: no row mask is set");
+bool GalerkinProduct::prepare_changes() {
+  if (!mask_) throw std::logic_error("GalerkinProduct: mask changes need a row mask");
   if (transpose_.size() != static_cast<size_t>(C_.nonZeros()) && !build_transpose_positions()) return false;
   const auto nf = static_cast<size_t>(P_.rows()), nc = static_cast<size_t>(P_.cols());
   if (pending_.size() != nf) pending_.assign(nf, 0);
@@ -226,22 +225,78 @@ bool GalerkinProduct::update_mask_changes(const Matrix& A, std::span<const int> 
     in_rows_.assign(nc, 0);
     in_y_.assign(nc, 0);
   }
+  return true;
+}
+
+// C += s (u vᵀ + v uᵀ + a u uᵀ), u in p_ (support u_support, marked in in_p_),
+// v in acc_ (support v_support, marked in in_y_); both left zero. The rows K
+// of supp(u) take every term; an entry C_JK with J outside supp(u) has only
+// v_J u_K, added through its mirror C_KJ.
+void GalerkinProduct::add_rank_two(double s, double a, const std::vector<int>& u_support,
+                                   const std::vector<int>& v_support, std::vector<int>& rows, RankTwoChanges* applied) {
+  const int *co = C_.outerIndexPtr(), *ci = C_.innerIndexPtr();
+  double* cv = C_.valuePtr();
+  const double* u = p_.data();
+  double* v = acc_.data();
+  for (int K : u_support) {
+    const double uK = u[K], vK = v[K];
+    for (int e = co[K]; e < co[K + 1]; ++e) {
+      const int J = ci[e];
+      const double uJ = u[J], vJ = v[J];
+      cv[e] += s * (uK * vJ + vK * uJ + a * uK * uJ);
+      if (!in_p_[J] && vJ != 0.0) cv[transpose_[e]] += s * vJ * uK;
+    }
+    if (!in_rows_[K]) {
+      in_rows_[K] = 1;
+      rows.push_back(K);
+    }
+  }
+  if (applied) {
+    applied->s.push_back(s);
+    applied->a.push_back(a);
+    for (int K : u_support) {
+      applied->index.push_back(K);
+      applied->value.push_back(u[K]);
+    }
+    applied->start.push_back(static_cast<int>(applied->index.size()));
+    for (int J : v_support)
+      if (v[J] != 0.0) {
+        applied->index.push_back(J);
+        applied->value.push_back(v[J]);
+      }
+    applied->start.push_back(static_cast<int>(applied->index.size()));
+  }
+  for (int J : v_support) {
+    if (!in_rows_[J] && v[J] != 0.0) {
+      in_rows_[J] = 1;
+      rows.push_back(J);
+    }
+    v[J] = 0.0;
+    in_y_[J] = 0;
+  }
+  for (int K : u_support) {
+    p_[K] = 0.0;
+    in_p_[K] = 0;
+  }
+}
+
+bool GalerkinProduct::update_mask_changes(const Matrix& A, std::span<const int> changed, std::vector<int>& rows,
+                                          RankTwoChanges* applied) {
+  check(A);
+  if (!prepare_changes()) return false;
   const char* mask = mask_->data();
   const int *ao = A.outerIndexPtr(), *ai = A.innerIndexPtr();
   const double* av = A.valuePtr();
   const int *po = P_.outerIndexPtr(), *pi = P_.innerIndexPtr();
   const double* pv = P_.valuePtr();
-  const int *co = C_.outerIndexPtr(), *ci = C_.innerIndexPtr();
-  double* cv = C_.valuePtr();
   double* y = acc_.data();  // the coarse accumulator, zero between rows
   const size_t first_row = rows.size();
-  std::vector<int> y_support;
+  std::vector<int> u_support, y_support;
   for (int m : changed) pending_[m] = 1;
   for (int m : changed) {
     // P̂ as after the dofs before m and before the ones after it: k counts
-    // as masked when its mask says so, unless its change is still pending.
+    // as masked when its mask says so, unless its flip is still pending.
     pending_[m] = 0;
-    const double s = mask[m] ? -1.0 : 1.0;
     double amm = 0.0;
     y_support.clear();
     for (int t = ao[m]; t < ao[m + 1]; ++t) {
@@ -260,39 +315,50 @@ bool GalerkinProduct::update_mask_changes(const Matrix& A, std::span<const int> 
         y[J] += av[t] * pv[q];
       }
     }
+    u_support.clear();
     for (int q = po[m]; q < po[m + 1]; ++q) {
       p_[pi[q]] = pv[q];
       in_p_[pi[q]] = 1;
+      u_support.push_back(pi[q]);
     }
-    // The rows K of supp(p) take every term; an entry C_JK with J outside
-    // supp(p) has only y_J p_K, added through its mirror C_KJ.
-    for (int q = po[m]; q < po[m + 1]; ++q) {
-      const int K = pi[q];
-      const double pK = pv[q], yK = y[K];
-      for (int e = co[K]; e < co[K + 1]; ++e) {
-        const int J = ci[e];
-        const double pJ = p_[J], yJ = y[J];
-        cv[e] += s * (pK * yJ + yK * pJ + amm * pK * pJ);
-        if (!in_p_[J] && yJ != 0.0) cv[transpose_[e]] += s * yJ * pK;
-      }
-      if (!in_rows_[K]) {
-        in_rows_[K] = 1;
-        rows.push_back(K);
-      }
-    }
-    for (int J : y_support) {
-      if (!in_rows_[J] && y[J] != 0.0) {
-        in_rows_[J] = 1;
-        rows.push_back(J);
-      }
-      y[J] = 0.0;
-      in_y_[J] = 0;
-    }
-    for (int q = po[m]; q < po[m + 1]; ++q) {
-      p_[pi[q]] = 0.0;
-      in_p_[pi[q]] = 0;
-    }
+    add_rank_two(mask[m] ? -1.0 : 1.0, amm, u_support, y_support, rows, applied);
   }
+  for (size_t i = first_row; i < rows.size(); ++i) in_rows_[rows[i]] = 0;
+  return true;
+}
+
+bool GalerkinProduct::apply_changes(const RankTwoChanges& changes, std::span<const int> mask_changed,
+                                    std::vector<int>& rows, RankTwoChanges* applied) {
+  if (!prepare_changes()) return false;
+  const char* mask = mask_->data();
+  const int *po = P_.outerIndexPtr(), *pi = P_.innerIndexPtr();
+  const double* pv = P_.valuePtr();
+  const size_t first_row = rows.size();
+  for (int m : mask_changed) pending_[m] = 1;
+  std::vector<int> u_support, v_support;
+  // w = P̂ᵀ x into the dense array w with marker `in`, support appended.
+  auto restrict_into = [&](int begin, int end, double* w, char* in, std::vector<int>& support) {
+    support.clear();
+    for (int e = begin; e < end; ++e) {
+      const int i = changes.index[e];
+      if ((mask[i] != 0) != (pending_[i] != 0)) continue;  // masked before the flips
+      const double x = changes.value[e];
+      for (int q = po[i]; q < po[i + 1]; ++q) {
+        const int J = pi[q];
+        if (!in[J]) {
+          in[J] = 1;
+          support.push_back(J);
+        }
+        w[J] += x * pv[q];
+      }
+    }
+  };
+  for (int t = 0; t < changes.size(); ++t) {
+    restrict_into(changes.start[2 * t], changes.start[2 * t + 1], p_.data(), in_p_.data(), u_support);
+    restrict_into(changes.start[2 * t + 1], changes.start[2 * t + 2], acc_.data(), in_y_.data(), v_support);
+    add_rank_two(changes.s[t], changes.a[t], u_support, v_support, rows, applied);
+  }
+  for (int m : mask_changed) pending_[m] = 0;
   for (size_t i = first_row; i < rows.size(); ++i) in_rows_[rows[i]] = 0;
   return true;
 }

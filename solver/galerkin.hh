@@ -27,6 +27,26 @@ namespace cmg::solver {
 /// diagonal. Same as GalerkinProduct(P, A).result(), without keeping state.
 Matrix galerkin_product(const Matrix& P, const Matrix& A);
 
+/// Symmetric changes Σ_t s_t (u_t v_tᵀ + v_t u_tᵀ + a_t u_t u_tᵀ) of a matrix,
+/// u_t and v_t sparse: the form in which a truncation change of the fine
+/// level reaches every coarse matrix (GalerkinProduct::update_mask_changes,
+/// apply_changes): restricted by P̂ᵀ a change keeps its form, so it passes
+/// down the levels without recomputing their rows.
+struct RankTwoChanges {
+  std::vector<double> s, a;
+  std::vector<int> start{0};  ///< u_t = entries [start[2t], start[2t+1]), v_t = [start[2t+1], start[2t+2])
+  std::vector<int> index;
+  std::vector<double> value;
+  int size() const { return static_cast<int>(s.size()); }
+  void clear() {
+    s.clear();
+    a.clear();
+    start.assign(1, 0);
+    index.clear();
+    value.clear();
+  }
+};
+
 /// Pᵀ A P with a reusable symbolic pattern.
 ///
 /// Owns a copy of P and of Pᵀ. The pattern is computed from the structural
@@ -75,10 +95,20 @@ class GalerkinProduct {
   /// instead of recomputing every coarse row near it (update_rows), which
   /// for a wide prolongation (smoothed aggregation) is most of the work of a
   /// TNNMG truncation change. A must be symmetric and the one the values
-  /// were computed with. Appends the coarse rows whose values changed to
-  /// `rows` (no duplicates within the call). False, with nothing changed,
-  /// if the pattern of C is not symmetric.
-  bool update_mask_changes(const Matrix& A, std::span<const int> changed, std::vector<int>& rows);
+  /// were computed with (or, for dofs whose mask is cleared, A as it is
+  /// now). Appends the coarse rows whose values changed to `rows` (no
+  /// duplicates within the call) and, if given, the changes applied to
+  /// `applied`. False, with nothing changed, if the pattern of C is not
+  /// symmetric.
+  bool update_mask_changes(const Matrix& A, std::span<const int> changed, std::vector<int>& rows,
+                           RankTwoChanges* applied = nullptr);
+  /// A changed by `changes` (fine coordinates) since the values were
+  /// computed: adds P̂ᵀ ΔA P̂, with P̂ the rows of P unmasked as they were
+  /// before the dofs `mask_changed` flipped (the mask holds the new state;
+  /// apply those flips afterwards with update_mask_changes). Rows and
+  /// `applied` as there; false if the pattern of C is not symmetric.
+  bool apply_changes(const RankTwoChanges& changes, std::span<const int> mask_changed, std::vector<int>& rows,
+                     RankTwoChanges* applied = nullptr);
   /// Sets row and column I of C to zero (a coarse function that the mask
   /// made zero; exact, where update_mask_changes() leaves round-off).
   void zero_row_and_column(int I);
@@ -100,11 +130,14 @@ class GalerkinProduct {
   void check(const Matrix& A) const;
   unsigned next_stamp();
   bool build_transpose_positions();
+  bool prepare_changes();
+  void add_rank_two(double s, double a, const std::vector<int>& u_support, const std::vector<int>& v_support,
+                    std::vector<int>& rows, RankTwoChanges* applied);
 
   Matrix P_, R_, C_;
   std::vector<int> transpose_;               // position of C_JI for each stored C_IJ (built on first use)
-  std::vector<char> pending_;                // fine: changed dofs not yet applied by update_mask_changes
-  std::vector<double> p_;                    // coarse: P_m,: scattered, zero between dofs
+  std::vector<char> pending_;                // fine: mask flips not yet applied
+  std::vector<double> p_;                    // coarse: u of the change at hand, zero between changes (v in acc_)
   std::vector<char> in_p_, in_rows_, in_y_;  // coarse markers, zero between calls
   long a_rows_ = 0, a_nnz_ = 0;              // of the A the pattern was built for
   const DofMask* mask_ = nullptr;

@@ -333,24 +333,13 @@ void GalerkinHierarchy::recompute_all() {
 
 void GalerkinHierarchy::dirty_update(const std::vector<int>& changed, TruncationUpdate mode) {
   const int L = finest();
-  std::vector<int> dirty;
-  if (mode == TruncationUpdate::incremental && incremental_finest(changed, dirty)) {
-    if (dirty.empty()) return;
-    if (L == 1) {
-      coarsest_changed();
-      return;
-    }
-    std::vector<int> next;
-    support(L - 1, dirty, next);
-    propagate_dirty(L - 1, std::move(next));
-    return;
-  }
+  if (mode == TruncationUpdate::incremental && incremental_update(changed)) return;
   // A change of the truncation at fine dof m alters the terms P̂_mI A_mk P̂_kJ
   // for all A-neighbours k of m: the dirty coarse rows are the coarse support
   // of the A-neighbourhood of the changed dofs.
   const Matrix& A = *fine_;
   auto& mark = marker_[L];
-  std::vector<int> neighbourhood;
+  std::vector<int> neighbourhood, dirty;
   for (int m : changed)
     for (int k = A.outerIndexPtr()[m]; k < A.outerIndexPtr()[m + 1]; ++k) {
       const int j = A.innerIndexPtr()[k];
@@ -384,44 +373,81 @@ void GalerkinHierarchy::propagate_dirty(int l, std::vector<int> dirty) {
   }
 }
 
-// A_{L−1} by rank-two updates. Its dead dofs cannot be found by an exact
-// zero diagonal any more (the updates leave round-off), so they are counted:
-// a coarse dof is dead when no unmasked fine dof has a nonzero in its column
-// of P. A dof that dies gets its row and column zeroed exactly and the unit
-// diagonal; one that comes back loses the unit diagonal before the updates,
-// whose sum then builds its row from zero. False if the product cannot
-// update incrementally (an unsymmetric pattern): nothing changed then.
-bool GalerkinHierarchy::incremental_finest(const std::vector<int>& changed, std::vector<int>& dirty) {
+// Every coarse matrix by rank-two updates (GalerkinProduct::update_mask_changes
+// on the finest level, apply_changes below it): the truncation change of
+// the fine dofs becomes changes Σ s (u vᵀ + v uᵀ + a u uᵀ) of A_{L−1}, which
+// P̂ᵀ·P̂ carries down level by level. Dead coarse dofs cannot be found by an
+// exact zero diagonal any more (the updates leave round-off), so they are
+// counted: a coarse dof is dead when none of its children with a nonzero in
+// its column of P is unmasked. A dof that dies gets its row and column
+// zeroed exactly and the unit diagonal, and its mask set after the changes
+// have passed it (with its new row, zero, masking it changes nothing below);
+// one that comes back loses the unit diagonal before the changes build its
+// row from zero, and is unmasked on the level below by update_mask_changes
+// with that row. False if a product cannot update this way (an unsymmetric
+// pattern): then only levels that are already up to date were changed, and
+// the caller recomputes the rest by dirty rows... which here means all of
+// them, as it starts from the finest.
+bool GalerkinHierarchy::incremental_update(const std::vector<int>& changed) {
   const int L = finest();
-  GalerkinProduct& product = products_[L];
-  const Matrix& R = product.restriction();
-  const DofMask& fine_mask = mask_[L];
-  DofMask& dead = mask_[L - 1];
-  std::vector<int> parents, revived, dying;
-  support(L, changed, parents);
-  for (int I : parents) {
-    bool live = false;
-    for (int q = R.outerIndexPtr()[I]; q < R.outerIndexPtr()[I + 1] && !live; ++q)
-      live = R.valuePtr()[q] != 0.0 && !fine_mask[R.innerIndexPtr()[q]];
-    if (dead[I] && live)
-      revived.push_back(I);
-    else if (!dead[I] && !live)
-      dying.push_back(I);
+  RankTwoChanges changes, next_changes;
+  std::vector<int> flipped = changed, next_flipped, parents, revived, dying, rows;
+  for (int l = L; l >= 1; --l) {
+    GalerkinProduct& product = products_[l];
+    const Matrix& R = product.restriction();
+    DofMask& dead = mask_[l - 1];
+    // Dead transitions on level l − 1 caused by the flips on level l.
+    support(l, flipped, parents);
+    revived.clear();
+    dying.clear();
+    for (int I : parents) {
+      bool live = false;
+      for (int q = R.outerIndexPtr()[I]; q < R.outerIndexPtr()[I + 1] && !live; ++q)
+        live = R.valuePtr()[q] != 0.0 && !mask_[l][R.innerIndexPtr()[q]];
+      if (dead[I] && live)
+        revived.push_back(I);
+      else if (!dead[I] && !live)
+        dying.push_back(I);
+    }
+    double* values = coarse_result(l - 1).valuePtr();
+    for (int I : revived) values[diag_pos_[l - 1][I]] = 0.0;
+    rows.clear();
+    next_changes.clear();
+    bool ok = true;
+    if (l < L) ok = product.apply_changes(changes, flipped, rows, &next_changes);
+    // Flips to masked on a coarse level change nothing more (the dof's row
+    // is zero now); flips to unmasked add the dof's new row.
+    std::vector<int> unmasked;
+    if (l == L)
+      unmasked = flipped;
+    else
+      for (int i : flipped)
+        if (!mask_[l][i]) unmasked.push_back(i);
+    if (ok) ok = product.update_mask_changes(matrix(l), unmasked, rows, &next_changes);
+    if (!ok) {
+      if (l == L) {
+        for (int I : revived) values[diag_pos_[l - 1][I]] = 1.0;
+        return false;
+      }
+      throw std::logic_error("GalerkinHierarchy: a coarse product lost its symmetric pattern");
+    }
+    for (int I : revived) dead[I] = 0;
+    for (int I : dying) {
+      product.zero_row_and_column(I);
+      values[diag_pos_[l - 1][I]] = 1.0;
+      dead[I] = 1;
+    }
+    diag_[l - 1].update_blocks(matrix(l - 1), blocks_of(rows, bs_), nullptr);
+    timings_.rows_updated += static_cast<long>(rows.size());
+    if (rows.empty() && revived.empty() && dying.empty()) return true;
+    if (l == 1) {
+      coarsest_changed();
+      return true;
+    }
+    std::swap(changes, next_changes);
+    flipped = revived;
+    flipped.insert(flipped.end(), dying.begin(), dying.end());
   }
-  double* values = coarse_result(L - 1).valuePtr();
-  for (int I : revived) values[diag_pos_[L - 1][I]] = 0.0;
-  if (!product.update_mask_changes(*fine_, changed, dirty)) {
-    for (int I : revived) values[diag_pos_[L - 1][I]] = 1.0;
-    return false;
-  }
-  for (int I : revived) dead[I] = 0;
-  for (int I : dying) {
-    product.zero_row_and_column(I);
-    values[diag_pos_[L - 1][I]] = 1.0;
-    dead[I] = 1;
-  }
-  diag_[L - 1].update_blocks(matrix(L - 1), blocks_of(dirty, bs_), nullptr);
-  timings_.incremental_changes += static_cast<long>(changed.size());
   return true;
 }
 

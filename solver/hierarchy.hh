@@ -41,9 +41,8 @@ namespace cmg::solver {
 
 /// How set_truncation() brings the coarse matrices up to date.
 enum class TruncationUpdate {
-  /// A_{L−1} by the exact rank-two change of each changed fine dof
-  /// (GalerkinProduct::update_mask_changes), the levels below by dirty rows
-  /// (default)
+  /// every level by the exact rank-two changes that the changed fine dofs
+  /// cause (GalerkinProduct::update_mask_changes, apply_changes; default)
   incremental,
   dirty_rows,  ///< recompute the coarse rows affected by the change, on every level
   full         ///< recompute every level (for comparison and testing)
@@ -58,7 +57,7 @@ struct HierarchyTimings {
   double truncation_seconds = 0.0;              ///< all set_truncation() calls so far
   long truncation_updates = 0;                  ///< number of set_truncation() calls that changed something
   long rows_recomputed = 0;                     ///< coarse rows recomputed by those calls (all levels)
-  long incremental_changes = 0;                 ///< fine dofs applied to A_{L−1} by rank-two updates
+  long rows_updated = 0;                        ///< coarse rows changed by rank-two updates (incremental, all levels)
   long regularized_coarse_factorizations = 0;   ///< coarse matrices with dependent truncated functions (shifted)
   long coarse_refactorizations = 0;             ///< coarsest factorisations after setup (truncation, new values)
   double coarse_refactorization_seconds = 0.0;  ///< their time (part of truncation_seconds in TNNMG)
@@ -144,7 +143,7 @@ class GalerkinHierarchy {
   bool coarse_functions_dependent() const;
   void recompute_all();
   void dirty_update(const std::vector<int>& changed, TruncationUpdate mode);
-  bool incremental_finest(const std::vector<int>& changed, std::vector<int>& dirty);
+  bool incremental_update(const std::vector<int>& changed);
   void propagate_dirty(int l, std::vector<int> dirty);
   void support(int l, std::span<const int> fine_rows, std::vector<int>& coarse_rows);
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 #include "solver/block_structure.hh"
 #include "solver/cg.hh"
@@ -261,6 +262,7 @@ TEST(LinearMultigrid, TruncationUpdatesEqualFullRecompute) {
   const Grid& g = p.grid;
   Vector b = random_vector(A.rows(), 8);
   long deaths = 0, revivals = 0;
+  std::set<int> levels_with_transitions;
   std::vector<DofMask> dead_before(full.n_levels());
   for (int round = 0; round < 6; ++round) {
     // Rounds 0-2: the normal dofs of a moving window of the top face; 3-4:
@@ -269,8 +271,8 @@ TEST(LinearMultigrid, TruncationUpdatesEqualFullRecompute) {
     for (long node = 0; node < g.nodes(); ++node) {
       const auto c = g.coords(node);
       if (round < 3 && c[1] == g.n - 1 && c[0] >= 3 * round && c[0] < 3 * round + 12) frozen[2 * node + 1] = 1;
-      const int x0 = round == 3 ? 4 : 9;
-      if ((round == 3 || round == 4) && c[0] >= x0 && c[0] < x0 + 9 && c[1] >= 6 && c[1] < 15)
+      const int x0 = round == 3 ? 2 : 10;  // 17 × 17 nodes: dead coarse dofs on two levels
+      if ((round == 3 || round == 4) && c[0] >= x0 && c[0] < x0 + 17 && c[1] >= 6 && c[1] < 23)
         frozen[2 * node] = frozen[2 * node + 1] = 1;
     }
     incremental.set_truncation(frozen, TruncationUpdate::incremental);
@@ -293,6 +295,7 @@ TEST(LinearMultigrid, TruncationUpdatesEqualFullRecompute) {
         const DofMask& now = full.hierarchy().mask(l);
         for (size_t i = 0; i < now.size() && !dead_before[l].empty(); ++i) {
           deaths += now[i] && !dead_before[l][i];
+          if (now[i] != dead_before[l][i]) levels_with_transitions.insert(l);
           revivals += !now[i] && dead_before[l][i];
         }
         dead_before[l] = now;
@@ -310,7 +313,8 @@ TEST(LinearMultigrid, TruncationUpdatesEqualFullRecompute) {
   }
   EXPECT_GT(deaths, 0);
   EXPECT_GT(revivals, 0);
-  EXPECT_GT(incremental.timings().incremental_changes, 0);
+  EXPECT_GE(levels_with_transitions.size(), 2u);  // the changes carried below the first coarse level
+  EXPECT_GT(incremental.timings().rows_updated, 0);
   EXPECT_LT(dirty.timings().rows_recomputed, full.timings().rows_recomputed / 3);
 }
 
