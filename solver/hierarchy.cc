@@ -385,9 +385,7 @@ void GalerkinHierarchy::propagate_dirty(int l, std::vector<int> dirty) {
 // one that comes back loses the unit diagonal before the changes build its
 // row from zero, and is unmasked on the level below by update_mask_changes
 // with that row. False if a product cannot update this way (an unsymmetric
-// pattern): then only levels that are already up to date were changed, and
-// the caller recomputes the rest by dirty rows... which here means all of
-// them, as it starts from the finest.
+// pattern of A_{L−1}): nothing changed then, and the caller uses dirty rows.
 bool GalerkinHierarchy::incremental_update(const std::vector<int>& changed) {
   const int L = finest();
   RankTwoChanges changes, next_changes;
@@ -425,11 +423,12 @@ bool GalerkinHierarchy::incremental_update(const std::vector<int>& changed) {
         if (!mask_[l][i]) unmasked.push_back(i);
     if (ok) ok = product.update_mask_changes(matrix(l), unmasked, rows, &next_changes);
     if (!ok) {
-      if (l == L) {
-        for (int I : revived) values[diag_pos_[l - 1][I]] = 1.0;
-        return false;
-      }
-      throw std::logic_error("GalerkinHierarchy: a coarse product lost its symmetric pattern");
+      for (int I : revived) values[diag_pos_[l - 1][I]] = 1.0;
+      if (l == L) return false;
+      // Levels L−1..l are up to date; recompute the rest (not expected: a
+      // symmetric A_{L−1} gives symmetric patterns below).
+      propagate_dirty(l, all_rows(matrix(l - 1).rows()));
+      return true;
     }
     for (int I : revived) dead[I] = 0;
     for (int I : dying) {

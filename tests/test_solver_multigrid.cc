@@ -318,6 +318,34 @@ TEST(LinearMultigrid, TruncationUpdatesEqualFullRecompute) {
   EXPECT_LT(dirty.timings().rows_recomputed, full.timings().rows_recomputed / 3);
 }
 
+TEST(LinearMultigrid, AStructurallyUnsymmetricMatrixGetsItsTruncationByDirtyRows) {
+  // The rank-two updates need C_JI's position for every C_IJ; an explicit
+  // zero stored on one side of A only makes the coarse pattern unsymmetric,
+  // and the update must fall back to dirty rows with the same result.
+  const auto p = make_problem(2, Pde::laplace, 3, 3);
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < p.A.outerSize(); ++i)
+    for (Matrix::InnerIterator it(p.A, i); it; ++it) t.emplace_back(it.row(), it.col(), it.value());
+  const int near = static_cast<int>(p.grid.index({2, 2, 0})), far = static_cast<int>(p.grid.index({12, 12, 0}));
+  ASSERT_FALSE(p.fixed[near] || p.fixed[far]);  // fixed rows are cut from P_L, and their couplings with them
+  t.emplace_back(near, far, 0.0);
+  Matrix A(p.A.rows(), p.A.cols());
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  ASSERT_EQ(A.nonZeros(), p.A.nonZeros() + 1);
+  LinearMultigrid incremental(A, p.fixed, p.P), full(A, p.fixed, p.P);
+  DofMask frozen(A.rows(), 0);
+  for (long i = 0; i < A.rows(); i += 3) frozen[i] = !p.fixed[i];
+  incremental.set_truncation(frozen, TruncationUpdate::incremental);
+  full.set_truncation(frozen, TruncationUpdate::full);
+  for (int l = 0; l < full.n_levels(); ++l) {
+    const Matrix D = incremental.hierarchy().matrix(l) - full.hierarchy().matrix(l);
+    EXPECT_LT(D.cwiseAbs().sum(), 1e-12 * full.hierarchy().matrix(l).cwiseAbs().sum()) << "level " << l;
+  }
+  EXPECT_EQ(incremental.timings().rows_updated, 0);
+  EXPECT_GT(incremental.timings().rows_recomputed, 0);
+}
+
 TEST(LinearMultigrid, AnOutdatedCoarseFactorPreconditionsCgUntilItNoLongerServes) {
   // After each truncation change the coarsest matrix differs from the one
   // factorised. With stale_factor_steps the coarse solve is CG with the old
