@@ -8,10 +8,13 @@
 // (active) dofs are cut: P̂_L = P_L with those rows zeroed, and since P̂_L's
 // rows vanish there, P̂_Lᵀ Â P̂_L = P̂_Lᵀ A P̂_L, so Â is never formed. The
 // frozen set lives near the contact surface and changes little from one
-// iteration to the next, so set_truncation() recomputes only the coarse rows
-// that depend on the changed dofs ("dirty rows"): on level L−1 the coarse
-// support of the A-neighbourhood of the changed dofs, below that the coarse
-// support of the dirty set of the level above.
+// iteration to the next, so set_truncation() touches only what the changed
+// dofs change: by default as exact rank-two changes per changed dof, carried
+// down the levels (TruncationUpdate::incremental, GalerkinProduct::
+// update_mask_changes and apply_changes), or by recomputing the coarse rows
+// that depend on them ("dirty rows"): on level L−1 the coarse support of the
+// A-neighbourhood of the changed dofs, below that the coarse support of the
+// dirty set of the level above.
 //
 // A change of the truncation changes the coarsest matrix too; with
 // DirectSolverOptions::stale_factor_steps its factor is renewed only when CG
