@@ -436,7 +436,10 @@ bool GalerkinHierarchy::incremental_update(const std::vector<int>& changed) {
       values[diag_pos_[l - 1][I]] = 1.0;
       dead[I] = 1;
     }
-    diag_[l - 1].update_blocks(matrix(l - 1), blocks_of(rows, bs_), nullptr);
+    std::vector<int> diagonal_rows = rows;  // dead transitions too, even where no value changed
+    diagonal_rows.insert(diagonal_rows.end(), revived.begin(), revived.end());
+    diagonal_rows.insert(diagonal_rows.end(), dying.begin(), dying.end());
+    diag_[l - 1].update_blocks(matrix(l - 1), blocks_of(diagonal_rows, bs_), nullptr);
     timings_.rows_updated += static_cast<long>(rows.size());
     if (rows.empty() && revived.empty() && dying.empty()) return true;
     if (l == 1) {
