@@ -389,7 +389,7 @@ void GalerkinHierarchy::propagate_dirty(int l, std::vector<int> dirty) {
 bool GalerkinHierarchy::incremental_update(const std::vector<int>& changed) {
   const int L = finest();
   RankTwoChanges changes, next_changes;
-  std::vector<int> flipped = changed, next_flipped, parents, revived, dying, rows;
+  std::vector<int> flipped = changed, parents, revived, dying, rows;
   for (int l = L; l >= 1; --l) {
     GalerkinProduct& product = products_[l];
     const Matrix& R = product.restriction();
