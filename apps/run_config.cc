@@ -502,48 +502,9 @@ KeyDecl tolerance_key() {
   return k;
 }
 
-std::vector<KeyDecl> solver_keys() {
-  std::vector<std::string> all = kLinearSolvers;
-  all.insert(all.end(), kConstrainedSolvers.begin(), kConstrainedSolvers.end());
+// The keys of the constrained solvers (tnnmg, mmg, pdas) and of the large-deformation outer loop.
+std::vector<KeyDecl> constrained_solver_keys() {
   return {
-      string_key("solver.type", std::nullopt,
-                 "linear problems: mg, mg-cg, direct; signorini, obstacle: tnnmg, mmg, pgs, pdas-cholmod, pdas-mg, "
-                 "petsc-rsls, petsc-ssls (PETSc, in contactmg-petsc)",
-                 all)
-          .note("default: \"tnnmg\" for signorini and obstacle, \"mg-cg\" otherwise"),
-      tolerance_key(),
-      number_key("solver.discretization_fraction", solver::LoopOptions{}.discretization_fraction,
-                 "tolerance = \"discretization\": the algebraic error estimate rate/(1-rate)*|correction|_A must "
-                 "fall below this fraction of the level's discretization error estimate |x_k - P x_(l-1)|_A",
-                 open_interval(0, 1)),
-      integer_key("solver.max_iterations", contact::ContactSolveOptions{}.max_iterations,
-                  "the most iterations (pdas: active-set steps)", closed_interval(1, 1e6)),
-      integer_key("solver.pre_smoothing", solver::MultigridOptions{}.pre_smoothing,
-                  "Gauss-Seidel sweeps before the coarse correction, every level (the linear cycle, also inside "
-                  "tnnmg and pdas-mg; mmg: projected sweeps); not both 0",
-                  closed_interval(0, 100)),
-      integer_key("solver.post_smoothing", solver::MultigridOptions{}.post_smoothing,
-                  "sweeps after the coarse correction (as pre_smoothing)", closed_interval(0, 100)),
-      string_key("solver.cycle", "V", "the linear cycle (mg, mg-cg, inside tnnmg and pdas-mg)", {"V", "W"}),
-      string_key("solver.smoother", "symmetric",
-                 "the sweep direction of the linear cycle of mg and mg-cg (constrained solvers: only checked for "
-                 "linear_correction = \"pcg\")",
-                 {"symmetric", "forward", "backward"}),
-      integer_key("solver.coarsest_dofs", SolverInput{}.coarsest_dofs,
-                  "the largest coarsest level solved by Cholesky: below a coarsest mesh level with more dofs, "
-                  "smoothed-aggregation levels (rigid-body modes) are added until the coarsest has at most this "
-                  "many (mg, mg-cg, tnnmg, pdas-mg; not mmg, whose obstacle restriction needs the mesh levels; "
-                  "0: never)",
-                  closed_interval(0, 1e8)),
-      string_key("solver.levels", "finest", "solve on the finest level only, or on every level from first_level",
-                 {"finest", "all"}),
-      integer_key("solver.first_level", 1, "with levels = \"all\": the first level solved", closed_interval(0, 12)),
-      boolean_key("solver.nested", false, "start each solved level from the previous level's solution, prolongated"),
-      boolean_key("solver.verbose", true, "print the iteration tables (--quiet also turns them off)"),
-      boolean_key("solver.compare_linear", false,
-                  "signorini, obstacle: also solve without the constraints by linear multigrid, report both times"),
-      number_key("solver.pdas_c", solver::PdasOptions{}.c, "pdas: the complementarity parameter, relative to diag A",
-                 above(0)),
       integer_key("solver.nonlinear_pre_smoothing", solver::TnnmgOptions{}.pre_smoothing,
                   "tnnmg: projected Gauss-Seidel sweeps before the truncated linear correction (read for every "
                   "constrained solver, so that one file serves `contactmg compare`)",
@@ -585,6 +546,53 @@ std::vector<KeyDecl> solver_keys() {
                   "Lagrangian; fewer outer iterations on sliding and curved contacts, off by default (see "
                   "contact/large_deformation.hh)"),
   };
+}
+
+std::vector<KeyDecl> solver_keys() {
+  std::vector<std::string> all = kLinearSolvers;
+  all.insert(all.end(), kConstrainedSolvers.begin(), kConstrainedSolvers.end());
+  std::vector<KeyDecl> keys{
+      string_key("solver.type", std::nullopt,
+                 "linear problems: mg, mg-cg, direct; signorini, obstacle: tnnmg, mmg, pgs, pdas-cholmod, pdas-mg, "
+                 "petsc-rsls, petsc-ssls (PETSc, in contactmg-petsc)",
+                 all)
+          .note("default: \"tnnmg\" for signorini and obstacle, \"mg-cg\" otherwise"),
+      tolerance_key(),
+      number_key("solver.discretization_fraction", solver::LoopOptions{}.discretization_fraction,
+                 "tolerance = \"discretization\": the algebraic error estimate rate/(1-rate)*|correction|_A must "
+                 "fall below this fraction of the level's discretization error estimate |x_k - P x_(l-1)|_A",
+                 open_interval(0, 1)),
+      integer_key("solver.max_iterations", contact::ContactSolveOptions{}.max_iterations,
+                  "the most iterations (pdas: active-set steps)", closed_interval(1, 1e6)),
+      integer_key("solver.pre_smoothing", solver::MultigridOptions{}.pre_smoothing,
+                  "Gauss-Seidel sweeps before the coarse correction, every level (the linear cycle, also inside "
+                  "tnnmg and pdas-mg; mmg: projected sweeps); not both 0",
+                  closed_interval(0, 100)),
+      integer_key("solver.post_smoothing", solver::MultigridOptions{}.post_smoothing,
+                  "sweeps after the coarse correction (as pre_smoothing)", closed_interval(0, 100)),
+      string_key("solver.cycle", "V", "the linear cycle (mg, mg-cg, inside tnnmg and pdas-mg)", {"V", "W"}),
+      string_key("solver.smoother", "symmetric",
+                 "the sweep direction of the linear cycle of mg and mg-cg (constrained solvers: only checked for "
+                 "linear_correction = \"pcg\")",
+                 {"symmetric", "forward", "backward"}),
+      integer_key("solver.coarsest_dofs", SolverInput{}.coarsest_dofs,
+                  "the largest coarsest level solved by Cholesky: below a coarsest mesh level with more dofs, "
+                  "smoothed-aggregation levels (rigid-body modes) are added until the coarsest has at most this "
+                  "many (mg, mg-cg, tnnmg, pdas-mg; not mmg, whose obstacle restriction needs the mesh levels; "
+                  "0: never)",
+                  closed_interval(0, 1e8)),
+      string_key("solver.levels", "finest", "solve on the finest level only, or on every level from first_level",
+                 {"finest", "all"}),
+      integer_key("solver.first_level", 1, "with levels = \"all\": the first level solved", closed_interval(0, 12)),
+      boolean_key("solver.nested", false, "start each solved level from the previous level's solution, prolongated"),
+      boolean_key("solver.verbose", true, "print the iteration tables (--quiet also turns them off)"),
+      boolean_key("solver.compare_linear", false,
+                  "signorini, obstacle: also solve without the constraints by linear multigrid, report both times"),
+      number_key("solver.pdas_c", solver::PdasOptions{}.c, "pdas: the complementarity parameter, relative to diag A",
+                 above(0)),
+  };
+  for (KeyDecl& k : constrained_solver_keys()) keys.push_back(std::move(k));
+  return keys;
 }
 
 void read_tnnmg_keys(ParameterSection& s, SolverInput& v) {
