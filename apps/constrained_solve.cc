@@ -129,6 +129,7 @@ solver::BoxSolverOptions box_solver_options(const SolverInput& s) {
   o.tnnmg.coarse_cg_steps = s.coarse_cg_steps;
   const solver::TruncationUpdate update = s.truncation_update == "full"         ? solver::TruncationUpdate::full
                                           : s.truncation_update == "dirty-rows" ? solver::TruncationUpdate::dirty_rows
+                                          : s.truncation_update == "rank-two"   ? solver::TruncationUpdate::rank_two
                                                                                 : solver::TruncationUpdate::incremental;
   o.tnnmg.truncation_update = o.mmg.truncation_update = o.pdas.truncation_update = update;
   o.mmg.pre_smoothing = s.pre_smoothing;

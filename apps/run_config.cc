@@ -523,11 +523,12 @@ std::vector<KeyDecl> constrained_solver_keys() {
                   "when that needs more than this many steps (0: a new factor at every change)",
                   closed_interval(0, 1000)),
       string_key("solver.truncation_update", "incremental",
-                 "tnnmg, mmg, pdas-mg: how a change of the truncation reaches the coarse matrices: the first "
-                 "coarse matrix by exact rank-two updates per changed dof and the levels below by their affected "
-                 "rows (incremental), the affected rows on every level (dirty-rows), or everything (full); the same "
-                 "matrices to round-off, for comparison studies",
-                 {"incremental", "dirty-rows", "full"}),
+                 "tnnmg, mmg, pdas-mg: how a change of the truncation reaches the coarse matrices: per level "
+                 "the cheaper of the two ways below, by an estimate of the entries each visits (incremental), "
+                 "exact rank-two updates per changed dof carried down every level (rank-two), the affected rows "
+                 "recomputed on every level (dirty-rows), or everything (full); the same matrices to round-off, "
+                 "for comparison studies",
+                 {"incremental", "rank-two", "dirty-rows", "full"}),
       string_key("solver.outer", "trust-region",
                  "large deformation: the outer loop, the trust-region SQP loop or load-stepped Newton (full "
                  "steps, damped only against inverted cells: the competitor)",

@@ -156,7 +156,7 @@ struct SolverInput {
   /// tnnmg: CG steps with the old coarsest factor after a truncation change
   /// before the factor is renewed (solver::TnnmgOptions::coarse_cg_steps).
   int coarse_cg_steps = 8;
-  /// tnnmg, mmg, pdas-mg: incremental | dirty-rows | full (solver::TruncationUpdate).
+  /// tnnmg, mmg, pdas-mg: incremental | rank-two | dirty-rows | full (solver::TruncationUpdate).
   std::string truncation_update = "incremental";
   /// Constrained runs: also solve the same problem without its constraints
   /// by linear multigrid (same hierarchy, cycle and tolerance) and report

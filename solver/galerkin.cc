@@ -214,6 +214,13 @@ bool GalerkinProduct::build_transpose_positions() {
   return true;
 }
 
+double GalerkinProduct::change_setup_entries() const {
+  double entries = 0.0;
+  if (transpose_.size() != static_cast<size_t>(C_.nonZeros())) entries += 2.0 * static_cast<double>(C_.nonZeros());
+  if (pending_.size() != static_cast<size_t>(P_.rows())) entries += static_cast<double>(P_.rows());
+  return entries;
+}
+
 bool GalerkinProduct::prepare_changes() {
   if (!mask_) throw std::logic_error("GalerkinProduct: mask changes need a row mask");
   if (transpose_.size() != static_cast<size_t>(C_.nonZeros()) && !build_transpose_positions()) return false;

@@ -109,6 +109,9 @@ class GalerkinProduct {
   /// `applied` as there; false if the pattern of C is not symmetric.
   bool apply_changes(const RankTwoChanges& changes, std::span<const int> mask_changed, std::vector<int>& rows,
                      RankTwoChanges* applied = nullptr);
+  /// Entries a first update_mask_changes / apply_changes visits to set up
+  /// (the transpose positions of C, the work arrays); 0 once set up.
+  double change_setup_entries() const;
   /// Sets row and column I of C to zero (a coarse function that the mask
   /// made zero; exact, where update_mask_changes() leaves round-off).
   void zero_row_and_column(int I);

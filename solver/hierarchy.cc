@@ -66,6 +66,8 @@ const char* name(TruncationUpdate u) {
   switch (u) {
     case TruncationUpdate::incremental:
       return "incremental";
+    case TruncationUpdate::rank_two:
+      return "rank-two";
     case TruncationUpdate::dirty_rows:
       return "dirty_rows";
     case TruncationUpdate::full:
@@ -333,32 +335,72 @@ void GalerkinHierarchy::recompute_all() {
 
 void GalerkinHierarchy::dirty_update(const std::vector<int>& changed, TruncationUpdate mode) {
   const int L = finest();
-  if (mode == TruncationUpdate::incremental && incremental_update(changed)) return;
+  if ((mode == TruncationUpdate::incremental || mode == TruncationUpdate::rank_two) &&
+      incremental_update(changed, mode == TruncationUpdate::incremental))
+    return;
   // A change of the truncation at fine dof m alters the terms P̂_mI A_mk P̂_kJ
   // for all A-neighbours k of m: the dirty coarse rows are the coarse support
   // of the A-neighbourhood of the changed dofs.
-  const Matrix& A = *fine_;
-  auto& mark = marker_[L];
-  std::vector<int> neighbourhood, dirty;
-  for (int m : changed)
+  std::vector<int> near, dirty;
+  neighbourhood(L, changed, near);
+  support(L, near, dirty);
+  propagate_dirty(L, std::move(dirty));
+}
+
+void GalerkinHierarchy::neighbourhood(int l, std::span<const int> dofs, std::vector<int>& out) {
+  const Matrix& A = matrix(l);
+  auto& mark = marker_[l];
+  for (int j : out) mark[j] = 1;
+  for (int m : dofs)
     for (int k = A.outerIndexPtr()[m]; k < A.outerIndexPtr()[m + 1]; ++k) {
       const int j = A.innerIndexPtr()[k];
       if (!mark[j]) {
         mark[j] = 1;
-        neighbourhood.push_back(j);
+        out.push_back(j);
       }
     }
-  for (int j : neighbourhood) mark[j] = 0;
-  support(L, neighbourhood, dirty);
-  propagate_dirty(L, std::move(dirty));
+  for (int j : out) mark[j] = 0;
+}
+
+// Entry visits of either way on level l, estimated from the mean row
+// lengths (p̄ of P_l, c̄ its mean column length, r̄ of A_l, r̄_c of A_{l−1}):
+// recomputing a row of A_{l−1} visits, for each of its c̄ children, a row of
+// A_l and the P_l row of each entry; a carried change restricts its two
+// vectors (p̄ per entry) and walks the rows of A_{l−1} under P̂ᵀu; a flip of
+// the finest level first sums its row of A_l through P_l. The rank-two
+// set-up of a level (the transpose positions) is bought once dirty rows
+// there have cost as much (rent or buy): a solve of two iterations never
+// pays for it, a long one does.
+bool GalerkinHierarchy::dirty_rows_cheaper(int l, size_t n_dirty, const RankTwoChanges& changes, size_t n_flips) const {
+  const Matrix& P = prolongation(l);
+  const double p = static_cast<double>(P.nonZeros()) / static_cast<double>(P.rows());
+  const double r = static_cast<double>(matrix(l).nonZeros()) / static_cast<double>(matrix(l).rows());
+  const double rc = static_cast<double>(matrix(l - 1).nonZeros()) / static_cast<double>(matrix(l - 1).rows());
+  double u_entries = 0.0;
+  for (int t = 0; t < changes.size(); ++t) u_entries += changes.start[2 * t + 1] - changes.start[2 * t];
+  const double setup = products_[l].change_setup_entries();
+  const double spent = static_cast<size_t>(l) < dirty_entries_.size() ? dirty_entries_[l] : 0.0;
+  const double carried =
+      p * (static_cast<double>(changes.index.size()) + u_entries * p * rc + static_cast<double>(n_flips) * (r + rc)) +
+      (spent < setup ? setup : 0.0);
+  return static_cast<double>(n_dirty) * entries_per_dirty_row(l) < carried;
+}
+
+double GalerkinHierarchy::entries_per_dirty_row(int l) const {
+  const Matrix& P = prolongation(l);
+  const double p = static_cast<double>(P.nonZeros()) / static_cast<double>(P.rows());
+  const double c = static_cast<double>(P.nonZeros()) / static_cast<double>(P.cols());
+  return c * p * static_cast<double>(matrix(l).nonZeros()) / static_cast<double>(matrix(l).rows());
 }
 
 // Recomputes the given rows of A_{l−1} (from P_l and A_l), then the rows of
 // the coarser levels they reach.
 void GalerkinHierarchy::propagate_dirty(int l, std::vector<int> dirty) {
   std::vector<int> next;
+  if (dirty_entries_.size() != products_.size()) dirty_entries_.assign(products_.size(), 0.0);
   for (; l >= 1 && !dirty.empty(); --l) {
     products_[l].update_rows(matrix(l), dirty);
+    dirty_entries_[l] += static_cast<double>(dirty.size()) * entries_per_dirty_row(l);
     fix_dead_rows(l - 1, dirty);
     diag_[l - 1].update_blocks(matrix(l - 1), blocks_of(dirty, bs_), nullptr);
     timings_.rows_recomputed += static_cast<long>(dirty.size());
@@ -386,14 +428,30 @@ void GalerkinHierarchy::propagate_dirty(int l, std::vector<int> dirty) {
 // row from zero, and is unmasked on the level below by update_mask_changes
 // with that row. False if a product cannot update this way (an unsymmetric
 // pattern of A_{L−1}): nothing changed then, and the caller uses dirty rows.
-bool GalerkinHierarchy::incremental_update(const std::vector<int>& changed) {
+bool GalerkinHierarchy::incremental_update(const std::vector<int>& changed, bool choose) {
   const int L = finest();
   RankTwoChanges changes, next_changes;
-  std::vector<int> flipped = changed, parents, revived, dying, rows;
+  std::vector<int> flipped = changed, parents, revived, dying, rows, touched, dirty;
   for (int l = L; l >= 1; --l) {
     GalerkinProduct& product = products_[l];
     const Matrix& R = product.restriction();
     DofMask& dead = mask_[l - 1];
+    // Changed entries of A_l lie in rows and columns `touched` (the rows
+    // the last level's changes reached, and the A_l-neighbours of the flips,
+    // whose zeroed or rebuilt rows reach that far): dirty rows would
+    // recompute their coarse support. Each change is carried down separately
+    // while a dirty set shrinks with the level, so a large change (the
+    // first truncation after a nested start) is cheaper by dirty rows below
+    // some level; this level and those below then go that way.
+    if (choose) {
+      touched.swap(rows);
+      neighbourhood(l, flipped, touched);
+      support(l, touched, dirty);
+      if (dirty_rows_cheaper(l, dirty.size(), changes, l == L ? changed.size() : 0)) {
+        propagate_dirty(l, std::move(dirty));
+        return true;
+      }
+    }
     // Dead transitions on level l − 1 caused by the flips on level l.
     support(l, flipped, parents);
     revived.clear();

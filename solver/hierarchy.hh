@@ -44,9 +44,14 @@ namespace cmg::solver {
 
 /// How set_truncation() brings the coarse matrices up to date.
 enum class TruncationUpdate {
-  /// every level by the exact rank-two changes that the changed fine dofs
-  /// cause (GalerkinProduct::update_mask_changes, apply_changes; default)
+  /// per level the cheaper (by an estimate of the entries either visits)
+  /// of rank_two and dirty_rows: rank-two changes while the changes are
+  /// few, dirty rows from the level on where a dirty set is smaller than
+  /// the changes carried down (the default)
   incremental,
+  /// every level by the exact rank-two changes that the changed fine dofs
+  /// cause (GalerkinProduct::update_mask_changes, apply_changes)
+  rank_two,
   dirty_rows,  ///< recompute the coarse rows affected by the change, on every level
   full         ///< recompute every level (for comparison and testing)
 };
@@ -146,9 +151,13 @@ class GalerkinHierarchy {
   bool coarse_functions_dependent() const;
   void recompute_all();
   void dirty_update(const std::vector<int>& changed, TruncationUpdate mode);
-  bool incremental_update(const std::vector<int>& changed);
+  bool incremental_update(const std::vector<int>& changed, bool choose);
   void propagate_dirty(int l, std::vector<int> dirty);
   void support(int l, std::span<const int> fine_rows, std::vector<int>& coarse_rows);
+  /// Appends to `out` the A_l-neighbours of `dofs` not in it yet.
+  void neighbourhood(int l, std::span<const int> dofs, std::vector<int>& out);
+  bool dirty_rows_cheaper(int l, size_t n_dirty, const RankTwoChanges& changes, size_t n_flips) const;
+  double entries_per_dirty_row(int l) const;
 
   const Matrix* fine_;
   DofMask fixed_;
@@ -161,6 +170,7 @@ class GalerkinHierarchy {
   Matrix single_level_;  // L = 0: the fine matrix with identity rows at masked dofs
   DirectSolver coarse_;
   std::vector<std::vector<unsigned char>> marker_;
+  std::vector<double> dirty_entries_;  // per level: entries recomputed by dirty rows before its rank-two set-up
   Vector coarse_r_, coarse_c_;
   int stale_steps_ = 0;
   bool stale_ = false;  // A_0 changed since the factor was computed

@@ -56,8 +56,8 @@ class LinearMultigrid : public Preconditioner {
   void apply(const Vector& r, Vector& z) override;
 
   /// Truncation (TNNMG): the dofs marked in `frozen` are treated like fixed
-  /// ones from now on (rows of P_L cut, never smoothed); coarse matrices are
-  /// brought up to date by recomputing the dirty rows only by default.
+  /// ones from now on (rows of P_L cut, never smoothed); the coarse matrices
+  /// are brought up to date as `mode` says (TruncationUpdate).
   void set_truncation(const DofMask& frozen, TruncationUpdate mode = TruncationUpdate::incremental) {
     h_.set_truncation(frozen, mode);
   }

@@ -246,8 +246,8 @@ TEST(LinearMultigrid, IndefiniteCoarseMatrixShiftedOnRequest) {
 }
 
 TEST(LinearMultigrid, TruncationUpdatesEqualFullRecompute) {
-  // The rank-two updates (incremental) and the dirty rows must give the
-  // matrices, dead coarse dofs and cycles of a full recomputation, through
+  // The rank-two updates and the dirty rows must give the matrices, dead
+  // coarse dofs and cycles of a full recomputation, through
   // windows that freeze whole nodes (so that coarse functions die) and
   // release them again (so that they come back).
   const auto p = make_problem(2, Pde::elasticity, 3, 4, true);
@@ -275,7 +275,7 @@ TEST(LinearMultigrid, TruncationUpdatesEqualFullRecompute) {
       if ((round == 3 || round == 4) && c[0] >= x0 && c[0] < x0 + 17 && c[1] >= 6 && c[1] < 23)
         frozen[2 * node] = frozen[2 * node + 1] = 1;
     }
-    incremental.set_truncation(frozen, TruncationUpdate::incremental);
+    incremental.set_truncation(frozen, TruncationUpdate::rank_two);
     dirty.set_truncation(frozen, TruncationUpdate::dirty_rows);
     full.set_truncation(frozen, TruncationUpdate::full);
     for (int l = 0; l < full.n_levels(); ++l) {
@@ -316,6 +316,51 @@ TEST(LinearMultigrid, TruncationUpdatesEqualFullRecompute) {
   EXPECT_GE(levels_with_transitions.size(), 2u);  // the changes carried below the first coarse level
   EXPECT_GT(incremental.timings().rows_updated, 0);
   EXPECT_LT(dirty.timings().rows_recomputed, full.timings().rows_recomputed / 3);
+}
+
+TEST(LinearMultigrid, IncrementalTruncationTakesDirtyRowsForALargeChangeAndRankTwoForSmallOnes) {
+  // The default chooses per level: a large change (a nested start freezes a
+  // whole disk at once) goes by dirty rows, since each of its rank-two
+  // changes would be carried to every level; small changes repeated often
+  // buy the rank-two set-up and go by rank-two changes, down to the level
+  // where the dirty set is smaller. Either way the matrices equal a full
+  // recomputation.
+  const auto p = make_problem(2, Pde::laplace, 3, 6);  // 129 × 129 nodes, 7 levels
+  const Vector d = (random_vector(p.A.rows(), 5).array().abs() + 0.5).matrix();
+  Matrix A = d.asDiagonal() * p.A * d.asDiagonal();
+  A.makeCompressed();
+  LinearMultigrid chosen(A, p.fixed, p.P, MultigridOptions{}), full(A, p.fixed, p.P, MultigridOptions{});
+  const Grid& g = p.grid;
+  const double c = 0.5 * (g.n - 1);
+  long updated_after_first = -1;
+  for (int round = 0; round < 40; ++round) {
+    // A disk of radius 20 nodes, then its radius moving by a fraction of a
+    // node per round: a ring of changed dofs.
+    const double radius = 20.0 + 0.37 * round;
+    DofMask frozen(A.rows(), 0);
+    for (long node = 0; node < g.nodes(); ++node) {
+      const auto x = g.coords(node);
+      frozen[node] = std::hypot(x[0] - c, x[1] - c) < radius;
+    }
+    chosen.set_truncation(frozen, TruncationUpdate::incremental);
+    full.set_truncation(frozen, TruncationUpdate::full);
+    for (int l = 0; l < full.n_levels(); ++l) {
+      const Matrix D = chosen.hierarchy().matrix(l) - full.hierarchy().matrix(l);
+      ASSERT_LT(D.cwiseAbs().sum(), 1e-12 * full.hierarchy().matrix(l).cwiseAbs().sum())
+          << "round " << round << " level " << l;
+      ASSERT_EQ(chosen.hierarchy().mask(l), full.hierarchy().mask(l)) << "round " << round << " level " << l;
+    }
+    if (round == 0) {
+      updated_after_first = chosen.timings().rows_updated;
+      EXPECT_GT(chosen.timings().rows_recomputed, 0);
+    }
+  }
+  EXPECT_EQ(updated_after_first, 0);            // the disk: dirty rows from the first coarse level on
+  EXPECT_GT(chosen.timings().rows_updated, 0);  // the rings: rank-two changes on some levels
+  Vector b = random_vector(A.rows(), 9), x = Vector::Zero(A.rows()), xf = Vector::Zero(A.rows());
+  chosen.cycle(b, x);
+  full.cycle(b, xf);
+  EXPECT_LT((x - xf).norm(), 1e-12 * xf.norm());
 }
 
 TEST(LinearMultigrid, AStructurallyUnsymmetricMatrixGetsItsTruncationByDirtyRows) {
