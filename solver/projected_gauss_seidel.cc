@@ -166,6 +166,23 @@ template <int BS>
 void projected_pass(const kernel::Csr& A, const double* b, double* x, int n_blocks, const BlockDiagonal& D,
                     const double* lo, const double* hi, bool forward) {
   double r[BS], dx[BS];
+  if constexpr (BS == 1) {
+    // The scalar case as solve_local_box<1> computes it, with the stored
+    // inverse for the division and the square root of its 1 × 1 Cholesky
+    // factor: Gauß–Seidel is a chain from one row to the next, and those
+    // two latencies sat on it (a bounded scalar pass at 4.2e6 dofs: 103 ms
+    // against 44 ms for the linear sweep).
+    const double* inv = D.inverse(0);
+    for (int s = 0; s < n_blocks; ++s) {
+      const int i = forward ? s : n_blocks - 1 - s;
+      const double l = lo[i], h = hi[i], a = inv[i];
+      if (!(l < h) || !(a > 0.0)) continue;
+      kernel::block_residual<1>(A, b, x, i, r, forward);
+      const double d = r[0] * a;
+      x[i] = d < l - x[i] ? l : d > h - x[i] ? h : std::clamp(x[i] + d, l, h);
+    }
+    return;
+  }
   for (int s = 0; s < n_blocks; ++s) {
     const int i = forward ? s : n_blocks - 1 - s;
     const int row0 = BS * i;
