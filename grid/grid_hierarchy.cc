@@ -11,10 +11,11 @@ namespace {
 /// numbering: from pseudo-peripheral nodes on the first refined level, and
 /// on the later ones from where the level below started (see
 /// breadth_first_numbering), so that the fronts of all refined levels run
-/// alike.
+/// alike; the cells then in the order of their smallest node.
 void renumber(RefinedMesh& r, bool first_refined_level) {
   const std::vector<int> new_number = breadth_first_numbering(r.mesh, first_refined_level);
   renumber_nodes(r.mesh, new_number);
+  order_cells_by_nodes(r.mesh);
   const NodeMatrix& P = r.prolongation;
   const int n = static_cast<int>(P.rows());
   std::vector<int> old_of(n);

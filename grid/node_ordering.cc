@@ -1,5 +1,6 @@
 #include "grid/node_ordering.hh"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -102,6 +103,32 @@ void renumber_nodes(Mesh& mesh, const std::vector<int>& new_number) {
   permute(mesh.node_file_tag);
   for (int& v : mesh.cells) v = new_number[v];
   for (int& v : mesh.facets) v = new_number[v];
+}
+
+void order_cells_by_nodes(Mesh& mesh) {
+  const int n = mesh.n_nodes(), nc = mesh.n_cells(), npc = nodes_per_cell(mesh.cell_type);
+  auto smallest = [&](int c) {
+    const int* v = mesh.cells.data() + static_cast<std::size_t>(c) * npc;
+    int m = v[0];
+    for (int a = 1; a < npc; ++a) m = std::min(m, v[a]);
+    return m;
+  };
+  std::vector<int> first(n + 1, 0), order(nc);
+  for (int c = 0; c < nc; ++c) ++first[smallest(c) + 1];
+  for (int v = 0; v < n; ++v) first[v + 1] += first[v];
+  for (int c = 0; c < nc; ++c) order[first[smallest(c)]++] = c;  // order[k]: the old cell now k-th
+  auto permute = [&](auto& per_cell, int width) {
+    if (per_cell.empty()) return;
+    std::remove_reference_t<decltype(per_cell)> out(per_cell.size());
+    for (int k = 0; k < nc; ++k)
+      std::copy_n(per_cell.begin() + static_cast<std::ptrdiff_t>(order[k]) * width, width,
+                  out.begin() + static_cast<std::ptrdiff_t>(k) * width);
+    per_cell.swap(out);
+  };
+  permute(mesh.cells, npc);
+  permute(mesh.cell_material, 1);
+  permute(mesh.cell_body, 1);
+  permute(mesh.cell_file_tag, 1);
 }
 
 }  // namespace cmg::grid

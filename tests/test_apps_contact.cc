@@ -180,9 +180,10 @@ TEST(Signorini, HertzSphereMonotoneMultigridThreeLevels) {
 // the coarsest solved). On every level 1-6 the energy error against the exact
 // solution is within 5 % of the converged discrete solution's (tolerance
 // 1e-12), and the finest level takes fewer iterations than a fixed 1e-8.
-// Measured (TNNMG V(3,3)): 2 iterations per level against 4-5 for 1e-8 and
-// 6-8 for 1e-12; energy-error ratio 1.0000, L2 ratio 1.0000-1.0034 (rising
-// with the level: the criterion is in the energy norm; mmg: 1.028 on level 6).
+// Measured (TNNMG V(2,2), the file's cycle): 2 iterations per level against
+// 5 for 1e-8; energy-error ratio 1.0000, L2 ratio 1.0000-1.0043 (rising with
+// the level: the criterion is in the energy norm; V(1,1): 1.055 on level 6;
+// mmg: 1.028 on level 6).
 namespace {
 
 double verification_error(const Json& r, const char* which) {

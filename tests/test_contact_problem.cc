@@ -124,13 +124,22 @@ TEST(ContactProblem, EitherNodeNumberingGivesTheSameSolution) {
   for (int c = 0; c < 2; ++c)
     EXPECT_NEAR(a.contact->total_force[c], b.contact->total_force[c], 1e-9 * std::fabs(b.contact->total_force[1]));
   EXPECT_LE(std::abs(a.result.iterations - b.result.iterations), 2);
-  // The displacement is the same field: equal at every cell's nodes.
+  // The displacement is the same field: equal at every node, found by its
+  // coordinates (both numberings refine alike, so the points are equal).
   const grid::Mesh &ma = bfs.hierarchy.level(3), &mb = refinement.hierarchy.level(3);
+  std::map<grid::Point, int> node_of_b;
+  for (int w = 0; w < mb.n_nodes(); ++w) node_of_b[mb.nodes[w]] = w;
+  ASSERT_EQ(static_cast<int>(node_of_b.size()), ma.n_nodes());
   double diff = 0.0;
-  for (std::size_t k = 0; k < ma.cells.size(); ++k)
-    for (int c = 0; c < 2; ++c) diff = std::max(diff, std::abs(a.u[2 * ma.cells[k] + c] - b.u[2 * mb.cells[k] + c]));
+  bool renumbered = false;
+  for (int v = 0; v < ma.n_nodes(); ++v) {
+    const auto it = node_of_b.find(ma.nodes[v]);
+    ASSERT_NE(it, node_of_b.end());
+    renumbered = renumbered || it->second != v;
+    for (int c = 0; c < 2; ++c) diff = std::max(diff, std::abs(a.u[2 * v + c] - b.u[2 * it->second + c]));
+  }
   EXPECT_LT(diff, 1e-9 * b.u.lpNorm<Eigen::Infinity>());
-  EXPECT_NE(ma.cells, mb.cells);  // the numberings do differ
+  EXPECT_TRUE(renumbered);  // the numberings do differ
 }
 
 TEST(ContactProblem, NestedStartFromTheCoarserLevel) {

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "grid/gmsh_reader.hh"
@@ -150,13 +151,36 @@ TEST(NodeOrdering, HierarchiesInEitherNumberingAreTheSame) {
     for (int l = 1; l < a.n_levels(); ++l) {
       const Mesh &ma = a.level(l), &mb = b.level(l);
       ASSERT_EQ(ma.cells.size(), mb.cells.size());
-      // Cells keep their numbers: node k of cell c is one point in both.
+      // The same points (found by their coordinates: both refine alike) and
+      // the same cells, in another order (order_cells_by_nodes).
+      std::map<Point, int> node_of_b;
+      for (int w = 0; w < mb.n_nodes(); ++w) node_of_b[mb.nodes[w]] = w;
       std::vector<int> b_of_a(ma.n_nodes(), -1);
-      for (std::size_t k = 0; k < ma.cells.size(); ++k) {
-        ASSERT_EQ(ma.nodes[ma.cells[k]], mb.nodes[mb.cells[k]]) << "level " << l;
-        b_of_a[ma.cells[k]] = mb.cells[k];
+      for (int v = 0; v < ma.n_nodes(); ++v) {
+        const auto it = node_of_b.find(ma.nodes[v]);
+        ASSERT_NE(it, node_of_b.end()) << "level " << l;
+        b_of_a[v] = it->second;
       }
       ASSERT_TRUE(is_permutation(b_of_a));
+      const int npc = nodes_per_cell(ma.cell_type);
+      auto cell_set = [&](const Mesh& m, const std::vector<int>* map) {
+        std::multiset<std::vector<int>> cells;
+        for (int c = 0; c < m.n_cells(); ++c) {
+          std::vector<int> v(m.cells.begin() + c * npc, m.cells.begin() + (c + 1) * npc);
+          if (map)
+            for (int& x : v) x = (*map)[x];
+          std::sort(v.begin(), v.end());
+          cells.insert(v);
+        }
+        return cells;
+      };
+      EXPECT_EQ(cell_set(ma, &b_of_a), cell_set(mb, nullptr)) << "level " << l;
+      // The cells of the breadth-first levels in the order of their smallest node.
+      for (int c = 1; c < mb.n_cells(); ++c) {
+        const int prev = *std::min_element(mb.cells.begin() + (c - 1) * npc, mb.cells.begin() + c * npc);
+        const int now = *std::min_element(mb.cells.begin() + c * npc, mb.cells.begin() + (c + 1) * npc);
+        ASSERT_LE(prev, now) << "level " << l << " cell " << c;
+      }
       // Measured on level 3: 504 -> 24 (square), 1,204 -> 116 (cube),
       // 1,723 -> 282 (hex cube).
       if (l == 3) {
