@@ -18,9 +18,7 @@ double EnergyMonitor::energy(const LoopState& state) {
 }
 
 void EnergyMonitor::start(const LoopState& state) {
-  row_abs_sum_ = Vector::Zero(A_.rows());
-  for (int i = 0; i < A_.outerSize(); ++i)
-    for (Matrix::InnerIterator it(A_, i); it; ++it) row_abs_sum_[i] += std::abs(it.value());
+  row_abs_sum_.resize(0);  // of A_, built when first needed
   J_ = J0_ = energy(state);
   increases_ = 0;
 }
@@ -28,13 +26,23 @@ void EnergyMonitor::start(const LoopState& state) {
 void EnergyMonitor::observe(const LoopState& state, IterationRecord& record) {
   const Vector& x = state.x;
   const double J_new = energy(state);
+  const double allowed = J_ + tolerance_ * (std::abs(J_) + std::abs(J0_ - J_));
   // Round-off of evaluating J itself: the sums behind Ax, xᵀAx and bᵀx
   // cancel, so their error scales with |x|ᵀ|A||x| + Σ|b_i x_i| (bounded by
-  // ‖x‖_∞ Σ_i |x_i| Σ_j |A_ij|), not with |J|.
-  const double J_roundoff =
-      64.0 * std::numeric_limits<double>::epsilon() *
-      (0.5 * x.lpNorm<Eigen::Infinity>() * x.cwiseAbs().dot(row_abs_sum_) + b_.cwiseProduct(x).cwiseAbs().sum());
-  if (J_new > J_ + tolerance_ * (std::abs(J_) + std::abs(J0_ - J_)) + J_roundoff) ++increases_;
+  // ‖x‖_∞ Σ_i |x_i| Σ_j |A_ij|), not with |J|. Only an energy above the
+  // tolerance needs it (it costs a pass over A the first time and five over
+  // the vectors each time: a tenth of a multigrid iteration on the membrane).
+  if (J_new > allowed) {
+    if (row_abs_sum_.size() != A_.rows()) {
+      row_abs_sum_ = Vector::Zero(A_.rows());
+      for (int i = 0; i < A_.outerSize(); ++i)
+        for (Matrix::InnerIterator it(A_, i); it; ++it) row_abs_sum_[i] += std::abs(it.value());
+    }
+    const double J_roundoff =
+        64.0 * std::numeric_limits<double>::epsilon() *
+        (0.5 * x.lpNorm<Eigen::Infinity>() * x.cwiseAbs().dot(row_abs_sum_) + b_.cwiseProduct(x).cwiseAbs().sum());
+    if (J_new > allowed + J_roundoff) ++increases_;
+  }
   J_ = J_new;
   record.energy = J_new;
 }
