@@ -127,10 +127,10 @@ solver::BoxSolverOptions box_solver_options(const SolverInput& s) {
                                                            : solver::TnnmgOptions::LinearCorrection::cycles;
   o.tnnmg.linear_cycles = s.linear_steps;
   o.tnnmg.coarse_cg_steps = s.coarse_cg_steps;
-  const solver::TruncationUpdate update = s.truncation_update == "full"         ? solver::TruncationUpdate::full
-                                          : s.truncation_update == "dirty-rows" ? solver::TruncationUpdate::dirty_rows
-                                          : s.truncation_update == "rank-two"   ? solver::TruncationUpdate::rank_two
-                                                                                : solver::TruncationUpdate::incremental;
+  solver::TruncationUpdate update = solver::TruncationUpdate::incremental;  // (the key's choices are checked)
+  for (auto u : {solver::TruncationUpdate::incremental, solver::TruncationUpdate::rank_two,
+                 solver::TruncationUpdate::dirty_rows, solver::TruncationUpdate::full})
+    if (s.truncation_update == solver::name(u)) update = u;
   o.tnnmg.truncation_update = o.mmg.truncation_update = o.pdas.truncation_update = update;
   o.mmg.pre_smoothing = s.pre_smoothing;
   o.mmg.post_smoothing = s.post_smoothing;

@@ -69,7 +69,7 @@ const char* name(TruncationUpdate u) {
     case TruncationUpdate::rank_two:
       return "rank-two";
     case TruncationUpdate::dirty_rows:
-      return "dirty_rows";
+      return "dirty-rows";
     case TruncationUpdate::full:
       return "full";
   }
@@ -415,6 +415,28 @@ void GalerkinHierarchy::propagate_dirty(int l, std::vector<int> dirty) {
   }
 }
 
+// The coarse dofs of level l − 1 that the flips of level l revive or kill:
+// a coarse dof is live while one of its children with a nonzero in its
+// column of P_l is unmasked.
+void GalerkinHierarchy::dead_transitions(int l, std::span<const int> flipped, std::vector<int>& revived,
+                                         std::vector<int>& dying) {
+  const Matrix& R = products_[l].restriction();
+  const DofMask& dead = mask_[l - 1];
+  std::vector<int> parents;
+  support(l, flipped, parents);
+  revived.clear();
+  dying.clear();
+  for (int I : parents) {
+    bool live = false;
+    for (int q = R.outerIndexPtr()[I]; q < R.outerIndexPtr()[I + 1] && !live; ++q)
+      live = R.valuePtr()[q] != 0.0 && !mask_[l][R.innerIndexPtr()[q]];
+    if (dead[I] && live)
+      revived.push_back(I);
+    else if (!dead[I] && !live)
+      dying.push_back(I);
+  }
+}
+
 // Every coarse matrix by rank-two updates (GalerkinProduct::update_mask_changes
 // on the finest level, apply_changes below it): the truncation change of
 // the fine dofs becomes changes Σ s (u vᵀ + v uᵀ + a u uᵀ) of A_{L−1}, which
@@ -431,10 +453,9 @@ void GalerkinHierarchy::propagate_dirty(int l, std::vector<int> dirty) {
 bool GalerkinHierarchy::incremental_update(const std::vector<int>& changed, bool choose) {
   const int L = finest();
   RankTwoChanges changes, next_changes;
-  std::vector<int> flipped = changed, parents, revived, dying, rows, touched, dirty;
+  std::vector<int> flipped = changed, revived, dying, rows, touched, dirty;
   for (int l = L; l >= 1; --l) {
     GalerkinProduct& product = products_[l];
-    const Matrix& R = product.restriction();
     DofMask& dead = mask_[l - 1];
     // Changed entries of A_l lie in rows and columns `touched` (the rows
     // the last level's changes reached, and the A_l-neighbours of the flips,
@@ -452,19 +473,7 @@ bool GalerkinHierarchy::incremental_update(const std::vector<int>& changed, bool
         return true;
       }
     }
-    // Dead transitions on level l − 1 caused by the flips on level l.
-    support(l, flipped, parents);
-    revived.clear();
-    dying.clear();
-    for (int I : parents) {
-      bool live = false;
-      for (int q = R.outerIndexPtr()[I]; q < R.outerIndexPtr()[I + 1] && !live; ++q)
-        live = R.valuePtr()[q] != 0.0 && !mask_[l][R.innerIndexPtr()[q]];
-      if (dead[I] && live)
-        revived.push_back(I);
-      else if (!dead[I] && !live)
-        dying.push_back(I);
-    }
+    dead_transitions(l, flipped, revived, dying);
     double* values = coarse_result(l - 1).valuePtr();
     for (int I : revived) values[diag_pos_[l - 1][I]] = 0.0;
     rows.clear();

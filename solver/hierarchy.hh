@@ -56,6 +56,7 @@ enum class TruncationUpdate {
   full         ///< recompute every level (for comparison and testing)
 };
 
+/// The parameter-file spelling: "incremental", "rank-two", "dirty-rows", "full".
 const char* name(TruncationUpdate u);
 
 struct HierarchyTimings {
@@ -152,6 +153,7 @@ class GalerkinHierarchy {
   void recompute_all();
   void dirty_update(const std::vector<int>& changed, TruncationUpdate mode);
   bool incremental_update(const std::vector<int>& changed, bool choose);
+  void dead_transitions(int l, std::span<const int> flipped, std::vector<int>& revived, std::vector<int>& dying);
   void propagate_dirty(int l, std::vector<int> dirty);
   void support(int l, std::span<const int> fine_rows, std::vector<int>& coarse_rows);
   /// Appends to `out` the A_l-neighbours of `dofs` not in it yet.
