@@ -4,6 +4,7 @@ include(GoogleTest)
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
 # test_petsc_vi links PETSc (Open MPI's HDF5) instead of the HDF5 writer: below.
 list(FILTER TEST_SOURCES EXCLUDE REGEX "test_petsc_vi\\.cc$")
+# The MPI tests (tests/mpi/) link PETSc and run under mpiexec: below.
 set(TEST_LIBS contactmg::solver contactmg::grid contactmg::transfer)
 if(TARGET contactmg_contact)
   list(APPEND TEST_LIBS contactmg::contact)
@@ -76,4 +77,21 @@ if(TARGET contactmg_petsc)
   add_test(NAME petsc_compare COMMAND $<TARGET_FILE:contactmg> compare ${PROJECT_SOURCE_DIR}/data/membrane_obstacle.toml
     --solvers tnnmg,petsc-rsls --levels 2:4 --output ${PROJECT_BINARY_DIR}/petsc_compare)
   set_tests_properties(petsc_compare PROPERTIES TIMEOUT ${test_timeout})
+endif()
+
+# The parallel run (contactmg::parallel, only with PETSc): one MPI program,
+# run on 1, 2 and 4 ranks (oversubscribed on a 2-core machine; Open MPI's
+# environment switches also let root run it, as CI does).
+if(TARGET contactmg_parallel)
+  file(GLOB MPI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.cc)
+  add_executable(test_parallel mpi/mpi_test_main.cc ${MPI_TEST_SOURCES})
+  target_link_libraries(test_parallel PRIVATE contactmg_parallel GTest::gtest)
+  target_include_directories(test_parallel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  find_package(MPI COMPONENTS C)
+  foreach(np 1 2 4)
+    add_test(NAME parallel_np${np} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np}
+      $<TARGET_FILE:test_parallel>)
+    set_tests_properties(parallel_np${np} PROPERTIES TIMEOUT ${test_timeout} PROCESSORS ${np}
+      ENVIRONMENT "${test_environment};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
 endif()

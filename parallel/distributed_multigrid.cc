@@ -1,0 +1,120 @@
+#include "parallel/distributed_multigrid.hh"
+
+#include <petscksp.h>
+
+#include <stdexcept>
+
+namespace cmg::parallel {
+namespace {
+
+/// Owned dofs whose diagonal is zero (coarse dofs without a fine neighbour);
+/// their diagonal becomes 1.
+std::vector<char> decouple_dead_dofs(Mat A) {
+  Handle<Vec> diag;
+  CMG_PETSC_CALL(MatCreateVecs(A, diag.out(), nullptr));
+  CMG_PETSC_CALL(MatGetDiagonal(A, diag));
+  PetscInt first = 0, end = 0;
+  CMG_PETSC_CALL(MatGetOwnershipRange(A, &first, &end));
+  const PetscScalar* a = nullptr;
+  CMG_PETSC_CALL(VecGetArrayRead(diag, &a));
+  std::vector<char> dead(end - first, 0);
+  for (PetscInt i = 0; i < end - first; ++i) dead[i] = a[i] == 0.0;
+  CMG_PETSC_CALL(VecRestoreArrayRead(diag, &a));
+  // A zero column of P may leave the diagonal out of PtAP's pattern.
+  CMG_PETSC_CALL(MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
+  for (PetscInt i = 0; i < end - first; ++i)
+    if (dead[i]) CMG_PETSC_CALL(MatSetValue(A, first + i, first + i, 1.0, INSERT_VALUES));
+  CMG_PETSC_CALL(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
+  CMG_PETSC_CALL(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
+  return dead;
+}
+
+}  // namespace
+
+DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHierarchy& h,
+                                                       const DistributedLinearSystem& system,
+                                                       DistributedMultigridOptions options)
+    : system_(system), options_(options) {
+  const double t0 = MPI_Wtime();
+  const int n = h.n_levels(), L = n - 1, d = system.block_size;
+  P_.resize(n);
+  coarse_.resize(n);
+  std::vector<char> drop = system.fixed;
+  for (int l = L; l >= 1; --l) {
+    P_[l] = distributed_prolongation(h, l, d, &drop);
+    CMG_PETSC_CALL(MatPtAP(matrix(l), P_[l], MAT_INITIAL_MATRIX, PETSC_DEFAULT, coarse_[l - 1].out()));
+    drop = decouple_dead_dofs(coarse_[l - 1]);
+  }
+
+  CMG_PETSC_CALL(KSPCreate(h.comm(), ksp_.out()));
+  CMG_PETSC_CALL(KSPSetOptionsPrefix(ksp_, "contactmg_mpi_"));
+  CMG_PETSC_CALL(KSPSetOperators(ksp_, system.A, system.A));
+  CMG_PETSC_CALL(KSPSetType(ksp_, options.cg ? KSPCG : KSPRICHARDSON));
+  CMG_PETSC_CALL(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED));
+  CMG_PETSC_CALL(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));
+  CMG_PETSC_CALL(KSPSetTolerances(ksp_, options.tolerance, 0.0, PETSC_DEFAULT, options.max_iterations));
+  CMG_PETSC_CALL(KSPSetResidualHistory(ksp_, nullptr, options.max_iterations + 1, PETSC_TRUE));
+  PC pc;
+  CMG_PETSC_CALL(KSPGetPC(ksp_, &pc));
+  auto redundant_lu = [](PC p) {
+    CMG_PETSC_CALL(PCSetType(p, PCREDUNDANT));
+    KSP inner;
+    PC ipc;
+    CMG_PETSC_CALL(PCRedundantGetKSP(p, &inner));
+    CMG_PETSC_CALL(KSPGetPC(inner, &ipc));
+    CMG_PETSC_CALL(PCSetType(ipc, PCLU));
+  };
+  if (n == 1) {
+    redundant_lu(pc);
+  } else {
+    CMG_PETSC_CALL(PCSetType(pc, PCMG));
+    CMG_PETSC_CALL(PCMGSetLevels(pc, n, nullptr));
+    CMG_PETSC_CALL(PCMGSetType(pc, PC_MG_MULTIPLICATIVE));
+    CMG_PETSC_CALL(PCMGSetCycleType(pc, options.cycle_gamma == 2 ? PC_MG_CYCLE_W : PC_MG_CYCLE_V));
+    CMG_PETSC_CALL(PCMGSetGalerkin(pc, PC_MG_GALERKIN_NONE));
+    for (int l = 1; l < n; ++l) CMG_PETSC_CALL(PCMGSetInterpolation(pc, l, P_[l]));
+    CMG_PETSC_CALL(PCMGSetNumberSmooth(pc, options.smoothing));
+    for (int l = 0; l < n; ++l) {
+      KSP s;
+      PC spc;
+      CMG_PETSC_CALL(PCMGGetSmoother(pc, l, &s));
+      CMG_PETSC_CALL(KSPSetOperators(s, matrix(l), matrix(l)));
+      CMG_PETSC_CALL(KSPGetPC(s, &spc));
+      if (l == 0) {
+        CMG_PETSC_CALL(KSPSetType(s, KSPPREONLY));
+        redundant_lu(spc);
+      } else {
+        CMG_PETSC_CALL(KSPSetType(s, KSPRICHARDSON));
+        CMG_PETSC_CALL(PCSetType(spc, PCSOR));
+      }
+    }
+  }
+  CMG_PETSC_CALL(KSPSetFromOptions(ksp_));  // -contactmg_mpi_ksp_monitor and the like
+  CMG_PETSC_CALL(KSPSetUp(ksp_));
+  setup_seconds_ = MPI_Wtime() - t0;
+}
+
+Mat DistributedMultigridSolver::matrix(int l) const {
+  return l == static_cast<int>(coarse_.size()) - 1 ? system_.A.get() : coarse_.at(l).get();
+}
+
+DistributedSolveResult DistributedMultigridSolver::solve(Vec x) const {
+  DistributedSolveResult r;
+  r.setup_seconds = setup_seconds_;
+  const double t0 = MPI_Wtime();
+  CMG_PETSC_CALL(KSPSolve(ksp_, system_.b, x));
+  r.solve_seconds = MPI_Wtime() - t0;
+  PetscInt its = 0, n_hist = 0;
+  CMG_PETSC_CALL(KSPGetIterationNumber(ksp_, &its));
+  KSPConvergedReason reason;
+  CMG_PETSC_CALL(KSPGetConvergedReason(ksp_, &reason));
+  const PetscReal* hist = nullptr;
+  CMG_PETSC_CALL(KSPGetResidualHistory(ksp_, &hist, &n_hist));
+  r.iterations = static_cast<int>(its);
+  r.converged = reason > 0;
+  r.reason = KSPConvergedReasons[reason];
+  r.residual_norms.assign(hist, hist + n_hist);
+  return r;
+}
+
+}  // namespace cmg::parallel

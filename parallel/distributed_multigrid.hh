@@ -1,0 +1,66 @@
+// Linear multigrid on a distributed hierarchy: the parallel counterpart of
+// solver/linear_solver.hh's "mg" and "mg-cg" (the same cycle, the same
+// hierarchy), built from PETSc parts:
+//
+//  * coarse matrices A_{l−1} = P_lᵀ A_l P_l by MatPtAP on ContactMG's own
+//    prolongations (distributed_prolongation), the rows of the finest P at
+//    Dirichlet dofs dropped (as solver::GalerkinHierarchy does);
+//  * coarse dofs left without a fine neighbour ("dead": a zero row of
+//    A_{l−1}) get a unit diagonal, and their rows of P_{l−1} are dropped, so
+//    they neither receive a correction nor reach the levels below;
+//  * smoothing by PETSc's SOR with its default parallel sweep (symmetric
+//    Gauß–Seidel inside each rank, Jacobi-like across ranks: the
+//    processor-block Gauß–Seidel of DESIGN.md), `smoothing` sweeps before
+//    and after the coarse correction;
+//  * the coarsest level gathered onto every rank (PCREDUNDANT) and factorised
+//    there (LU), which is exact and cheap while the coarsest level is small.
+//
+// "mg-cg" is CG preconditioned by one cycle (KSPCG + PCMG), stopped on the
+// unpreconditioned relative residual; "mg" the cycles alone (Richardson).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "parallel/distributed_system.hh"
+
+namespace cmg::parallel {
+
+struct DistributedMultigridOptions {
+  bool cg = true;           ///< mg-cg; false: mg (Richardson on the cycle)
+  int smoothing = 2;        ///< SOR sweeps before and after the coarse correction
+  int cycle_gamma = 1;      ///< 1 = V-cycle, 2 = W-cycle
+  double tolerance = 1e-8;  ///< ‖b − A x‖ ≤ tolerance · ‖b − A x₀‖
+  int max_iterations = 100;
+};
+
+struct DistributedSolveResult {
+  int iterations = 0;
+  bool converged = false;
+  std::string reason;                  ///< PETSc's converged reason, as text
+  std::vector<double> residual_norms;  ///< ‖b − A x_k‖, k = 0..iterations
+  double setup_seconds = 0.0, solve_seconds = 0.0;
+};
+
+class DistributedMultigridSolver {
+ public:
+  /// The system is lent and must outlive the solver. Collective.
+  DistributedMultigridSolver(const DistributedGridHierarchy& h, const DistributedLinearSystem& system,
+                             DistributedMultigridOptions options = {});
+
+  /// Solves A x = b from x (collective); x's fixed entries hold their values.
+  DistributedSolveResult solve(Vec x) const;
+  /// Level l's matrix (l = 0 .. n_levels − 1; the last is the system's).
+  Mat matrix(int l) const;
+  double setup_seconds() const { return setup_seconds_; }
+
+ private:
+  const DistributedLinearSystem& system_;
+  DistributedMultigridOptions options_;
+  std::vector<Handle<Mat>> P_;       // P_[l]: level l−1 → l, [0] empty
+  std::vector<Handle<Mat>> coarse_;  // coarse_[l], l < finest
+  Handle<KSP> ksp_;
+  double setup_seconds_ = 0.0;
+};
+
+}  // namespace cmg::parallel

@@ -1,0 +1,102 @@
+#include "parallel/distributed_system.hh"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+namespace cmg::parallel {
+namespace {
+
+/// Rows in CSR with global column numbers, sorted within each row, as PETSc's
+/// preallocation from CSR wants them.
+struct GlobalRows {
+  std::vector<PetscInt> start{0}, column;
+  std::vector<PetscScalar> value;
+
+  void add_row(std::vector<std::pair<PetscInt, PetscScalar>>& entries) {
+    std::sort(entries.begin(), entries.end());
+    for (const auto& [c, v] : entries) {
+      column.push_back(c);
+      value.push_back(v);
+    }
+    start.push_back(static_cast<PetscInt>(column.size()));
+    entries.clear();
+  }
+};
+
+Handle<Mat> make_matrix(MPI_Comm comm, PetscInt local_rows, PetscInt local_cols, PetscInt rows, PetscInt cols,
+                        int block_size, const GlobalRows& csr) {
+  Handle<Mat> M;
+  CMG_PETSC_CALL(MatCreate(comm, M.out()));
+  CMG_PETSC_CALL(MatSetSizes(M, local_rows, local_cols, rows, cols));
+  CMG_PETSC_CALL(MatSetType(M, MATMPIAIJ));
+  if (block_size > 1 && rows == cols) CMG_PETSC_CALL(MatSetBlockSize(M, block_size));
+  CMG_PETSC_CALL(MatMPIAIJSetPreallocationCSR(M, csr.start.data(), csr.column.data(), csr.value.data()));
+  return M;
+}
+
+}  // namespace
+
+DistributedLinearSystem distribute(const DistributedGridHierarchy& h, int level, const contact::LinearSystem& local) {
+  const DistributedLevel& lev = h.level(level);
+  const int d = local.block_size;
+  if (local.A.rows() != static_cast<long>(lev.mesh.n_nodes()) * d || local.b.size() != local.A.rows())
+    throw std::invalid_argument(
+        fmt::format("distribute: a system of {} rows on a local mesh of {} nodes, block size {}", local.A.rows(),
+                    lev.mesh.n_nodes(), d));
+  const PetscInt owned = static_cast<PetscInt>(lev.n_owned_nodes) * d;
+  const PetscInt global = static_cast<PetscInt>(lev.n_global_nodes) * d;
+  auto global_dof = [&](long i) { return static_cast<PetscInt>(lev.node_global[i / d] * d + i % d); };
+  GlobalRows csr;
+  std::vector<std::pair<PetscInt, PetscScalar>> row;
+  for (PetscInt i = 0; i < owned; ++i) {  // owned nodes are the first local ones
+    for (solver::Matrix::InnerIterator it(local.A, static_cast<int>(i)); it; ++it)
+      row.emplace_back(global_dof(it.col()), it.value());
+    csr.add_row(row);
+  }
+  DistributedLinearSystem sys;
+  sys.block_size = d;
+  sys.A = make_matrix(h.comm(), owned, owned, global, global, d, csr);
+  CMG_PETSC_CALL(VecCreateMPI(h.comm(), owned, global, sys.b.out()));
+  CMG_PETSC_CALL(VecSetBlockSize(sys.b, d));
+  PetscScalar* b = nullptr;
+  CMG_PETSC_CALL(VecGetArray(sys.b, &b));
+  std::copy_n(local.b.data(), owned, b);
+  CMG_PETSC_CALL(VecRestoreArray(sys.b, &b));
+  sys.fixed.assign(local.fixed.begin(), local.fixed.begin() + owned);
+  return sys;
+}
+
+Handle<Mat> distributed_prolongation(const DistributedGridHierarchy& h, int l, int block_size,
+                                     const std::vector<char>* drop_rows) {
+  if (l < 1 || l >= h.n_levels()) throw std::out_of_range("distributed_prolongation: no prolongation into this level");
+  const DistributedLevel& fine = h.level(l);
+  const DistributedLevel& coarse = h.level(l - 1);
+  const int d = block_size;
+  GlobalRows csr;
+  std::vector<std::pair<PetscInt, PetscScalar>> row;
+  for (int v = 0; v < fine.n_owned_nodes; ++v)
+    for (int k = 0; k < d; ++k) {
+      if (!(drop_rows && (*drop_rows)[static_cast<std::size_t>(v) * d + k]))
+        for (grid::NodeMatrix::InnerIterator it(fine.prolongation, v); it; ++it)
+          row.emplace_back(static_cast<PetscInt>(coarse.node_global[it.col()] * d + k), it.value());
+      csr.add_row(row);
+    }
+  return make_matrix(h.comm(), static_cast<PetscInt>(fine.n_owned_nodes) * d,
+                     static_cast<PetscInt>(coarse.n_owned_nodes) * d, static_cast<PetscInt>(fine.n_global_nodes) * d,
+                     static_cast<PetscInt>(coarse.n_global_nodes) * d, d, csr);
+}
+
+std::vector<double> owned_values(Vec v) {
+  PetscInt n = 0;
+  CMG_PETSC_CALL(VecGetLocalSize(v, &n));
+  const PetscScalar* a = nullptr;
+  CMG_PETSC_CALL(VecGetArrayRead(v, &a));
+  std::vector<double> out(a, a + n);
+  CMG_PETSC_CALL(VecRestoreArrayRead(v, &a));
+  return out;
+}
+
+}  // namespace cmg::parallel

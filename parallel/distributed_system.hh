@@ -1,0 +1,40 @@
+// A linear system of a parallel run as PETSc objects: the rows of the
+// owned dofs (MATMPIAIJ, block size d, exact preallocation from the local
+// rows) and the prolongations of the distributed hierarchy.
+//
+// The rows come from the serial assembly on the rank's local mesh
+// (DistributedLevel::mesh, owned cells plus two ghost layers): the rows of
+// owned nodes are complete there, Dirichlet elimination included, so they
+// equal the serial rows entry by entry and nothing is communicated.
+#pragma once
+
+#include <vector>
+
+#include "contact/assembly.hh"
+#include "parallel/distributed_hierarchy.hh"
+#include "parallel/petsc_handle.hh"
+
+namespace cmg::parallel {
+
+struct DistributedLinearSystem {
+  Handle<Mat> A;  ///< identity rows and columns at fixed dofs (as the serial system)
+  Handle<Vec> b;  ///< b at fixed dofs = their Dirichlet values
+  int block_size = 1;
+  /// Per owned dof: Dirichlet (its row of the finest prolongation is dropped).
+  std::vector<char> fixed;
+};
+
+/// The owned rows of `local` (assembled on h.level(level).mesh).
+/// Collective. Throws std::invalid_argument if local does not fit the level.
+DistributedLinearSystem distribute(const DistributedGridHierarchy& h, int level, const contact::LinearSystem& local);
+
+/// P_l (l ≥ 1: level l−1 → l) on dofs, node-major blocks of block_size;
+/// rows of the dofs marked in `drop_rows` (owned dofs of level l, may be
+/// null) left empty. Collective.
+Handle<Mat> distributed_prolongation(const DistributedGridHierarchy& h, int l, int block_size,
+                                     const std::vector<char>* drop_rows = nullptr);
+
+/// The owned entries of v, as a std::vector (for gather_nodal).
+std::vector<double> owned_values(Vec v);
+
+}  // namespace cmg::parallel

@@ -1,0 +1,58 @@
+// PETSc objects as C++ values: a handle that destroys its object, and the
+// check that turns a PETSc error code into an exception naming the call.
+#pragma once
+
+#include <petscksp.h>
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace cmg::parallel {
+
+inline void check_petsc(PetscErrorCode ierr, const char* what) {
+  if (ierr == 0) return;
+  const char* text = nullptr;
+  PetscErrorMessage(ierr, &text, nullptr);
+  throw std::runtime_error(std::string("PETSc: ") + what + " failed: " + (text ? text : "unknown error"));
+}
+#define CMG_PETSC_CALL(call) ::cmg::parallel::check_petsc((call), #call)
+
+inline PetscErrorCode destroy(Mat* m) { return MatDestroy(m); }
+inline PetscErrorCode destroy(Vec* v) { return VecDestroy(v); }
+inline PetscErrorCode destroy(KSP* k) { return KSPDestroy(k); }
+
+/// Owns one PETSc object (Mat, Vec, KSP); movable, not copyable.
+template <class T>
+class Handle {
+ public:
+  Handle() = default;
+  explicit Handle(T object) : object_(object) {}
+  Handle(Handle&& other) noexcept : object_(std::exchange(other.object_, nullptr)) {}
+  Handle& operator=(Handle&& other) noexcept {
+    if (this != &other) {
+      reset();
+      object_ = std::exchange(other.object_, nullptr);
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { reset(); }
+
+  void reset() {
+    if (object_) destroy(&object_);
+    object_ = nullptr;
+  }
+  T get() const { return object_; }
+  T* out() {  // for PETSc's creation calls
+    reset();
+    return &object_;
+  }
+  operator T() const { return object_; }
+
+ private:
+  T object_ = nullptr;
+};
+
+}  // namespace cmg::parallel
