@@ -21,8 +21,10 @@ inline void check_petsc(PetscErrorCode ierr, const char* what) {
 inline PetscErrorCode destroy(Mat* m) { return MatDestroy(m); }
 inline PetscErrorCode destroy(Vec* v) { return VecDestroy(v); }
 inline PetscErrorCode destroy(KSP* k) { return KSPDestroy(k); }
+inline PetscErrorCode destroy(IS* i) { return ISDestroy(i); }
+inline PetscErrorCode destroy(VecScatter* s) { return VecScatterDestroy(s); }
 
-/// Owns one PETSc object (Mat, Vec, KSP); movable, not copyable.
+/// Owns one PETSc object (Mat, Vec, KSP, IS, VecScatter); movable, not copyable.
 template <class T>
 class Handle {
  public:

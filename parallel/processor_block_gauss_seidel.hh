@@ -1,0 +1,58 @@
+// The projected Gauß–Seidel smoother of a parallel run: exact Gauß–Seidel
+// inside each rank, Jacobi across ranks (the ghost values are those before
+// the sweep), made an energy descent by the ℓ1 majorant of DESIGN.md —
+// the diagonal of each row is raised by the sum of |a_ij| over its off-rank
+// columns. Projection onto lower ≤ x ≤ upper per dof (Kornhuber's projected
+// Gauß–Seidel; in the parallel form of Baker, Falgout, Kolev & Yang, "Multigrid
+// smoothers for ultraparallel computing", SISC 33 (2011), the ℓ1 variant).
+//
+// Why it descends. Let J(x) = ½xᵀAx − bᵀx, r = b − Ax, and let rank p change
+// its dofs by δ_p. Then
+//   J(x + δ) − J(x) = Σ_p (½δ_pᵀA_ppδ_p − r_pᵀδ_p) + ½ Σ_{p≠q} δ_pᵀA_pqδ_q,
+// and |δ_i a_ij δ_j| ≤ ½|a_ij|(δ_i² + δ_j²) with the symmetry of A bounds the
+// cross terms by ½ Σ_i ℓ_i δ_i², ℓ_i = Σ_{j off-rank} |a_ij|. So
+//   J(x + δ) − J(x) ≤ Σ_p m_p(δ_p),  m_p(δ) = ½δᵀ(A_pp + L_p)δ − r_pᵀδ,
+// and each rank's sweep is exact coordinate-wise minimisation of its own m_p
+// over the box from δ_p = 0, so m_p(δ_p) ≤ 0: the energy cannot rise,
+// whatever the partition, with one ghost update per sweep and no other
+// communication. sweep() returns Σ_p m_p(δ_p) (one reduction) so that callers
+// (and the tests) can check J's decrease against it.
+//
+// Dofs are visited one at a time (also for block size d > 1: a pointwise
+// sweep is a descent as well; the serial smoother's d × d blocks come later).
+#pragma once
+
+#include <vector>
+
+#include "parallel/petsc_handle.hh"
+
+namespace cmg::parallel {
+
+enum class SweepOrder { forward, backward };
+
+class ProcessorBlockGaussSeidel {
+ public:
+  /// A: MATMPIAIJ, symmetric with a positive diagonal (lent: it must outlive
+  /// the smoother and keep its values). lower/upper: per owned dof (±inf for
+  /// none, lower = upper at fixed dofs). l1 = false gives the plain hybrid
+  /// sweep (diagonal a_ii), which is not a descent in general: for
+  /// comparison only. Collective.
+  ProcessorBlockGaussSeidel(Mat A, std::vector<double> lower, std::vector<double> upper, bool l1 = true);
+
+  /// One sweep on x (feasible; stays feasible) for the right-hand side b.
+  /// Returns Σ_p m_p(δ_p) ≤ 0, the majorant of J's change (collective).
+  double sweep(Vec x, Vec b, SweepOrder order);
+
+  int n_owned() const { return static_cast<int>(diag_.size()); }
+
+ private:
+  std::vector<PetscInt> d_start_, d_col_, o_start_, o_col_;  // local CSR of the diagonal and off-rank blocks
+  std::vector<double> d_val_, o_val_;
+  std::vector<double> diag_;  // a_ii + ℓ_i
+  std::vector<double> lower_, upper_;
+  Handle<Vec> ghost_;
+  Handle<VecScatter> scatter_;
+  MPI_Comm comm_;
+};
+
+}  // namespace cmg::parallel
