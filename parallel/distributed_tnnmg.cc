@@ -1,0 +1,170 @@
+#include "parallel/distributed_tnnmg.hh"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace cmg::parallel {
+namespace {
+
+double global_min(double v, MPI_Comm comm) {
+  double out = v;
+  if (MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, MPI_MIN, comm) != MPI_SUCCESS)
+    throw std::runtime_error("DistributedTnnmg: MPI_Allreduce failed");
+  return out;
+}
+
+}  // namespace
+
+DistributedTnnmg::DistributedTnnmg(const DistributedGridHierarchy& h, const DistributedLinearSystem& system,
+                                   std::vector<double> lower, std::vector<double> upper,
+                                   DistributedTnnmgOptions options)
+    : h_(h),
+      system_(system),
+      lower_(lower),
+      upper_(upper),
+      options_(options),
+      smoother_(system.A, std::move(lower), std::move(upper)) {
+  if (lower_.size() != system.fixed.size())
+    throw std::invalid_argument("DistributedTnnmg: bounds are not one per owned dof");
+}
+
+double DistributedTnnmg::energy(Vec x, Vec Ax) const {
+  PetscScalar xAx = 0, bx = 0;
+  CMG_PETSC_CALL(VecDot(x, Ax, &xAx));
+  CMG_PETSC_CALL(VecDot(system_.b, x, &bx));
+  return 0.5 * xAx - bx;
+}
+
+DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
+  const int n = static_cast<int>(lower_.size());
+  PetscInt first = 0, end = 0;
+  CMG_PETSC_CALL(VecGetOwnershipRange(x, &first, &end));
+  if (end - first != n) throw std::invalid_argument("DistributedTnnmg::solve: x does not fit the system");
+  auto project = [&](Vec v) {
+    PetscScalar* a = nullptr;
+    CMG_PETSC_CALL(VecGetArray(v, &a));
+    for (int i = 0; i < n; ++i) a[i] = std::clamp(a[i], lower_[i], upper_[i]);
+    CMG_PETSC_CALL(VecRestoreArray(v, &a));
+  };
+  project(x);
+  Handle<Vec> Ax, r, c, Ac, x_old, d;
+  for (Vec* v : {Ax.out(), r.out(), c.out(), Ac.out(), x_old.out(), d.out()}) CMG_PETSC_CALL(VecDuplicate(x, v));
+  const MPI_Comm comm = h_.comm();
+  auto smooth = [&](int sweeps) {
+    for (int s = 0; s < sweeps; ++s) {
+      smoother_.sweep(x, system_.b, SweepOrder::forward);
+      smoother_.sweep(x, system_.b, SweepOrder::backward);
+    }
+  };
+
+  DistributedTnnmgResult res;
+  CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
+  res.energies.push_back(energy(x, Ax));
+  double first_correction = 0.0;
+  for (int k = 1; k <= options_.max_iterations; ++k) {
+    CMG_PETSC_CALL(VecCopy(x, x_old));
+    double t0 = MPI_Wtime();
+    smooth(options_.pre_smoothing);
+    res.smoothing_seconds += MPI_Wtime() - t0;
+
+    // Truncation: GS puts constrained dofs exactly on their bounds.
+    t0 = MPI_Wtime();
+    DistributedLinearSystem truncated;
+    truncated.block_size = system_.block_size;
+    truncated.fixed.assign(n, 0);
+    std::vector<PetscInt> frozen;
+    {
+      const PetscScalar* a = nullptr;
+      CMG_PETSC_CALL(VecGetArrayRead(x, &a));
+      for (int i = 0; i < n; ++i)
+        if (a[i] == lower_[i] || a[i] == upper_[i]) {
+          truncated.fixed[i] = 1;
+          frozen.push_back(first + i);
+        }
+      CMG_PETSC_CALL(VecRestoreArrayRead(x, &a));
+    }
+    long n_frozen = static_cast<long>(frozen.size()), total_frozen = 0;
+    MPI_Allreduce(&n_frozen, &total_frozen, 1, MPI_LONG, MPI_SUM, comm);
+    res.active.push_back(total_frozen);
+    CMG_PETSC_CALL(MatDuplicate(system_.A, MAT_COPY_VALUES, truncated.A.out()));
+    CMG_PETSC_CALL(
+        MatZeroRowsColumns(truncated.A, static_cast<PetscInt>(frozen.size()), frozen.data(), 1.0, nullptr, nullptr));
+    // r̂ = b − A x, zero on the frozen dofs.
+    CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
+    CMG_PETSC_CALL(VecWAXPY(r, -1.0, Ax, system_.b));
+    CMG_PETSC_CALL(VecDuplicate(r, truncated.b.out()));
+    CMG_PETSC_CALL(VecCopy(r, truncated.b));
+    CMG_PETSC_CALL(VecSetValues(truncated.b, static_cast<PetscInt>(frozen.size()), frozen.data(),
+                                std::vector<PetscScalar>(frozen.size(), 0.0).data(), INSERT_VALUES));
+    CMG_PETSC_CALL(VecAssemblyBegin(truncated.b));
+    CMG_PETSC_CALL(VecAssemblyEnd(truncated.b));
+    DistributedMultigridOptions mo;
+    mo.cg = options_.pcg;
+    mo.smoothing = options_.cycle_smoothing;
+    mo.tolerance = 0.0;
+    mo.max_iterations = options_.linear_cycles;
+    const DistributedMultigridSolver cycle(h_, truncated, mo);
+    res.truncation_seconds += MPI_Wtime() - t0;
+
+    t0 = MPI_Wtime();
+    CMG_PETSC_CALL(VecSet(c, 0.0));
+    cycle.solve(c);
+    res.linear_seconds += MPI_Wtime() - t0;
+
+    // Projection onto the defect box, the largest feasible step, the exact
+    // line search: J(x + αc) = J(x) − α rᵀc + ½ α² cᵀAc.
+    t0 = MPI_Wtime();
+    double alpha_max = std::numeric_limits<double>::infinity();
+    {
+      PetscScalar* ca = nullptr;
+      const PetscScalar* xa = nullptr;
+      CMG_PETSC_CALL(VecGetArray(c, &ca));
+      CMG_PETSC_CALL(VecGetArrayRead(x, &xa));
+      for (int i = 0; i < n; ++i) {
+        ca[i] = std::clamp(ca[i], lower_[i] - xa[i], upper_[i] - xa[i]);
+        if (ca[i] > 0.0)
+          alpha_max = std::min(alpha_max, (upper_[i] - xa[i]) / ca[i]);
+        else if (ca[i] < 0.0)
+          alpha_max = std::min(alpha_max, (lower_[i] - xa[i]) / ca[i]);
+      }
+      CMG_PETSC_CALL(VecRestoreArrayRead(x, &xa));
+      CMG_PETSC_CALL(VecRestoreArray(c, &ca));
+    }
+    alpha_max = global_min(alpha_max, comm);
+    CMG_PETSC_CALL(MatMult(system_.A, c, Ac));
+    PetscScalar curvature = 0, slope = 0;
+    CMG_PETSC_CALL(VecDot(c, Ac, &curvature));
+    CMG_PETSC_CALL(VecDot(r, c, &slope));
+    if (curvature > 0.0 && slope > 0.0) {
+      CMG_PETSC_CALL(VecAXPY(x, std::min(slope / curvature, alpha_max), c));
+      project(x);  // round-off only: the step is feasible
+    }
+    res.line_search_seconds += MPI_Wtime() - t0;
+
+    t0 = MPI_Wtime();
+    smooth(options_.post_smoothing);
+    res.smoothing_seconds += MPI_Wtime() - t0;
+
+    CMG_PETSC_CALL(VecWAXPY(d, -1.0, x_old, x));
+    CMG_PETSC_CALL(MatMult(system_.A, d, Ac));
+    PetscScalar dAd = 0;
+    CMG_PETSC_CALL(VecDot(d, Ac, &dAd));
+    const double correction = std::sqrt(std::max(0.0, dAd));
+    CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
+    const double J = energy(x, Ax);
+    if (J > res.energies.back() + options_.energy_increase_tolerance * (1.0 + std::abs(J))) ++res.energy_increases;
+    res.energies.push_back(J);
+    res.corrections.push_back(correction);
+    res.iterations = k;
+    if (k == 1) first_correction = correction;
+    if (correction <= options_.tolerance * first_correction) {
+      res.converged = true;
+      break;
+    }
+  }
+  return res;
+}
+
+}  // namespace cmg::parallel

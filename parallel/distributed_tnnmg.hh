@@ -1,0 +1,77 @@
+// TNNMG on a distributed hierarchy: the iteration of solver/tnnmg.hh
+// (Gräser & Kornhuber 2009; DESIGN.md "One TNNMG iteration") with its parts
+// replaced by their parallel counterparts:
+//
+//  1. ν₁ projected sweeps: ProcessorBlockGaussSeidel (ℓ1 diagonal, an energy
+//     descent on every partition), forward then backward per sweep;
+//  2. truncation: the dofs on a bound after the sweeps are frozen — rows and
+//     columns of A zeroed with a unit diagonal (MatZeroRowsColumns), their
+//     rows of the finest prolongation dropped;
+//  3. the linear correction: one V-cycle (or `linear_cycles` CG steps
+//     preconditioned by it) of DistributedMultigridSolver on the truncated
+//     matrix, coarse matrices by MatPtAP of the truncated ones;
+//  4. projection of the correction onto the defect box and the exact line
+//     search on J along it, step in [0, α_max] (global reductions: two dot
+//     products and a min);
+//  5. ν₂ projected sweeps.
+// Every step is a descent, so J never increases, on any number of ranks
+// (checked each iteration and counted in the result).
+//
+// This first version rebuilds the truncated hierarchy at every iteration
+// (PtAP on every level and the coarsest factorisation); the serial
+// solver's incremental truncation update is not carried over yet.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "parallel/distributed_multigrid.hh"
+#include "parallel/processor_block_gauss_seidel.hh"
+
+namespace cmg::parallel {
+
+struct DistributedTnnmgOptions {
+  int pre_smoothing = 1;    ///< ν₁ symmetric projected sweeps
+  int post_smoothing = 0;   ///< ν₂
+  int cycle_smoothing = 2;  ///< sweeps before and after the coarse correction of the inner cycle
+  bool pcg = false;         ///< CG steps preconditioned by the cycle instead of cycles
+  int linear_cycles = 1;
+  int max_iterations = 100;
+  /// Stop on ‖x_k − x_{k−1}‖_A ≤ tolerance · ‖x_1 − x_0‖_A (the serial
+  /// loop's default criterion).
+  double tolerance = 1e-8;
+  /// An energy rise larger than this (relative to |J| + 1) counts as a
+  /// monotonicity violation.
+  double energy_increase_tolerance = 1e-12;
+};
+
+struct DistributedTnnmgResult {
+  int iterations = 0;
+  bool converged = false;
+  long energy_increases = 0;
+  std::vector<double> energies;     ///< J(x_k), k = 0..iterations
+  std::vector<double> corrections;  ///< ‖x_k − x_{k−1}‖_A, k = 1..iterations
+  std::vector<long> active;         ///< frozen dofs (fixed included) per iteration
+  double smoothing_seconds = 0, truncation_seconds = 0, linear_seconds = 0, line_search_seconds = 0;
+};
+
+class DistributedTnnmg {
+ public:
+  /// The system is lent (it must outlive the solver); lower/upper per owned
+  /// dof, lower = upper at the system's fixed dofs. Collective.
+  DistributedTnnmg(const DistributedGridHierarchy& h, const DistributedLinearSystem& system, std::vector<double> lower,
+                   std::vector<double> upper, DistributedTnnmgOptions options = {});
+
+  /// Iterates on x (projected onto the box first). Collective.
+  DistributedTnnmgResult solve(Vec x);
+
+ private:
+  double energy(Vec x, Vec Ax) const;
+  const DistributedGridHierarchy& h_;
+  const DistributedLinearSystem& system_;
+  std::vector<double> lower_, upper_;
+  DistributedTnnmgOptions options_;
+  ProcessorBlockGaussSeidel smoother_;
+};
+
+}  // namespace cmg::parallel
