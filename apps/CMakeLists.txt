@@ -39,3 +39,11 @@ endif()
 
 # Programs that use ContactMG as a library (no apps/ code): run by CTest.
 add_subdirectory(examples)
+
+# contactmg-mpi-bench: the parallel pipeline timed (only with PETSc; links
+# contactmg::parallel and with it PETSc's HDF5, no apps/ library).
+if(TARGET contactmg_parallel)
+  add_executable(contactmg-mpi-bench parallel/mpi_bench.cc)
+  target_link_libraries(contactmg-mpi-bench PRIVATE contactmg_parallel CLI11::CLI11 fmt::fmt)
+  target_compile_definitions(contactmg-mpi-bench PRIVATE CONTACTMG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endif()

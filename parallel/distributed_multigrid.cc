@@ -36,15 +36,16 @@ DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHier
                                                        DistributedMultigridOptions options)
     : system_(system), options_(options) {
   const double t0 = MPI_Wtime();
-  const int n = h.n_levels(), L = n - 1, d = system.block_size;
+  const int n = h.n_levels(), d = system.block_size;
+  P_full_.resize(n);
   P_.resize(n);
   coarse_.resize(n);
-  std::vector<char> drop = system.fixed;
-  for (int l = L; l >= 1; --l) {
-    P_[l] = distributed_prolongation(h, l, d, &drop);
-    CMG_PETSC_CALL(MatPtAP(matrix(l), P_[l], MAT_INITIAL_MATRIX, PETSC_DEFAULT, coarse_[l - 1].out()));
-    drop = decouple_dead_dofs(coarse_[l - 1]);
+  for (int l = 1; l < n; ++l) {
+    P_full_[l] = distributed_prolongation(h, l, d);
+    CMG_PETSC_CALL(MatDuplicate(P_full_[l], MAT_COPY_VALUES, P_[l].out()));
+    CMG_PETSC_CALL(MatSetOption(P_[l], MAT_KEEP_NONZERO_PATTERN, PETSC_TRUE));
   }
+  update(system.fixed);
 
   CMG_PETSC_CALL(KSPCreate(h.comm(), ksp_.out()));
   CMG_PETSC_CALL(KSPSetOptionsPrefix(ksp_, "contactmg_mpi_"));
@@ -92,6 +93,29 @@ DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHier
   CMG_PETSC_CALL(KSPSetFromOptions(ksp_));  // -contactmg_mpi_ksp_monitor and the like
   CMG_PETSC_CALL(KSPSetUp(ksp_));
   setup_seconds_ = MPI_Wtime() - t0;
+}
+
+void DistributedMultigridSolver::update(const std::vector<char>& drop) {
+  // Dropped rows keep their place in the pattern (zero values), so every
+  // product after the first is numeric only (MAT_REUSE_MATRIX) and the
+  // coarsest factorisation keeps its symbolic part.
+  std::vector<char> rows = drop;
+  for (int l = static_cast<int>(P_.size()) - 1; l >= 1; --l) {
+    CMG_PETSC_CALL(MatCopy(P_full_[l], P_[l], SAME_NONZERO_PATTERN));
+    PetscInt first = 0, end = 0;
+    CMG_PETSC_CALL(MatGetOwnershipRange(P_[l], &first, &end));
+    if (static_cast<PetscInt>(rows.size()) != end - first)
+      throw std::invalid_argument("DistributedMultigridSolver::update: not one flag per owned dof");
+    std::vector<PetscInt> zero;
+    for (PetscInt i = 0; i < end - first; ++i)
+      if (rows[i]) zero.push_back(first + i);
+    CMG_PETSC_CALL(MatZeroRows(P_[l], static_cast<PetscInt>(zero.size()), zero.data(), 0.0, nullptr, nullptr));
+    const bool first_time = coarse_[l - 1].get() == nullptr;
+    Mat C = coarse_[l - 1].get();
+    CMG_PETSC_CALL(MatPtAP(matrix(l), P_[l], first_time ? MAT_INITIAL_MATRIX : MAT_REUSE_MATRIX, PETSC_DEFAULT, &C));
+    if (first_time) coarse_[l - 1] = Handle<Mat>(C);
+    rows = decouple_dead_dofs(coarse_[l - 1]);
+  }
 }
 
 Mat DistributedMultigridSolver::matrix(int l) const {

@@ -48,6 +48,11 @@ class DistributedMultigridSolver {
   DistributedMultigridSolver(const DistributedGridHierarchy& h, const DistributedLinearSystem& system,
                              DistributedMultigridOptions options = {});
 
+  /// The fine matrix's values changed (same pattern), or the rows of the
+  /// finest prolongation to drop (one flag per owned dof: fixed and frozen
+  /// dofs) did: the coarse matrices are recomputed, numerically only.
+  /// The next solve refactorises the coarsest matrix. Collective.
+  void update(const std::vector<char>& drop);
   /// Solves A x = b from x (collective); x's fixed entries hold their values.
   DistributedSolveResult solve(Vec x) const;
   /// Level l's matrix (l = 0 .. n_levels − 1; the last is the system's).
@@ -57,7 +62,8 @@ class DistributedMultigridSolver {
  private:
   const DistributedLinearSystem& system_;
   DistributedMultigridOptions options_;
-  std::vector<Handle<Mat>> P_;       // P_[l]: level l−1 → l, [0] empty
+  std::vector<Handle<Mat>> P_full_;  // P_full_[l]: level l−1 → l, [0] empty
+  std::vector<Handle<Mat>> P_;       // the same with dropped rows zeroed (pattern kept)
   std::vector<Handle<Mat>> coarse_;  // coarse_[l], l < finest
   Handle<KSP> ksp_;
   double setup_seconds_ = 0.0;

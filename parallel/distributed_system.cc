@@ -48,17 +48,42 @@ DistributedLinearSystem distribute(const DistributedGridHierarchy& h, int level,
                     lev.mesh.n_nodes(), d));
   const PetscInt owned = static_cast<PetscInt>(lev.n_owned_nodes) * d;
   const PetscInt global = static_cast<PetscInt>(lev.n_global_nodes) * d;
-  auto global_dof = [&](long i) { return static_cast<PetscInt>(lev.node_global[i / d] * d + i % d); };
-  GlobalRows csr;
-  std::vector<std::pair<PetscInt, PetscScalar>> row;
+  // Owned dofs come first locally, in global order, so the owned columns of
+  // a row stay sorted; the copies' columns are sorted per row.
+  DistributedLinearSystem sys;
+  DistributedLinearSystem::SplitRows& a = sys.storage;
+  const long nnz = owned > 0 ? local.A.outerIndexPtr()[owned] : 0;
+  a.start.reserve(owned + 1);
+  a.off_start.reserve(owned + 1);
+  a.column.reserve(nnz);
+  a.value.reserve(nnz);
+  a.start.push_back(0);
+  a.off_start.push_back(0);
+  std::vector<std::pair<PetscInt, PetscScalar>> off;
   for (PetscInt i = 0; i < owned; ++i) {  // owned nodes are the first local ones
     for (solver::Matrix::InnerIterator it(local.A, static_cast<int>(i)); it; ++it)
-      row.emplace_back(global_dof(it.col()), it.value());
-    csr.add_row(row);
+      if (it.col() < owned) {
+        a.column.push_back(static_cast<PetscInt>(it.col()));
+        a.value.push_back(it.value());
+      } else {
+        off.emplace_back(static_cast<PetscInt>(lev.node_global[it.col() / d] * d + it.col() % d), it.value());
+      }
+    std::sort(off.begin(), off.end());
+    for (const auto& [c, v] : off) {
+      a.off_column.push_back(c);
+      a.off_value.push_back(v);
+    }
+    off.clear();
+    a.start.push_back(static_cast<PetscInt>(a.column.size()));
+    a.off_start.push_back(static_cast<PetscInt>(a.off_column.size()));
   }
-  DistributedLinearSystem sys;
+  // PETSc reads the off-rank arrays at index 0 even when they are empty.
+  a.off_column.push_back(0);
+  a.off_value.push_back(0.0);
   sys.block_size = d;
-  sys.A = make_matrix(h.comm(), owned, owned, global, global, d, csr);
+  CMG_PETSC_CALL(MatCreateMPIAIJWithSplitArrays(h.comm(), owned, owned, global, global, a.start.data(),
+                                                a.column.data(), a.value.data(), a.off_start.data(),
+                                                a.off_column.data(), a.off_value.data(), sys.A.out()));
   CMG_PETSC_CALL(VecCreateMPI(h.comm(), owned, global, sys.b.out()));
   CMG_PETSC_CALL(VecSetBlockSize(sys.b, d));
   PetscScalar* b = nullptr;

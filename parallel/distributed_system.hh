@@ -17,6 +17,13 @@
 namespace cmg::parallel {
 
 struct DistributedLinearSystem {
+  /// A's arrays: PETSc's split CSR (the owned columns numbered from the
+  /// first owned dof, the others globally), which MatCreateMPIAIJWithSplitArrays
+  /// uses in place. Declared before A, so that A goes first.
+  struct SplitRows {
+    std::vector<PetscInt> start, column, off_start, off_column;
+    std::vector<PetscScalar> value, off_value;
+  } storage;
   Handle<Mat> A;  ///< identity rows and columns at fixed dofs (as the serial system)
   Handle<Vec> b;  ///< b at fixed dofs = their Dirichlet values
   int block_size = 1;

@@ -28,6 +28,17 @@ DistributedTnnmg::DistributedTnnmg(const DistributedGridHierarchy& h, const Dist
       smoother_(system.A, std::move(lower), std::move(upper)) {
   if (lower_.size() != system.fixed.size())
     throw std::invalid_argument("DistributedTnnmg: bounds are not one per owned dof");
+  // The truncated system: A's pattern, values and mask set per iteration.
+  truncated_.block_size = system.block_size;
+  truncated_.fixed = system.fixed;
+  CMG_PETSC_CALL(MatDuplicate(system.A, MAT_COPY_VALUES, truncated_.A.out()));
+  CMG_PETSC_CALL(VecDuplicate(system.b, truncated_.b.out()));
+  DistributedMultigridOptions mo;
+  mo.cg = options_.pcg;
+  mo.smoothing = options_.cycle_smoothing;
+  mo.tolerance = 0.0;
+  mo.max_iterations = options_.linear_cycles;
+  cycle_ = std::make_unique<DistributedMultigridSolver>(h, truncated_, mo);
 }
 
 double DistributedTnnmg::energy(Vec x, Vec Ax) const {
@@ -71,46 +82,40 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
 
     // Truncation: GS puts constrained dofs exactly on their bounds.
     t0 = MPI_Wtime();
-    DistributedLinearSystem truncated;
-    truncated.block_size = system_.block_size;
-    truncated.fixed.assign(n, 0);
+    std::vector<char>& mask = truncated_.fixed;
     std::vector<PetscInt> frozen;
     {
       const PetscScalar* a = nullptr;
       CMG_PETSC_CALL(VecGetArrayRead(x, &a));
-      for (int i = 0; i < n; ++i)
-        if (a[i] == lower_[i] || a[i] == upper_[i]) {
-          truncated.fixed[i] = 1;
-          frozen.push_back(first + i);
-        }
+      for (int i = 0; i < n; ++i) {
+        mask[i] = a[i] == lower_[i] || a[i] == upper_[i];
+        if (mask[i]) frozen.push_back(first + i);
+      }
       CMG_PETSC_CALL(VecRestoreArrayRead(x, &a));
     }
     long n_frozen = static_cast<long>(frozen.size()), total_frozen = 0;
     MPI_Allreduce(&n_frozen, &total_frozen, 1, MPI_LONG, MPI_SUM, comm);
     res.active.push_back(total_frozen);
-    CMG_PETSC_CALL(MatDuplicate(system_.A, MAT_COPY_VALUES, truncated.A.out()));
-    CMG_PETSC_CALL(
-        MatZeroRowsColumns(truncated.A, static_cast<PetscInt>(frozen.size()), frozen.data(), 1.0, nullptr, nullptr));
+    CMG_PETSC_CALL(MatCopy(system_.A, truncated_.A, SAME_NONZERO_PATTERN));
+    CMG_PETSC_CALL(MatZeroRowsColumns(truncated_.A, static_cast<PetscInt>(frozen.size()), frozen.data(), 1.0,
+                                      nullptr, nullptr));
     // r̂ = b − A x, zero on the frozen dofs.
     CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
     CMG_PETSC_CALL(VecWAXPY(r, -1.0, Ax, system_.b));
-    CMG_PETSC_CALL(VecDuplicate(r, truncated.b.out()));
-    CMG_PETSC_CALL(VecCopy(r, truncated.b));
-    CMG_PETSC_CALL(VecSetValues(truncated.b, static_cast<PetscInt>(frozen.size()), frozen.data(),
-                                std::vector<PetscScalar>(frozen.size(), 0.0).data(), INSERT_VALUES));
-    CMG_PETSC_CALL(VecAssemblyBegin(truncated.b));
-    CMG_PETSC_CALL(VecAssemblyEnd(truncated.b));
-    DistributedMultigridOptions mo;
-    mo.cg = options_.pcg;
-    mo.smoothing = options_.cycle_smoothing;
-    mo.tolerance = 0.0;
-    mo.max_iterations = options_.linear_cycles;
-    const DistributedMultigridSolver cycle(h_, truncated, mo);
+    CMG_PETSC_CALL(VecCopy(r, truncated_.b));
+    {
+      PetscScalar* a = nullptr;
+      CMG_PETSC_CALL(VecGetArray(truncated_.b, &a));
+      for (int i = 0; i < n; ++i)
+        if (mask[i]) a[i] = 0.0;
+      CMG_PETSC_CALL(VecRestoreArray(truncated_.b, &a));
+    }
+    cycle_->update(mask);
     res.truncation_seconds += MPI_Wtime() - t0;
 
     t0 = MPI_Wtime();
     CMG_PETSC_CALL(VecSet(c, 0.0));
-    cycle.solve(c);
+    cycle_->solve(c);
     res.linear_seconds += MPI_Wtime() - t0;
 
     // Projection onto the defect box, the largest feasible step, the exact

@@ -17,11 +17,13 @@
 // Every step is a descent, so J never increases, on any number of ranks
 // (checked each iteration and counted in the result).
 //
-// This first version rebuilds the truncated hierarchy at every iteration
-// (PtAP on every level and the coarsest factorisation); the serial
-// solver's incremental truncation update is not carried over yet.
+// The truncated hierarchy is recomputed at every iteration, numerically only:
+// frozen rows keep their place in the patterns (zero values), so PtAP reuses
+// its symbolic product and the coarsest factorisation its analysis; the
+// serial solver's incremental (dirty-row) update is not carried over yet.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -62,6 +64,9 @@ class DistributedTnnmg {
   DistributedTnnmg(const DistributedGridHierarchy& h, const DistributedLinearSystem& system, std::vector<double> lower,
                    std::vector<double> upper, DistributedTnnmgOptions options = {});
 
+  DistributedTnnmg(const DistributedTnnmg&) = delete;  // the cycle refers to truncated_
+  DistributedTnnmg& operator=(const DistributedTnnmg&) = delete;
+
   /// Iterates on x (projected onto the box first). Collective.
   DistributedTnnmgResult solve(Vec x);
 
@@ -72,6 +77,8 @@ class DistributedTnnmg {
   std::vector<double> lower_, upper_;
   DistributedTnnmgOptions options_;
   ProcessorBlockGaussSeidel smoother_;
+  DistributedLinearSystem truncated_;  // Â (frozen rows and columns zeroed), r̂, the frozen mask
+  std::unique_ptr<DistributedMultigridSolver> cycle_;
 };
 
 }  // namespace cmg::parallel
