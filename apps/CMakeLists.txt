@@ -47,3 +47,12 @@ if(TARGET contactmg_parallel)
   target_link_libraries(contactmg-mpi-bench PRIVATE contactmg_parallel CLI11::CLI11 fmt::fmt)
   target_compile_definitions(contactmg-mpi-bench PRIVATE CONTACTMG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
+
+# contactmg-mpi: `contactmg run` on a distributed hierarchy (the parts that
+# run in parallel so far; apps/parallel/mpi_main.cc), without the HDF5 writer.
+if(TARGET contactmg_parallel)
+  add_executable(contactmg-mpi parallel/mpi_main.cc)
+  target_link_libraries(contactmg-mpi PRIVATE contactmg_apps contactmg_apps_nohdf5 contactmg_parallel CLI11::CLI11
+    fmt::fmt)
+  install(TARGETS contactmg-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -81,9 +81,9 @@ DistributedLinearSystem distribute(const DistributedGridHierarchy& h, int level,
   a.off_column.push_back(0);
   a.off_value.push_back(0.0);
   sys.block_size = d;
-  CMG_PETSC_CALL(MatCreateMPIAIJWithSplitArrays(h.comm(), owned, owned, global, global, a.start.data(),
-                                                a.column.data(), a.value.data(), a.off_start.data(),
-                                                a.off_column.data(), a.off_value.data(), sys.A.out()));
+  CMG_PETSC_CALL(MatCreateMPIAIJWithSplitArrays(h.comm(), owned, owned, global, global, a.start.data(), a.column.data(),
+                                                a.value.data(), a.off_start.data(), a.off_column.data(),
+                                                a.off_value.data(), sys.A.out()));
   CMG_PETSC_CALL(VecCreateMPI(h.comm(), owned, global, sys.b.out()));
   CMG_PETSC_CALL(VecSetBlockSize(sys.b, d));
   PetscScalar* b = nullptr;

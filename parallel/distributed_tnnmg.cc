@@ -97,8 +97,8 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
     MPI_Allreduce(&n_frozen, &total_frozen, 1, MPI_LONG, MPI_SUM, comm);
     res.active.push_back(total_frozen);
     CMG_PETSC_CALL(MatCopy(system_.A, truncated_.A, SAME_NONZERO_PATTERN));
-    CMG_PETSC_CALL(MatZeroRowsColumns(truncated_.A, static_cast<PetscInt>(frozen.size()), frozen.data(), 1.0,
-                                      nullptr, nullptr));
+    CMG_PETSC_CALL(
+        MatZeroRowsColumns(truncated_.A, static_cast<PetscInt>(frozen.size()), frozen.data(), 1.0, nullptr, nullptr));
     // r̂ = b − A x, zero on the frozen dofs.
     CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
     CMG_PETSC_CALL(VecWAXPY(r, -1.0, Ax, system_.b));
@@ -164,7 +164,10 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
     res.corrections.push_back(correction);
     res.iterations = k;
     if (k == 1) first_correction = correction;
-    if (correction <= options_.tolerance * first_correction) {
+    PetscScalar xAx = 0;
+    if (options_.relative_to_iterate) CMG_PETSC_CALL(VecDot(x, Ax, &xAx));
+    const double reference = options_.relative_to_iterate ? std::sqrt(std::max(0.0, xAx)) : first_correction;
+    if (correction <= options_.tolerance * reference) {
       res.converged = true;
       break;
     }

@@ -42,6 +42,9 @@ struct DistributedTnnmgOptions {
   /// Stop on ‖x_k − x_{k−1}‖_A ≤ tolerance · ‖x_1 − x_0‖_A (the serial
   /// loop's default criterion).
   double tolerance = 1e-8;
+  /// Stop on ‖x_k − x_{k−1}‖_A ≤ tolerance · ‖x_k‖_A instead (contactmg
+  /// run's criterion, contact::ContactSolveOptions).
+  bool relative_to_iterate = false;
   /// An energy rise larger than this (relative to |J| + 1) counts as a
   /// monotonicity violation.
   double energy_increase_tolerance = 1e-12;

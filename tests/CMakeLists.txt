@@ -94,4 +94,11 @@ if(TARGET contactmg_parallel)
     set_tests_properties(parallel_np${np} PROPERTIES TIMEOUT ${test_timeout} PROCESSORS ${np}
       ENVIRONMENT "${test_environment};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
+  # contactmg-mpi run against contactmg run on shipped parameter files.
+  if(TARGET contactmg AND TARGET contactmg-mpi AND Python3_Interpreter_FOUND)
+    add_test(NAME parallel_run_against_serial COMMAND ${Python3_EXECUTABLE}
+      ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_against_serial.py $<TARGET_FILE:contactmg> $<TARGET_FILE:contactmg-mpi>
+      ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/data)
+    set_tests_properties(parallel_run_against_serial PROPERTIES TIMEOUT ${test_timeout} PROCESSORS 2)
+  endif()
 endif()

@@ -12,11 +12,11 @@
 // the top face moved down by 0.1 onto a curved rigid foundation below z = 0:
 // u_z ≥ −(0.02 + 0.2 r²) on the bottom face; solved by TNNMG).
 // Times are the slowest rank's, in seconds.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <mpi.h>
 #include <petscsys.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -172,9 +172,10 @@ int run(int argc, char** argv) {
       t_solve = slowest(MPI_Wtime() - t);
       iterations = r.iterations;
       if (rank == 0)
-        fmt::print("  tnnmg phases (rank 0): smoothing {:.2f} s, truncation + hierarchy {:.2f} s, linear {:.2f} s, "
-                   "line search {:.2f} s\n",
-                   r.smoothing_seconds, r.truncation_seconds, r.linear_seconds, r.line_search_seconds);
+        fmt::print(
+            "  tnnmg phases (rank 0): smoothing {:.2f} s, truncation + hierarchy {:.2f} s, linear {:.2f} s, "
+            "line search {:.2f} s\n",
+            r.smoothing_seconds, r.truncation_seconds, r.linear_seconds, r.line_search_seconds);
     }
   }
   const double t_total = slowest(MPI_Wtime() - t_total0);
@@ -183,8 +184,8 @@ int run(int argc, char** argv) {
         "{} {} on {} rank(s): {} dofs (owned {}..{} per rank), level {}\n"
         "  mesh load {:.2f} s | hierarchy {:.2f} s | assembly {:.2f} s | distribute {:.2f} s | solver setup {:.2f} s "
         "| solve {:.2f} s ({} iterations) | total after load {:.2f} s\n",
-        serial ? "serial" : "mpi", problem, ranks, dofs, owned_min, owned_max, levels, t_load, t_hierarchy,
-        t_assembly, t_distribute, t_setup, t_solve, iterations, t_total);
+        serial ? "serial" : "mpi", problem, ranks, dofs, owned_min, owned_max, levels, t_load, t_hierarchy, t_assembly,
+        t_distribute, t_setup, t_solve, iterations, t_total);
   return 0;
 }
 

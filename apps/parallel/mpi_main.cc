@@ -1,0 +1,293 @@
+// contactmg-mpi: `contactmg run` on a distributed hierarchy, from the same
+// parameter files (issue "MPI", first part):
+//
+//   mpiexec -n 4 contactmg-mpi run PARAMS.toml [--set section.key=value ...] [--json REPORT.json] [-q]
+//
+// What runs in parallel so far: problem.type = elasticity | laplace with
+// solver.type = mg | mg-cg (PCMG on ContactMG's prolongations,
+// parallel/distributed_multigrid.hh), and the scalar obstacle problem
+// (obstacle.lower / obstacle.upper) with solver.type = tnnmg
+// (parallel/distributed_tnnmg.hh), each on the finest level. Everything else
+// (rigid obstacles, mortar pairs, large deformations, nested iteration,
+// solution files) is refused with a message naming the key, not ignored.
+//
+// Exit status as contactmg's: 0 success, 1 the solver did not converge,
+// 2 bad input, 3 other errors. An error on one rank ends the whole run
+// (MPI_Abort) after that rank printed it with its number.
+#include <fmt/format.h>
+#include <mpi.h>
+#include <petscsys.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "apps/json.hh"
+#include "apps/mesh_input.hh"
+#include "apps/parameters.hh"
+#include "apps/problem_data.hh"
+#include "apps/run_config.hh"
+#include "contact/assembly.hh"
+#include "grid/gmsh_reader.hh"
+#include "parallel/distributed_multigrid.hh"
+#include "parallel/distributed_tnnmg.hh"
+
+namespace {
+
+using namespace cmg;
+using apps::InputError;
+
+/// Bad input found on some ranks only (it depends on their nodes): those
+/// ranks printed it; all ranks throw this after agreeing that one did.
+struct ReportedInputError : InputError {
+  ReportedInputError() : InputError("") {}
+};
+
+/// Collective: throws ReportedInputError on every rank if `message` is set
+/// on any (each such rank prints its own).
+void agree_on_input_error(const std::string& message) {
+  int bad = message.empty() ? 0 : 1, any = 0;
+  MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (bad) fmt::print(stderr, "contactmg-mpi: error: {}\n", message);
+  if (any) throw ReportedInputError();
+}
+
+struct Options {
+  std::string parameter_file, json_report;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+
+/// What the parallel path cannot do yet, as an InputError naming the key.
+void check_supported(const apps::RunConfig& c) {
+  auto refuse = [&](const std::string& what) {
+    throw InputError(fmt::format("{}: {} is not available in contactmg-mpi yet (run it with contactmg)", c.file, what));
+  };
+  if (c.problem != "elasticity" && c.problem != "laplace" && c.problem != "obstacle")
+    refuse(fmt::format("problem.type = \"{}\"", c.problem));
+  if (c.has_obstacle()) refuse(fmt::format("obstacle.type = \"{}\" (a rigid obstacle)", c.obstacle.type));
+  if (!c.contact.pairs.empty()) refuse("[[contact.pair]]");
+  if (c.large_deformation()) refuse("a material model other than linear");
+  if (c.solver.nested) refuse("solver.nested = true");
+  if (c.solver.levels != "finest") refuse(fmt::format("solver.levels = \"{}\"", c.solver.levels));
+  if (c.solver.discretization_stop) refuse("solver.tolerance = \"discretization\"");
+  const bool obstacle = c.problem == "obstacle";
+  if (obstacle && c.solver.type != "tnnmg")
+    refuse(fmt::format("solver.type = \"{}\" for an obstacle problem", c.solver.type));
+  if (!obstacle && c.solver.type != "mg" && c.solver.type != "mg-cg")
+    refuse(fmt::format("solver.type = \"{}\"", c.solver.type));
+  if (c.solver.pre_smoothing != c.solver.post_smoothing)
+    refuse("solver.pre_smoothing different from solver.post_smoothing");
+  if (c.solver.smoother != "symmetric") refuse(fmt::format("solver.smoother = \"{}\"", c.solver.smoother));
+  if (c.write_output)
+    throw InputError(c.file + ": contactmg-mpi writes no solution files yet: set output.write = false");
+}
+
+double max_over_ranks(double t) {
+  double out = t;
+  MPI_Allreduce(&t, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return out;
+}
+
+int run(const Options& o, int rank, int ranks) {
+  const apps::RunConfig cfg = apps::read_run_config(o.parameter_file, o.overrides);
+  check_supported(cfg);
+  const double t0 = MPI_Wtime();
+  grid::LoadedMesh loaded = apps::load_run_mesh(cfg);
+  apps::check_ambiguous_names(cfg, loaded.mesh);
+  const apps::ProblemData data = apps::resolve_problem(cfg, loaded.mesh, apps::body_materials(cfg, loaded.mesh));
+  const double t_mesh = max_over_ranks(MPI_Wtime() - t0);
+
+  double t = MPI_Wtime();
+  const parallel::DistributedGridHierarchy h(
+      MPI_COMM_WORLD, loaded.mesh, cfg.levels, loaded.projector.get(),
+      cfg.tet_refinement == "bey" ? grid::TetRefinement::bey : grid::TetRefinement::shortest_diagonal);
+  const double t_hierarchy = max_over_ranks(MPI_Wtime() - t);
+  const parallel::DistributedLevel& fine = h.finest();
+  t = MPI_Wtime();
+  contact::LinearSystem local =
+      data.elastic ? contact::assemble_elasticity(fine.mesh, data.elastic_materials, data.body_force, data.conditions)
+                   : contact::assemble_laplace(fine.mesh, data.conductivity, data.source, data.conditions);
+  const parallel::DistributedLinearSystem sys = parallel::distribute(h, h.n_levels() - 1, local);
+  contact::LinearSystem().swap(local);
+  const double t_assembly = max_over_ranks(MPI_Wtime() - t);
+  const int d = sys.block_size;
+  const long owned = static_cast<long>(fine.n_owned_nodes) * d;
+
+  parallel::Handle<Vec> x;
+  CMG_PETSC_CALL(VecDuplicate(sys.b, x.out()));
+  CMG_PETSC_CALL(VecCopy(sys.b, x));  // the fixed dofs' values; zero elsewhere
+  PetscScalar* xa = nullptr;
+  CMG_PETSC_CALL(VecGetArray(x, &xa));
+  for (long i = 0; i < owned; ++i)
+    if (!sys.fixed[i]) xa[i] = 0.0;
+  CMG_PETSC_CALL(VecRestoreArray(x, &xa));
+
+  apps::Json report = apps::Json::object();
+  report["parameters"] = cfg.file;
+  report["problem"] = cfg.problem;
+  report["ranks"] = ranks;
+  report["level"] = cfg.levels;
+  report["dofs"] = fine.n_global_nodes * d;
+  report["replicated_refinements"] = h.replicated_refinements();
+  bool converged = false;
+  int iterations = 0;
+  double t_setup = 0, t_solve = 0;
+  apps::Json history = apps::Json::array();
+  if (cfg.problem != "obstacle") {
+    parallel::DistributedMultigridOptions mo;
+    mo.cg = cfg.solver.type == "mg-cg";
+    mo.smoothing = cfg.solver.pre_smoothing;
+    mo.cycle_gamma = cfg.solver.cycle == "W" ? 2 : 1;
+    mo.tolerance = cfg.solver.tolerance;
+    mo.max_iterations = cfg.solver.max_iterations;
+    t = MPI_Wtime();
+    const parallel::DistributedMultigridSolver mg(h, sys, mo);
+    t_setup = max_over_ranks(MPI_Wtime() - t);
+    const parallel::DistributedSolveResult r = mg.solve(x);
+    t_solve = max_over_ranks(r.solve_seconds);
+    converged = r.converged;
+    iterations = r.iterations;
+    for (double v : r.residual_norms) history.push_back(v);
+    report["residual_history"] = std::move(history);
+    report["stop_reason"] = r.reason;
+  } else {
+    std::vector<double> lower(owned), upper(owned);
+    const std::optional<contact::Expression> lo =
+        cfg.obstacle.lower ? std::optional(apps::to_expression(*cfg.obstacle.lower)) : std::nullopt;
+    const std::optional<contact::Expression> hi =
+        cfg.obstacle.upper ? std::optional(apps::to_expression(*cfg.obstacle.upper)) : std::nullopt;
+    if (!lo && !hi) throw InputError(cfg.file + ": an obstacle problem needs obstacle.lower or obstacle.upper");
+    CMG_PETSC_CALL(VecGetArray(x, &xa));
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    std::string bad;
+    for (long i = 0; i < owned && bad.empty(); ++i) {
+      const grid::Point& p = fine.mesh.nodes[i];
+      lower[i] = sys.fixed[i] ? xa[i] : (lo ? (*lo)(p[0], p[1], p[2]) : -inf);
+      upper[i] = sys.fixed[i] ? xa[i] : (hi ? (*hi)(p[0], p[1], p[2]) : inf);
+      if (!(lower[i] <= upper[i]))  // NaN too
+        bad = fmt::format("{}: obstacle.lower = {} is not ≤ obstacle.upper = {} at ({}, {}, {}){}", cfg.file, lower[i],
+                          upper[i], p[0], p[1], p[2],
+                          sys.fixed[i] ? " (a Dirichlet node: its value must lie between them)" : "");
+      else if (!sys.fixed[i])
+        xa[i] = std::clamp(0.0, lower[i], upper[i]);
+    }
+    CMG_PETSC_CALL(VecRestoreArray(x, &xa));
+    agree_on_input_error(bad);
+    parallel::DistributedTnnmgOptions to;
+    to.cycle_smoothing = cfg.solver.pre_smoothing;
+    to.tolerance = cfg.solver.tolerance;
+    to.max_iterations = cfg.solver.max_iterations;
+    to.relative_to_iterate = true;  // contactmg run's criterion (contact::ContactSolveOptions)
+    t = MPI_Wtime();
+    parallel::DistributedTnnmg tnnmg(h, sys, lower, upper, to);
+    t_setup = max_over_ranks(MPI_Wtime() - t);
+    t = MPI_Wtime();
+    const parallel::DistributedTnnmgResult r = tnnmg.solve(x);
+    t_solve = max_over_ranks(MPI_Wtime() - t);
+    converged = r.converged;
+    iterations = r.iterations;
+    for (std::size_t k = 0; k < r.corrections.size(); ++k) {
+      apps::Json row = apps::Json::object();
+      row["iteration"] = static_cast<long>(k + 1);
+      row["correction"] = r.corrections[k];
+      row["energy"] = r.energies[k + 1];
+      row["frozen"] = r.active[k];
+      history.push_back(std::move(row));
+    }
+    report["history"] = std::move(history);
+    report["energy_increases"] = r.energy_increases;
+    report["active_dofs"] = r.active.empty() ? 0L : r.active.back();
+    if (rank == 0 && !o.quiet)
+      for (std::size_t k = 0; k < r.corrections.size(); ++k)
+        fmt::print("   {:4d}   {:12.6e}   {:20.12e} {:8d}\n", k + 1, r.corrections[k], r.energies[k + 1], r.active[k]);
+  }
+  // ½xᵀAx − bᵀx of the eliminated system (the physical energy up to the
+  // Dirichlet terms' constant; equal to it for homogeneous Dirichlet data).
+  parallel::Handle<Vec> Ax;
+  CMG_PETSC_CALL(VecDuplicate(x, Ax.out()));
+  CMG_PETSC_CALL(MatMult(sys.A, x, Ax));
+  PetscScalar xAx = 0, bx = 0;
+  CMG_PETSC_CALL(VecDot(x, Ax, &xAx));
+  CMG_PETSC_CALL(VecDot(sys.b, x, &bx));
+  std::vector<long> per_rank(ranks);
+  MPI_Gather(&owned, 1, MPI_LONG, per_rank.data(), 1, MPI_LONG, 0, MPI_COMM_WORLD);
+  const double t_total = max_over_ranks(MPI_Wtime() - t0);
+  if (rank != 0) return converged ? 0 : 1;
+
+  report["algebraic_energy"] = 0.5 * xAx - bx;
+  report["iterations"] = iterations;
+  report["converged"] = converged;
+  apps::Json owned_dofs = apps::Json::array();
+  for (long v : per_rank) owned_dofs.push_back(v);
+  report["owned_dofs_per_rank"] = std::move(owned_dofs);
+  report["time_mesh"] = t_mesh;
+  report["time_hierarchy"] = t_hierarchy;
+  report["time_assembly"] = t_assembly;
+  report["time_setup"] = t_setup;
+  report["time_solve"] = t_solve;
+  report["time_total"] = t_total;
+  fmt::print(
+      "contactmg-mpi: {} on {} rank(s), level {} ({} dofs): {} {} after {} iterations, energy {:.12e}\n"
+      "contactmg-mpi: mesh {:.2f} s, hierarchy {:.2f} s, assembly {:.2f} s, setup {:.2f} s, solve {:.2f} s, total "
+      "{:.2f} s\n",
+      cfg.problem, ranks, cfg.levels, fine.n_global_nodes * d, cfg.solver.type,
+      converged ? "converged" : "did NOT converge", iterations, 0.5 * xAx - bx, t_mesh, t_hierarchy, t_assembly,
+      t_setup, t_solve, t_total);
+  if (!o.json_report.empty()) {
+    std::ofstream out(o.json_report);
+    out << report.dump() << "\n";
+    if (!out) throw std::runtime_error("cannot write " + o.json_report);
+  }
+  return converged ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"contactmg-mpi: contactmg run on a distributed hierarchy (mpiexec -n N contactmg-mpi run ...)"};
+  app.require_subcommand(1);
+  Options o;
+  auto* run_cmd = app.add_subcommand("run", "solve the problem described by a parameter file");
+  run_cmd->add_option("parameters", o.parameter_file, "TOML parameter file")->required();
+  run_cmd->add_option("--set", o.overrides, "override a parameter: section.key=value")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  run_cmd->add_option("--json", o.json_report, "write the JSON report to this file (rank 0)");
+  run_cmd->add_flag("--quiet,-q", o.quiet, "no iteration table");
+  CLI11_PARSE(app, argc, argv);
+
+  static char nosig[] = "-no_signal_handler";
+  char* petsc_args[] = {argv[0], nosig, nullptr};
+  int petsc_argc = 2;
+  char** petsc_argv = petsc_args;
+  if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, nullptr) != 0) return 3;
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  int status = 0;
+  std::string message;
+  try {
+    status = run(o, rank, ranks);
+  } catch (const ReportedInputError&) {
+    status = 2;
+  } catch (const InputError& e) {
+    status = 2;
+    message = e.what();
+  } catch (const std::exception& e) {
+    status = 3;
+    message = e.what();
+  }
+  if (!message.empty()) {
+    // Bad input fails on every rank alike: rank 0 says it once. Any other
+    // error may be one rank's alone, and the others may wait for it in a
+    // collective: that rank says it with its number and ends the run.
+    if (status == 2 && rank == 0) fmt::print(stderr, "contactmg-mpi: error: {}\n", message);
+    if (status == 3) fmt::print(stderr, "contactmg-mpi: rank {} of {}: error: {}\n", rank, ranks, message);
+    std::fflush(stderr);
+    if (status == 3) MPI_Abort(MPI_COMM_WORLD, status);
+  }
+  PetscFinalize();
+  return status;
+}

@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""contactmg-mpi against contactmg on shipped parameter files, on several
+rank counts: the same energy (to 1e-9 relative; the files' Dirichlet data are
+homogeneous, so the eliminated system's energy is the physical one) and
+iteration counts within two of the serial run; and bad input refused with
+exit status 2 and a message naming the key.
+
+usage: run_against_serial.py CONTACTMG CONTACTMG_MPI MPIEXEC DATA_DIR
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+contactmg, contactmg_mpi, mpiexec, data = sys.argv[1:5]
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+           OMPI_MCA_rmaps_base_oversubscribe="1", OPENBLAS_NUM_THREADS="1")
+failures = []
+cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
+         ("cube.toml", ["mesh.levels=2"]),
+         ("square.toml", ["mesh.levels=4"])]
+with tempfile.TemporaryDirectory() as tmp:
+    for name, sets in cases:
+        args = sum((["--set", s] for s in sets + ["output.write=false"]), [])
+        serial_json = os.path.join(tmp, "serial.json")
+        subprocess.run([contactmg, "run", os.path.join(data, name), "-q", "--json", serial_json] + args,
+                       check=True, env=env, stdout=subprocess.DEVNULL)
+        level = json.load(open(serial_json))["levels"][-1]
+        for ranks in (1, 2, 4):
+            mpi_json = os.path.join(tmp, "mpi.json")
+            subprocess.run([mpiexec, "-n", str(ranks), contactmg_mpi, "run", os.path.join(data, name), "-q",
+                            "--json", mpi_json] + args, check=True, env=env, stdout=subprocess.DEVNULL)
+            r = json.load(open(mpi_json))
+            e_s, e_p = level["energy"], r["algebraic_energy"]
+            line = (f"{name} on {ranks} ranks: energy {e_p:.12e} (serial {e_s:.12e}), "
+                    f"{r['iterations']} iterations (serial {level['iterations']})")
+            print(line)
+            if abs(e_p - e_s) > 1e-9 * abs(e_s) or r["iterations"] > level["iterations"] + 2 or not r["converged"]:
+                failures.append(line)
+
+    # Bad input: a refused feature, and bounds that cross on some ranks' nodes.
+    for name, sets, expect in [
+            ("hertz_sphere.toml", [], "problem.type"),
+            ("membrane_obstacle.toml", ["obstacle.upper=-1"], "is not ≤ obstacle.upper"),
+            ("membrane_obstacle.toml", ["output.write=true"], "output.write = false")]:
+        args = sum((["--set", s] for s in sets + (["output.write=false"] if "output.write=true" not in sets else [])), [])
+        p = subprocess.run([mpiexec, "-n", "2", contactmg_mpi, "run", os.path.join(data, name)] + args, env=env,
+                           capture_output=True, text=True, timeout=120)
+        line = f"{name} {sets}: exit {p.returncode}, {p.stderr.strip().splitlines()[:1]}"
+        print(line)
+        if p.returncode != 2 or expect not in p.stderr:
+            failures.append(line)
+
+if failures:
+    print("FAILED:\n  " + "\n  ".join(failures))
+    sys.exit(1)
