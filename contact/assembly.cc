@@ -69,13 +69,13 @@ LinearSystem with_pattern(const grid::Mesh& mesh, const std::vector<BoundaryCond
 
 // Loads, Dirichlet data and elimination: shared by both problems.
 void finish(const grid::Mesh& mesh, const VectorExpression& f, const std::vector<BoundaryCondition>& bcs,
-            LinearSystem& s, StepTimer& timer) {
+            LinearSystem& s, StepTimer& timer, long energy_offset_rows) {
   s.b = solver::Vector::Zero(s.A.rows());
   add_volume_load(mesh, f, s.block_size, s.b);
   add_neumann_load(mesh, bcs, s.block_size, s.b);
   timer.lap(&AssemblyTiming::loads);
   DirichletData d = dirichlet_data(mesh, bcs, s.block_size);
-  s.energy_offset = apply_dirichlet(s.A, s.b, d.fixed, d.values);
+  s.energy_offset = apply_dirichlet(s.A, s.b, d.fixed, d.values, energy_offset_rows);
   s.fixed = std::move(d.fixed);
   s.dirichlet_values = std::move(d.values);
   timer.lap(&AssemblyTiming::dirichlet);
@@ -86,18 +86,18 @@ void finish(const grid::Mesh& mesh, const VectorExpression& f, const std::vector
 
 LinearSystem assemble_laplace(const grid::Mesh& mesh, const std::map<int, double>& conductivity_per_material,
                               const Expression& source, const std::vector<BoundaryCondition>& bcs,
-                              AssemblyTiming* timing) {
+                              AssemblyTiming* timing, long energy_offset_rows) {
   StepTimer timer(timing);
   LinearSystem s = with_pattern(mesh, bcs, 1, timer);
   add_laplace_stiffness(mesh, conductivity_per_material, s.A);
   timer.lap(&AssemblyTiming::stiffness);
-  finish(mesh, VectorExpression{source}, bcs, s, timer);
+  finish(mesh, VectorExpression{source}, bcs, s, timer, energy_offset_rows);
   return s;
 }
 
 LinearSystem assemble_elasticity(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
                                  const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs,
-                                 AssemblyTiming* timing) {
+                                 AssemblyTiming* timing, long energy_offset_rows) {
   StepTimer timer(timing);
   for (int c = mesh.dim; c < 3; ++c)
     if (!body_force[c].is_constant() || body_force[c].constant_value() != 0.0)
@@ -106,7 +106,7 @@ LinearSystem assemble_elasticity(const grid::Mesh& mesh, const std::map<int, Lin
   LinearSystem s = with_pattern(mesh, bcs, mesh.dim, timer);
   add_elasticity_stiffness(mesh, per_material_id, s.A);
   timer.lap(&AssemblyTiming::stiffness);
-  finish(mesh, body_force, bcs, s, timer);
+  finish(mesh, body_force, bcs, s, timer, energy_offset_rows);
   return s;
 }
 

@@ -59,9 +59,14 @@ struct LinearSystem {
 /// without conductivity, k ≤ 0, or an expression that fails to evaluate.
 struct AssemblyTiming;
 
+///
+/// energy_offset_rows ≥ 0 (both assemblies): energy_offset counts the
+/// Dirichlet terms of the first energy_offset_rows dofs only — a parallel
+/// run's rank, whose owned dofs come first in its local mesh, gets its share
+/// of the global offset (see apply_dirichlet); −1: all.
 LinearSystem assemble_laplace(const grid::Mesh& mesh, const std::map<int, double>& conductivity_per_material,
                               const Expression& source, const std::vector<BoundaryCondition>& bcs,
-                              AssemblyTiming* timing = nullptr);
+                              AssemblyTiming* timing = nullptr, long energy_offset_rows = -1);
 
 /// −div σ(u) = body_force with σ = 2μ ε + λ tr ε I (plane strain in 2D),
 /// block size mesh.dim. Neumann values are tractions σn. Throws
@@ -69,7 +74,7 @@ LinearSystem assemble_laplace(const grid::Mesh& mesh, const std::map<int, double
 /// material, or an invalid material (LinearElasticMaterial::validate).
 LinearSystem assemble_elasticity(const grid::Mesh& mesh, const std::map<int, LinearElasticMaterial>& per_material_id,
                                  const VectorExpression& body_force, const std::vector<BoundaryCondition>& bcs,
-                                 AssemblyTiming* timing = nullptr);
+                                 AssemblyTiming* timing = nullptr, long energy_offset_rows = -1);
 
 /// Wall-clock seconds of the steps of an assembly (filled when a pointer is
 /// passed to assemble_laplace / assemble_elasticity).

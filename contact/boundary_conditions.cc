@@ -196,7 +196,8 @@ void add_volume_load(const grid::Mesh& mesh, const VectorExpression& f, int bloc
   }
 }
 
-double apply_dirichlet(solver::Matrix& A, solver::Vector& b, const solver::DofMask& fixed, const solver::Vector& g) {
+double apply_dirichlet(solver::Matrix& A, solver::Vector& b, const solver::DofMask& fixed, const solver::Vector& g,
+                       long offset_rows) {
   const int n = static_cast<int>(A.rows());
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
@@ -212,7 +213,7 @@ double apply_dirichlet(solver::Matrix& A, solver::Vector& b, const solver::DofMa
         if (fixed[j]) kgg += val[p] * g[j];
         val[p] = (j == i) ? 1.0 : 0.0;
       }
-      offset += 0.5 * g[i] * kgg + 0.5 * g[i] * g[i] - b[i] * g[i];
+      if (offset_rows < 0 || i < offset_rows) offset += 0.5 * g[i] * kgg + 0.5 * g[i] * g[i] - b[i] * g[i];
       b[i] = g[i];
     } else {
       double s = 0.0;

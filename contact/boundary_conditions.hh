@@ -73,6 +73,10 @@ void add_volume_load(const grid::Mesh& mesh, const VectorExpression& f, int bloc
 /// f on entry. Returns the energy offset c with
 /// ½uᵀKu − fᵀu = ½xᵀAx − bᵀx + c at x = u (u_fixed = g), namely
 /// c = ½gᵀg + ½gᵀK_gg g − f_gᵀg.
-double apply_dirichlet(solver::Matrix& A, solver::Vector& b, const solver::DofMask& fixed, const solver::Vector& g);
+/// offset_rows ≥ 0: the returned offset sums the terms of rows < offset_rows
+/// only (a parallel run's rank owns its first rows, so the ranks' offsets
+/// add up to the whole one); −1: all rows.
+double apply_dirichlet(solver::Matrix& A, solver::Vector& b, const solver::DofMask& fixed, const solver::Vector& g,
+                       long offset_rows = -1);
 
 }  // namespace cmg::contact

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "grid/node_ordering.hh"
 #include "grid/refinement.hh"
 #include "parallel/mpi_check.hh"
 
@@ -44,7 +45,7 @@ struct Extracted {
   int n_owned_cells = 0, n_owned_nodes = 0;
 };
 
-Extracted extract(const grid::Mesh& src, const std::vector<int>& src_owner, int rank) {
+Extracted extract(const grid::Mesh& src, const std::vector<int>& src_owner, int rank, bool peripheral_start) {
   const int npc = grid::nodes_per_cell(src.cell_type);
   const NodeCells around(src);
   // 0 owned, 1 and 2 the ghost layers, 3 not kept.
@@ -135,6 +136,21 @@ Extracted extract(const grid::Mesh& src, const std::vector<int>& src_owner, int 
     m.facet_tag.push_back(src.facet_tag[f]);
     if (!src.facet_entity.empty()) m.facet_entity.push_back(src.facet_entity[f]);
   }
+  // Breadth-first inside the owned nodes and inside the copies, for the
+  // locality of every sparse kernel (grid/node_ordering.hh; as the serial
+  // hierarchy numbers its levels). Owned nodes stay first.
+  const std::vector<int> bfs = grid::breadth_first_numbering(m, peripheral_start);
+  std::vector<int> order(m.n_nodes());
+  std::iota(order.begin(), order.end(), 0);
+  auto by_bfs = [&](int a, int b) { return bfs[a] < bfs[b]; };
+  std::sort(order.begin(), order.begin() + out.n_owned_nodes, by_bfs);
+  std::sort(order.begin() + out.n_owned_nodes, order.end(), by_bfs);
+  std::vector<int> new_number(m.n_nodes());
+  for (int k = 0; k < m.n_nodes(); ++k) new_number[order[k]] = k;
+  grid::renumber_nodes(m, new_number);
+  std::vector<int> source(out.node_source.size());
+  for (int v = 0; v < m.n_nodes(); ++v) source[new_number[v]] = out.node_source[v];
+  out.node_source = std::move(source);
   return out;
 }
 
@@ -306,7 +322,7 @@ DistributedGridHierarchy::DistributedGridHierarchy(MPI_Comm comm, const grid::Me
   if (rank_ == 0) owner = partition_cells(base, n_ranks_);
   check_mpi(MPI_Bcast(owner.data(), base.n_cells(), MPI_INT, 0, comm), "MPI_Bcast");
 
-  Extracted part = extract(base, owner, rank_);
+  Extracted part = extract(base, owner, rank_, true);
   std::vector<Key> keys(part.node_source.size());
   for (std::size_t v = 0; v < keys.size(); ++v) {
     keys[v].fill(-1);
@@ -320,7 +336,7 @@ DistributedGridHierarchy::DistributedGridHierarchy(MPI_Comm comm, const grid::Me
     const int per = children_per_cell(below.mesh.cell_type);
     std::vector<int> child_owner(refined.mesh.n_cells());
     for (int c = 0; c < refined.mesh.n_cells(); ++c) child_owner[c] = below.cell_owner[c / per];
-    part = extract(refined.mesh, child_owner, rank_);
+    part = extract(refined.mesh, child_owner, rank_, false);
     const grid::NodeMatrix& P = refined.prolongation;
     keys.assign(part.node_source.size(), Key{});
     std::vector<Eigen::Triplet<double, int>> entries;

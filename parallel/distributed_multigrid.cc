@@ -39,9 +39,10 @@ DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHier
   const int n = h.n_levels(), d = system.block_size;
   P_full_.resize(n);
   P_.resize(n);
+  smoothers_.resize(n);
   coarse_.resize(n);
   for (int l = 1; l < n; ++l) {
-    P_full_[l] = distributed_prolongation(h, l, d);
+    P_full_[l] = distributed_prolongation(h, l, d, nullptr, l == n - 1 ? &system.frames : nullptr);
     CMG_PETSC_CALL(MatDuplicate(P_full_[l], MAT_COPY_VALUES, P_[l].out()));
     CMG_PETSC_CALL(MatSetOption(P_[l], MAT_KEEP_NONZERO_PATTERN, PETSC_TRUE));
   }
@@ -84,6 +85,9 @@ DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHier
       if (l == 0) {
         CMG_PETSC_CALL(KSPSetType(s, KSPPREONLY));
         redundant_lu(spc);
+      } else if (options.smoother == LevelSmoother::block_gauss_seidel) {
+        smoothers_[l] = std::make_unique<BlockGaussSeidelSmoother>(matrix(l), d);
+        smoothers_[l]->as_pcmg_smoother(s);
       } else {
         CMG_PETSC_CALL(KSPSetType(s, KSPRICHARDSON));
         CMG_PETSC_CALL(PCSetType(spc, PCSOR));
@@ -116,6 +120,8 @@ void DistributedMultigridSolver::update(const std::vector<char>& drop) {
     if (first_time) coarse_[l - 1] = Handle<Mat>(C);
     rows = decouple_dead_dofs(coarse_[l - 1]);
   }
+  for (std::size_t l = 1; l < smoothers_.size(); ++l)
+    if (smoothers_[l]) smoothers_[l]->update_values(matrix(static_cast<int>(l)));
 }
 
 Mat DistributedMultigridSolver::matrix(int l) const {

@@ -8,10 +8,11 @@
 //  * coarse dofs left without a fine neighbour ("dead": a zero row of
 //    A_{l−1}) get a unit diagonal, and their rows of P_{l−1} are dropped, so
 //    they neither receive a correction nor reach the levels below;
-//  * smoothing by PETSc's SOR with its default parallel sweep (symmetric
-//    Gauß–Seidel inside each rank, Jacobi-like across ranks: the
-//    processor-block Gauß–Seidel of DESIGN.md), `smoothing` sweeps before
-//    and after the coarse correction;
+//  * smoothing by ContactMG's symmetric block Gauß–Seidel (exact inside each
+//    rank, Jacobi across ranks with the ℓ1 diagonal: the processor-block
+//    Gauß–Seidel of DESIGN.md, block_gauss_seidel_smoother.hh), or PETSc's
+//    pointwise SOR for comparison, `smoothing` sweeps before and after the
+//    coarse correction;
 //  * the coarsest level gathered onto every rank (PCREDUNDANT) and factorised
 //    there (LU), which is exact and cheap while the coarsest level is small.
 //
@@ -19,14 +20,23 @@
 // unpreconditioned relative residual; "mg" the cycles alone (Richardson).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "parallel/block_gauss_seidel_smoother.hh"
 #include "parallel/distributed_system.hh"
 
 namespace cmg::parallel {
 
+/// The smoother of the levels above the coarsest.
+enum class LevelSmoother {
+  block_gauss_seidel,  ///< BlockGaussSeidelSmoother: d × d blocks, ℓ1 across ranks (the default)
+  petsc_sor            ///< PETSc's SOR: pointwise, plain hybrid across ranks
+};
+
 struct DistributedMultigridOptions {
+  LevelSmoother smoother = LevelSmoother::block_gauss_seidel;
   bool cg = true;           ///< mg-cg; false: mg (Richardson on the cycle)
   int smoothing = 2;        ///< SOR sweeps before and after the coarse correction
   int cycle_gamma = 1;      ///< 1 = V-cycle, 2 = W-cycle
@@ -65,6 +75,7 @@ class DistributedMultigridSolver {
   std::vector<Handle<Mat>> P_full_;  // P_full_[l]: level l−1 → l, [0] empty
   std::vector<Handle<Mat>> P_;       // the same with dropped rows zeroed (pattern kept)
   std::vector<Handle<Mat>> coarse_;  // coarse_[l], l < finest
+  std::vector<std::unique_ptr<BlockGaussSeidelSmoother>> smoothers_;  // [l], l ≥ 1
   Handle<KSP> ksp_;
   double setup_seconds_ = 0.0;
 };

@@ -91,22 +91,35 @@ DistributedLinearSystem distribute(const DistributedGridHierarchy& h, int level,
   std::copy_n(local.b.data(), owned, b);
   CMG_PETSC_CALL(VecRestoreArray(sys.b, &b));
   sys.fixed.assign(local.fixed.begin(), local.fixed.begin() + owned);
+  sys.energy_offset = local.energy_offset;
   return sys;
 }
 
 Handle<Mat> distributed_prolongation(const DistributedGridHierarchy& h, int l, int block_size,
-                                     const std::vector<char>* drop_rows) {
+                                     const std::vector<char>* drop_rows, const std::vector<double>* frames) {
   if (l < 1 || l >= h.n_levels()) throw std::out_of_range("distributed_prolongation: no prolongation into this level");
   const DistributedLevel& fine = h.level(l);
   const DistributedLevel& coarse = h.level(l - 1);
   const int d = block_size;
   GlobalRows csr;
   std::vector<std::pair<PetscInt, PetscScalar>> row;
+  const bool rotated = frames && !frames->empty();
+  if (rotated && frames->size() != static_cast<std::size_t>(fine.n_owned_nodes) * 9)
+    throw std::invalid_argument("distributed_prolongation: not one frame per owned node");
   for (int v = 0; v < fine.n_owned_nodes; ++v)
     for (int k = 0; k < d; ++k) {
+      // Row (v, k) of QᵀP: Σ_b Q[b][k] P(v, c) at coarse dof (c, b).
       if (!(drop_rows && (*drop_rows)[static_cast<std::size_t>(v) * d + k]))
-        for (grid::NodeMatrix::InnerIterator it(fine.prolongation, v); it; ++it)
-          row.emplace_back(static_cast<PetscInt>(coarse.node_global[it.col()] * d + k), it.value());
+        for (grid::NodeMatrix::InnerIterator it(fine.prolongation, v); it; ++it) {
+          const long c = coarse.node_global[it.col()];
+          if (!rotated) {
+            row.emplace_back(static_cast<PetscInt>(c * d + k), it.value());
+            continue;
+          }
+          const double* Q = frames->data() + static_cast<std::size_t>(v) * 9;
+          for (int b = 0; b < d; ++b)
+            if (Q[3 * b + k] != 0.0) row.emplace_back(static_cast<PetscInt>(c * d + b), Q[3 * b + k] * it.value());
+        }
       csr.add_row(row);
     }
   return make_matrix(h.comm(), static_cast<PetscInt>(fine.n_owned_nodes) * d,

@@ -29,17 +29,28 @@ struct DistributedLinearSystem {
   int block_size = 1;
   /// Per owned dof: Dirichlet (its row of the finest prolongation is dropped).
   std::vector<char> fixed;
+  /// Rotated nodal frames (Signorini, contact/signorini.hh): per owned node
+  /// its Q row-major (9 numbers, the columns its local axes), empty if no
+  /// node is rotated. The solver's finest prolongation is then QᵀP.
+  std::vector<double> frames;
+  /// The owned rows' share of the Dirichlet energy offset (assemble_*'s
+  /// energy_offset_rows): J = ½xᵀAx − bᵀx + Σ_ranks offset.
+  double energy_offset = 0.0;
 };
 
-/// The owned rows of `local` (assembled on h.level(level).mesh).
+/// The owned rows of `local` (assembled on h.level(level).mesh; assembled with
+/// energy_offset_rows = the owned dofs, its energy_offset is this rank's share).
 /// Collective. Throws std::invalid_argument if local does not fit the level.
 DistributedLinearSystem distribute(const DistributedGridHierarchy& h, int level, const contact::LinearSystem& local);
 
 /// P_l (l ≥ 1: level l−1 → l) on dofs, node-major blocks of block_size;
 /// rows of the dofs marked in `drop_rows` (owned dofs of level l, may be
-/// null) left empty. Collective.
+/// null) left empty; with `frames` (DistributedLinearSystem::frames, may be
+/// null or empty) the rows of each owned node multiplied by its Qᵀ.
+/// Collective.
 Handle<Mat> distributed_prolongation(const DistributedGridHierarchy& h, int l, int block_size,
-                                     const std::vector<char>* drop_rows = nullptr);
+                                     const std::vector<char>* drop_rows = nullptr,
+                                     const std::vector<double>* frames = nullptr);
 
 /// The owned entries of v, as a std::vector (for gather_nodal).
 std::vector<double> owned_values(Vec v);

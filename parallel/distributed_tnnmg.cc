@@ -31,11 +31,13 @@ DistributedTnnmg::DistributedTnnmg(const DistributedGridHierarchy& h, const Dist
   // The truncated system: A's pattern, values and mask set per iteration.
   truncated_.block_size = system.block_size;
   truncated_.fixed = system.fixed;
+  truncated_.frames = system.frames;  // the finest prolongation QᵀP
   CMG_PETSC_CALL(MatDuplicate(system.A, MAT_COPY_VALUES, truncated_.A.out()));
   CMG_PETSC_CALL(VecDuplicate(system.b, truncated_.b.out()));
   DistributedMultigridOptions mo;
   mo.cg = options_.pcg;
   mo.smoothing = options_.cycle_smoothing;
+  mo.cycle_gamma = options_.cycle_gamma;
   mo.tolerance = 0.0;
   mo.max_iterations = options_.linear_cycles;
   cycle_ = std::make_unique<DistributedMultigridSolver>(h, truncated_, mo);

@@ -36,6 +36,7 @@ struct DistributedTnnmgOptions {
   int pre_smoothing = 1;    ///< ν₁ symmetric projected sweeps
   int post_smoothing = 0;   ///< ν₂
   int cycle_smoothing = 2;  ///< sweeps before and after the coarse correction of the inner cycle
+  int cycle_gamma = 1;      ///< the inner cycle: 1 = V, 2 = W
   bool pcg = false;         ///< CG steps preconditioned by the cycle instead of cycles
   int linear_cycles = 1;
   int max_iterations = 100;

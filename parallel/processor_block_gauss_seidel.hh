@@ -24,7 +24,7 @@
 
 #include <vector>
 
-#include "parallel/petsc_handle.hh"
+#include "parallel/local_rows.hh"
 
 namespace cmg::parallel {
 
@@ -46,12 +46,9 @@ class ProcessorBlockGaussSeidel {
   int n_owned() const { return static_cast<int>(diag_.size()); }
 
  private:
-  std::vector<PetscInt> d_start_, d_col_, o_start_, o_col_;  // local CSR of the diagonal and off-rank blocks
-  std::vector<double> d_val_, o_val_;
+  LocalRows rows_;
   std::vector<double> diag_;  // a_ii + ℓ_i
   std::vector<double> lower_, upper_;
-  Handle<Vec> ghost_;
-  Handle<VecScatter> scatter_;
   MPI_Comm comm_;
 };
 

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "solver/detail/sweep_kernel.hh"
+#include "solver/sweep_kernel.hh"
 
 namespace cmg::solver {
 

@@ -2,7 +2,7 @@
 
 #include <cassert>
 
-#include "solver/detail/sweep_kernel.hh"
+#include "solver/sweep_kernel.hh"
 
 namespace cmg::solver {
 

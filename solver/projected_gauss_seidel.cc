@@ -7,7 +7,7 @@
 #include <string>
 
 #include "solver/detail/small_dense.hh"
-#include "solver/detail/sweep_kernel.hh"
+#include "solver/sweep_kernel.hh"
 
 namespace cmg::solver {
 

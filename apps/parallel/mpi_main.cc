@@ -23,12 +23,14 @@
 #include <fstream>
 #include <limits>
 
+#include "apps/constrained_solve.hh"
 #include "apps/json.hh"
 #include "apps/mesh_input.hh"
 #include "apps/parameters.hh"
 #include "apps/problem_data.hh"
 #include "apps/run_config.hh"
 #include "contact/assembly.hh"
+#include "contact/signorini.hh"
 #include "grid/gmsh_reader.hh"
 #include "parallel/distributed_multigrid.hh"
 #include "parallel/distributed_tnnmg.hh"
@@ -53,6 +55,15 @@ void agree_on_input_error(const std::string& message) {
   if (any) throw ReportedInputError();
 }
 
+/// Entry i of a distributed vector's owned part.
+double xa_final(Vec x, long i) {
+  const PetscScalar* a = nullptr;
+  CMG_PETSC_CALL(VecGetArrayRead(x, &a));
+  const double v = a[i];
+  CMG_PETSC_CALL(VecRestoreArrayRead(x, &a));
+  return v;
+}
+
 struct Options {
   std::string parameter_file, json_report;
   std::vector<std::string> overrides;
@@ -64,15 +75,15 @@ void check_supported(const apps::RunConfig& c) {
   auto refuse = [&](const std::string& what) {
     throw InputError(fmt::format("{}: {} is not available in contactmg-mpi yet (run it with contactmg)", c.file, what));
   };
-  if (c.problem != "elasticity" && c.problem != "laplace" && c.problem != "obstacle")
+  if (c.problem != "elasticity" && c.problem != "laplace" && c.problem != "obstacle" && c.problem != "signorini")
     refuse(fmt::format("problem.type = \"{}\"", c.problem));
-  if (c.has_obstacle()) refuse(fmt::format("obstacle.type = \"{}\" (a rigid obstacle)", c.obstacle.type));
   if (!c.contact.pairs.empty()) refuse("[[contact.pair]]");
+  if (c.problem == "signorini" && !c.has_obstacle()) refuse("signorini without a rigid obstacle");
   if (c.large_deformation()) refuse("a material model other than linear");
   if (c.solver.nested) refuse("solver.nested = true");
   if (c.solver.levels != "finest") refuse(fmt::format("solver.levels = \"{}\"", c.solver.levels));
   if (c.solver.discretization_stop) refuse("solver.tolerance = \"discretization\"");
-  const bool obstacle = c.problem == "obstacle";
+  const bool obstacle = c.constrained();
   if (obstacle && c.solver.type != "tnnmg")
     refuse(fmt::format("solver.type = \"{}\" for an obstacle problem", c.solver.type));
   if (!obstacle && c.solver.type != "mg" && c.solver.type != "mg-cg")
@@ -106,14 +117,44 @@ int run(const Options& o, int rank, int ranks) {
   const double t_hierarchy = max_over_ranks(MPI_Wtime() - t);
   const parallel::DistributedLevel& fine = h.finest();
   t = MPI_Wtime();
+  const int d = data.block_size;
+  const long owned = static_cast<long>(fine.n_owned_nodes) * d;
   contact::LinearSystem local =
-      data.elastic ? contact::assemble_elasticity(fine.mesh, data.elastic_materials, data.body_force, data.conditions)
-                   : contact::assemble_laplace(fine.mesh, data.conductivity, data.source, data.conditions);
-  const parallel::DistributedLinearSystem sys = parallel::distribute(h, h.n_levels() - 1, local);
+      data.elastic
+          ? contact::assemble_elasticity(fine.mesh, data.elastic_materials, data.body_force, data.conditions, nullptr,
+                                         owned)
+          : contact::assemble_laplace(fine.mesh, data.conductivity, data.source, data.conditions, nullptr, owned);
+  // Signorini: the rotated frames and bounds of the rank's contact nodes
+  // (contact/signorini.hh on the local mesh: exact for the owned rows and
+  // their columns, whose boundary facets the ghost layers hold).
+  std::optional<contact::SignoriniContact> signorini;
+  solver::Vector local_lower, local_upper;
+  if (cfg.problem == "signorini") {
+    const std::shared_ptr<const contact::Obstacle> rigid = apps::make_obstacle(cfg);
+    contact::SignoriniOptions so;
+    so.search_distance = cfg.contact.search_distance;
+    so.allow_initial_penetration = cfg.obstacle.allow_initial_penetration;
+    std::string bad;
+    try {
+      signorini.emplace(fine.mesh, cfg.contact.boundaries, *rigid, local.fixed, d, so);
+    } catch (const std::runtime_error& e) {  // data errors (penetration, Dirichlet/rotation): this rank's nodes
+      bad = fmt::format("{}: {}", cfg.file, e.what());
+    }
+    agree_on_input_error(bad);
+    signorini->bounds(local.fixed, local.dirichlet_values, local_lower, local_upper);
+    signorini->rotate_system(local.A, local.b);
+  }
+  parallel::DistributedLinearSystem sys = parallel::distribute(h, h.n_levels() - 1, local);
+  if (signorini && signorini->n_rotated() > 0) {
+    sys.frames.assign(static_cast<std::size_t>(fine.n_owned_nodes) * 9, 0.0);
+    for (int v = 0; v < fine.n_owned_nodes; ++v)
+      for (int k = 0; k < 3; ++k) sys.frames[static_cast<std::size_t>(v) * 9 + 4 * k] = 1.0;
+    for (const contact::ContactNode& c : signorini->nodes())
+      if (c.node < fine.n_owned_nodes && c.rotated)
+        std::copy(c.frame.begin(), c.frame.end(), sys.frames.begin() + static_cast<long>(c.node) * 9);
+  }
   contact::LinearSystem().swap(local);
   const double t_assembly = max_over_ranks(MPI_Wtime() - t);
-  const int d = sys.block_size;
-  const long owned = static_cast<long>(fine.n_owned_nodes) * d;
 
   parallel::Handle<Vec> x;
   CMG_PETSC_CALL(VecDuplicate(sys.b, x.out()));
@@ -135,7 +176,7 @@ int run(const Options& o, int rank, int ranks) {
   int iterations = 0;
   double t_setup = 0, t_solve = 0;
   apps::Json history = apps::Json::array();
-  if (cfg.problem != "obstacle") {
+  if (!cfg.constrained()) {
     parallel::DistributedMultigridOptions mo;
     mo.cg = cfg.solver.type == "mg-cg";
     mo.smoothing = cfg.solver.pre_smoothing;
@@ -158,14 +199,20 @@ int run(const Options& o, int rank, int ranks) {
         cfg.obstacle.lower ? std::optional(apps::to_expression(*cfg.obstacle.lower)) : std::nullopt;
     const std::optional<contact::Expression> hi =
         cfg.obstacle.upper ? std::optional(apps::to_expression(*cfg.obstacle.upper)) : std::nullopt;
-    if (!lo && !hi) throw InputError(cfg.file + ": an obstacle problem needs obstacle.lower or obstacle.upper");
+    if (cfg.problem == "obstacle" && !lo && !hi)
+      throw InputError(cfg.file + ": an obstacle problem needs obstacle.lower or obstacle.upper");
     CMG_PETSC_CALL(VecGetArray(x, &xa));
     constexpr double inf = std::numeric_limits<double>::infinity();
     std::string bad;
     for (long i = 0; i < owned && bad.empty(); ++i) {
-      const grid::Point& p = fine.mesh.nodes[i];
-      lower[i] = sys.fixed[i] ? xa[i] : (lo ? (*lo)(p[0], p[1], p[2]) : -inf);
-      upper[i] = sys.fixed[i] ? xa[i] : (hi ? (*hi)(p[0], p[1], p[2]) : inf);
+      const grid::Point& p = fine.mesh.nodes[i / d];
+      if (signorini) {
+        lower[i] = local_lower[i];
+        upper[i] = local_upper[i];
+      } else {
+        lower[i] = sys.fixed[i] ? xa[i] : (lo ? (*lo)(p[0], p[1], p[2]) : -inf);
+        upper[i] = sys.fixed[i] ? xa[i] : (hi ? (*hi)(p[0], p[1], p[2]) : inf);
+      }
       if (!(lower[i] <= upper[i]))  // NaN too
         bad = fmt::format("{}: obstacle.lower = {} is not ≤ obstacle.upper = {} at ({}, {}, {}){}", cfg.file, lower[i],
                           upper[i], p[0], p[1], p[2],
@@ -177,6 +224,7 @@ int run(const Options& o, int rank, int ranks) {
     agree_on_input_error(bad);
     parallel::DistributedTnnmgOptions to;
     to.cycle_smoothing = cfg.solver.pre_smoothing;
+    to.cycle_gamma = cfg.solver.cycle == "W" ? 2 : 1;
     to.tolerance = cfg.solver.tolerance;
     to.max_iterations = cfg.solver.max_iterations;
     to.relative_to_iterate = true;  // contactmg run's criterion (contact::ContactSolveOptions)
@@ -198,25 +246,57 @@ int run(const Options& o, int rank, int ranks) {
     }
     report["history"] = std::move(history);
     report["energy_increases"] = r.energy_increases;
+    if (signorini) {
+      // The force on the body, Σ −Q r̃ over the owned contact nodes' free
+      // dofs (r̃ = b̃ − Ãx̃, contact/signorini.hh), summed over the ranks.
+      parallel::Handle<Vec> res;
+      CMG_PETSC_CALL(VecDuplicate(x, res.out()));
+      CMG_PETSC_CALL(MatMult(sys.A, x, res));
+      CMG_PETSC_CALL(VecAYPX(res, -1.0, sys.b));
+      const PetscScalar* ra = nullptr;
+      CMG_PETSC_CALL(VecGetArrayRead(res, &ra));
+      double force[3] = {0, 0, 0}, total[3] = {0, 0, 0};
+      long touching = 0, all_touching = 0;
+      for (const contact::ContactNode& c : signorini->nodes()) {
+        if (c.node >= fine.n_owned_nodes) continue;
+        double rl[3] = {0, 0, 0};
+        for (int k = 0; k < d; ++k)
+          if (!sys.fixed[static_cast<std::size_t>(c.node) * d + k]) rl[k] = ra[c.node * d + k];
+        for (int a = 0; a < d; ++a)
+          force[a] -=
+              c.rotated ? c.frame[3 * a] * rl[0] + c.frame[3 * a + 1] * rl[1] + c.frame[3 * a + 2] * rl[2] : rl[a];
+        const long i = static_cast<long>(c.node) * d + (c.rotated ? 0 : c.component);
+        touching += !sys.fixed[i] && (xa_final(x, i) == lower[i] || xa_final(x, i) == upper[i]);
+      }
+      CMG_PETSC_CALL(VecRestoreArrayRead(res, &ra));
+      MPI_Allreduce(force, total, 3, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+      MPI_Allreduce(&touching, &all_touching, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+      apps::Json f = apps::Json::array();
+      for (double v : total) f.push_back(v);
+      report["contact_force"] = std::move(f);
+      report["active_nodes"] = all_touching;
+    }
     report["active_dofs"] = r.active.empty() ? 0L : r.active.back();
     if (rank == 0 && !o.quiet)
       for (std::size_t k = 0; k < r.corrections.size(); ++k)
         fmt::print("   {:4d}   {:12.6e}   {:20.12e} {:8d}\n", k + 1, r.corrections[k], r.energies[k + 1], r.active[k]);
   }
-  // ½xᵀAx − bᵀx of the eliminated system (the physical energy up to the
-  // Dirichlet terms' constant; equal to it for homogeneous Dirichlet data).
+  // The physical energy ½uᵀKu − fᵀu = ½xᵀAx − bᵀx + the Dirichlet offset
+  // (each rank's share from its owned rows; Tᵀ A T leaves it unchanged).
   parallel::Handle<Vec> Ax;
   CMG_PETSC_CALL(VecDuplicate(x, Ax.out()));
   CMG_PETSC_CALL(MatMult(sys.A, x, Ax));
   PetscScalar xAx = 0, bx = 0;
   CMG_PETSC_CALL(VecDot(x, Ax, &xAx));
   CMG_PETSC_CALL(VecDot(sys.b, x, &bx));
+  double offset = 0.0;
+  MPI_Allreduce(&sys.energy_offset, &offset, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
   std::vector<long> per_rank(ranks);
   MPI_Gather(&owned, 1, MPI_LONG, per_rank.data(), 1, MPI_LONG, 0, MPI_COMM_WORLD);
   const double t_total = max_over_ranks(MPI_Wtime() - t0);
   if (rank != 0) return converged ? 0 : 1;
 
-  report["algebraic_energy"] = 0.5 * xAx - bx;
+  report["energy"] = 0.5 * xAx - bx + offset;
   report["iterations"] = iterations;
   report["converged"] = converged;
   apps::Json owned_dofs = apps::Json::array();
@@ -233,8 +313,8 @@ int run(const Options& o, int rank, int ranks) {
       "contactmg-mpi: mesh {:.2f} s, hierarchy {:.2f} s, assembly {:.2f} s, setup {:.2f} s, solve {:.2f} s, total "
       "{:.2f} s\n",
       cfg.problem, ranks, cfg.levels, fine.n_global_nodes * d, cfg.solver.type,
-      converged ? "converged" : "did NOT converge", iterations, 0.5 * xAx - bx, t_mesh, t_hierarchy, t_assembly,
-      t_setup, t_solve, t_total);
+      converged ? "converged" : "did NOT converge", iterations, 0.5 * xAx - bx + offset, t_mesh, t_hierarchy,
+      t_assembly, t_setup, t_solve, t_total);
   if (!o.json_report.empty()) {
     std::ofstream out(o.json_report);
     out << report.dump() << "\n";

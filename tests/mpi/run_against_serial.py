@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """contactmg-mpi against contactmg on shipped parameter files, on several
 rank counts: the same energy (to 1e-9 relative; the files' Dirichlet data are
-homogeneous, so the eliminated system's energy is the physical one) and
-iteration counts within two of the serial run; and bad input refused with
-exit status 2 and a message naming the key.
+the ranks' shares of the Dirichlet offset added) and iteration counts within
+two of the serial run, for Signorini also the contact force (to 1e-7) and the
+active nodes; and bad input refused with exit status 2 and a message naming
+the key.
 
 usage: run_against_serial.py CONTACTMG CONTACTMG_MPI MPIEXEC DATA_DIR
 """
@@ -19,7 +20,11 @@ env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIR
 failures = []
 cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          ("cube.toml", ["mesh.levels=2"]),
-         ("square.toml", ["mesh.levels=4"])]
+         ("square.toml", ["mesh.levels=4"]),
+         ("hertz_sphere.toml", ["mesh.levels=2"]),      # Signorini, plane obstacle (bounds on u_z)
+         ("indentation.toml", ["mesh.levels=2"]),       # Signorini, sphere obstacle: rotated frames
+         ("hertz_cylinder.toml", ["mesh.levels=3"]),    # Signorini in 2D (plane strain)
+         ("quarter_sphere.toml", ["mesh.levels=1"])]    # elasticity with symmetry planes
 with tempfile.TemporaryDirectory() as tmp:
     for name, sets in cases:
         args = sum((["--set", s] for s in sets + ["output.write=false"]), [])
@@ -32,16 +37,24 @@ with tempfile.TemporaryDirectory() as tmp:
             subprocess.run([mpiexec, "-n", str(ranks), contactmg_mpi, "run", os.path.join(data, name), "-q",
                             "--json", mpi_json] + args, check=True, env=env, stdout=subprocess.DEVNULL)
             r = json.load(open(mpi_json))
-            e_s, e_p = level["energy"], r["algebraic_energy"]
+            e_s, e_p = level["energy"], r["energy"]
             line = (f"{name} on {ranks} ranks: energy {e_p:.12e} (serial {e_s:.12e}), "
                     f"{r['iterations']} iterations (serial {level['iterations']})")
+            bad = abs(e_p - e_s) > 1e-9 * abs(e_s) or r["iterations"] > level["iterations"] + 2 or not r["converged"]
+            if "contact_force" in r:  # the force on the body and the touching nodes, as contactmg reports them
+                c = json.load(open(serial_json))["result"]["contact"]
+                f_s, f_p = c["total_force"], r["contact_force"]
+                scale = max(abs(v) for v in f_s)
+                line += f", force {f_p} (serial {f_s}), {r['active_nodes']} active nodes (serial {c['active_nodes']})"
+                bad = bad or max(abs(a - b) for a, b in zip(f_p, f_s)) > 1e-7 * scale
+                bad = bad or r["active_nodes"] != c["active_nodes"]
             print(line)
-            if abs(e_p - e_s) > 1e-9 * abs(e_s) or r["iterations"] > level["iterations"] + 2 or not r["converged"]:
+            if bad:
                 failures.append(line)
 
     # Bad input: a refused feature, and bounds that cross on some ranks' nodes.
     for name, sets, expect in [
-            ("hertz_sphere.toml", [], "problem.type"),
+            ("hertz_two_cylinders.toml", [], "[[contact.pair]]"),
             ("membrane_obstacle.toml", ["obstacle.upper=-1"], "is not ≤ obstacle.upper"),
             ("membrane_obstacle.toml", ["output.write=true"], "output.write = false")]:
         args = sum((["--set", s] for s in sets + (["output.write=false"] if "output.write=true" not in sets else [])), [])

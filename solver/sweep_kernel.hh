@@ -1,6 +1,7 @@
 // Row kernels shared by the linear and the projected block Gauss-Seidel
-// sweeps (internal to solver/). Direct CSR access: the residual of one block
-// is computed in a single pass over its rows, without Eigen temporaries.
+// sweeps, serial (solver/) and processor-block (parallel/, on a rank's own
+// rows). Direct CSR access: the residual of one block is computed in a single
+// pass over its rows, without Eigen temporaries.
 #pragma once
 
 #include <algorithm>
@@ -15,6 +16,8 @@ struct Csr {
   const int* inner;
   const double* value;
   explicit Csr(const Matrix& A) : outer(A.outerIndexPtr()), inner(A.innerIndexPtr()), value(A.valuePtr()) {}
+  Csr(const int* outer_index, const int* inner_index, const double* values)
+      : outer(outer_index), inner(inner_index), value(values) {}
 };
 
 /// Σ_j A_ij x_j for dof row `row`. A long row is summed in four partial
