@@ -100,5 +100,9 @@ if(TARGET contactmg_parallel)
       ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_against_serial.py $<TARGET_FILE:contactmg> $<TARGET_FILE:contactmg-mpi>
       ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/data)
     set_tests_properties(parallel_run_against_serial PROPERTIES TIMEOUT ${test_timeout} PROCESSORS 2)
+    # A rank killed mid-run ends the whole run: non-zero, the rank named, no report.
+    add_test(NAME parallel_kill_rank COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/kill_rank_test.py
+      $<TARGET_FILE:contactmg-mpi> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/data)
+    set_tests_properties(parallel_kill_rank PROPERTIES TIMEOUT 300 PROCESSORS 2)
   endif()
 endif()

@@ -20,6 +20,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 
@@ -316,9 +317,17 @@ int run(const Options& o, int rank, int ranks) {
       converged ? "converged" : "did NOT converge", iterations, 0.5 * xAx - bx + offset, t_mesh, t_hierarchy,
       t_assembly, t_setup, t_solve, t_total);
   if (!o.json_report.empty()) {
-    std::ofstream out(o.json_report);
-    out << report.dump() << "\n";
-    if (!out) throw std::runtime_error("cannot write " + o.json_report);
+    // Under a temporary name, renamed when complete: a run that dies
+    // (a killed rank ends them all) leaves no report that looks finished.
+    const std::string partial = o.json_report + ".partial";
+    {
+      std::ofstream out(partial);
+      out << report.dump() << "\n";
+      out.close();
+      if (!out) throw std::runtime_error("cannot write " + partial);
+    }
+    if (std::rename(partial.c_str(), o.json_report.c_str()) != 0)
+      throw std::runtime_error("cannot rename " + partial + " to " + o.json_report);
   }
   return converged ? 0 : 1;
 }
