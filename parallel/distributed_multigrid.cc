@@ -33,10 +33,12 @@ std::vector<char> decouple_dead_dofs(Mat A) {
 
 DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHierarchy& h,
                                                        const DistributedLinearSystem& system,
-                                                       DistributedMultigridOptions options)
+                                                       DistributedMultigridOptions options, int level)
     : system_(system), options_(options) {
   const double t0 = MPI_Wtime();
-  const int n = h.n_levels(), d = system.block_size;
+  if (level < 0) level = h.n_levels() - 1;
+  if (level >= h.n_levels()) throw std::out_of_range("DistributedMultigridSolver: no such level");
+  const int n = level + 1, d = system.block_size;
   P_full_.resize(n);
   P_.resize(n);
   smoothers_.resize(n);

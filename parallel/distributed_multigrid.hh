@@ -54,9 +54,10 @@ struct DistributedSolveResult {
 
 class DistributedMultigridSolver {
  public:
-  /// The system is lent and must outlive the solver. Collective.
+  /// The system (on h.level(level), −1: the finest; the levels below it form
+  /// the cycle) is lent and must outlive the solver. Collective.
   DistributedMultigridSolver(const DistributedGridHierarchy& h, const DistributedLinearSystem& system,
-                             DistributedMultigridOptions options = {});
+                             DistributedMultigridOptions options = {}, int level = -1);
 
   /// The fine matrix's values changed (same pattern), or the rows of the
   /// finest prolongation to drop (one flag per owned dof: fixed and frozen

@@ -19,7 +19,7 @@ double global_min(double v, MPI_Comm comm) {
 
 DistributedTnnmg::DistributedTnnmg(const DistributedGridHierarchy& h, const DistributedLinearSystem& system,
                                    std::vector<double> lower, std::vector<double> upper,
-                                   DistributedTnnmgOptions options)
+                                   DistributedTnnmgOptions options, int level)
     : h_(h),
       system_(system),
       lower_(lower),
@@ -40,7 +40,7 @@ DistributedTnnmg::DistributedTnnmg(const DistributedGridHierarchy& h, const Dist
   mo.cycle_gamma = options_.cycle_gamma;
   mo.tolerance = 0.0;
   mo.max_iterations = options_.linear_cycles;
-  cycle_ = std::make_unique<DistributedMultigridSolver>(h, truncated_, mo);
+  cycle_ = std::make_unique<DistributedMultigridSolver>(h, truncated_, mo, level);
 }
 
 double DistributedTnnmg::energy(Vec x, Vec Ax) const {

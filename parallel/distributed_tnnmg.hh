@@ -65,8 +65,10 @@ class DistributedTnnmg {
  public:
   /// The system is lent (it must outlive the solver); lower/upper per owned
   /// dof, lower = upper at the system's fixed dofs. Collective.
+  /// (The system lives on h.level(level), −1: the finest; the levels below
+  /// it form the cycle.)
   DistributedTnnmg(const DistributedGridHierarchy& h, const DistributedLinearSystem& system, std::vector<double> lower,
-                   std::vector<double> upper, DistributedTnnmgOptions options = {});
+                   std::vector<double> upper, DistributedTnnmgOptions options = {}, int level = -1);
 
   DistributedTnnmg(const DistributedTnnmg&) = delete;  // the cycle refers to truncated_
   DistributedTnnmg& operator=(const DistributedTnnmg&) = delete;

@@ -87,6 +87,7 @@ if(TARGET contactmg_parallel)
   add_executable(test_parallel mpi/mpi_test_main.cc ${MPI_TEST_SOURCES})
   target_link_libraries(test_parallel PRIVATE contactmg_parallel GTest::gtest)
   target_include_directories(test_parallel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_parallel PRIVATE CONTACTMG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   find_package(MPI COMPONENTS C)
   foreach(np 1 2 4)
     add_test(NAME parallel_np${np} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np}

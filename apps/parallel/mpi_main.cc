@@ -7,9 +7,11 @@
 // solver.type = mg | mg-cg (PCMG on ContactMG's prolongations,
 // parallel/distributed_multigrid.hh), and the scalar obstacle problem
 // (obstacle.lower / obstacle.upper) with solver.type = tnnmg
-// (parallel/distributed_tnnmg.hh), each on the finest level. Everything else
-// (rigid obstacles, mortar pairs, large deformations, nested iteration,
-// solution files) is refused with a message naming the key, not ignored.
+// (parallel/distributed_tnnmg.hh), and Signorini contact with a rigid
+// obstacle (rotated frames, TNNMG); on the finest level or on all levels,
+// nested or not (solver.levels, solver.nested). Everything else (mortar
+// pairs, large deformations, the discretization stop, solution files) is
+// refused with a message naming the key, not ignored.
 //
 // Exit status as contactmg's: 0 success, 1 the solver did not converge,
 // 2 bad input, 3 other errors. An error on one rank ends the whole run
@@ -56,15 +58,6 @@ void agree_on_input_error(const std::string& message) {
   if (any) throw ReportedInputError();
 }
 
-/// Entry i of a distributed vector's owned part.
-double xa_final(Vec x, long i) {
-  const PetscScalar* a = nullptr;
-  CMG_PETSC_CALL(VecGetArrayRead(x, &a));
-  const double v = a[i];
-  CMG_PETSC_CALL(VecRestoreArrayRead(x, &a));
-  return v;
-}
-
 struct Options {
   std::string parameter_file, json_report;
   std::vector<std::string> overrides;
@@ -81,8 +74,6 @@ void check_supported(const apps::RunConfig& c) {
   if (!c.contact.pairs.empty()) refuse("[[contact.pair]]");
   if (c.problem == "signorini" && !c.has_obstacle()) refuse("signorini without a rigid obstacle");
   if (c.large_deformation()) refuse("a material model other than linear");
-  if (c.solver.nested) refuse("solver.nested = true");
-  if (c.solver.levels != "finest") refuse(fmt::format("solver.levels = \"{}\"", c.solver.levels));
   if (c.solver.discretization_stop) refuse("solver.tolerance = \"discretization\"");
   const bool obstacle = c.constrained();
   if (obstacle && c.solver.type != "tnnmg")
@@ -102,22 +93,46 @@ double max_over_ranks(double t) {
   return out;
 }
 
-int run(const Options& o, int rank, int ranks) {
-  const apps::RunConfig cfg = apps::read_run_config(o.parameter_file, o.overrides);
-  check_supported(cfg);
-  const double t0 = MPI_Wtime();
-  grid::LoadedMesh loaded = apps::load_run_mesh(cfg);
-  apps::check_ambiguous_names(cfg, loaded.mesh);
-  const apps::ProblemData data = apps::resolve_problem(cfg, loaded.mesh, apps::body_materials(cfg, loaded.mesh));
-  const double t_mesh = max_over_ranks(MPI_Wtime() - t0);
+/// One solved level: its report entry and its solution in global
+/// coordinates (owned dofs), the start of the next level when nested.
+struct LevelOutcome {
+  apps::Json report = apps::Json::object();
+  parallel::Handle<Vec> u;
+  bool converged = false;
+};
 
+/// Per owned node its frame Q (9 numbers, identity where not rotated).
+std::vector<double> owned_frames(const contact::SignoriniContact& sc, int n_owned) {
+  std::vector<double> frames(static_cast<std::size_t>(n_owned) * 9, 0.0);
+  for (int v = 0; v < n_owned; ++v)
+    for (int k = 0; k < 3; ++k) frames[static_cast<std::size_t>(v) * 9 + 4 * k] = 1.0;
+  for (const contact::ContactNode& c : sc.nodes())
+    if (c.node < n_owned && c.rotated)
+      std::copy(c.frame.begin(), c.frame.end(), frames.begin() + static_cast<long>(c.node) * 9);
+  return frames;
+}
+
+/// y = Q x (to_global) or y = Qᵀ x per owned node, in place.
+void rotate(Vec x, const std::vector<double>& frames, int d, bool to_global) {
+  if (frames.empty()) return;
+  PetscScalar* a = nullptr;
+  CMG_PETSC_CALL(VecGetArray(x, &a));
+  for (std::size_t v = 0; v < frames.size() / 9; ++v) {
+    const double* Q = frames.data() + 9 * v;
+    double in[3] = {0, 0, 0}, out[3] = {0, 0, 0};
+    for (int k = 0; k < d; ++k) in[k] = a[v * d + k];
+    for (int r = 0; r < d; ++r)
+      for (int c = 0; c < d; ++c) out[r] += (to_global ? Q[3 * r + c] : Q[3 * c + r]) * in[c];
+    for (int k = 0; k < d; ++k) a[v * d + k] = out[k];
+  }
+  CMG_PETSC_CALL(VecRestoreArray(x, &a));
+}
+
+LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& data,
+                         const parallel::DistributedGridHierarchy& h, int level, const LevelOutcome* previous,
+                         bool quiet, int rank) {
+  const parallel::DistributedLevel& fine = h.level(level);
   double t = MPI_Wtime();
-  const parallel::DistributedGridHierarchy h(
-      MPI_COMM_WORLD, loaded.mesh, cfg.levels, loaded.projector.get(),
-      cfg.tet_refinement == "bey" ? grid::TetRefinement::bey : grid::TetRefinement::shortest_diagonal);
-  const double t_hierarchy = max_over_ranks(MPI_Wtime() - t);
-  const parallel::DistributedLevel& fine = h.finest();
-  t = MPI_Wtime();
   const int d = data.block_size;
   const long owned = static_cast<long>(fine.n_owned_nodes) * d;
   contact::LinearSystem local =
@@ -145,35 +160,36 @@ int run(const Options& o, int rank, int ranks) {
     signorini->bounds(local.fixed, local.dirichlet_values, local_lower, local_upper);
     signorini->rotate_system(local.A, local.b);
   }
-  parallel::DistributedLinearSystem sys = parallel::distribute(h, h.n_levels() - 1, local);
-  if (signorini && signorini->n_rotated() > 0) {
-    sys.frames.assign(static_cast<std::size_t>(fine.n_owned_nodes) * 9, 0.0);
-    for (int v = 0; v < fine.n_owned_nodes; ++v)
-      for (int k = 0; k < 3; ++k) sys.frames[static_cast<std::size_t>(v) * 9 + 4 * k] = 1.0;
-    for (const contact::ContactNode& c : signorini->nodes())
-      if (c.node < fine.n_owned_nodes && c.rotated)
-        std::copy(c.frame.begin(), c.frame.end(), sys.frames.begin() + static_cast<long>(c.node) * 9);
-  }
+  parallel::DistributedLinearSystem sys = parallel::distribute(h, level, local);
+  if (signorini && signorini->n_rotated() > 0) sys.frames = owned_frames(*signorini, fine.n_owned_nodes);
   contact::LinearSystem().swap(local);
   const double t_assembly = max_over_ranks(MPI_Wtime() - t);
 
+  // The start: the prolongated coarser solution (nested iteration: P in
+  // global coordinates, then into this level's frames), or zero; the fixed
+  // dofs get their values.
   parallel::Handle<Vec> x;
   CMG_PETSC_CALL(VecDuplicate(sys.b, x.out()));
-  CMG_PETSC_CALL(VecCopy(sys.b, x));  // the fixed dofs' values; zero elsewhere
+  if (previous) {
+    const parallel::Handle<Mat> P = parallel::distributed_prolongation(h, level, d);
+    CMG_PETSC_CALL(MatMult(P, previous->u, x));
+    rotate(x, sys.frames, d, false);
+  } else {
+    CMG_PETSC_CALL(VecSet(x, 0.0));
+  }
   PetscScalar* xa = nullptr;
+  const PetscScalar* ba = nullptr;
   CMG_PETSC_CALL(VecGetArray(x, &xa));
+  CMG_PETSC_CALL(VecGetArrayRead(sys.b, &ba));
   for (long i = 0; i < owned; ++i)
-    if (!sys.fixed[i]) xa[i] = 0.0;
+    if (sys.fixed[i]) xa[i] = ba[i];
+  CMG_PETSC_CALL(VecRestoreArrayRead(sys.b, &ba));
   CMG_PETSC_CALL(VecRestoreArray(x, &xa));
 
-  apps::Json report = apps::Json::object();
-  report["parameters"] = cfg.file;
-  report["problem"] = cfg.problem;
-  report["ranks"] = ranks;
-  report["level"] = cfg.levels;
+  LevelOutcome out;
+  apps::Json& report = out.report;
+  report["level"] = level + h.replicated_refinements();
   report["dofs"] = fine.n_global_nodes * d;
-  report["replicated_refinements"] = h.replicated_refinements();
-  bool converged = false;
   int iterations = 0;
   double t_setup = 0, t_solve = 0;
   apps::Json history = apps::Json::array();
@@ -185,11 +201,11 @@ int run(const Options& o, int rank, int ranks) {
     mo.tolerance = cfg.solver.tolerance;
     mo.max_iterations = cfg.solver.max_iterations;
     t = MPI_Wtime();
-    const parallel::DistributedMultigridSolver mg(h, sys, mo);
+    const parallel::DistributedMultigridSolver mg(h, sys, mo, level);
     t_setup = max_over_ranks(MPI_Wtime() - t);
     const parallel::DistributedSolveResult r = mg.solve(x);
     t_solve = max_over_ranks(r.solve_seconds);
-    converged = r.converged;
+    out.converged = r.converged;
     iterations = r.iterations;
     for (double v : r.residual_norms) history.push_back(v);
     report["residual_history"] = std::move(history);
@@ -218,8 +234,6 @@ int run(const Options& o, int rank, int ranks) {
         bad = fmt::format("{}: obstacle.lower = {} is not ≤ obstacle.upper = {} at ({}, {}, {}){}", cfg.file, lower[i],
                           upper[i], p[0], p[1], p[2],
                           sys.fixed[i] ? " (a Dirichlet node: its value must lie between them)" : "");
-      else if (!sys.fixed[i])
-        xa[i] = std::clamp(0.0, lower[i], upper[i]);
     }
     CMG_PETSC_CALL(VecRestoreArray(x, &xa));
     agree_on_input_error(bad);
@@ -230,12 +244,12 @@ int run(const Options& o, int rank, int ranks) {
     to.max_iterations = cfg.solver.max_iterations;
     to.relative_to_iterate = true;  // contactmg run's criterion (contact::ContactSolveOptions)
     t = MPI_Wtime();
-    parallel::DistributedTnnmg tnnmg(h, sys, lower, upper, to);
+    parallel::DistributedTnnmg tnnmg(h, sys, lower, upper, to, level);
     t_setup = max_over_ranks(MPI_Wtime() - t);
     t = MPI_Wtime();
-    const parallel::DistributedTnnmgResult r = tnnmg.solve(x);
+    const parallel::DistributedTnnmgResult r = tnnmg.solve(x);  // projects the start onto the box first
     t_solve = max_over_ranks(MPI_Wtime() - t);
-    converged = r.converged;
+    out.converged = r.converged;
     iterations = r.iterations;
     for (std::size_t k = 0; k < r.corrections.size(); ++k) {
       apps::Json row = apps::Json::object();
@@ -247,6 +261,15 @@ int run(const Options& o, int rank, int ranks) {
     }
     report["history"] = std::move(history);
     report["energy_increases"] = r.energy_increases;
+    report["active_dofs"] = r.active.empty() ? 0L : r.active.back();
+    report["tnnmg_phases"] = apps::Json::object();
+    report["tnnmg_phases"]["smoothing"] = max_over_ranks(r.smoothing_seconds);
+    report["tnnmg_phases"]["truncation"] = max_over_ranks(r.truncation_seconds);
+    report["tnnmg_phases"]["linear"] = max_over_ranks(r.linear_seconds);
+    report["tnnmg_phases"]["line_search"] = max_over_ranks(r.line_search_seconds);
+    if (rank == 0 && !quiet)
+      for (std::size_t k = 0; k < r.corrections.size(); ++k)
+        fmt::print("   {:4d}   {:12.6e}   {:20.12e} {:8d}\n", k + 1, r.corrections[k], r.energies[k + 1], r.active[k]);
     if (signorini) {
       // The force on the body, Σ −Q r̃ over the owned contact nodes' free
       // dofs (r̃ = b̃ − Ãx̃, contact/signorini.hh), summed over the ranks.
@@ -254,8 +277,9 @@ int run(const Options& o, int rank, int ranks) {
       CMG_PETSC_CALL(VecDuplicate(x, res.out()));
       CMG_PETSC_CALL(MatMult(sys.A, x, res));
       CMG_PETSC_CALL(VecAYPX(res, -1.0, sys.b));
-      const PetscScalar* ra = nullptr;
+      const PetscScalar *ra = nullptr, *xr = nullptr;
       CMG_PETSC_CALL(VecGetArrayRead(res, &ra));
+      CMG_PETSC_CALL(VecGetArrayRead(x, &xr));
       double force[3] = {0, 0, 0}, total[3] = {0, 0, 0};
       long touching = 0, all_touching = 0;
       for (const contact::ContactNode& c : signorini->nodes()) {
@@ -267,8 +291,9 @@ int run(const Options& o, int rank, int ranks) {
           force[a] -=
               c.rotated ? c.frame[3 * a] * rl[0] + c.frame[3 * a + 1] * rl[1] + c.frame[3 * a + 2] * rl[2] : rl[a];
         const long i = static_cast<long>(c.node) * d + (c.rotated ? 0 : c.component);
-        touching += !sys.fixed[i] && (xa_final(x, i) == lower[i] || xa_final(x, i) == upper[i]);
+        touching += !sys.fixed[i] && (xr[i] == lower[i] || xr[i] == upper[i]);
       }
+      CMG_PETSC_CALL(VecRestoreArrayRead(x, &xr));
       CMG_PETSC_CALL(VecRestoreArrayRead(res, &ra));
       MPI_Allreduce(force, total, 3, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
       MPI_Allreduce(&touching, &all_touching, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
@@ -277,10 +302,6 @@ int run(const Options& o, int rank, int ranks) {
       report["contact_force"] = std::move(f);
       report["active_nodes"] = all_touching;
     }
-    report["active_dofs"] = r.active.empty() ? 0L : r.active.back();
-    if (rank == 0 && !o.quiet)
-      for (std::size_t k = 0; k < r.corrections.size(); ++k)
-        fmt::print("   {:4d}   {:12.6e}   {:20.12e} {:8d}\n", k + 1, r.corrections[k], r.energies[k + 1], r.active[k]);
   }
   // The physical energy ½uᵀKu − fᵀu = ½xᵀAx − bᵀx + the Dirichlet offset
   // (each rank's share from its owned rows; Tᵀ A T leaves it unchanged).
@@ -292,30 +313,80 @@ int run(const Options& o, int rank, int ranks) {
   CMG_PETSC_CALL(VecDot(sys.b, x, &bx));
   double offset = 0.0;
   MPI_Allreduce(&sys.energy_offset, &offset, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-  std::vector<long> per_rank(ranks);
-  MPI_Gather(&owned, 1, MPI_LONG, per_rank.data(), 1, MPI_LONG, 0, MPI_COMM_WORLD);
-  const double t_total = max_over_ranks(MPI_Wtime() - t0);
-  if (rank != 0) return converged ? 0 : 1;
-
-  report["energy"] = 0.5 * xAx - bx + offset;
+  const double energy = 0.5 * xAx - bx + offset;
+  report["energy"] = energy;
   report["iterations"] = iterations;
-  report["converged"] = converged;
+  report["converged"] = out.converged;
+  std::vector<long> per_rank(h.n_ranks());
+  MPI_Gather(&owned, 1, MPI_LONG, per_rank.data(), 1, MPI_LONG, 0, MPI_COMM_WORLD);
   apps::Json owned_dofs = apps::Json::array();
   for (long v : per_rank) owned_dofs.push_back(v);
   report["owned_dofs_per_rank"] = std::move(owned_dofs);
-  report["time_mesh"] = t_mesh;
-  report["time_hierarchy"] = t_hierarchy;
   report["time_assembly"] = t_assembly;
   report["time_setup"] = t_setup;
   report["time_solve"] = t_solve;
+  if (rank == 0)
+    fmt::print(
+        "contactmg-mpi: level {} ({} dofs, {} ranks): {} {} after {} iterations, energy {:.12e}; "
+        "assembly {:.2f} s, setup {:.2f} s, solve {:.2f} s\n",
+        level + h.replicated_refinements(), fine.n_global_nodes * d, h.n_ranks(), cfg.solver.type,
+        out.converged ? "converged" : "did NOT converge", iterations, energy, t_assembly, t_setup, t_solve);
+  rotate(x, sys.frames, d, true);  // the solution in global coordinates
+  out.u = std::move(x);
+  return out;
+}
+
+int run(const Options& o, int rank, int ranks) {
+  const apps::RunConfig cfg = apps::read_run_config(o.parameter_file, o.overrides);
+  check_supported(cfg);
+  const double t0 = MPI_Wtime();
+  grid::LoadedMesh loaded = apps::load_run_mesh(cfg);
+  apps::check_ambiguous_names(cfg, loaded.mesh);
+  const apps::ProblemData data = apps::resolve_problem(cfg, loaded.mesh, apps::body_materials(cfg, loaded.mesh));
+  const double t_mesh = max_over_ranks(MPI_Wtime() - t0);
+
+  double t = MPI_Wtime();
+  const parallel::DistributedGridHierarchy h(
+      MPI_COMM_WORLD, loaded.mesh, cfg.levels, loaded.projector.get(),
+      cfg.tet_refinement == "bey" ? grid::TetRefinement::bey : grid::TetRefinement::shortest_diagonal);
+  const double t_hierarchy = max_over_ranks(MPI_Wtime() - t);
+
+  // The levels to solve, as contactmg run's solver.levels / first_level
+  // (counted from the mesh file; levels below the partitioned one are not
+  // distributed and are skipped).
+  std::vector<int> levels;
+  const int finest = h.n_levels() - 1;
+  if (cfg.solver.levels == "all")
+    for (int l = std::max(0, cfg.solver.first_level - h.replicated_refinements()); l <= finest; ++l)
+      levels.push_back(l);
+  if (levels.empty()) levels.push_back(finest);
+
+  apps::Json report = apps::Json::object();
+  report["parameters"] = cfg.file;
+  report["problem"] = cfg.problem;
+  report["ranks"] = ranks;
+  report["replicated_refinements"] = h.replicated_refinements();
+  report["nested"] = cfg.solver.nested;
+  report["levels"] = apps::Json::array();
+  std::optional<LevelOutcome> last;
+  bool all_converged = true;
+  for (int l : levels) {
+    LevelOutcome lo = solve_level(cfg, data, h, l, cfg.solver.nested && last ? &*last : nullptr, o.quiet, rank);
+    all_converged = all_converged && lo.converged;
+    report["levels"].push_back(lo.report);
+    last = std::move(lo);
+  }
+  // The finest level's results at the top, as contactmg's result.
+  for (const char* key : {"level", "dofs", "energy", "iterations", "converged", "contact_force", "active_nodes",
+                          "active_dofs", "energy_increases", "owned_dofs_per_rank"})
+    if (last->report.has(key)) report[key] = last->report.at(key);
+  const double t_total = max_over_ranks(MPI_Wtime() - t0);
+  report["time_mesh"] = t_mesh;
+  report["time_hierarchy"] = t_hierarchy;
   report["time_total"] = t_total;
-  fmt::print(
-      "contactmg-mpi: {} on {} rank(s), level {} ({} dofs): {} {} after {} iterations, energy {:.12e}\n"
-      "contactmg-mpi: mesh {:.2f} s, hierarchy {:.2f} s, assembly {:.2f} s, setup {:.2f} s, solve {:.2f} s, total "
-      "{:.2f} s\n",
-      cfg.problem, ranks, cfg.levels, fine.n_global_nodes * d, cfg.solver.type,
-      converged ? "converged" : "did NOT converge", iterations, 0.5 * xAx - bx + offset, t_mesh, t_hierarchy,
-      t_assembly, t_setup, t_solve, t_total);
+  if (rank != 0) return all_converged ? 0 : 1;
+  fmt::print("contactmg-mpi: {} on {} rank(s): mesh {:.2f} s, hierarchy {:.2f} s, total {:.2f} s{}\n", cfg.problem,
+             ranks, t_mesh, t_hierarchy, t_total, all_converged ? "" : "; a level did NOT converge");
   if (!o.json_report.empty()) {
     // Under a temporary name, renamed when complete: a run that dies
     // (a killed rank ends them all) leaves no report that looks finished.
@@ -329,7 +400,7 @@ int run(const Options& o, int rank, int ranks) {
     if (std::rename(partial.c_str(), o.json_report.c_str()) != 0)
       throw std::runtime_error("cannot rename " + partial + " to " + o.json_report);
   }
-  return converged ? 0 : 1;
+  return all_converged ? 0 : 1;
 }
 
 }  // namespace

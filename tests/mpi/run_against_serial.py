@@ -24,14 +24,19 @@ cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          ("hertz_sphere.toml", ["mesh.levels=2"]),      # Signorini, plane obstacle (bounds on u_z)
          ("indentation.toml", ["mesh.levels=2"]),       # Signorini, sphere obstacle: rotated frames
          ("hertz_cylinder.toml", ["mesh.levels=3"]),    # Signorini in 2D (plane strain)
-         ("quarter_sphere.toml", ["mesh.levels=1"])]    # elasticity with symmetry planes
+         ("quarter_sphere.toml", ["mesh.levels=1"]),    # elasticity with symmetry planes
+         # nested iteration over all levels (every level compared)
+         ("membrane_obstacle.toml", ["mesh.levels=5", "solver.levels=all", "solver.nested=true"]),
+         ("hertz_sphere.toml", ["mesh.levels=2", "solver.levels=all", "solver.nested=true"]),
+         ("cube.toml", ["mesh.levels=2", "solver.levels=all", "solver.nested=true"])]
 with tempfile.TemporaryDirectory() as tmp:
     for name, sets in cases:
         args = sum((["--set", s] for s in sets + ["output.write=false"]), [])
         serial_json = os.path.join(tmp, "serial.json")
         subprocess.run([contactmg, "run", os.path.join(data, name), "-q", "--json", serial_json] + args,
                        check=True, env=env, stdout=subprocess.DEVNULL)
-        level = json.load(open(serial_json))["levels"][-1]
+        serial_levels = json.load(open(serial_json))["levels"]
+        level = serial_levels[-1]
         for ranks in (1, 2, 4):
             mpi_json = os.path.join(tmp, "mpi.json")
             subprocess.run([mpiexec, "-n", str(ranks), contactmg_mpi, "run", os.path.join(data, name), "-q",
@@ -41,6 +46,13 @@ with tempfile.TemporaryDirectory() as tmp:
             line = (f"{name} on {ranks} ranks: energy {e_p:.12e} (serial {e_s:.12e}), "
                     f"{r['iterations']} iterations (serial {level['iterations']})")
             bad = abs(e_p - e_s) > 1e-9 * abs(e_s) or r["iterations"] > level["iterations"] + 2 or not r["converged"]
+            if len(serial_levels) > 1:  # every level of a level study
+                if len(r["levels"]) != len(serial_levels):
+                    bad = True
+                for ls, lp in zip(serial_levels, r["levels"]):
+                    line += f"; level {lp['level']}: {lp['iterations']} (serial {ls['iterations']}) iterations"
+                    bad = bad or ls["level"] != lp["level"] or lp["iterations"] > ls["iterations"] + 2
+                    bad = bad or abs(lp["energy"] - ls["energy"]) > 1e-9 * abs(ls["energy"])
             if "contact_force" in r:  # the force on the body and the touching nodes, as contactmg reports them
                 c = json.load(open(serial_json))["result"]["contact"]
                 f_s, f_p = c["total_force"], r["contact_force"]

@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
+#include "grid/gmsh_reader.hh"
 #include "grid/grid_hierarchy.hh"
 #include "mpi/parallel_test_support.hh"
 #include "parallel/distributed_hierarchy.hh"
@@ -77,6 +79,39 @@ TEST_P(DistributedHierarchyTest, ProlongationsReproduceLinearFunctions) {
     const std::vector<double> fine = owned_values(xf);
     for (int v = 0; v < h.level(l).n_owned_nodes; ++v)
       ASSERT_NEAR(fine[v], linear(h.level(l).mesh.nodes[v]), 1e-12) << "level " << l << " node " << v;
+  }
+}
+
+/// A curved CAD boundary (new nodes projected by gmsh on every rank) and a
+/// gmsh coarse mesh: every rank's cells, owned and ghost, are serial cells
+/// (the same nodes at the same places), and every serial node is owned once.
+TEST(DistributedHierarchy, CurvedBoundaryGivesTheSerialMeshOnEveryRank) {
+  grid::MeshReadOptions ro;
+  ro.mesh_size = 0.5;
+  const grid::LoadedMesh loaded = grid::load_mesh(CONTACTMG_DATA_DIR "/hemisphere.geo", ro);
+  const int refinements = 2;
+  const grid::GridHierarchy serial(loaded.mesh, refinements, loaded.projector.get());
+  const DistributedGridHierarchy h(MPI_COMM_WORLD, loaded.mesh, refinements, loaded.projector.get());
+  const int npc = grid::nodes_per_cell(loaded.mesh.cell_type);
+  for (int l = 0; l < h.n_levels(); ++l) {
+    const grid::Mesh& s = serial.level(l + h.replicated_refinements());
+    const DistributedLevel& lev = h.level(l);
+    ASSERT_EQ(lev.n_global_nodes, s.n_nodes());
+    const std::vector<int> at = test::match_nodes(lev.mesh.nodes, s.nodes);  // throws if a node is off
+    std::set<std::vector<int>> serial_cells;
+    for (int c = 0; c < s.n_cells(); ++c) {
+      std::vector<int> key(s.cells.begin() + c * npc, s.cells.begin() + (c + 1) * npc);
+      std::sort(key.begin(), key.end());
+      serial_cells.insert(key);
+    }
+    int foreign = 0;
+    for (int c = 0; c < lev.mesh.n_cells(); ++c) {
+      std::vector<int> key;
+      for (int k = 0; k < npc; ++k) key.push_back(at[lev.mesh.cell_node(c, k)]);
+      std::sort(key.begin(), key.end());
+      foreign += serial_cells.count(key) == 0;
+    }
+    EXPECT_EQ(foreign, 0) << "level " << l << ": cells that are not serial cells";
   }
 }
 
