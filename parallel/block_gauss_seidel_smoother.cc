@@ -22,7 +22,7 @@ BlockGaussSeidelSmoother::BlockGaussSeidelSmoother(Mat A, int block_size) : bs_(
 }
 
 void BlockGaussSeidelSmoother::update_values(Mat A) {
-  rows_.refresh(A);
+  rows_.refresh();
   PetscInt first = 0, end = 0;
   CMG_PETSC_CALL(MatGetOwnershipRange(A, &first, &end));
   invert_diagonal_blocks(first);
@@ -59,10 +59,10 @@ void BlockGaussSeidelSmoother::sweep(const double* b, double* x, const double* g
   const int blocks = rows_.n_rows() / BS;
   // The rank's own columns by the serial kernel (solver/sweep_kernel.hh:
   // partial sums, shared column lists), the off-rank ones after.
-  const solver::kernel::Csr own(rows_.start.data(), rows_.column.data(), rows_.value.data());
-  const PetscInt *off_start = rows_.off_start.data(), *off_col = rows_.off_column.data();
-  const double* off_val = rows_.off_value.data();
-  const bool has_ghosts = !rows_.off_column.empty();
+  const solver::kernel::Csr own(rows_.start, rows_.column, rows_.value);
+  const PetscInt *off_start = rows_.off_start, *off_col = rows_.off_column;
+  const double* off_val = rows_.off_value;
+  const bool has_ghosts = rows_.n_ghosts() > 0;
   double rho[BS], delta[BS];
   for (int step = 0; step < blocks; ++step) {
     const int blk = forward ? step : blocks - 1 - step;

@@ -86,21 +86,32 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
     t0 = MPI_Wtime();
     std::vector<char>& mask = truncated_.fixed;
     std::vector<PetscInt> frozen;
+    long counts[2] = {0, 0};  // frozen dofs, dofs whose flag flipped
     {
       const PetscScalar* a = nullptr;
       CMG_PETSC_CALL(VecGetArrayRead(x, &a));
       for (int i = 0; i < n; ++i) {
-        mask[i] = a[i] == lower_[i] || a[i] == upper_[i];
-        if (mask[i]) frozen.push_back(first + i);
+        const char now = a[i] == lower_[i] || a[i] == upper_[i];
+        counts[1] += now != mask[i] || k == 1;
+        mask[i] = now;
+        if (now) frozen.push_back(first + i);
       }
       CMG_PETSC_CALL(VecRestoreArrayRead(x, &a));
     }
-    long n_frozen = static_cast<long>(frozen.size()), total_frozen = 0;
-    MPI_Allreduce(&n_frozen, &total_frozen, 1, MPI_LONG, MPI_SUM, comm);
-    res.active.push_back(total_frozen);
-    CMG_PETSC_CALL(MatCopy(system_.A, truncated_.A, SAME_NONZERO_PATTERN));
-    CMG_PETSC_CALL(
-        MatZeroRowsColumns(truncated_.A, static_cast<PetscInt>(frozen.size()), frozen.data(), 1.0, nullptr, nullptr));
+    counts[0] = static_cast<long>(frozen.size());
+    long totals[2] = {0, 0};
+    MPI_Allreduce(counts, totals, 2, MPI_LONG, MPI_SUM, comm);
+    res.active.push_back(totals[0]);
+    // The truncated hierarchy only when the frozen set changed: once the
+    // active set has settled, an iteration is a linear multigrid cycle on
+    // the same matrices (and the coarsest factorisation is kept).
+    const bool changed = totals[1] > 0;
+    if (changed) {
+      ++res.truncation_updates;
+      CMG_PETSC_CALL(MatCopy(system_.A, truncated_.A, SAME_NONZERO_PATTERN));
+      CMG_PETSC_CALL(
+          MatZeroRowsColumns(truncated_.A, static_cast<PetscInt>(frozen.size()), frozen.data(), 1.0, nullptr, nullptr));
+    }
     // r̂ = b − A x, zero on the frozen dofs.
     CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
     CMG_PETSC_CALL(VecWAXPY(r, -1.0, Ax, system_.b));
@@ -112,7 +123,7 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
         if (mask[i]) a[i] = 0.0;
       CMG_PETSC_CALL(VecRestoreArray(truncated_.b, &a));
     }
-    cycle_->update(mask);
+    if (changed) cycle_->update(mask);
     res.truncation_seconds += MPI_Wtime() - t0;
 
     t0 = MPI_Wtime();

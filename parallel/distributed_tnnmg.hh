@@ -17,7 +17,7 @@
 // Every step is a descent, so J never increases, on any number of ranks
 // (checked each iteration and counted in the result).
 //
-// The truncated hierarchy is recomputed at every iteration, numerically only:
+// The truncated hierarchy is recomputed when the frozen set changed, numerically only:
 // frozen rows keep their place in the patterns (zero values), so PtAP reuses
 // its symbolic product and the coarsest factorisation its analysis; the
 // serial solver's incremental (dirty-row) update is not carried over yet.
@@ -58,6 +58,7 @@ struct DistributedTnnmgResult {
   std::vector<double> energies;     ///< J(x_k), k = 0..iterations
   std::vector<double> corrections;  ///< ‖x_k − x_{k−1}‖_A, k = 1..iterations
   std::vector<long> active;         ///< frozen dofs (fixed included) per iteration
+  int truncation_updates = 0;       ///< iterations whose frozen set changed (hierarchy recomputed)
   double smoothing_seconds = 0, truncation_seconds = 0, linear_seconds = 0, line_search_seconds = 0;
 };
 

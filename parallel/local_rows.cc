@@ -5,56 +5,62 @@
 #include <stdexcept>
 
 namespace cmg::parallel {
-namespace {
 
-/// A SeqAIJ block's CSR, copied (PETSc's arrays are only lent).
-void copy_csr(Mat M, std::vector<PetscInt>& start, std::vector<PetscInt>& col, std::vector<double>& val) {
-  PetscInt n = 0;
-  const PetscInt *ia = nullptr, *ja = nullptr;
-  PetscBool done = PETSC_FALSE;
-  CMG_PETSC_CALL(MatGetRowIJ(M, 0, PETSC_FALSE, PETSC_FALSE, &n, &ia, &ja, &done));
-  if (!done) throw std::runtime_error("LocalRows: the matrix gives no CSR (not AIJ)");
-  start.assign(ia, ia + n + 1);
-  col.assign(ja, ja + ia[n]);
-  const PetscScalar* a = nullptr;
-  CMG_PETSC_CALL(MatSeqAIJGetArrayRead(M, &a));
-  val.assign(a, a + ia[n]);
-  CMG_PETSC_CALL(MatSeqAIJRestoreArrayRead(M, &a));
-  CMG_PETSC_CALL(MatRestoreRowIJ(M, 0, PETSC_FALSE, PETSC_FALSE, &n, &ia, &ja, &done));
-}
-
-}  // namespace
-
-LocalRows::LocalRows(Mat A) {
+LocalRows::LocalRows(Mat A) : A_(A) {
+  refresh();
   Mat Ad, Ao;
   const PetscInt* colmap = nullptr;
   CMG_PETSC_CALL(MatMPIAIJGetSeqAIJ(A, &Ad, &Ao, &colmap));
-  copy_csr(Ad, start, column, value);
-  copy_csr(Ao, off_start, off_column, off_value);
-  PetscInt n_ghost = 0;
-  CMG_PETSC_CALL(MatGetSize(Ao, nullptr, &n_ghost));
   Handle<IS> ghost_rows;
-  CMG_PETSC_CALL(ISCreateGeneral(PETSC_COMM_SELF, n_ghost, colmap, PETSC_COPY_VALUES, ghost_rows.out()));
-  CMG_PETSC_CALL(VecCreateSeq(PETSC_COMM_SELF, n_ghost, ghost_.out()));
+  CMG_PETSC_CALL(ISCreateGeneral(PETSC_COMM_SELF, n_ghosts_, colmap, PETSC_COPY_VALUES, ghost_rows.out()));
+  CMG_PETSC_CALL(VecCreateSeq(PETSC_COMM_SELF, n_ghosts_, ghost_.out()));
   Handle<Vec> model;
   CMG_PETSC_CALL(MatCreateVecs(A, model.out(), nullptr));
   CMG_PETSC_CALL(VecScatterCreate(model, ghost_rows, ghost_, nullptr, scatter_.out()));
 }
 
-void LocalRows::refresh(Mat A) {
+void LocalRows::release() {
   Mat Ad, Ao;
   const PetscInt* colmap = nullptr;
-  CMG_PETSC_CALL(MatMPIAIJGetSeqAIJ(A, &Ad, &Ao, &colmap));
-  std::vector<PetscInt> s, c;
-  for (auto [M, values] : {std::pair{Ad, &value}, std::pair{Ao, &off_value}}) {
-    const std::size_t before = values->size();
-    copy_csr(M, s, c, *values);
-    if (values->size() != before) throw std::logic_error("LocalRows::refresh: the pattern changed");
-  }
+  MatMPIAIJGetSeqAIJ(A_, &Ad, &Ao, &colmap);
+  PetscInt n = 0;
+  PetscBool done = PETSC_FALSE;
+  if (start) MatRestoreRowIJ(Ad, 0, PETSC_FALSE, PETSC_FALSE, &n, &start, &column, &done);
+  if (off_start) MatRestoreRowIJ(Ao, 0, PETSC_FALSE, PETSC_FALSE, &n, &off_start, &off_column, &done);
+  if (value) MatSeqAIJRestoreArrayRead(Ad, &value);
+  if (off_value) MatSeqAIJRestoreArrayRead(Ao, &off_value);
+  start = column = off_start = off_column = nullptr;
+  value = off_value = nullptr;
+}
+
+void LocalRows::refresh() {
+  release();
+  Mat Ad, Ao;
+  const PetscInt* colmap = nullptr;
+  CMG_PETSC_CALL(MatMPIAIJGetSeqAIJ(A_, &Ad, &Ao, &colmap));
+  // Checked out until the next refresh or the end: for a SeqAIJ without
+  // shift or symmetrisation these are the matrix's own arrays (an inode
+  // matrix may hand out copies, which the restore frees).
+  PetscInt rows = 0, off_rows = 0;
+  PetscBool done = PETSC_FALSE;
+  CMG_PETSC_CALL(MatGetRowIJ(Ad, 0, PETSC_FALSE, PETSC_FALSE, &rows, &start, &column, &done));
+  if (!done) throw std::runtime_error("LocalRows: the matrix gives no CSR (not AIJ)");
+  CMG_PETSC_CALL(MatGetRowIJ(Ao, 0, PETSC_FALSE, PETSC_FALSE, &off_rows, &off_start, &off_column, &done));
+  if (!done) throw std::runtime_error("LocalRows: the matrix gives no CSR (not AIJ)");
+  CMG_PETSC_CALL(MatSeqAIJGetArrayRead(Ad, &value));
+  CMG_PETSC_CALL(MatSeqAIJGetArrayRead(Ao, &off_value));
+  n_rows_ = static_cast<int>(rows);
+  const int n_off = static_cast<int>(off_rows);
+  PetscInt ghosts = 0;
+  CMG_PETSC_CALL(MatGetSize(Ao, nullptr, &ghosts));
+  if (n_off != n_rows_ || (ghost_.get() && ghosts != n_ghosts_))
+    throw std::logic_error("LocalRows::refresh: the matrix's pattern changed");
+  n_ghosts_ = static_cast<int>(ghosts);
 }
 
 LocalRows::~LocalRows() {
   if (read_) VecRestoreArrayRead(ghost_, &read_);
+  release();
 }
 
 const double* LocalRows::ghosts(Vec x) {

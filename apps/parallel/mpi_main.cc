@@ -261,6 +261,7 @@ LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& da
     }
     report["history"] = std::move(history);
     report["energy_increases"] = r.energy_increases;
+    report["truncation_updates"] = r.truncation_updates;
     report["active_dofs"] = r.active.empty() ? 0L : r.active.back();
     report["tnnmg_phases"] = apps::Json::object();
     report["tnnmg_phases"]["smoothing"] = max_over_ranks(r.smoothing_seconds);
