@@ -134,7 +134,9 @@ DistributedSolveResult DistributedMultigridSolver::solve(Vec x) const {
   DistributedSolveResult r;
   r.setup_seconds = setup_seconds_;
   const double t0 = MPI_Wtime();
+  const CommunicationCount c0 = CommunicationCount::now();
   CMG_PETSC_CALL(KSPSolve(ksp_, system_.b, x));
+  r.communication = CommunicationCount::now() - c0;
   r.solve_seconds = MPI_Wtime() - t0;
   PetscInt its = 0, n_hist = 0;
   CMG_PETSC_CALL(KSPGetIterationNumber(ksp_, &its));

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "parallel/block_gauss_seidel_smoother.hh"
+#include "parallel/communication.hh"
 #include "parallel/distributed_system.hh"
 
 namespace cmg::parallel {
@@ -50,6 +51,7 @@ struct DistributedSolveResult {
   std::string reason;                  ///< PETSc's converged reason, as text
   std::vector<double> residual_norms;  ///< ‖b − A x_k‖, k = 0..iterations
   double setup_seconds = 0.0, solve_seconds = 0.0;
+  CommunicationCount communication;  ///< this rank's, during the solve
 };
 
 class DistributedMultigridSolver {

@@ -73,6 +73,7 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
   };
 
   DistributedTnnmgResult res;
+  const CommunicationCount c0 = CommunicationCount::now();
   CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
   res.energies.push_back(energy(x, Ax));
   double first_correction = 0.0;
@@ -185,6 +186,7 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
       break;
     }
   }
+  res.communication = CommunicationCount::now() - c0;
   return res;
 }
 

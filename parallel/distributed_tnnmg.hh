@@ -60,6 +60,7 @@ struct DistributedTnnmgResult {
   std::vector<long> active;         ///< frozen dofs (fixed included) per iteration
   int truncation_updates = 0;       ///< iterations whose frozen set changed (hierarchy recomputed)
   double smoothing_seconds = 0, truncation_seconds = 0, linear_seconds = 0, line_search_seconds = 0;
+  CommunicationCount communication;  ///< this rank's, during the solve
 };
 
 class DistributedTnnmg {

@@ -7,7 +7,8 @@ PACKAGES=(build-essential cmake ninja-build pkg-config
   libgtest-dev libmetis-dev python3-matplotlib clang-format
   strace             # the kill test of the output set (CTest output_kill)
   clang-14 libclang-rt-14-dev  # the libFuzzer harnesses (scripts/run_fuzz.sh)
-  libpetsc-real-dev)  # optional: contactmg-petsc, the PETSc peers petsc-rsls/ssls of compare
+  libpetsc-real-dev   # optional: contactmg-petsc (petsc-rsls/ssls of compare), contactmg-mpi, contactmg::parallel
+  openmpi-bin)        # mpiexec for contactmg-mpi and its tests
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

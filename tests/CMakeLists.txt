@@ -82,13 +82,13 @@ endif()
 # The parallel run (contactmg::parallel, only with PETSc): one MPI program,
 # run on 1, 2 and 4 ranks (oversubscribed on a 2-core machine; Open MPI's
 # environment switches also let root run it, as CI does).
-if(TARGET contactmg_parallel)
+find_package(MPI COMPONENTS C)
+if(TARGET contactmg_parallel AND MPIEXEC_EXECUTABLE)
   file(GLOB MPI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.cc)
   add_executable(test_parallel mpi/mpi_test_main.cc ${MPI_TEST_SOURCES})
   target_link_libraries(test_parallel PRIVATE contactmg_parallel GTest::gtest)
   target_include_directories(test_parallel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_parallel PRIVATE CONTACTMG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-  find_package(MPI COMPONENTS C)
   foreach(np 1 2 4)
     add_test(NAME parallel_np${np} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np}
       $<TARGET_FILE:test_parallel>)

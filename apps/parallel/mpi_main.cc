@@ -93,6 +93,20 @@ double max_over_ranks(double t) {
   return out;
 }
 
+/// The solve's communication (all ranks) in the report, per iteration too.
+void report_communication(apps::Json& report, const parallel::CommunicationCount& mine, int iterations) {
+  const parallel::CommunicationCount all = mine.total(MPI_COMM_WORLD);
+  apps::Json c = apps::Json::object();
+  c["bytes_sent"] = all.bytes_sent;
+  c["messages_sent"] = all.messages_sent;
+  c["reductions"] = all.reductions;
+  const double per = iterations > 0 ? 1.0 / iterations : 0.0;
+  c["bytes_sent_per_iteration"] = all.bytes_sent * per;
+  c["messages_sent_per_iteration"] = all.messages_sent * per;
+  c["reductions_per_iteration"] = all.reductions * per;
+  report["communication"] = std::move(c);
+}
+
 /// One solved level: its report entry and its solution in global
 /// coordinates (owned dofs), the start of the next level when nested.
 struct LevelOutcome {
@@ -210,6 +224,7 @@ LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& da
     for (double v : r.residual_norms) history.push_back(v);
     report["residual_history"] = std::move(history);
     report["stop_reason"] = r.reason;
+    report_communication(report, r.communication, r.iterations);
   } else {
     std::vector<double> lower(owned), upper(owned);
     const std::optional<contact::Expression> lo =
@@ -262,6 +277,7 @@ LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& da
     report["history"] = std::move(history);
     report["energy_increases"] = r.energy_increases;
     report["truncation_updates"] = r.truncation_updates;
+    report_communication(report, r.communication, r.iterations);
     report["active_dofs"] = r.active.empty() ? 0L : r.active.back();
     report["tnnmg_phases"] = apps::Json::object();
     report["tnnmg_phases"]["smoothing"] = max_over_ranks(r.smoothing_seconds);
