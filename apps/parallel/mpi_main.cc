@@ -37,6 +37,7 @@
 #include "grid/gmsh_reader.hh"
 #include "parallel/distributed_multigrid.hh"
 #include "parallel/distributed_tnnmg.hh"
+#include "parallel/distributed_vi.hh"
 
 namespace {
 
@@ -76,8 +77,8 @@ void check_supported(const apps::RunConfig& c) {
   if (c.large_deformation()) refuse("a material model other than linear");
   if (c.solver.discretization_stop) refuse("solver.tolerance = \"discretization\"");
   const bool obstacle = c.constrained();
-  if (obstacle && c.solver.type != "tnnmg")
-    refuse(fmt::format("solver.type = \"{}\" for an obstacle problem", c.solver.type));
+  if (obstacle && c.solver.type != "tnnmg" && c.solver.type != "petsc-rsls" && c.solver.type != "petsc-ssls")
+    refuse(fmt::format("solver.type = \"{}\" for a constrained problem", c.solver.type));
   if (!obstacle && c.solver.type != "mg" && c.solver.type != "mg-cg")
     refuse(fmt::format("solver.type = \"{}\"", c.solver.type));
   if (c.solver.pre_smoothing != c.solver.post_smoothing)
@@ -252,18 +253,39 @@ LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& da
     }
     CMG_PETSC_CALL(VecRestoreArray(x, &xa));
     agree_on_input_error(bad);
+    parallel::DistributedTnnmgResult r;
+    if (cfg.solver.type != "tnnmg") {  // PETSc's VI Newton methods, the same stop criterion
+      parallel::DistributedViOptions vo;
+      vo.method = cfg.solver.type == "petsc-ssls" ? parallel::VariationalInequalityMethod::ssls
+                                                  : parallel::VariationalInequalityMethod::rsls;
+      vo.tolerance = cfg.solver.tolerance;
+      vo.max_iterations = cfg.solver.max_iterations;
+      t = MPI_Wtime();
+      const parallel::DistributedViResult v = parallel::solve_variational_inequality(sys, lower, upper, x, vo);
+      t_solve = max_over_ranks(MPI_Wtime() - t);
+      r.converged = v.converged;
+      r.iterations = v.iterations;
+      r.corrections = v.corrections;
+      r.energies = v.energies;
+      r.active.assign(v.corrections.size(), 0);
+      r.communication = v.communication;
+      report["linear_iterations"] = v.linear_iterations;
+      report["stop_reason"] = v.reason;
+    }
     parallel::DistributedTnnmgOptions to;
     to.cycle_smoothing = cfg.solver.pre_smoothing;
     to.cycle_gamma = cfg.solver.cycle == "W" ? 2 : 1;
     to.tolerance = cfg.solver.tolerance;
     to.max_iterations = cfg.solver.max_iterations;
     to.relative_to_iterate = true;  // contactmg run's criterion (contact::ContactSolveOptions)
-    t = MPI_Wtime();
-    parallel::DistributedTnnmg tnnmg(h, sys, lower, upper, to, level);
-    t_setup = max_over_ranks(MPI_Wtime() - t);
-    t = MPI_Wtime();
-    const parallel::DistributedTnnmgResult r = tnnmg.solve(x);  // projects the start onto the box first
-    t_solve = max_over_ranks(MPI_Wtime() - t);
+    if (cfg.solver.type == "tnnmg") {
+      t = MPI_Wtime();
+      parallel::DistributedTnnmg tnnmg(h, sys, lower, upper, to, level);
+      t_setup = max_over_ranks(MPI_Wtime() - t);
+      t = MPI_Wtime();
+      r = tnnmg.solve(x);  // projects the start onto the box first
+      t_solve = max_over_ranks(MPI_Wtime() - t);
+    }
     out.converged = r.converged;
     iterations = r.iterations;
     for (std::size_t k = 0; k < r.corrections.size(); ++k) {

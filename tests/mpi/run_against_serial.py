@@ -28,10 +28,15 @@ cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          # nested iteration over all levels (every level compared)
          ("membrane_obstacle.toml", ["mesh.levels=5", "solver.levels=all", "solver.nested=true"]),
          ("hertz_sphere.toml", ["mesh.levels=2", "solver.levels=all", "solver.nested=true"]),
-         ("cube.toml", ["mesh.levels=2", "solver.levels=all", "solver.nested=true"])]
+         ("cube.toml", ["mesh.levels=2", "solver.levels=all", "solver.nested=true"]),
+         # PETSc's VI Newton methods in parallel against the serial TNNMG (energy only)
+         ("membrane_obstacle.toml", ["mesh.levels=4"], ["solver.type=petsc-rsls"]),
+         ("membrane_obstacle.toml", ["mesh.levels=4"], ["solver.type=petsc-ssls"])]
 with tempfile.TemporaryDirectory() as tmp:
-    for name, sets in cases:
+    for name, sets, *mpi_only in cases:
+        mpi_only = mpi_only[0] if mpi_only else []
         args = sum((["--set", s] for s in sets + ["output.write=false"]), [])
+        mpi_args = args + sum((["--set", s] for s in mpi_only), [])
         serial_json = os.path.join(tmp, "serial.json")
         subprocess.run([contactmg, "run", os.path.join(data, name), "-q", "--json", serial_json] + args,
                        check=True, env=env, stdout=subprocess.DEVNULL)
@@ -40,12 +45,14 @@ with tempfile.TemporaryDirectory() as tmp:
         for ranks in (1, 2, 4):
             mpi_json = os.path.join(tmp, "mpi.json")
             subprocess.run([mpiexec, "-n", str(ranks), contactmg_mpi, "run", os.path.join(data, name), "-q",
-                            "--json", mpi_json] + args, check=True, env=env, stdout=subprocess.DEVNULL)
+                            "--json", mpi_json] + mpi_args, check=True, env=env, stdout=subprocess.DEVNULL)
             r = json.load(open(mpi_json))
             e_s, e_p = level["energy"], r["energy"]
             line = (f"{name} on {ranks} ranks: energy {e_p:.12e} (serial {e_s:.12e}), "
                     f"{r['iterations']} iterations (serial {level['iterations']})")
-            bad = abs(e_p - e_s) > 1e-9 * abs(e_s) or r["iterations"] > level["iterations"] + 2 or not r["converged"]
+            line += f" {' '.join(mpi_only)}"
+            bad = abs(e_p - e_s) > 1e-9 * abs(e_s) or not r["converged"]
+            bad = bad or (not mpi_only and r["iterations"] > level["iterations"] + 2)
             if len(serial_levels) > 1:  # every level of a level study
                 if len(r["levels"]) != len(serial_levels):
                     bad = True

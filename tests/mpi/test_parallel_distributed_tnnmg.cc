@@ -10,6 +10,7 @@
 
 #include "contact/assembly.hh"
 #include "grid/grid_hierarchy.hh"
+#include "mpi/box_problems.hh"
 #include "mpi/parallel_test_support.hh"
 #include "parallel/distributed_tnnmg.hh"
 #include "solver/block_structure.hh"
@@ -20,43 +21,10 @@ namespace cmg::parallel {
 namespace {
 
 using contact::test::structured_mesh;
-constexpr double inf = std::numeric_limits<double>::infinity();
-
-struct Problem {
-  std::string name;
-  grid::CellType type;
-  int n, refinements;
-  bool elasticity;
-};
-
-contact::LinearSystem assemble(const Problem& p, const grid::Mesh& mesh) {
-  std::vector<contact::BoundaryCondition> bcs;
-  if (p.elasticity) {  // pressed down from the top (z = 1) onto the foundation below z = 0
-    contact::BoundaryCondition bc;
-    bc.boundary = "back";
-    bc.value = {contact::Expression(0.0), contact::Expression(0.0), contact::Expression(-0.1)};
-    bcs.push_back(bc);
-    contact::LinearElasticMaterial mat;
-    mat.young = 1.0;
-    mat.poisson = 0.3;
-    return contact::assemble_elasticity(mesh, {{1, mat}}, contact::VectorExpression{0.0, 0.0, 0.0}, bcs);
-  }
-  for (const char* side : {"left", "right", "bottom", "top"}) {  // a membrane pushed onto a bowl
-    contact::BoundaryCondition bc;
-    bc.boundary = side;
-    bc.value[0] = contact::Expression(0.0);
-    bcs.push_back(bc);
-  }
-  return contact::assemble_laplace(mesh, {{1, 1.0}}, contact::Expression(-10.0), bcs);
-}
-
-/// Bounds of dof k of a node at p (not fixed).
-std::pair<double, double> bounds(const Problem& p, const grid::Point& x, int k) {
-  const double r2 = (x[0] - 0.5) * (x[0] - 0.5) + (x[1] - 0.5) * (x[1] - 0.5);
-  if (!p.elasticity) return {-0.3 + 0.5 * r2, inf};
-  if (k == 2 && x[2] == 0.0) return {-(0.02 + 0.2 * r2), inf};  // u_z ≥ −gap on the bottom face
-  return {-inf, inf};
-}
+using test::assemble;
+using test::bounds;
+using test::inf;
+using test::Problem;
 
 class DistributedTnnmgTest : public ::testing::TestWithParam<Problem> {};
 
