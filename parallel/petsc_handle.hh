@@ -18,6 +18,19 @@ inline void check_petsc(PetscErrorCode ierr, const char* what) {
 }
 #define CMG_PETSC_CALL(call) ::cmg::parallel::check_petsc((call), #call)
 
+/// MPI and PETSc for a parallel program (PetscInitialize; PetscFinalize at
+/// the end of main). PETSc's own signal handler stays off, so that a crash or
+/// a kill keeps the default behaviour and mpiexec reports it. The command
+/// line is the program's (CLI11), not PETSc's: PETSc options come from
+/// PETSC_OPTIONS. Returns false if the initialisation failed.
+inline bool initialize_petsc(char* program) {
+  static char no_signal_handler[] = "-no_signal_handler";
+  char* args[] = {program, no_signal_handler, nullptr};
+  int argc = 2;
+  char** argv = args;
+  return PetscInitialize(&argc, &argv, nullptr, nullptr) == 0;
+}
+
 inline PetscErrorCode destroy(Mat* m) { return MatDestroy(m); }
 inline PetscErrorCode destroy(Vec* v) { return VecDestroy(v); }
 inline PetscErrorCode destroy(KSP* k) { return KSPDestroy(k); }

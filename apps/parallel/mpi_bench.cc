@@ -26,6 +26,7 @@
 #include "grid/grid_hierarchy.hh"
 #include "parallel/distributed_multigrid.hh"
 #include "parallel/distributed_tnnmg.hh"
+#include "parallel/petsc_handle.hh"
 #include "solver/block_structure.hh"
 #include "solver/box_solver.hh"
 #include "solver/linear_solver.hh"
@@ -192,11 +193,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  static char nosig[] = "-no_signal_handler";
-  char* petsc_args[] = {argv[0], nosig, nullptr};
-  int petsc_argc = 2;
-  char** petsc_argv = petsc_args;
-  if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, nullptr) != 0) return 1;
+  if (!cmg::parallel::initialize_petsc(argv[0])) return 1;
   int status = 0;
   try {
     status = run(argc, argv);

@@ -38,6 +38,7 @@
 #include "parallel/distributed_multigrid.hh"
 #include "parallel/distributed_tnnmg.hh"
 #include "parallel/distributed_vi.hh"
+#include "parallel/petsc_handle.hh"
 
 namespace {
 
@@ -457,11 +458,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--quiet,-q", o.quiet, "no iteration table");
   CLI11_PARSE(app, argc, argv);
 
-  static char nosig[] = "-no_signal_handler";
-  char* petsc_args[] = {argv[0], nosig, nullptr};
-  int petsc_argc = 2;
-  char** petsc_argv = petsc_args;
-  if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, nullptr) != 0) return 3;
+  if (!cmg::parallel::initialize_petsc(argv[0])) return 3;
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);

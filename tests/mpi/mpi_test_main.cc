@@ -8,6 +8,8 @@
 
 #include <cstdio>
 
+#include "parallel/petsc_handle.hh"
+
 namespace {
 
 class RankFailurePrinter : public testing::EmptyTestEventListener {
@@ -27,11 +29,7 @@ class RankFailurePrinter : public testing::EmptyTestEventListener {
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
-  static char nosig[] = "-no_signal_handler";
-  char* petsc_args[] = {argv[0], nosig, nullptr};
-  int petsc_argc = 2;
-  char** petsc_argv = petsc_args;
-  if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, nullptr) != 0) return 1;
+  if (!cmg::parallel::initialize_petsc(argv[0])) return 1;
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank != 0) {
