@@ -45,19 +45,34 @@ namespace {
 using namespace cmg;
 using apps::InputError;
 
-/// Bad input found on some ranks only (it depends on their nodes): those
-/// ranks printed it; all ranks throw this after agreeing that one did.
+/// Bad input, already reported: all ranks throw this after agreeing that
+/// some rank found it.
 struct ReportedInputError : InputError {
   ReportedInputError() : InputError("") {}
 };
 
 /// Collective: throws ReportedInputError on every rank if `message` is set
-/// on any (each such rank prints its own).
+/// on any. Every rank reads the parameter file and the mesh itself, and some
+/// input depends on a rank's nodes, so an error may be any number of ranks'
+/// own: the lowest such rank prints it, naming itself unless all ranks
+/// found an error (a file missing on some ranks' file system, bounds that
+/// cross on some ranks' nodes) — no rank is left waiting in a collective.
 void agree_on_input_error(const std::string& message) {
-  int bad = message.empty() ? 0 : 1, any = 0;
-  MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  if (bad) fmt::print(stderr, "contactmg-mpi: error: {}\n", message);
-  if (any) throw ReportedInputError();
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  int mine[2] = {message.empty() ? ranks : rank, message.empty() ? 0 : 1}, lowest = ranks, count = 0;
+  MPI_Allreduce(&mine[0], &lowest, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(&mine[1], &count, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+  if (count == 0) return;
+  if (rank == lowest) {
+    if (count == ranks)
+      fmt::print(stderr, "contactmg-mpi: error: {}\n", message);
+    else
+      fmt::print(stderr, "contactmg-mpi: rank {} of {} ({} of the ranks found an error): error: {}\n", rank, ranks,
+                 count, message);
+  }
+  throw ReportedInputError();
 }
 
 struct Options {
@@ -377,18 +392,36 @@ LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& da
 }
 
 int run(const Options& o, int rank, int ranks) {
-  const apps::RunConfig cfg = apps::read_run_config(o.parameter_file, o.overrides);
-  check_supported(cfg);
+  // The input, read on every rank, its errors agreed on collectively.
   const double t0 = MPI_Wtime();
-  grid::LoadedMesh loaded = apps::load_run_mesh(cfg);
-  apps::check_ambiguous_names(cfg, loaded.mesh);
-  const apps::ProblemData data = apps::resolve_problem(cfg, loaded.mesh, apps::body_materials(cfg, loaded.mesh));
+  apps::RunConfig cfg;
+  grid::LoadedMesh loaded;
+  apps::ProblemData data;
+  std::string bad;
+  try {
+    cfg = apps::read_run_config(o.parameter_file, o.overrides);
+    check_supported(cfg);
+    loaded = apps::load_run_mesh(cfg);
+    apps::check_ambiguous_names(cfg, loaded.mesh);
+    data = apps::resolve_problem(cfg, loaded.mesh, apps::body_materials(cfg, loaded.mesh));
+  } catch (const InputError& e) {
+    bad = e.what();
+  }
+  agree_on_input_error(bad);
   const double t_mesh = max_over_ranks(MPI_Wtime() - t0);
 
   double t = MPI_Wtime();
-  const parallel::DistributedGridHierarchy h(
-      MPI_COMM_WORLD, loaded.mesh, cfg.levels, loaded.projector.get(),
-      cfg.tet_refinement == "bey" ? grid::TetRefinement::bey : grid::TetRefinement::shortest_diagonal);
+  std::optional<parallel::DistributedGridHierarchy> hierarchy;
+  try {  // more ranks than cells, even after the allowed refinements: the same on every rank
+    hierarchy.emplace(MPI_COMM_WORLD, loaded.mesh, cfg.levels, loaded.projector.get(),
+                      cfg.tet_refinement == "bey" ? grid::TetRefinement::bey : grid::TetRefinement::shortest_diagonal);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(
+        fmt::format("{}: {} (mesh.levels = {} allows that many refinements before partitioning; use "
+                    "fewer ranks or a finer mesh)",
+                    cfg.file, e.what(), cfg.levels));
+  }
+  const parallel::DistributedGridHierarchy& h = *hierarchy;
   const double t_hierarchy = max_over_ranks(MPI_Wtime() - t);
 
   // The levels to solve, as contactmg run's solver.levels / first_level

@@ -4,7 +4,7 @@ rank counts: the same energy (to 1e-9 relative; the files' Dirichlet data are
 the ranks' shares of the Dirichlet offset added) and iteration counts within
 two of the serial run, for Signorini also the contact force (to 1e-7) and the
 active nodes; and bad input refused with exit status 2 and a message naming
-the key.
+the key (also when only one rank finds it).
 
 usage: run_against_serial.py CONTACTMG CONTACTMG_MPI MPIEXEC DATA_DIR
 """
@@ -83,6 +83,17 @@ with tempfile.TemporaryDirectory() as tmp:
         print(line)
         if p.returncode != 2 or expect not in p.stderr:
             failures.append(line)
+
+    # A mesh file that only rank 1 cannot read (as on a file system some
+    # nodes do not see): rank 1 names itself, every rank ends with status 2.
+    membrane = os.path.join(data, "membrane_obstacle.toml")
+    p = subprocess.run([mpiexec, "-n", "1", contactmg_mpi, "run", membrane, "--set", "output.write=false", ":",
+                        "-n", "1", contactmg_mpi, "run", membrane, "--set", "output.write=false",
+                        "--set", "mesh.file=missing.geo"], env=env, capture_output=True, text=True, timeout=120)
+    line = f"mesh missing on rank 1 only: exit {p.returncode}, {p.stderr.strip().splitlines()[:1]}"
+    print(line)
+    if p.returncode != 2 or "rank 1 of 2" not in p.stderr or "missing.geo" not in p.stderr:
+        failures.append(line)
 
 if failures:
     print("FAILED:\n  " + "\n  ".join(failures))
