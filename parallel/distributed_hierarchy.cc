@@ -45,10 +45,11 @@ struct Extracted {
   int n_owned_cells = 0, n_owned_nodes = 0;
 };
 
-Extracted extract(const grid::Mesh& src, const std::vector<int>& src_owner, int rank, bool peripheral_start) {
+/// Per cell of src: 0 owned by `rank`, 1 and 2 the ghost layers (cells
+/// sharing a node with a cell of the layer before), 3 not kept.
+std::vector<char> ghost_layers(const grid::Mesh& src, const NodeCells& around, const std::vector<int>& src_owner,
+                               int rank) {
   const int npc = grid::nodes_per_cell(src.cell_type);
-  const NodeCells around(src);
-  // 0 owned, 1 and 2 the ghost layers, 3 not kept.
   std::vector<char> layer(src.n_cells(), 3);
   for (int c = 0; c < src.n_cells(); ++c)
     if (src_owner[c] == rank) layer[c] = 0;
@@ -62,6 +63,61 @@ Extracted extract(const grid::Mesh& src, const std::vector<int>& src_owner, int 
     }
     for (int c2 : next) layer[c2] = static_cast<char>(from + 1);
   }
+  return layer;
+}
+
+/// The facets of src that are faces of kept cells (refinement needs that),
+/// renumbered by `local`, into m.
+void copy_facets_of_kept_cells(const grid::Mesh& src, const NodeCells& around, const std::vector<int>& kept_cells,
+                               const std::vector<int>& local, grid::Mesh& m) {
+  const int npc = grid::nodes_per_cell(src.cell_type);
+  std::vector<char> kept(src.n_cells(), 0);
+  for (int c : kept_cells) kept[c] = 1;
+  const int npf = grid::nodes_per_facet(grid::facet_type(src.cell_type));
+  for (int f = 0; f < src.n_facets(); ++f) {
+    bool all = true;
+    for (int k = 0; k < npf && all; ++k) all = local[src.facet_node(f, k)] >= 0;
+    if (!all) continue;
+    bool face = false;
+    for (int c : around.of(src.facet_node(f, 0))) {
+      if (!kept[c]) continue;
+      int hits = 0;
+      for (int k = 0; k < npf; ++k)
+        for (int j = 0; j < npc; ++j) hits += src.cell_node(c, j) == src.facet_node(f, k);
+      if (hits == npf) {
+        face = true;
+        break;
+      }
+    }
+    if (!face) continue;
+    for (int k = 0; k < npf; ++k) m.facets.push_back(local[src.facet_node(f, k)]);
+    m.facet_tag.push_back(src.facet_tag[f]);
+    if (!src.facet_entity.empty()) m.facet_entity.push_back(src.facet_entity[f]);
+  }
+}
+
+/// Breadth-first inside the owned nodes and inside the copies, for the
+/// locality of every sparse kernel (grid/node_ordering.hh; as the serial
+/// hierarchy numbers its levels). Owned nodes stay first.
+void number_breadth_first(Extracted& part, bool peripheral_start) {
+  const std::vector<int> bfs = grid::breadth_first_numbering(part.mesh, peripheral_start);
+  std::vector<int> order(part.mesh.n_nodes());
+  std::iota(order.begin(), order.end(), 0);
+  auto by_bfs = [&](int a, int b) { return bfs[a] < bfs[b]; };
+  std::sort(order.begin(), order.begin() + part.n_owned_nodes, by_bfs);
+  std::sort(order.begin() + part.n_owned_nodes, order.end(), by_bfs);
+  std::vector<int> new_number(part.mesh.n_nodes());
+  for (int k = 0; k < part.mesh.n_nodes(); ++k) new_number[order[k]] = k;
+  grid::renumber_nodes(part.mesh, new_number);
+  std::vector<int> source(part.node_source.size());
+  for (int v = 0; v < part.mesh.n_nodes(); ++v) source[new_number[v]] = part.node_source[v];
+  part.node_source = std::move(source);
+}
+
+Extracted extract(const grid::Mesh& src, const std::vector<int>& src_owner, int rank, bool peripheral_start) {
+  const int npc = grid::nodes_per_cell(src.cell_type);
+  const NodeCells around(src);
+  const std::vector<char> layer = ghost_layers(src, around, src_owner, rank);
   Extracted out;
   std::vector<int> kept_cells;
   for (int pass = 0; pass < 2; ++pass)
@@ -112,45 +168,8 @@ Extracted extract(const grid::Mesh& src, const std::vector<int>& src_owner, int 
     if (!src.cell_body.empty()) m.cell_body.push_back(src.cell_body[c]);
     out.cell_owner.push_back(src_owner[c]);
   }
-  // Facets that are faces of kept cells (refinement needs that).
-  std::vector<char> kept(src.n_cells(), 0);
-  for (int c : kept_cells) kept[c] = 1;
-  const int npf = grid::nodes_per_facet(grid::facet_type(src.cell_type));
-  for (int f = 0; f < src.n_facets(); ++f) {
-    bool all = true;
-    for (int k = 0; k < npf && all; ++k) all = local[src.facet_node(f, k)] >= 0;
-    if (!all) continue;
-    bool face = false;
-    for (int c : around.of(src.facet_node(f, 0))) {
-      if (!kept[c]) continue;
-      int hits = 0;
-      for (int k = 0; k < npf; ++k)
-        for (int j = 0; j < npc; ++j) hits += src.cell_node(c, j) == src.facet_node(f, k);
-      if (hits == npf) {
-        face = true;
-        break;
-      }
-    }
-    if (!face) continue;
-    for (int k = 0; k < npf; ++k) m.facets.push_back(local[src.facet_node(f, k)]);
-    m.facet_tag.push_back(src.facet_tag[f]);
-    if (!src.facet_entity.empty()) m.facet_entity.push_back(src.facet_entity[f]);
-  }
-  // Breadth-first inside the owned nodes and inside the copies, for the
-  // locality of every sparse kernel (grid/node_ordering.hh; as the serial
-  // hierarchy numbers its levels). Owned nodes stay first.
-  const std::vector<int> bfs = grid::breadth_first_numbering(m, peripheral_start);
-  std::vector<int> order(m.n_nodes());
-  std::iota(order.begin(), order.end(), 0);
-  auto by_bfs = [&](int a, int b) { return bfs[a] < bfs[b]; };
-  std::sort(order.begin(), order.begin() + out.n_owned_nodes, by_bfs);
-  std::sort(order.begin() + out.n_owned_nodes, order.end(), by_bfs);
-  std::vector<int> new_number(m.n_nodes());
-  for (int k = 0; k < m.n_nodes(); ++k) new_number[order[k]] = k;
-  grid::renumber_nodes(m, new_number);
-  std::vector<int> source(out.node_source.size());
-  for (int v = 0; v < m.n_nodes(); ++v) source[new_number[v]] = out.node_source[v];
-  out.node_source = std::move(source);
+  copy_facets_of_kept_cells(src, around, kept_cells, local, m);
+  number_breadth_first(out, peripheral_start);
   return out;
 }
 

@@ -50,27 +50,89 @@ double DistributedTnnmg::energy(Vec x, Vec Ax) const {
   return 0.5 * xAx - bx;
 }
 
-DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
-  const int n = static_cast<int>(lower_.size());
+void DistributedTnnmg::project(Vec v) const {
+  PetscScalar* a = nullptr;
+  CMG_PETSC_CALL(VecGetArray(v, &a));
+  for (std::size_t i = 0; i < lower_.size(); ++i) a[i] = std::clamp(a[i], lower_[i], upper_[i]);
+  CMG_PETSC_CALL(VecRestoreArray(v, &a));
+}
+
+void DistributedTnnmg::smooth(Vec x, int sweeps) {
+  for (int s = 0; s < sweeps; ++s) {
+    smoother_.sweep(x, system_.b, SweepOrder::forward);
+    smoother_.sweep(x, system_.b, SweepOrder::backward);
+  }
+}
+
+// Truncation: GS puts constrained dofs exactly on their bounds. The
+// truncated matrix only when the frozen set changed: once the active set
+// has settled, an iteration is a linear multigrid cycle on the same
+// matrices (and the coarsest factorisation is kept).
+bool DistributedTnnmg::truncate(Vec x, bool first_iteration, DistributedTnnmgResult& res) {
   PetscInt first = 0, end = 0;
   CMG_PETSC_CALL(VecGetOwnershipRange(x, &first, &end));
-  if (end - first != n) throw std::invalid_argument("DistributedTnnmg::solve: x does not fit the system");
-  auto project = [&](Vec v) {
-    PetscScalar* a = nullptr;
-    CMG_PETSC_CALL(VecGetArray(v, &a));
-    for (int i = 0; i < n; ++i) a[i] = std::clamp(a[i], lower_[i], upper_[i]);
-    CMG_PETSC_CALL(VecRestoreArray(v, &a));
-  };
+  std::vector<char>& mask = truncated_.fixed;
+  std::vector<PetscInt> frozen;
+  long counts[2] = {0, 0};  // frozen dofs, dofs whose flag flipped
+  const PetscScalar* a = nullptr;
+  CMG_PETSC_CALL(VecGetArrayRead(x, &a));
+  for (std::size_t i = 0; i < lower_.size(); ++i) {
+    const char now = a[i] == lower_[i] || a[i] == upper_[i];
+    counts[1] += now != mask[i] || first_iteration;
+    mask[i] = now;
+    if (now) frozen.push_back(first + static_cast<PetscInt>(i));
+  }
+  CMG_PETSC_CALL(VecRestoreArrayRead(x, &a));
+  counts[0] = static_cast<long>(frozen.size());
+  long totals[2] = {0, 0};
+  MPI_Allreduce(counts, totals, 2, MPI_LONG, MPI_SUM, h_.comm());
+  res.active.push_back(totals[0]);
+  if (totals[1] == 0) return false;
+  ++res.truncation_updates;
+  CMG_PETSC_CALL(MatCopy(system_.A, truncated_.A, SAME_NONZERO_PATTERN));
+  CMG_PETSC_CALL(
+      MatZeroRowsColumns(truncated_.A, static_cast<PetscInt>(frozen.size()), frozen.data(), 1.0, nullptr, nullptr));
+  return true;
+}
+
+// Projection onto the defect box, the largest feasible step, the exact line
+// search: J(x + αc) = J(x) − α rᵀc + ½ α² cᵀAc. Returns α (0: no step);
+// Ac holds A c.
+double DistributedTnnmg::line_search(Vec x, Vec c, Vec r, Vec Ac) const {
+  double alpha_max = std::numeric_limits<double>::infinity();
+  PetscScalar* ca = nullptr;
+  const PetscScalar* xa = nullptr;
+  CMG_PETSC_CALL(VecGetArray(c, &ca));
+  CMG_PETSC_CALL(VecGetArrayRead(x, &xa));
+  for (std::size_t i = 0; i < lower_.size(); ++i) {
+    ca[i] = std::clamp(ca[i], lower_[i] - xa[i], upper_[i] - xa[i]);
+    if (ca[i] > 0.0)
+      alpha_max = std::min(alpha_max, (upper_[i] - xa[i]) / ca[i]);
+    else if (ca[i] < 0.0)
+      alpha_max = std::min(alpha_max, (lower_[i] - xa[i]) / ca[i]);
+  }
+  CMG_PETSC_CALL(VecRestoreArrayRead(x, &xa));
+  CMG_PETSC_CALL(VecRestoreArray(c, &ca));
+  alpha_max = global_min(alpha_max, h_.comm());
+  CMG_PETSC_CALL(MatMult(system_.A, c, Ac));
+  PetscScalar curvature = 0, slope = 0;
+  CMG_PETSC_CALL(VecDot(c, Ac, &curvature));
+  CMG_PETSC_CALL(VecDot(r, c, &slope));
+  if (!(curvature > 0.0 && slope > 0.0)) return 0.0;
+  const double alpha = std::min(slope / curvature, alpha_max);
+  CMG_PETSC_CALL(VecAXPY(x, alpha, c));
+  project(x);  // round-off only: the step is feasible
+  return alpha;
+}
+
+DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
+  PetscInt n = 0;
+  CMG_PETSC_CALL(VecGetLocalSize(x, &n));
+  if (static_cast<std::size_t>(n) != lower_.size())
+    throw std::invalid_argument("DistributedTnnmg::solve: x does not fit the system");
   project(x);
   Handle<Vec> Ax, r, c, Ac, x_old, d;
   for (Vec* v : {Ax.out(), r.out(), c.out(), Ac.out(), x_old.out(), d.out()}) CMG_PETSC_CALL(VecDuplicate(x, v));
-  const MPI_Comm comm = h_.comm();
-  auto smooth = [&](int sweeps) {
-    for (int s = 0; s < sweeps; ++s) {
-      smoother_.sweep(x, system_.b, SweepOrder::forward);
-      smoother_.sweep(x, system_.b, SweepOrder::backward);
-    }
-  };
 
   DistributedTnnmgResult res;
   const CommunicationCount c0 = CommunicationCount::now();
@@ -80,51 +142,21 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
   for (int k = 1; k <= options_.max_iterations; ++k) {
     CMG_PETSC_CALL(VecCopy(x, x_old));
     double t0 = MPI_Wtime();
-    smooth(options_.pre_smoothing);
+    smooth(x, options_.pre_smoothing);
     res.smoothing_seconds += MPI_Wtime() - t0;
 
-    // Truncation: GS puts constrained dofs exactly on their bounds.
     t0 = MPI_Wtime();
-    std::vector<char>& mask = truncated_.fixed;
-    std::vector<PetscInt> frozen;
-    long counts[2] = {0, 0};  // frozen dofs, dofs whose flag flipped
-    {
-      const PetscScalar* a = nullptr;
-      CMG_PETSC_CALL(VecGetArrayRead(x, &a));
-      for (int i = 0; i < n; ++i) {
-        const char now = a[i] == lower_[i] || a[i] == upper_[i];
-        counts[1] += now != mask[i] || k == 1;
-        mask[i] = now;
-        if (now) frozen.push_back(first + i);
-      }
-      CMG_PETSC_CALL(VecRestoreArrayRead(x, &a));
-    }
-    counts[0] = static_cast<long>(frozen.size());
-    long totals[2] = {0, 0};
-    MPI_Allreduce(counts, totals, 2, MPI_LONG, MPI_SUM, comm);
-    res.active.push_back(totals[0]);
-    // The truncated hierarchy only when the frozen set changed: once the
-    // active set has settled, an iteration is a linear multigrid cycle on
-    // the same matrices (and the coarsest factorisation is kept).
-    const bool changed = totals[1] > 0;
-    if (changed) {
-      ++res.truncation_updates;
-      CMG_PETSC_CALL(MatCopy(system_.A, truncated_.A, SAME_NONZERO_PATTERN));
-      CMG_PETSC_CALL(
-          MatZeroRowsColumns(truncated_.A, static_cast<PetscInt>(frozen.size()), frozen.data(), 1.0, nullptr, nullptr));
-    }
+    const bool changed = truncate(x, k == 1, res);
     // r̂ = b − A x, zero on the frozen dofs.
     CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
     CMG_PETSC_CALL(VecWAXPY(r, -1.0, Ax, system_.b));
     CMG_PETSC_CALL(VecCopy(r, truncated_.b));
-    {
-      PetscScalar* a = nullptr;
-      CMG_PETSC_CALL(VecGetArray(truncated_.b, &a));
-      for (int i = 0; i < n; ++i)
-        if (mask[i]) a[i] = 0.0;
-      CMG_PETSC_CALL(VecRestoreArray(truncated_.b, &a));
-    }
-    if (changed) cycle_->update(mask);
+    PetscScalar* a = nullptr;
+    CMG_PETSC_CALL(VecGetArray(truncated_.b, &a));
+    for (PetscInt i = 0; i < n; ++i)
+      if (truncated_.fixed[i]) a[i] = 0.0;
+    CMG_PETSC_CALL(VecRestoreArray(truncated_.b, &a));
+    if (changed) cycle_->update(truncated_.fixed);
     res.truncation_seconds += MPI_Wtime() - t0;
 
     t0 = MPI_Wtime();
@@ -132,46 +164,25 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
     cycle_->solve(c);
     res.linear_seconds += MPI_Wtime() - t0;
 
-    // Projection onto the defect box, the largest feasible step, the exact
-    // line search: J(x + αc) = J(x) − α rᵀc + ½ α² cᵀAc.
     t0 = MPI_Wtime();
-    double alpha_max = std::numeric_limits<double>::infinity();
-    {
-      PetscScalar* ca = nullptr;
-      const PetscScalar* xa = nullptr;
-      CMG_PETSC_CALL(VecGetArray(c, &ca));
-      CMG_PETSC_CALL(VecGetArrayRead(x, &xa));
-      for (int i = 0; i < n; ++i) {
-        ca[i] = std::clamp(ca[i], lower_[i] - xa[i], upper_[i] - xa[i]);
-        if (ca[i] > 0.0)
-          alpha_max = std::min(alpha_max, (upper_[i] - xa[i]) / ca[i]);
-        else if (ca[i] < 0.0)
-          alpha_max = std::min(alpha_max, (lower_[i] - xa[i]) / ca[i]);
-      }
-      CMG_PETSC_CALL(VecRestoreArrayRead(x, &xa));
-      CMG_PETSC_CALL(VecRestoreArray(c, &ca));
-    }
-    alpha_max = global_min(alpha_max, comm);
-    CMG_PETSC_CALL(MatMult(system_.A, c, Ac));
-    PetscScalar curvature = 0, slope = 0;
-    CMG_PETSC_CALL(VecDot(c, Ac, &curvature));
-    CMG_PETSC_CALL(VecDot(r, c, &slope));
-    if (curvature > 0.0 && slope > 0.0) {
-      CMG_PETSC_CALL(VecAXPY(x, std::min(slope / curvature, alpha_max), c));
-      project(x);  // round-off only: the step is feasible
-    }
+    const double alpha = line_search(x, c, r, Ac);
     res.line_search_seconds += MPI_Wtime() - t0;
 
     t0 = MPI_Wtime();
-    smooth(options_.post_smoothing);
+    smooth(x, options_.post_smoothing);
     res.smoothing_seconds += MPI_Wtime() - t0;
 
+    // A x after the step: A x + α A c when no sweep followed (one matvec
+    // less per iteration), else afresh.
+    if (options_.post_smoothing == 0)
+      CMG_PETSC_CALL(VecAXPY(Ax, alpha, Ac));
+    else
+      CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
     CMG_PETSC_CALL(VecWAXPY(d, -1.0, x_old, x));
     CMG_PETSC_CALL(MatMult(system_.A, d, Ac));
     PetscScalar dAd = 0;
     CMG_PETSC_CALL(VecDot(d, Ac, &dAd));
     const double correction = std::sqrt(std::max(0.0, dAd));
-    CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
     const double J = energy(x, Ax);
     if (J > res.energies.back() + options_.energy_increase_tolerance * (1.0 + std::abs(J))) ++res.energy_increases;
     res.energies.push_back(J);

@@ -80,6 +80,10 @@ class DistributedTnnmg {
 
  private:
   double energy(Vec x, Vec Ax) const;
+  void project(Vec v) const;
+  void smooth(Vec x, int sweeps);
+  bool truncate(Vec x, bool first_iteration, DistributedTnnmgResult& res);
+  double line_search(Vec x, Vec c, Vec r, Vec Ac) const;
   const DistributedGridHierarchy& h_;
   const DistributedLinearSystem& system_;
   std::vector<double> lower_, upper_;

@@ -12,7 +12,6 @@ namespace cmg::parallel {
 ProcessorBlockGaussSeidel::ProcessorBlockGaussSeidel(Mat A, std::vector<double> lower, std::vector<double> upper,
                                                      bool l1)
     : rows_(A), lower_(std::move(lower)), upper_(std::move(upper)) {
-  CMG_PETSC_CALL(PetscObjectGetComm(reinterpret_cast<PetscObject>(A), &comm_));
   const PetscInt n = rows_.n_rows();
   if (static_cast<PetscInt>(lower_.size()) != n || static_cast<PetscInt>(upper_.size()) != n)
     throw std::invalid_argument("ProcessorBlockGaussSeidel: bounds are not one per owned dof");
@@ -53,10 +52,7 @@ double ProcessorBlockGaussSeidel::sweep(Vec x, Vec b, SweepOrder order) {
   }
   CMG_PETSC_CALL(VecRestoreArrayRead(b, &ba));
   CMG_PETSC_CALL(VecRestoreArray(x, &xa));
-  double total = 0.0;
-  if (MPI_Allreduce(&majorant, &total, 1, MPI_DOUBLE, MPI_SUM, comm_) != MPI_SUCCESS)
-    throw std::runtime_error("ProcessorBlockGaussSeidel: MPI_Allreduce failed");
-  return total;
+  return majorant;
 }
 
 }  // namespace cmg::parallel

@@ -15,8 +15,9 @@
 // and each rank's sweep is exact coordinate-wise minimisation of its own m_p
 // over the box from δ_p = 0, so m_p(δ_p) ≤ 0: the energy cannot rise,
 // whatever the partition, with one ghost update per sweep and no other
-// communication. sweep() returns Σ_p m_p(δ_p) (one reduction) so that callers
-// (and the tests) can check J's decrease against it.
+// communication. sweep() returns the rank's m_p(δ_p), so that a caller (the
+// tests) can sum them and check J's decrease against the sum; TNNMG's sweeps
+// do not pay for that reduction.
 //
 // Dofs are visited one at a time (also for block size d > 1: a pointwise
 // sweep is a descent as well; the serial smoother's d × d blocks come later).
@@ -40,7 +41,8 @@ class ProcessorBlockGaussSeidel {
   ProcessorBlockGaussSeidel(Mat A, std::vector<double> lower, std::vector<double> upper, bool l1 = true);
 
   /// One sweep on x (feasible; stays feasible) for the right-hand side b.
-  /// Returns Σ_p m_p(δ_p) ≤ 0, the majorant of J's change (collective).
+  /// Returns this rank's m_p(δ_p) ≤ 0; their sum over the ranks bounds J's
+  /// change (collective only through the ghost update).
   double sweep(Vec x, Vec b, SweepOrder order);
 
   int n_owned() const { return static_cast<int>(diag_.size()); }
@@ -49,7 +51,6 @@ class ProcessorBlockGaussSeidel {
   LocalRows rows_;
   std::vector<double> diag_;  // a_ii + ℓ_i
   std::vector<double> lower_, upper_;
-  MPI_Comm comm_;
 };
 
 }  // namespace cmg::parallel

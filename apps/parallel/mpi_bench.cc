@@ -69,6 +69,114 @@ double slowest(double t) {
   return out;
 }
 
+/// The phases of one run (times in seconds, the slowest rank's).
+struct Phases {
+  double hierarchy = 0, assembly = 0, distribute = 0, setup = 0, solve = 0;
+  int iterations = 0;
+  long dofs = 0, owned_min = 0, owned_max = 0;
+};
+
+/// The serial code on the same problem: GridHierarchy, solve_linear / TNNMG.
+Phases run_serial(const grid::LoadedMesh& loaded, const std::string& problem, int levels) {
+  const int d = 3;
+  const bool contact = problem == "foundation";
+  Phases ph;
+  double t = 0;
+  t = MPI_Wtime();
+  const grid::GridHierarchy h(loaded.mesh, levels, loaded.projector.get());
+  ph.hierarchy = MPI_Wtime() - t;
+  t = MPI_Wtime();
+  const contact::LinearSystem s = assemble(problem, h.finest());
+  ph.assembly = MPI_Wtime() - t;
+  ph.dofs = ph.owned_min = ph.owned_max = s.b.size();
+  std::vector<solver::Matrix> Ps;
+  for (int l = 1; l < h.n_levels(); ++l) Ps.push_back(solver::expand_blocks(h.prolongation(l), d));
+  solver::Vector x = s.dirichlet_values;
+  if (!contact) {
+    solver::LinearSolveOptions lo;
+    const solver::LinearSolveOutcome out = solver::solve_linear("mg-cg", s.A, s.b, s.fixed, Ps, d, x, lo);
+    ph.setup = out.setup_seconds;
+    ph.solve = out.solve_seconds;
+    ph.iterations = out.result.iterations;
+  } else {
+    solver::Vector lo(s.b.size()), hi(s.b.size());
+    for (long i = 0; i < s.b.size(); ++i) {
+      lo[i] = s.fixed[i] ? s.dirichlet_values[i] : lower_bound(h.finest().nodes[i / d], static_cast<int>(i % d));
+      hi[i] = s.fixed[i] ? s.dirichlet_values[i] : inf;
+    }
+    t = MPI_Wtime();
+    const solver::BoxConstrainedProblem bp(s.A, s.b, lo, hi, d);
+    auto tnnmg = solver::make_box_solver("tnnmg", bp, Ps);
+    ph.setup = MPI_Wtime() - t;
+    t = MPI_Wtime();
+    x.setZero();
+    solver::BoxLoopOptions bo;
+    ph.iterations = tnnmg->solve(x, bo).iterations;
+    ph.solve = MPI_Wtime() - t;
+  }
+  return ph;
+}
+
+/// The parallel pipeline: DistributedGridHierarchy, distribute, the solver.
+Phases run_distributed(const grid::LoadedMesh& loaded, const std::string& problem, int levels, int rank) {
+  const int d = 3;
+  const bool contact = problem == "foundation";
+  Phases ph;
+  double t = 0;
+  t = MPI_Wtime();
+  const parallel::DistributedGridHierarchy h(MPI_COMM_WORLD, loaded.mesh, levels, loaded.projector.get());
+  ph.hierarchy = slowest(MPI_Wtime() - t);
+  t = MPI_Wtime();
+  contact::LinearSystem local = assemble(problem, h.finest().mesh);
+  ph.assembly = slowest(MPI_Wtime() - t);
+  t = MPI_Wtime();
+  const parallel::DistributedLinearSystem sys = parallel::distribute(h, h.n_levels() - 1, local);
+  contact::LinearSystem().swap(local);  // PETSc holds the rows now
+  ph.distribute = slowest(MPI_Wtime() - t);
+  ph.dofs = h.finest().n_global_nodes * d;
+  const long owned = static_cast<long>(h.finest().n_owned_nodes) * d;
+  MPI_Allreduce(&owned, &ph.owned_min, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(&owned, &ph.owned_max, 1, MPI_LONG, MPI_MAX, MPI_COMM_WORLD);
+  parallel::Handle<Vec> x;
+  CMG_PETSC_CALL(VecDuplicate(sys.b, x.out()));
+  CMG_PETSC_CALL(VecCopy(sys.b, x));  // fixed dofs: their values
+  PetscScalar* a = nullptr;
+  CMG_PETSC_CALL(VecGetArray(x, &a));
+  for (long i = 0; i < owned; ++i)
+    if (!sys.fixed[i]) a[i] = 0.0;
+  CMG_PETSC_CALL(VecRestoreArray(x, &a));
+  if (!contact) {
+    t = MPI_Wtime();
+    const parallel::DistributedMultigridSolver mg(h, sys);
+    ph.setup = slowest(MPI_Wtime() - t);
+    const parallel::DistributedSolveResult r = mg.solve(x);
+    ph.solve = slowest(r.solve_seconds);
+    ph.iterations = r.iterations;
+  } else {
+    std::vector<double> lo(owned), hi(owned);
+    CMG_PETSC_CALL(VecGetArray(x, &a));
+    for (long i = 0; i < owned; ++i) {
+      lo[i] = sys.fixed[i] ? a[i] : lower_bound(h.finest().mesh.nodes[i / d], static_cast<int>(i % d));
+      hi[i] = sys.fixed[i] ? a[i] : inf;
+    }
+    CMG_PETSC_CALL(VecRestoreArray(x, &a));
+    t = MPI_Wtime();
+    parallel::DistributedTnnmg tnnmg(h, sys, lo, hi);
+    ph.setup = slowest(MPI_Wtime() - t);
+    t = MPI_Wtime();
+    const parallel::DistributedTnnmgResult r = tnnmg.solve(x);
+    ph.solve = slowest(MPI_Wtime() - t);
+    ph.iterations = r.iterations;
+    if (rank == 0)
+      fmt::print(
+          "  tnnmg phases (rank 0): smoothing {:.2f} s, truncation + hierarchy {:.2f} s, linear {:.2f} s, "
+          "line search {:.2f} s\n",
+          r.smoothing_seconds, r.truncation_seconds, r.linear_seconds, r.line_search_seconds);
+  }
+
+  return ph;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"contactmg-mpi-bench: the parallel pipeline, phase by phase"};
   std::string mesh_file = CONTACTMG_DATA_DIR "/cube.geo", problem = "elasticity";
@@ -83,110 +191,21 @@ int run(int argc, char** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   if (serial && ranks != 1) throw std::invalid_argument("--serial runs on one rank");
-  const bool contact = problem == "foundation";
 
-  double t = MPI_Wtime();
-  grid::LoadedMesh loaded = grid::load_mesh(mesh_file);
+  const double t = MPI_Wtime();
+  const grid::LoadedMesh loaded = grid::load_mesh(mesh_file);
   const double t_load = slowest(MPI_Wtime() - t);
   if (loaded.mesh.dim != 3) throw std::invalid_argument(mesh_file + ": the benchmark problems are 3D");
-  const int d = 3;
   const double t_total0 = MPI_Wtime();
-  double t_hierarchy, t_assembly, t_distribute = 0, t_setup, t_solve;
-  int iterations = 0;
-  long dofs = 0, owned_min = 0, owned_max = 0;
-  if (serial) {
-    t = MPI_Wtime();
-    const grid::GridHierarchy h(loaded.mesh, levels, loaded.projector.get());
-    t_hierarchy = MPI_Wtime() - t;
-    t = MPI_Wtime();
-    const contact::LinearSystem s = assemble(problem, h.finest());
-    t_assembly = MPI_Wtime() - t;
-    dofs = owned_min = owned_max = s.b.size();
-    std::vector<solver::Matrix> Ps;
-    for (int l = 1; l < h.n_levels(); ++l) Ps.push_back(solver::expand_blocks(h.prolongation(l), d));
-    solver::Vector x = s.dirichlet_values;
-    if (!contact) {
-      solver::LinearSolveOptions lo;
-      const solver::LinearSolveOutcome out = solver::solve_linear("mg-cg", s.A, s.b, s.fixed, Ps, d, x, lo);
-      t_setup = out.setup_seconds;
-      t_solve = out.solve_seconds;
-      iterations = out.result.iterations;
-    } else {
-      solver::Vector lo(s.b.size()), hi(s.b.size());
-      for (long i = 0; i < s.b.size(); ++i) {
-        lo[i] = s.fixed[i] ? s.dirichlet_values[i] : lower_bound(h.finest().nodes[i / d], static_cast<int>(i % d));
-        hi[i] = s.fixed[i] ? s.dirichlet_values[i] : inf;
-      }
-      t = MPI_Wtime();
-      const solver::BoxConstrainedProblem bp(s.A, s.b, lo, hi, d);
-      auto tnnmg = solver::make_box_solver("tnnmg", bp, Ps);
-      t_setup = MPI_Wtime() - t;
-      t = MPI_Wtime();
-      x.setZero();
-      solver::BoxLoopOptions bo;
-      iterations = tnnmg->solve(x, bo).iterations;
-      t_solve = MPI_Wtime() - t;
-    }
-  } else {
-    t = MPI_Wtime();
-    const parallel::DistributedGridHierarchy h(MPI_COMM_WORLD, loaded.mesh, levels, loaded.projector.get());
-    t_hierarchy = slowest(MPI_Wtime() - t);
-    t = MPI_Wtime();
-    contact::LinearSystem local = assemble(problem, h.finest().mesh);
-    t_assembly = slowest(MPI_Wtime() - t);
-    t = MPI_Wtime();
-    const parallel::DistributedLinearSystem sys = parallel::distribute(h, h.n_levels() - 1, local);
-    contact::LinearSystem().swap(local);  // PETSc holds the rows now
-    t_distribute = slowest(MPI_Wtime() - t);
-    dofs = h.finest().n_global_nodes * d;
-    const long owned = static_cast<long>(h.finest().n_owned_nodes) * d;
-    MPI_Allreduce(&owned, &owned_min, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
-    MPI_Allreduce(&owned, &owned_max, 1, MPI_LONG, MPI_MAX, MPI_COMM_WORLD);
-    parallel::Handle<Vec> x;
-    CMG_PETSC_CALL(VecDuplicate(sys.b, x.out()));
-    CMG_PETSC_CALL(VecCopy(sys.b, x));  // fixed dofs: their values
-    PetscScalar* a = nullptr;
-    CMG_PETSC_CALL(VecGetArray(x, &a));
-    for (long i = 0; i < owned; ++i)
-      if (!sys.fixed[i]) a[i] = 0.0;
-    CMG_PETSC_CALL(VecRestoreArray(x, &a));
-    if (!contact) {
-      t = MPI_Wtime();
-      const parallel::DistributedMultigridSolver mg(h, sys);
-      t_setup = slowest(MPI_Wtime() - t);
-      const parallel::DistributedSolveResult r = mg.solve(x);
-      t_solve = slowest(r.solve_seconds);
-      iterations = r.iterations;
-    } else {
-      std::vector<double> lo(owned), hi(owned);
-      CMG_PETSC_CALL(VecGetArray(x, &a));
-      for (long i = 0; i < owned; ++i) {
-        lo[i] = sys.fixed[i] ? a[i] : lower_bound(h.finest().mesh.nodes[i / d], static_cast<int>(i % d));
-        hi[i] = sys.fixed[i] ? a[i] : inf;
-      }
-      CMG_PETSC_CALL(VecRestoreArray(x, &a));
-      t = MPI_Wtime();
-      parallel::DistributedTnnmg tnnmg(h, sys, lo, hi);
-      t_setup = slowest(MPI_Wtime() - t);
-      t = MPI_Wtime();
-      const parallel::DistributedTnnmgResult r = tnnmg.solve(x);
-      t_solve = slowest(MPI_Wtime() - t);
-      iterations = r.iterations;
-      if (rank == 0)
-        fmt::print(
-            "  tnnmg phases (rank 0): smoothing {:.2f} s, truncation + hierarchy {:.2f} s, linear {:.2f} s, "
-            "line search {:.2f} s\n",
-            r.smoothing_seconds, r.truncation_seconds, r.linear_seconds, r.line_search_seconds);
-    }
-  }
+  const Phases ph = serial ? run_serial(loaded, problem, levels) : run_distributed(loaded, problem, levels, rank);
   const double t_total = slowest(MPI_Wtime() - t_total0);
   if (rank == 0)
     fmt::print(
         "{} {} on {} rank(s): {} dofs (owned {}..{} per rank), level {}\n"
         "  mesh load {:.2f} s | hierarchy {:.2f} s | assembly {:.2f} s | distribute {:.2f} s | solver setup {:.2f} s "
         "| solve {:.2f} s ({} iterations) | total after load {:.2f} s\n",
-        serial ? "serial" : "mpi", problem, ranks, dofs, owned_min, owned_max, levels, t_load, t_hierarchy, t_assembly,
-        t_distribute, t_setup, t_solve, iterations, t_total);
+        serial ? "serial" : "mpi", problem, ranks, ph.dofs, ph.owned_min, ph.owned_max, levels, t_load, ph.hierarchy,
+        ph.assembly, ph.distribute, ph.setup, ph.solve, ph.iterations, t_total);
   return 0;
 }
 

@@ -89,7 +89,9 @@ TEST(ProcessorBlockGaussSeidel, DescendsByTheMajorantAndConvergesToTheSerialTnnm
   double J = energy(sys.A, sys.b, x);
   int rises = 0, above_majorant = 0;
   for (int k = 0; k < 3000; ++k) {
-    const double bound = gs.sweep(x, sys.b, k % 2 == 0 ? SweepOrder::forward : SweepOrder::backward);
+    const double mine = gs.sweep(x, sys.b, k % 2 == 0 ? SweepOrder::forward : SweepOrder::backward);
+    double bound = 0.0;  // Σ_p m_p(δ_p)
+    MPI_Allreduce(&mine, &bound, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
     const double J_new = energy(sys.A, sys.b, x);
     const double roundoff = 1e-14 * (1.0 + std::abs(J));
     EXPECT_LE(bound, roundoff);
