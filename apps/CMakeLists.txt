@@ -51,7 +51,7 @@ endif()
 # contactmg-mpi: `contactmg run` on a distributed hierarchy (the parts that
 # run in parallel so far; apps/parallel/mpi_main.cc), without the HDF5 writer.
 if(TARGET contactmg_parallel)
-  add_executable(contactmg-mpi parallel/mpi_main.cc)
+  add_executable(contactmg-mpi parallel/mpi_main.cc parallel/mpi_level.cc)
   target_link_libraries(contactmg-mpi PRIVATE contactmg_apps contactmg_apps_nohdf5 contactmg_parallel CLI11::CLI11
     fmt::fmt)
   install(TARGETS contactmg-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -126,6 +126,13 @@ void DistributedMultigridSolver::update(const std::vector<char>& drop) {
     if (smoothers_[l]) smoothers_[l]->update_values(matrix(static_cast<int>(l)));
 }
 
+void DistributedMultigridSolver::set_stop_criterion(double tolerance, int max_iterations) {
+  options_.tolerance = tolerance;
+  options_.max_iterations = max_iterations;
+  CMG_PETSC_CALL(KSPSetTolerances(ksp_, tolerance, 0.0, PETSC_DEFAULT, max_iterations));
+  CMG_PETSC_CALL(KSPSetResidualHistory(ksp_, nullptr, max_iterations + 1, PETSC_TRUE));
+}
+
 Mat DistributedMultigridSolver::matrix(int l) const {
   return l == static_cast<int>(coarse_.size()) - 1 ? system_.A.get() : coarse_.at(l).get();
 }

@@ -68,6 +68,8 @@ class DistributedMultigridSolver {
   void update(const std::vector<char>& drop);
   /// Solves A x = b from x (collective); x's fixed entries hold their values.
   DistributedSolveResult solve(Vec x) const;
+  /// Replaces the options' tolerance and max_iterations for the next solves.
+  void set_stop_criterion(double tolerance, int max_iterations);
   /// Level l's matrix (l = 0 .. n_levels − 1; the last is the system's).
   Mat matrix(int l) const;
   double setup_seconds() const { return setup_seconds_; }

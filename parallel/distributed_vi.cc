@@ -1,5 +1,6 @@
 #include "parallel/distributed_vi.hh"
 
+#include <petscdmshell.h>
 #include <petscsnes.h>
 
 #include <algorithm>
@@ -75,6 +76,142 @@ PetscErrorCode converged(SNES snes, PetscInt it, PetscReal, PetscReal, PetscReal
   PetscFunctionReturn(0);
 }
 
+/// The DMShell hierarchy of the reduced-space method's PCMG: per level the
+/// global vector's layout, P_l and |P_l|.
+struct ShellHierarchy {
+  MPI_Comm comm;
+  std::vector<PetscInt> local_sizes;  // owned dofs per level
+  std::vector<Handle<Mat>> interp, inject;
+  struct Level {
+    ShellHierarchy* shells;
+    int level;
+  };
+  std::vector<Level> contexts;
+
+  int finest() const { return static_cast<int>(local_sizes.size()) - 1; }
+
+  static Level* context_of(DM d) {
+    Level* c = nullptr;
+    DMShellGetContext(d, &c);
+    return c;
+  }
+
+  DM make_dm(int level) {
+    DM d;
+    CMG_PETSC_CALL(DMShellCreate(comm, &d));
+    Handle<Vec> t;
+    CMG_PETSC_CALL(VecCreateMPI(comm, local_sizes[level], PETSC_DETERMINE, t.out()));
+    CMG_PETSC_CALL(DMShellSetGlobalVector(d, t));
+    CMG_PETSC_CALL(DMShellSetContext(d, &contexts[level]));
+    if (level > 0) CMG_PETSC_CALL(DMShellSetCoarsen(d, &coarsen));
+    if (level < finest()) {
+      CMG_PETSC_CALL(DMShellSetCreateInterpolation(d, &create_interpolation));
+      CMG_PETSC_CALL(DMShellSetCreateInjection(d, &create_injection));
+    }
+    return d;
+  }
+
+  // A fresh coarser DMShell each time: the reduced-space method marks the
+  // DMs it is given with their inactive sets (DMSetVI).
+  static PetscErrorCode coarsen(DM fine, MPI_Comm, DM* coarse) {
+    PetscFunctionBeginUser;
+    Level* c = context_of(fine);
+    try {
+      *coarse = c->shells->make_dm(c->level - 1);
+    } catch (const std::exception&) {
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "ContactMG: creating a coarse DMShell failed");
+    }
+    PetscFunctionReturn(0);
+  }
+
+  static PetscErrorCode create_interpolation(DM coarse, DM, Mat* p, Vec* scale) {
+    PetscFunctionBeginUser;
+    Level* c = context_of(coarse);
+    Mat m = c->shells->interp[c->level + 1].get();
+    PetscCall(PetscObjectReference(reinterpret_cast<PetscObject>(m)));
+    *p = m;
+    if (scale) *scale = nullptr;
+    PetscFunctionReturn(0);
+  }
+
+  static PetscErrorCode create_injection(DM coarse, DM, Mat* p) {
+    PetscFunctionBeginUser;
+    Level* c = context_of(coarse);
+    Mat m = c->shells->inject[c->level + 1].get();
+    PetscCall(PetscObjectReference(reinterpret_cast<PetscObject>(m)));
+    *p = m;
+    PetscFunctionReturn(0);
+  }
+};
+
+/// |M| entry by entry (MATMPIAIJ: both local blocks).
+Handle<Mat> absolute_values(Mat M) {
+  Handle<Mat> out;
+  CMG_PETSC_CALL(MatDuplicate(M, MAT_COPY_VALUES, out.out()));
+  Mat diag, off;
+  const PetscInt* garray = nullptr;
+  CMG_PETSC_CALL(MatMPIAIJGetSeqAIJ(out, &diag, &off, &garray));
+  for (Mat block : {diag, off}) {
+    MatInfo info;
+    CMG_PETSC_CALL(MatGetInfo(block, MAT_LOCAL, &info));
+    PetscScalar* v = nullptr;
+    CMG_PETSC_CALL(MatSeqAIJGetArray(block, &v));
+    for (PetscInt k = 0; k < static_cast<PetscInt>(info.nz_used); ++k) v[k] = std::abs(v[k]);
+    CMG_PETSC_CALL(MatSeqAIJRestoreArray(block, &v));
+  }
+  return out;
+}
+
+void build_shells(const DistributedLinearSystem& system, const DistributedViOptions& options, MPI_Comm comm,
+                  ShellHierarchy& shells) {
+  const DistributedGridHierarchy& h = *options.hierarchy;
+  const int level = options.level < 0 ? h.n_levels() - 1 : options.level;
+  const int d = system.block_size;
+  const int n = level + 1;
+  shells.comm = comm;
+  shells.local_sizes.resize(n);
+  shells.interp.resize(n);
+  shells.inject.resize(n);
+  shells.contexts.resize(n);
+  for (int l = 0; l < n; ++l) {
+    shells.local_sizes[l] = static_cast<PetscInt>(h.level(l).n_owned_nodes) * d;
+    shells.contexts[l] = {&shells, l};
+  }
+  for (int l = 1; l < n; ++l) {
+    shells.interp[l] =
+        distributed_prolongation(h, l, d, l == n - 1 ? &system.fixed : nullptr, l == n - 1 ? &system.frames : nullptr);
+    shells.inject[l] = absolute_values(shells.interp[l]);
+  }
+}
+
+/// PCMG on the prolongations of the DM hierarchy (rsls), n levels.
+void use_multigrid(PC pc, const DistributedViOptions& options, int n) {
+  if (n == 1) {
+    CMG_PETSC_CALL(PCSetType(pc, PCREDUNDANT));
+    return;
+  }
+  CMG_PETSC_CALL(PCSetType(pc, PCMG));
+  CMG_PETSC_CALL(PCMGSetLevels(pc, n, nullptr));
+  CMG_PETSC_CALL(PCMGSetType(pc, PC_MG_MULTIPLICATIVE));
+  CMG_PETSC_CALL(PCMGSetCycleType(pc, options.cycle_gamma == 2 ? PC_MG_CYCLE_W : PC_MG_CYCLE_V));
+  CMG_PETSC_CALL(PCMGSetGalerkin(pc, PC_MG_GALERKIN_BOTH));
+  CMG_PETSC_CALL(PCMGSetNumberSmooth(pc, options.smoothing));
+  for (int l = 1; l < n; ++l) {
+    KSP s;
+    PC spc;
+    CMG_PETSC_CALL(PCMGGetSmoother(pc, l, &s));
+    CMG_PETSC_CALL(KSPSetType(s, KSPRICHARDSON));
+    CMG_PETSC_CALL(KSPGetPC(s, &spc));
+    CMG_PETSC_CALL(PCSetType(spc, PCSOR));
+  }
+  KSP coarse;
+  PC cpc;
+  CMG_PETSC_CALL(PCMGGetCoarseSolve(pc, &coarse));
+  CMG_PETSC_CALL(KSPSetType(coarse, KSPPREONLY));
+  CMG_PETSC_CALL(KSPGetPC(coarse, &cpc));
+  CMG_PETSC_CALL(PCSetType(cpc, PCREDUNDANT));
+}
+
 }  // namespace
 
 DistributedViResult solve_variational_inequality(const DistributedLinearSystem& system,
@@ -113,6 +250,9 @@ DistributedViResult solve_variational_inequality(const DistributedLinearSystem& 
   Handle<Mat> J;  // the semismooth method overwrites its Jacobian
   const bool ssls = options.method == VariationalInequalityMethod::ssls;
   if (ssls) CMG_PETSC_CALL(MatDuplicate(system.A, MAT_COPY_VALUES, J.out()));
+  const bool multigrid = options.hierarchy && !ssls;
+  ShellHierarchy shells;  // before the SNES, which refers to them until it is destroyed
+  Handle<DM> dm;
   SNES snes;
   CMG_PETSC_CALL(SNESCreate(comm, &snes));
   struct SnesGuard {
@@ -121,6 +261,11 @@ DistributedViResult solve_variational_inequality(const DistributedLinearSystem& 
   } guard{&snes};
   CMG_PETSC_CALL(SNESSetOptionsPrefix(snes, "contactmg_vi_"));
   CMG_PETSC_CALL(SNESSetType(snes, ssls ? SNESVINEWTONSSLS : SNESVINEWTONRSLS));
+  if (multigrid) {  // before the function: it lives in the DM's DMSNES
+    build_shells(system, options, comm, shells);
+    dm = Handle<DM>(shells.make_dm(shells.finest()));
+    CMG_PETSC_CALL(SNESSetDM(snes, dm));
+  }
   CMG_PETSC_CALL(SNESSetFunction(snes, f, &function, &ctx));
   Mat jac = ssls ? J.get() : system.A.get();
   CMG_PETSC_CALL(SNESSetJacobian(snes, jac, jac, &jacobian, &ctx));
@@ -134,7 +279,10 @@ DistributedViResult solve_variational_inequality(const DistributedLinearSystem& 
   const double rtol = options.linear_tolerance > 0 ? options.linear_tolerance : std::min(1e-6, 0.1 * options.tolerance);
   CMG_PETSC_CALL(KSPSetTolerances(ksp, rtol, 0.0, PETSC_DEFAULT, 10000));
   CMG_PETSC_CALL(KSPGetPC(ksp, &pc));
-  CMG_PETSC_CALL(PCSetType(pc, PCHYPRE));  // BoomerAMG: rebuilt for every reduced matrix (GAMG keeps its old sizes)
+  if (multigrid)
+    use_multigrid(pc, options, shells.finest() + 1);
+  else
+    CMG_PETSC_CALL(PCSetType(pc, PCHYPRE));  // BoomerAMG: rebuilt for every reduced matrix (GAMG keeps its old sizes)
   CMG_PETSC_CALL(SNESSetFromOptions(snes));
   CMG_PETSC_CALL(SNESSolve(snes, nullptr, x));
   SNESConvergedReason reason;

@@ -8,11 +8,24 @@
 //   rsls  SNESVINEWTONRSLS (reduced-space active set Newton), CG on A_II
 //   ssls  SNESVINEWTONSSLS (semismooth Fischer–Burmeister Newton), GMRES
 //
-// both preconditioned by hypre's BoomerAMG (PCHYPRE), which needs no
-// hierarchy and is rebuilt for every reduced matrix (the active-set steps
-// change its size; PCGAMG refuses that). Slow on 3D elasticity, whose reduced
-// matrices carry no rigid-body modes: a peer as users would run it out of the
-// box, not a tuned one. Stopped on the criterion of DistributedTnnmg (the energy norm of the
+// Preconditioners:
+//  * given the distributed hierarchy, rsls gets PETSc's PCMG on ContactMG's
+//    prolongations, as the serial petsc-rsls (petsc/petsc_vi.hh): one
+//    DMShell per level whose interpolation is P_l (the finest without its
+//    Dirichlet rows) and whose injection is |P_l|, so that SNESVINEWTONRSLS
+//    restricts every level to the inactive dofs and the coarse dofs with an
+//    inactive child (DMSetVI); Galerkin coarse matrices, Richardson/SOR
+//    smoothing (PETSc's processor-local SOR), the coarsest level by
+//    PCREDUNDANT + LU. The strong peer, on the same hierarchy as TNNMG.
+//  * otherwise (and always for ssls, whose full-size Galerkin matrices
+//    would keep the dead coarse dofs of the Dirichlet rows) hypre's
+//    BoomerAMG (PCHYPRE), which needs no hierarchy and is rebuilt for every
+//    reduced matrix (the active-set steps change its size; PCGAMG refuses
+//    that). Slow on 3D elasticity, whose reduced matrices carry no
+//    rigid-body modes (the 3D Hertz example, 66,609 dofs on 2 ranks: 223 s
+//    against 0.8 s with PCMG): a peer as users would run it out of the box.
+//
+// Stopped on the criterion of DistributedTnnmg (the energy norm of the
 // correction relative to the iterate), so that both stop at the same
 // accuracy. Options prefix "contactmg_vi_" (e.g.
 // PETSC_OPTIONS="-contactmg_vi_snes_vi_monitor").
@@ -35,6 +48,12 @@ struct DistributedViOptions {
   double tolerance = 1e-8;
   /// The inner Krylov solve's relative tolerance; ≤ 0: min(1e-6, 0.1 · tolerance).
   double linear_tolerance = 0.0;
+  /// rsls: PCMG on this hierarchy's levels 0..level (−1: the finest; the
+  /// system lives on `level`); null: BoomerAMG.
+  const DistributedGridHierarchy* hierarchy = nullptr;
+  int level = -1;
+  int smoothing = 2;    ///< PCMG: SOR sweeps before and after the coarse correction
+  int cycle_gamma = 1;  ///< PCMG: 1 = V-cycle, 2 = W-cycle
 };
 
 struct DistributedViResult {

@@ -2,6 +2,7 @@
 // check that turns a PETSc error code into an exception naming the call.
 #pragma once
 
+#include <petscdm.h>
 #include <petscksp.h>
 
 #include <stdexcept>
@@ -36,8 +37,9 @@ inline PetscErrorCode destroy(Vec* v) { return VecDestroy(v); }
 inline PetscErrorCode destroy(KSP* k) { return KSPDestroy(k); }
 inline PetscErrorCode destroy(IS* i) { return ISDestroy(i); }
 inline PetscErrorCode destroy(VecScatter* s) { return VecScatterDestroy(s); }
+inline PetscErrorCode destroy(DM* d) { return DMDestroy(d); }
 
-/// Owns one PETSc object (Mat, Vec, KSP, IS, VecScatter); movable, not copyable.
+/// Owns one PETSc object (Mat, Vec, KSP, IS, VecScatter, DM); movable, not copyable.
 template <class T>
 class Handle {
  public:

@@ -3,8 +3,9 @@
 rank counts: the same energy (to 1e-9 relative; the files' Dirichlet data are
 the ranks' shares of the Dirichlet offset added) and iteration counts within
 two of the serial run, for Signorini also the contact force (to 1e-7) and the
-active nodes; and bad input refused with exit status 2 and a message naming
-the key (also when only one rank finds it).
+active nodes; `contactmg-mpi compare` with every solver agreeing with the
+reference to 1e-8 in the energy norm; and bad input refused with exit status
+2 and a message naming the key (also when only one rank finds it).
 
 usage: run_against_serial.py CONTACTMG CONTACTMG_MPI MPIEXEC DATA_DIR
 """
@@ -29,9 +30,15 @@ cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          ("membrane_obstacle.toml", ["mesh.levels=5", "solver.levels=all", "solver.nested=true"]),
          ("hertz_sphere.toml", ["mesh.levels=2", "solver.levels=all", "solver.nested=true"]),
          ("cube.toml", ["mesh.levels=2", "solver.levels=all", "solver.nested=true"]),
+         # PDAS against the serial PDAS (pdas-cholmod: MUMPS in parallel, CHOLMOD in serial)
+         ("membrane_obstacle.toml", ["mesh.levels=4", "solver.type=pdas-cholmod"]),
+         ("hertz_cylinder.toml", ["mesh.levels=3", "solver.type=pdas-cholmod"]),
+         ("hertz_sphere.toml", ["mesh.levels=2", "solver.type=pdas-mg"]),
+         ("indentation.toml", ["mesh.levels=2", "solver.type=pdas-mg"]),
          # PETSc's VI Newton methods in parallel against the serial TNNMG (energy only)
          ("membrane_obstacle.toml", ["mesh.levels=4"], ["solver.type=petsc-rsls"]),
-         ("membrane_obstacle.toml", ["mesh.levels=4"], ["solver.type=petsc-ssls"])]
+         ("membrane_obstacle.toml", ["mesh.levels=4"], ["solver.type=petsc-ssls"]),
+         ("hertz_sphere.toml", ["mesh.levels=1"], ["solver.type=petsc-rsls"])]
 with tempfile.TemporaryDirectory() as tmp:
     for name, sets, *mpi_only in cases:
         mpi_only = mpi_only[0] if mpi_only else []
@@ -71,11 +78,27 @@ with tempfile.TemporaryDirectory() as tmp:
             if bad:
                 failures.append(line)
 
+    # compare: every solver against the reference on 2 ranks.
+    for name, sets, solvers in [("membrane_obstacle.toml", ["mesh.levels=4"], []),
+                                ("indentation.toml", ["mesh.levels=1"], ["--solvers", "tnnmg,pdas-mg,pdas-cholmod,petsc-rsls"])]:
+        out = os.path.join(tmp, "compare.json")
+        args = sum((["--set", s] for s in sets + ["output.write=false"]), [])
+        subprocess.run([mpiexec, "-n", "2", contactmg_mpi, "compare", os.path.join(data, name), "--json", out] + args +
+                       solvers, check=True, env=env, stdout=subprocess.DEVNULL, timeout=600)
+        rows = json.load(open(out))["solvers"]
+        line = f"compare {name} on 2 ranks: " + ", ".join(
+            f"{r['solver']} {r['iterations']} iterations, difference {r['energy_norm_difference']:.1e}" for r in rows)
+        print(line)
+        if len(rows) != (len(solvers[1].split(",")) if solvers else 5) or \
+                any(not r["converged"] or r["energy_norm_difference"] > 1e-8 for r in rows):
+            failures.append(line)
+
     # Bad input: a refused feature, and bounds that cross on some ranks' nodes.
     for name, sets, expect in [
             ("hertz_two_cylinders.toml", [], "[[contact.pair]]"),
             ("membrane_obstacle.toml", ["obstacle.upper=-1"], "is not ≤ obstacle.upper"),
-            ("membrane_obstacle.toml", ["output.write=true"], "output.write = false")]:
+            ("membrane_obstacle.toml", ["output.write=true"], "output.write = false"),
+            ("membrane_obstacle.toml", ["solver.type=mmg"], "solver 'mmg'")]:
         args = sum((["--set", s] for s in sets + (["output.write=false"] if "output.write=true" not in sets else [])), [])
         p = subprocess.run([mpiexec, "-n", "2", contactmg_mpi, "run", os.path.join(data, name)] + args, env=env,
                            capture_output=True, text=True, timeout=120)
