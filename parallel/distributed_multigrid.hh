@@ -3,11 +3,8 @@
 // hierarchy), built from PETSc parts:
 //
 //  * coarse matrices A_{l−1} = P_lᵀ A_l P_l by MatPtAP on ContactMG's own
-//    prolongations (distributed_prolongation), the rows of the finest P at
-//    Dirichlet dofs dropped (as solver::GalerkinHierarchy does);
-//  * coarse dofs left without a fine neighbour ("dead": a zero row of
-//    A_{l−1}) get a unit diagonal, and their rows of P_{l−1} are dropped, so
-//    they neither receive a correction nor reach the levels below;
+//    prolongations, the rows of the finest P at Dirichlet dofs dropped, dead
+//    coarse dofs decoupled (DistributedGalerkinHierarchy);
 //  * smoothing by ContactMG's symmetric block Gauß–Seidel (exact inside each
 //    rank, Jacobi across ranks with the ℓ1 diagonal: the processor-block
 //    Gauß–Seidel of DESIGN.md, block_gauss_seidel_smoother.hh), or PETSc's
@@ -26,6 +23,7 @@
 
 #include "parallel/block_gauss_seidel_smoother.hh"
 #include "parallel/communication.hh"
+#include "parallel/distributed_galerkin.hh"
 #include "parallel/distributed_system.hh"
 
 namespace cmg::parallel {
@@ -71,15 +69,13 @@ class DistributedMultigridSolver {
   /// Replaces the options' tolerance and max_iterations for the next solves.
   void set_stop_criterion(double tolerance, int max_iterations);
   /// Level l's matrix (l = 0 .. n_levels − 1; the last is the system's).
-  Mat matrix(int l) const;
+  Mat matrix(int l) const { return galerkin_.matrix(l); }
   double setup_seconds() const { return setup_seconds_; }
 
  private:
   const DistributedLinearSystem& system_;
   DistributedMultigridOptions options_;
-  std::vector<Handle<Mat>> P_full_;  // P_full_[l]: level l−1 → l, [0] empty
-  std::vector<Handle<Mat>> P_;       // the same with dropped rows zeroed (pattern kept)
-  std::vector<Handle<Mat>> coarse_;  // coarse_[l], l < finest
+  DistributedGalerkinHierarchy galerkin_;
   std::vector<std::unique_ptr<BlockGaussSeidelSmoother>> smoothers_;  // [l], l ≥ 1
   Handle<KSP> ksp_;
   double setup_seconds_ = 0.0;

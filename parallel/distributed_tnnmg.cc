@@ -25,7 +25,7 @@ DistributedTnnmg::DistributedTnnmg(const DistributedGridHierarchy& h, const Dist
       lower_(lower),
       upper_(upper),
       options_(options),
-      smoother_(system.A, std::move(lower), std::move(upper)) {
+      smoother_(system.A, std::move(lower), std::move(upper), true, system.block_size) {
   if (lower_.size() != system.fixed.size())
     throw std::invalid_argument("DistributedTnnmg: bounds are not one per owned dof");
   // The truncated system: A's pattern, values and mask set per iteration.

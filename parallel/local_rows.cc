@@ -2,7 +2,9 @@
 
 #include <petscmat.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 namespace cmg::parallel {
 
@@ -69,6 +71,19 @@ const double* LocalRows::ghosts(Vec x) {
   CMG_PETSC_CALL(VecScatterEnd(scatter_, x, ghost_, INSERT_VALUES, SCATTER_FORWARD));
   CMG_PETSC_CALL(VecGetArrayRead(ghost_, &read_));
   return read_;
+}
+
+void LocalRows::combine_into_owners(const std::vector<double>& ghost_values, Vec y, InsertMode mode) {
+  if (static_cast<int>(ghost_values.size()) != n_ghosts_)
+    throw std::invalid_argument("LocalRows::combine_into_owners: not one value per ghost column");
+  if (read_) CMG_PETSC_CALL(VecRestoreArrayRead(ghost_, &read_));
+  read_ = nullptr;
+  PetscScalar* g = nullptr;
+  CMG_PETSC_CALL(VecGetArray(ghost_, &g));
+  std::copy(ghost_values.begin(), ghost_values.end(), g);
+  CMG_PETSC_CALL(VecRestoreArray(ghost_, &g));
+  CMG_PETSC_CALL(VecScatterBegin(scatter_, ghost_, y, mode, SCATTER_REVERSE));
+  CMG_PETSC_CALL(VecScatterEnd(scatter_, ghost_, y, mode, SCATTER_REVERSE));
 }
 
 }  // namespace cmg::parallel

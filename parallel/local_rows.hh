@@ -10,6 +10,8 @@
 // anything that may have reallocated it.
 #pragma once
 
+#include <vector>
+
 #include "parallel/petsc_handle.hh"
 
 namespace cmg::parallel {
@@ -33,6 +35,10 @@ class LocalRows {
   void refresh();
   /// The ghost values of x (collective), readable until the next call.
   const double* ghosts(Vec x);
+  /// The reverse: per ghost column a value (n_ghosts()), combined into its
+  /// owner's entry of y by `mode` (ADD_VALUES, MAX_VALUES, MIN_VALUES).
+  /// Collective.
+  void combine_into_owners(const std::vector<double>& ghost_values, Vec y, InsertMode mode);
 
  private:
   void release();

@@ -19,8 +19,13 @@
 // tests) can sum them and check J's decrease against the sum; TNNMG's sweeps
 // do not pay for that reduction.
 //
-// Dofs are visited one at a time (also for block size d > 1: a pointwise
-// sweep is a descent as well; the serial smoother's d × d blocks come later).
+// With block size d > 1 the dofs of a node are one block, as in the serial
+// projected block Gauß–Seidel: each block step is the exact minimiser of m_p
+// over the node's box (solver::solve_local_box<d> on the d × d diagonal
+// block with ℓ_i added to its diagonal), so the argument above holds block
+// by block. Measured against the pointwise sweep: TNNMG and monotone
+// multigrid on 3D elasticity need fewer iterations, as the serial smoother
+// found.
 #pragma once
 
 #include <vector>
@@ -38,18 +43,32 @@ class ProcessorBlockGaussSeidel {
   /// none, lower = upper at fixed dofs). l1 = false gives the plain hybrid
   /// sweep (diagonal a_ii), which is not a descent in general: for
   /// comparison only. Collective.
-  ProcessorBlockGaussSeidel(Mat A, std::vector<double> lower, std::vector<double> upper, bool l1 = true);
+  /// block_size: the dofs per node (node-major rows; 1: pointwise).
+  ProcessorBlockGaussSeidel(Mat A, std::vector<double> lower, std::vector<double> upper, bool l1 = true,
+                            int block_size = 1);
 
   /// One sweep on x (feasible; stays feasible) for the right-hand side b.
   /// Returns this rank's m_p(δ_p) ≤ 0; their sum over the ranks bounds J's
   /// change (collective only through the ghost update).
   double sweep(Vec x, Vec b, SweepOrder order);
 
+  /// New bounds (per owned dof, lower ≤ upper; not collective).
+  void set_bounds(std::vector<double> lower, std::vector<double> upper);
+  /// A's values changed (same pattern): the rows and the ℓ1 diagonal again.
+  void update_values();
+
   int n_owned() const { return static_cast<int>(diag_.size()); }
 
  private:
+  void compute_diagonal();
+  template <int BS>
+  double block_sweep(const double* ghosts, const double* b, double* x, SweepOrder order) const;
+  Mat A_;
+  bool l1_;
+  int block_size_;
   LocalRows rows_;
-  std::vector<double> diag_;  // a_ii + ℓ_i
+  std::vector<double> diag_;    // a_ii + ℓ_i
+  std::vector<double> blocks_;  // block size > 1: per node its d × d block, ℓ_i on the diagonal (row-major)
   std::vector<double> lower_, upper_;
 };
 

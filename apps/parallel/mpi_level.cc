@@ -8,6 +8,7 @@
 
 #include "apps/constrained_solve.hh"
 #include "contact/assembly.hh"
+#include "parallel/distributed_monotone_multigrid.hh"
 #include "parallel/distributed_multigrid.hh"
 #include "parallel/distributed_pdas.hh"
 #include "parallel/distributed_tnnmg.hh"
@@ -131,6 +132,49 @@ SolverOutcome run_tnnmg(const RunConfig& cfg, const parallel::DistributedGridHie
   return out;
 }
 
+SolverOutcome run_mmg(const RunConfig& cfg, const parallel::DistributedGridHierarchy& h, const LevelProblem& p, Vec x,
+                      bool quiet, Json& report) {
+  parallel::DistributedMonotoneMultigridOptions mo;
+  mo.pre_smoothing = cfg.solver.pre_smoothing;
+  mo.post_smoothing = cfg.solver.post_smoothing;
+  mo.tolerance = cfg.solver.tolerance;
+  mo.max_iterations = cfg.solver.max_iterations;
+  mo.relative_to_iterate = true;  // contactmg run's criterion
+  SolverOutcome out;
+  double t = MPI_Wtime();
+  parallel::DistributedMonotoneMultigrid mmg(h, p.sys, p.lower, p.upper, mo, p.level);
+  out.setup_seconds = max_over_ranks(MPI_Wtime() - t);
+  t = MPI_Wtime();
+  const parallel::DistributedMonotoneMultigridResult r = mmg.solve(x);
+  out.solve_seconds = max_over_ranks(MPI_Wtime() - t);
+  out.converged = r.converged;
+  out.iterations = r.iterations;
+  Json history = Json::array();
+  for (std::size_t k = 0; k < r.corrections.size(); ++k) {
+    Json row = Json::object();
+    row["iteration"] = static_cast<long>(k + 1);
+    row["correction"] = r.corrections[k];
+    row["energy"] = r.energies[k + 1];
+    if (k < r.active.size()) row["frozen"] = r.active[k];
+    history.push_back(std::move(row));
+  }
+  report["history"] = std::move(history);
+  report["energy_increases"] = r.energy_increases;
+  report["truncation_updates"] = r.truncation_updates;
+  report["coarse_cutbacks"] = r.cutbacks;
+  Json monotone = Json::array();
+  for (char m : r.monotone_levels) monotone.push_back(m ? "monotone" : "conservative");
+  report["obstacle_restriction"] = std::move(monotone);
+  report_communication(report, r.communication, r.iterations);
+  report["active_dofs"] = r.active.empty() ? 0L : r.active.back();
+  report["mmg_phases"] = Json::object();
+  report["mmg_phases"]["smoothing"] = max_over_ranks(r.smoothing_seconds);
+  report["mmg_phases"]["truncation"] = max_over_ranks(r.truncation_seconds);
+  report["mmg_phases"]["coarsest"] = max_over_ranks(r.coarse_seconds);
+  if (h.rank() == 0 && !quiet) print_table(r.corrections, r.energies, r.active);
+  return out;
+}
+
 SolverOutcome run_pdas(const std::string& type, const RunConfig& cfg, const parallel::DistributedGridHierarchy& h,
                        const LevelProblem& p, Vec x, bool quiet, Json& report) {
   parallel::DistributedPdasOptions po;
@@ -239,7 +283,7 @@ double max_over_ranks(double t) {
 
 std::vector<std::string> parallel_solvers(const RunConfig& c) {
   if (!c.constrained()) return {"mg", "mg-cg"};
-  return {"tnnmg", "pdas-mg", "pdas-cholmod", "petsc-rsls", "petsc-ssls"};
+  return {"tnnmg", "mmg", "pdas-mg", "pdas-cholmod", "petsc-rsls", "petsc-ssls"};
 }
 
 LevelProblem assemble_level(const RunConfig& cfg, const ProblemData& data, const parallel::DistributedGridHierarchy& h,
@@ -339,6 +383,7 @@ SolverOutcome run_solver(const std::string& type, const RunConfig& cfg, const pa
                          const LevelProblem& p, Vec x, bool quiet, Json& report) {
   if (type == "mg" || type == "mg-cg") return run_linear(type, cfg, h, p, x, report);
   if (type == "tnnmg") return run_tnnmg(cfg, h, p, x, quiet, report);
+  if (type == "mmg") return run_mmg(cfg, h, p, x, quiet, report);
   if (type == "pdas-mg" || type == "pdas-cholmod") return run_pdas(type, cfg, h, p, x, quiet, report);
   if (type == "petsc-rsls" || type == "petsc-ssls") return run_vi(type, cfg, h, p, x, quiet, report);
   throw InputError(fmt::format("{}: solver '{}' is not available in contactmg-mpi", cfg.file, type));

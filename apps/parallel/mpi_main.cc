@@ -8,10 +8,11 @@
 // solver.type = mg | mg-cg (PCMG on ContactMG's prolongations,
 // parallel/distributed_multigrid.hh); the scalar obstacle problem
 // (obstacle.lower / obstacle.upper) and Signorini contact with a rigid
-// obstacle (rotated frames) with solver.type = tnnmg, pdas-mg, pdas-cholmod
-// (its direct solves by MUMPS in parallel), petsc-rsls, petsc-ssls; on the
+// obstacle (rotated frames) with solver.type = tnnmg, mmg, pdas-mg,
+// pdas-cholmod (its direct solves by MUMPS in parallel), petsc-rsls,
+// petsc-ssls; on the
 // finest level or on all levels, nested or not (solver.levels,
-// solver.nested). Everything else (mortar pairs, mmg and pgs, large
+// solver.nested). Everything else (mortar pairs, pgs, large
 // deformations, the discretization stop, solution files) is refused with a
 // message naming the key, not ignored.
 //
@@ -338,7 +339,7 @@ int main(int argc, char** argv) {
   }
   run_cmd->add_flag("--quiet,-q", o.quiet, "no iteration table");
   compare_cmd->add_option("--solvers", solver_list,
-                          "comma-separated solvers (default: all parallel ones: tnnmg,pdas-mg,pdas-cholmod,"
+                          "comma-separated solvers (default: all parallel ones: tnnmg,mmg,pdas-mg,pdas-cholmod,"
                           "petsc-rsls,petsc-ssls; mg,mg-cg for linear problems)");
   CLI11_PARSE(app, argc, argv);
   for (std::size_t at = 0; !solver_list.empty();) {

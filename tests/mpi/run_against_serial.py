@@ -35,6 +35,9 @@ cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          ("hertz_cylinder.toml", ["mesh.levels=3", "solver.type=pdas-cholmod"]),
          ("hertz_sphere.toml", ["mesh.levels=2", "solver.type=pdas-mg"]),
          ("indentation.toml", ["mesh.levels=2", "solver.type=pdas-mg"]),
+         # Kornhuber's monotone multigrid (monotone restriction; rotated frames: conservative)
+         ("membrane_obstacle.toml", ["mesh.levels=4", "solver.type=mmg"]),
+         ("indentation.toml", ["mesh.levels=2", "solver.type=mmg"]),
          # PETSc's VI Newton methods in parallel against the serial TNNMG (energy only)
          ("membrane_obstacle.toml", ["mesh.levels=4"], ["solver.type=petsc-rsls"]),
          ("membrane_obstacle.toml", ["mesh.levels=4"], ["solver.type=petsc-ssls"]),
@@ -59,13 +62,19 @@ with tempfile.TemporaryDirectory() as tmp:
                     f"{r['iterations']} iterations (serial {level['iterations']})")
             line += f" {' '.join(mpi_only)}"
             bad = abs(e_p - e_s) > 1e-9 * abs(e_s) or not r["converged"]
-            bad = bad or (not mpi_only and r["iterations"] > level["iterations"] + 2)
+            # mmg has no line search to make up for the ℓ1-weakened sweeps at the
+            # rank interfaces, and with rotated frames its conservative obstacle
+            # restriction is weak anyway (indentation level 2, 14,739 dofs: 23
+            # serial, 22 on 1 rank, 27 on 2, 33 on 4): half the serial count more.
+            mmg = "solver.type=mmg" in sets
+            allowed = (lambda n: n + 2 + (n // 2 if mmg and ranks > 1 else 0))
+            bad = bad or (not mpi_only and r["iterations"] > allowed(level["iterations"]))
             if len(serial_levels) > 1:  # every level of a level study
                 if len(r["levels"]) != len(serial_levels):
                     bad = True
                 for ls, lp in zip(serial_levels, r["levels"]):
                     line += f"; level {lp['level']}: {lp['iterations']} (serial {ls['iterations']}) iterations"
-                    bad = bad or ls["level"] != lp["level"] or lp["iterations"] > ls["iterations"] + 2
+                    bad = bad or ls["level"] != lp["level"] or lp["iterations"] > allowed(ls["iterations"])
                     bad = bad or abs(lp["energy"] - ls["energy"]) > 1e-9 * abs(ls["energy"])
             if "contact_force" in r:  # the force on the body and the touching nodes, as contactmg reports them
                 c = json.load(open(serial_json))["result"]["contact"]
@@ -80,7 +89,7 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # compare: every solver against the reference on 2 ranks.
     for name, sets, solvers in [("membrane_obstacle.toml", ["mesh.levels=4"], []),
-                                ("indentation.toml", ["mesh.levels=1"], ["--solvers", "tnnmg,pdas-mg,pdas-cholmod,petsc-rsls"])]:
+                                ("indentation.toml", ["mesh.levels=1"], ["--solvers", "tnnmg,mmg,pdas-mg,pdas-cholmod,petsc-rsls"])]:
         out = os.path.join(tmp, "compare.json")
         args = sum((["--set", s] for s in sets + ["output.write=false"]), [])
         subprocess.run([mpiexec, "-n", "2", contactmg_mpi, "compare", os.path.join(data, name), "--json", out] + args +
@@ -89,7 +98,7 @@ with tempfile.TemporaryDirectory() as tmp:
         line = f"compare {name} on 2 ranks: " + ", ".join(
             f"{r['solver']} {r['iterations']} iterations, difference {r['energy_norm_difference']:.1e}" for r in rows)
         print(line)
-        if len(rows) != (len(solvers[1].split(",")) if solvers else 5) or \
+        if len(rows) != (len(solvers[1].split(",")) if solvers else 6) or \
                 any(not r["converged"] or r["energy_norm_difference"] > 1e-8 for r in rows):
             failures.append(line)
 
@@ -98,7 +107,7 @@ with tempfile.TemporaryDirectory() as tmp:
             ("hertz_two_cylinders.toml", [], "[[contact.pair]]"),
             ("membrane_obstacle.toml", ["obstacle.upper=-1"], "is not ≤ obstacle.upper"),
             ("membrane_obstacle.toml", ["output.write=true"], "output.write = false"),
-            ("membrane_obstacle.toml", ["solver.type=mmg"], "solver 'mmg'")]:
+            ("membrane_obstacle.toml", ["solver.type=pgs"], "solver 'pgs'")]:
         args = sum((["--set", s] for s in sets + (["output.write=false"] if "output.write=true" not in sets else [])), [])
         p = subprocess.run([mpiexec, "-n", "2", contactmg_mpi, "run", os.path.join(data, name)] + args, env=env,
                            capture_output=True, text=True, timeout=120)
