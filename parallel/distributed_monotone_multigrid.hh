@@ -34,26 +34,18 @@
 #include "parallel/communication.hh"
 #include "parallel/distributed_galerkin.hh"
 #include "parallel/local_rows.hh"
+#include "parallel/monotone_iteration.hh"
 #include "parallel/processor_block_gauss_seidel.hh"
 
 namespace cmg::parallel {
 
-struct DistributedMonotoneMultigridOptions {
+struct DistributedMonotoneMultigridOptions : MonotoneStopCriterion {
   int pre_smoothing = 3, post_smoothing = 3;  ///< projected sweeps on every level
   int coarse_sweeps = 10;                     ///< on the coarsest level when t·w* is cut back
-  int max_iterations = 100;
-  double tolerance = 1e-8;  ///< as DistributedTnnmgOptions
-  bool relative_to_iterate = false;
-  double energy_increase_tolerance = 1e-12;
 };
 
-struct DistributedMonotoneMultigridResult {
-  int iterations = 0;
-  bool converged = false;
-  long energy_increases = 0;
-  std::vector<double> energies;     ///< J(x_k), k = 0..iterations
-  std::vector<double> corrections;  ///< ‖x_k − x_{k−1}‖_A, k = 1..iterations
-  std::vector<long> active;         ///< |N| (fixed dofs included) per iteration
+struct DistributedMonotoneMultigridResult : MonotoneHistory {
+  std::vector<long> active;  ///< |N| (fixed dofs included) per iteration
   int truncation_updates = 0;
   long cutbacks = 0;                  ///< coarsest corrections scaled back (t < 1)
   std::vector<char> monotone_levels;  ///< per level l ≥ 1: the monotone restriction through P̂_l

@@ -138,7 +138,6 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
   const CommunicationCount c0 = CommunicationCount::now();
   CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
   res.energies.push_back(energy(x, Ax));
-  double first_correction = 0.0;
   for (int k = 1; k <= options_.max_iterations; ++k) {
     CMG_PETSC_CALL(VecCopy(x, x_old));
     double t0 = MPI_Wtime();
@@ -183,19 +182,9 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
     PetscScalar dAd = 0;
     CMG_PETSC_CALL(VecDot(d, Ac, &dAd));
     const double correction = std::sqrt(std::max(0.0, dAd));
-    const double J = energy(x, Ax);
-    if (J > res.energies.back() + options_.energy_increase_tolerance * (1.0 + std::abs(J))) ++res.energy_increases;
-    res.energies.push_back(J);
-    res.corrections.push_back(correction);
-    res.iterations = k;
-    if (k == 1) first_correction = correction;
     PetscScalar xAx = 0;
     if (options_.relative_to_iterate) CMG_PETSC_CALL(VecDot(x, Ax, &xAx));
-    const double reference = options_.relative_to_iterate ? std::sqrt(std::max(0.0, xAx)) : first_correction;
-    if (correction <= options_.tolerance * reference) {
-      res.converged = true;
-      break;
-    }
+    if (res.record(k, energy(x, Ax), correction, std::sqrt(std::max(0.0, static_cast<double>(xAx))), options_)) break;
   }
   res.communication = CommunicationCount::now() - c0;
   return res;

@@ -28,37 +28,23 @@
 #include <vector>
 
 #include "parallel/distributed_multigrid.hh"
+#include "parallel/monotone_iteration.hh"
 #include "parallel/processor_block_gauss_seidel.hh"
 
 namespace cmg::parallel {
 
-struct DistributedTnnmgOptions {
+struct DistributedTnnmgOptions : MonotoneStopCriterion {
   int pre_smoothing = 1;    ///< ν₁ symmetric projected sweeps
   int post_smoothing = 0;   ///< ν₂
   int cycle_smoothing = 2;  ///< sweeps before and after the coarse correction of the inner cycle
   int cycle_gamma = 1;      ///< the inner cycle: 1 = V, 2 = W
   bool pcg = false;         ///< CG steps preconditioned by the cycle instead of cycles
   int linear_cycles = 1;
-  int max_iterations = 100;
-  /// Stop on ‖x_k − x_{k−1}‖_A ≤ tolerance · ‖x_1 − x_0‖_A (the serial
-  /// loop's default criterion).
-  double tolerance = 1e-8;
-  /// Stop on ‖x_k − x_{k−1}‖_A ≤ tolerance · ‖x_k‖_A instead (contactmg
-  /// run's criterion, contact::ContactSolveOptions).
-  bool relative_to_iterate = false;
-  /// An energy rise larger than this (relative to |J| + 1) counts as a
-  /// monotonicity violation.
-  double energy_increase_tolerance = 1e-12;
 };
 
-struct DistributedTnnmgResult {
-  int iterations = 0;
-  bool converged = false;
-  long energy_increases = 0;
-  std::vector<double> energies;     ///< J(x_k), k = 0..iterations
-  std::vector<double> corrections;  ///< ‖x_k − x_{k−1}‖_A, k = 1..iterations
-  std::vector<long> active;         ///< frozen dofs (fixed included) per iteration
-  int truncation_updates = 0;       ///< iterations whose frozen set changed (hierarchy recomputed)
+struct DistributedTnnmgResult : MonotoneHistory {
+  std::vector<long> active;    ///< frozen dofs (fixed included) per iteration
+  int truncation_updates = 0;  ///< iterations whose frozen set changed (hierarchy recomputed)
   double smoothing_seconds = 0, truncation_seconds = 0, linear_seconds = 0, line_search_seconds = 0;
   CommunicationCount communication;  ///< this rank's, during the solve
 };

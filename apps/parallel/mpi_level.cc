@@ -68,6 +68,22 @@ void print_table(const std::vector<double>& norms, const std::vector<double>& en
                k < active.size() ? active[k] : 0L);
 }
 
+/// The history of the solvers stopped on the correction: per iteration the
+/// A-norm of the correction, the energy and (if given) the frozen dofs.
+Json correction_history(const std::vector<double>& corrections, const std::vector<double>& energies,
+                        const std::vector<long>& frozen) {
+  Json history = Json::array();
+  for (std::size_t k = 0; k < corrections.size(); ++k) {
+    Json row = Json::object();
+    row["iteration"] = static_cast<long>(k + 1);
+    row["correction"] = corrections[k];
+    row["energy"] = energies[k + 1];
+    if (k < frozen.size()) row["frozen"] = frozen[k];
+    history.push_back(std::move(row));
+  }
+  return history;
+}
+
 SolverOutcome run_linear(const std::string& type, const RunConfig& cfg, const parallel::DistributedGridHierarchy& h,
                          const LevelProblem& p, Vec x, Json& report) {
   parallel::DistributedMultigridOptions mo;
@@ -109,16 +125,7 @@ SolverOutcome run_tnnmg(const RunConfig& cfg, const parallel::DistributedGridHie
   out.solve_seconds = max_over_ranks(MPI_Wtime() - t);
   out.converged = r.converged;
   out.iterations = r.iterations;
-  Json history = Json::array();
-  for (std::size_t k = 0; k < r.corrections.size(); ++k) {
-    Json row = Json::object();
-    row["iteration"] = static_cast<long>(k + 1);
-    row["correction"] = r.corrections[k];
-    row["energy"] = r.energies[k + 1];
-    row["frozen"] = r.active[k];
-    history.push_back(std::move(row));
-  }
-  report["history"] = std::move(history);
+  report["history"] = correction_history(r.corrections, r.energies, r.active);
   report["energy_increases"] = r.energy_increases;
   report["truncation_updates"] = r.truncation_updates;
   report_communication(report, r.communication, r.iterations);
@@ -149,16 +156,7 @@ SolverOutcome run_mmg(const RunConfig& cfg, const parallel::DistributedGridHiera
   out.solve_seconds = max_over_ranks(MPI_Wtime() - t);
   out.converged = r.converged;
   out.iterations = r.iterations;
-  Json history = Json::array();
-  for (std::size_t k = 0; k < r.corrections.size(); ++k) {
-    Json row = Json::object();
-    row["iteration"] = static_cast<long>(k + 1);
-    row["correction"] = r.corrections[k];
-    row["energy"] = r.energies[k + 1];
-    if (k < r.active.size()) row["frozen"] = r.active[k];
-    history.push_back(std::move(row));
-  }
-  report["history"] = std::move(history);
+  report["history"] = correction_history(r.corrections, r.energies, r.active);
   report["energy_increases"] = r.energy_increases;
   report["truncation_updates"] = r.truncation_updates;
   report["coarse_cutbacks"] = r.cutbacks;
@@ -238,15 +236,7 @@ SolverOutcome run_vi(const std::string& type, const RunConfig& cfg, const parall
   out.solve_seconds = max_over_ranks(MPI_Wtime() - t);
   out.converged = v.converged;
   out.iterations = v.iterations;
-  Json history = Json::array();
-  for (std::size_t k = 0; k < v.corrections.size(); ++k) {
-    Json row = Json::object();
-    row["iteration"] = static_cast<long>(k + 1);
-    row["correction"] = v.corrections[k];
-    row["energy"] = v.energies[k + 1];
-    history.push_back(std::move(row));
-  }
-  report["history"] = std::move(history);
+  report["history"] = correction_history(v.corrections, v.energies, {});
   report["linear_iterations"] = v.linear_iterations;
   report["stop_reason"] = v.reason;
   report_communication(report, v.communication, v.iterations);
