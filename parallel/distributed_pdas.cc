@@ -236,6 +236,53 @@ bool DistributedPrimalDualActiveSet::solve_step(Vec x, double target, State& st,
   return true;
 }
 
+// The stop tests before step k on the predicted set (the serial solver's):
+// convergence, stagnation, the step limit, cycling. True (reason set) to stop.
+bool DistributedPrimalDualActiveSet::stop_before_step(int k, State& st, DistributedPdasResult& res) const {
+  const bool exact = options_.inner == DistributedPdasOptions::Inner::direct;
+  const double rel = st.f / st.s;
+  const std::string state = "‖F‖/s = " + sci(rel) + ", " + std::to_string(st.changes) + " dofs would change side";
+  if (k > 1 && st.changes == 0 && rel <= options_.tolerance) {
+    res.converged = true;
+    res.reason =
+        "active set unchanged and KKT residual ‖F‖/s = " + sci(rel) + " <= tolerance " + sci(options_.tolerance);
+    return true;
+  }
+  if (k > 1 && st.changes == 0 && exact) {
+    res.reason = "active set unchanged but KKT residual " + state + " above tolerance (inexact reduced solve)";
+    return true;
+  }
+  if (k > options_.max_steps) {
+    res.reason = "maximum number of steps (" + std::to_string(options_.max_steps) + ") reached, " + state;
+    return true;
+  }
+  if (st.changes != 0 || k == 1) {
+    auto [it, inserted] = st.seen.try_emplace(st.hash, k, 0);
+    if (!inserted && (exact || ++it->second.second >= options_.inexact_revisits)) {
+      res.reason = "cycling: the active set of step " + std::to_string(k) + " equals that of step " +
+                   std::to_string(it->second.first) + " (" + state + ")";
+      return true;
+    }
+  }
+  return false;
+}
+
+// The inner solve's target ‖r_I‖ of step k (multigrid): the forcing term
+// (serial solver, PdasOptions::forcing_max) times ‖F_{k−1}‖, the final
+// accuracy for an unchanged set.
+double DistributedPrimalDualActiveSet::forcing_target(int k, State& st) const {
+  double eta = options_.forcing_max;
+  if (k > 1 && st.f_prev > 0.0) {
+    eta = options_.forcing_gamma * std::pow(st.f / st.f_prev, options_.forcing_exponent);
+    const double safeguard = options_.forcing_gamma * std::pow(st.eta_prev, options_.forcing_exponent);
+    if (safeguard > 0.1) eta = std::max(eta, safeguard);
+    eta = std::min(eta, options_.forcing_max);
+  }
+  if (k > 1 && st.changes == 0) eta = 0.0;
+  st.eta_prev = eta;
+  return std::max(eta * st.f, 0.1 * options_.tolerance * st.s);
+}
+
 DistributedPdasResult DistributedPrimalDualActiveSet::solve(Vec x) {
   const double t_start = MPI_Wtime();
   const CommunicationCount c0 = CommunicationCount::now();
@@ -294,45 +341,8 @@ DistributedPdasResult DistributedPrimalDualActiveSet::solve(Vec x) {
 
   for (int k = 1; res.reason.empty(); ++k) {
     predict(x, st.lambda, k > 1, st);
-    const double rel = st.f / st.s;
-    const std::string state = "‖F‖/s = " + sci(rel) + ", " + std::to_string(st.changes) + " dofs would change side";
-    if (k > 1 && st.changes == 0 && rel <= options_.tolerance) {
-      res.converged = true;
-      res.reason =
-          "active set unchanged and KKT residual ‖F‖/s = " + sci(rel) + " <= tolerance " + sci(options_.tolerance);
-      break;
-    }
-    if (k > 1 && st.changes == 0 && exact) {
-      res.reason = "active set unchanged but KKT residual " + state + " above tolerance (inexact reduced solve)";
-      break;
-    }
-    if (k > options_.max_steps) {
-      res.reason = "maximum number of steps (" + std::to_string(options_.max_steps) + ") reached, " + state;
-      break;
-    }
-    if (st.changes != 0 || k == 1) {
-      auto [it, inserted] = st.seen.try_emplace(st.hash, k, 0);
-      if (!inserted && (exact || ++it->second.second >= options_.inexact_revisits)) {
-        res.reason = "cycling: the active set of step " + std::to_string(k) + " equals that of step " +
-                     std::to_string(it->second.first) + " (" + state + ")";
-        break;
-      }
-    }
-    // The forcing term (serial solver, PdasOptions::forcing_max): none for
-    // the exact solve, the final accuracy for an unchanged set.
-    double target = 0.0;
-    if (!exact) {
-      double eta = options_.forcing_max;
-      if (k > 1 && st.f_prev > 0.0) {
-        eta = options_.forcing_gamma * std::pow(st.f / st.f_prev, options_.forcing_exponent);
-        const double safeguard = options_.forcing_gamma * std::pow(st.eta_prev, options_.forcing_exponent);
-        if (safeguard > 0.1) eta = std::max(eta, safeguard);
-        eta = std::min(eta, options_.forcing_max);
-      }
-      if (k > 1 && st.changes == 0) eta = 0.0;
-      st.eta_prev = eta;
-      target = std::max(eta * st.f, 0.1 * options_.tolerance * st.s);
-    }
+    if (stop_before_step(k, st, res)) break;
+    const double target = exact ? 0.0 : forcing_target(k, st);
     res.changes.push_back(st.changes);
     res.active.push_back(st.lower + st.upper);
     side_.swap(st.next);

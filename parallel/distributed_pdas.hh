@@ -92,6 +92,8 @@ class DistributedPrimalDualActiveSet {
   void predict(Vec x, Vec lambda, bool newton_multiplier, State& st) const;
   double kkt_norm(Vec x, Vec lambda) const;
   bool solve_step(Vec x, double target, State& st, DistributedPdasResult& res);
+  bool stop_before_step(int k, State& st, DistributedPdasResult& res) const;
+  double forcing_target(int k, State& st) const;
 
   const DistributedGridHierarchy& h_;
   const DistributedLinearSystem& system_;
