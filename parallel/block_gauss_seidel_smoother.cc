@@ -2,7 +2,7 @@
 
 #include <petscksp.h>
 
-#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -11,86 +11,123 @@
 
 namespace cmg::parallel {
 
-BlockGaussSeidelSmoother::BlockGaussSeidelSmoother(Mat A, int block_size) : bs_(block_size), rows_(A) {
+BlockGaussSeidelSmoother::BlockGaussSeidelSmoother(Mat A, int block_size, RankCoupling coupling)
+    : bs_(block_size), coupling_(coupling), rows_(A), order_(A, block_size) {
   const int n = rows_.n_rows();
   if (bs_ < 1 || bs_ > 3 || n % bs_ != 0)
     throw std::invalid_argument("BlockGaussSeidelSmoother: block size " + std::to_string(bs_) + " for " +
                                 std::to_string(n) + " owned rows");
-  PetscInt first = 0, end = 0;
-  CMG_PETSC_CALL(MatGetOwnershipRange(A, &first, &end));
-  invert_diagonal_blocks(first);
+  PetscInt end = 0;
+  CMG_PETSC_CALL(MatGetOwnershipRange(A, &first_, &end));
+  read_diagonal_blocks();
 }
 
-void BlockGaussSeidelSmoother::update_values(Mat A) {
+void BlockGaussSeidelSmoother::update_values(Mat) {
   rows_.refresh();
-  PetscInt first = 0, end = 0;
-  CMG_PETSC_CALL(MatGetOwnershipRange(A, &first, &end));
-  invert_diagonal_blocks(first);
+  read_diagonal_blocks();
 }
 
-void BlockGaussSeidelSmoother::invert_diagonal_blocks(PetscInt first) {
+void BlockGaussSeidelSmoother::read_diagonal_blocks() {
   const int n = rows_.n_rows();
-  inverse_.resize(static_cast<std::size_t>(n) * bs_);
-  Eigen::MatrixXd D(bs_, bs_);
+  std::vector<double> blocks(static_cast<std::size_t>(n) * bs_, 0.0);
   for (int blk = 0; blk < n / bs_; ++blk) {
-    D.setZero();
+    double* D = &blocks[static_cast<std::size_t>(blk) * bs_ * bs_];
     for (int a = 0; a < bs_; ++a) {
       const int i = blk * bs_ + a;
       for (PetscInt k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
         const PetscInt j = rows_.column[k] - blk * bs_;
-        if (j >= 0 && j < bs_) D(a, j) += rows_.value[k];
+        if (j >= 0 && j < bs_) D[a * bs_ + j] += rows_.value[k];
       }
-      for (PetscInt k = rows_.off_start[i]; k < rows_.off_start[i + 1]; ++k) D(a, a) += std::abs(rows_.off_value[k]);
+      if (coupling_ == RankCoupling::l1)
+        for (PetscInt k = rows_.off_start[i]; k < rows_.off_start[i + 1]; ++k)
+          D[a * bs_ + a] += std::abs(rows_.off_value[k]);
     }
-    const Eigen::LLT<Eigen::MatrixXd> llt(D);
-    if (llt.info() != Eigen::Success)
-      throw std::runtime_error("BlockGaussSeidelSmoother: the diagonal block of dofs " +
-                               std::to_string(first + blk * bs_) + ".." + std::to_string(first + blk * bs_ + bs_ - 1) +
-                               " is not positive definite");
-    const Eigen::MatrixXd inv = llt.solve(Eigen::MatrixXd::Identity(bs_, bs_));
-    for (int a = 0; a < bs_; ++a)
-      for (int c = 0; c < bs_; ++c) inverse_[(static_cast<std::size_t>(blk) * bs_ + a) * bs_ + c] = inv(a, c);
+  }
+  try {
+    diagonal_ = solver::BlockDiagonal::from_blocks(std::move(blocks), bs_, mask_.empty() ? nullptr : &mask_);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("BlockGaussSeidelSmoother (this rank's dofs from " + std::to_string(first_) +
+                             ", numbered from 0 here): " + e.what());
+  }
+}
+
+void BlockGaussSeidelSmoother::set_mask(const std::vector<char>& mask) {
+  if (!mask.empty() && static_cast<int>(mask.size()) != rows_.n_rows())
+    throw std::invalid_argument("BlockGaussSeidelSmoother::set_mask: not one flag per owned dof");
+  const std::vector<char> old = mask_.empty() ? std::vector<char>(rows_.n_rows(), 0) : mask_;
+  mask_ = mask.empty() ? std::vector<char>(rows_.n_rows(), 0) : mask;
+  for (int blk = 0; blk < rows_.n_rows() / bs_; ++blk) {
+    bool changed = false;
+    for (int a = 0; a < bs_; ++a) changed = changed || old[blk * bs_ + a] != mask_[blk * bs_ + a];
+    if (!changed) continue;
+    double block[9];
+    std::copy(diagonal_.block(blk), diagonal_.block(blk) + bs_ * bs_, block);
+    try {
+      diagonal_.set_block(blk, block, &mask_);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("BlockGaussSeidelSmoother (this rank's dofs from " + std::to_string(first_) +
+                               ", numbered from 0 here): " + e.what());
+    }
   }
 }
 
 template <int BS>
-void BlockGaussSeidelSmoother::sweep(const double* b, double* x, const double* ghost, bool forward) const {
+void BlockGaussSeidelSmoother::sweep_blocks(Vec bv, Vec xv, const std::vector<int>* blocks, const double* ghost,
+                                            bool forward) const {
   static_assert(sizeof(PetscInt) == sizeof(int), "the serial kernels take int indices");
-  const int blocks = rows_.n_rows() / BS;
+  const PetscScalar* b = nullptr;
+  PetscScalar* x = nullptr;
+  CMG_PETSC_CALL(VecGetArrayRead(bv, &b));
+  CMG_PETSC_CALL(VecGetArray(xv, &x));
+  const int n = blocks ? static_cast<int>(blocks->size()) : rows_.n_rows() / BS;
   // The rank's own columns by the serial kernel (solver/sweep_kernel.hh:
   // partial sums, shared column lists), the off-rank ones after.
   const solver::kernel::Csr own(rows_.start, rows_.column, rows_.value);
   const PetscInt *off_start = rows_.off_start, *off_col = rows_.off_column;
   const double* off_val = rows_.off_value;
-  const bool has_ghosts = rows_.n_ghosts() > 0;
   double rho[BS], delta[BS];
-  for (int step = 0; step < blocks; ++step) {
-    const int blk = forward ? step : blocks - 1 - step;
+  for (int step = 0; step < n; ++step) {
+    const int k = forward ? step : n - 1 - step;
+    const int blk = blocks ? (*blocks)[k] : k;
     solver::kernel::block_residual<BS>(own, b, x, blk, rho, forward);
-    if (has_ghosts)
+    if (ghost)
       for (int a = 0; a < BS; ++a) {
         const int i = blk * BS + a;
-        for (PetscInt k = off_start[i]; k < off_start[i + 1]; ++k) rho[a] -= off_val[k] * ghost[off_col[k]];
+        for (PetscInt e = off_start[i]; e < off_start[i + 1]; ++e) rho[a] -= off_val[e] * ghost[off_col[e]];
       }
-    solver::kernel::block_apply<BS>(inverse_.data() + static_cast<std::size_t>(blk) * BS * BS, rho, delta);
+    solver::kernel::block_apply<BS>(diagonal_.inverse(blk), rho, delta);
     for (int a = 0; a < BS; ++a) x[blk * BS + a] += delta[a];
   }
+  CMG_PETSC_CALL(VecRestoreArray(xv, &x));
+  CMG_PETSC_CALL(VecRestoreArrayRead(bv, &b));
 }
 
-void BlockGaussSeidelSmoother::smooth(Vec b, Vec x, int sweeps, bool zero_guess) {
-  if (zero_guess) CMG_PETSC_CALL(VecSet(x, 0.0));
-  for (int s = 0; s < 2 * sweeps; ++s) {
+template <int BS>
+void BlockGaussSeidelSmoother::sweep(Vec b, Vec x, bool forward) {
+  if (coupling_ != RankCoupling::coloured) {
+    sweep_blocks<BS>(b, x, nullptr, rows_.n_ghosts() > 0 ? rows_.ghosts(x) : nullptr, forward);
+    return;
+  }
+  // RankColouredOrder: interior blocks, then the interface blocks colour by
+  // colour, the ghosts brought before each colour (reversed backward).
+  const int C = order_.n_colours();
+  const bool communicate = C > 1 || !order_.interface().empty();
+  if (forward) sweep_blocks<BS>(b, x, &order_.interior(), nullptr, forward);
+  for (int step = 0; step < C && communicate; ++step) {
+    const int c = forward ? step : C - 1 - step;
     const double* ghost = rows_.ghosts(x);
-    const PetscScalar* ba = nullptr;
-    PetscScalar* xa = nullptr;
-    CMG_PETSC_CALL(VecGetArrayRead(b, &ba));
-    CMG_PETSC_CALL(VecGetArray(x, &xa));
-    const bool forward = s % 2 == 0;
-    if (bs_ == 1) sweep<1>(ba, xa, ghost, forward);
-    if (bs_ == 2) sweep<2>(ba, xa, ghost, forward);
-    if (bs_ == 3) sweep<3>(ba, xa, ghost, forward);
-    CMG_PETSC_CALL(VecRestoreArray(x, &xa));
-    CMG_PETSC_CALL(VecRestoreArrayRead(b, &ba));
+    if (c == order_.colour()) sweep_blocks<BS>(b, x, &order_.interface(), ghost, forward);
+  }
+  if (!forward) sweep_blocks<BS>(b, x, &order_.interior(), nullptr, forward);
+}
+
+void BlockGaussSeidelSmoother::smooth(Vec b, Vec x, int sweeps, bool zero_guess, SweepOrder order) {
+  if (zero_guess) CMG_PETSC_CALL(VecSet(x, 0.0));
+  const bool forward = order == SweepOrder::forward;
+  for (int s = 0; s < sweeps; ++s) {
+    if (bs_ == 1) sweep<1>(b, x, forward);
+    if (bs_ == 2) sweep<2>(b, x, forward);
+    if (bs_ == 3) sweep<3>(b, x, forward);
   }
 }
 
@@ -101,7 +138,8 @@ PetscErrorCode apply_richardson(PC pc, Vec b, Vec x, Vec, PetscReal, PetscReal, 
   void* ctx = nullptr;
   PetscCall(PCShellGetContext(pc, &ctx));
   try {
-    static_cast<BlockGaussSeidelSmoother*>(ctx)->smooth(b, x, static_cast<int>(its), zero_guess == PETSC_TRUE);
+    const auto* shell = static_cast<BlockGaussSeidelSmoother::Shell*>(ctx);
+    shell->smoother->smooth(b, x, static_cast<int>(its), zero_guess == PETSC_TRUE, shell->order);
   } catch (const std::exception&) {
     return PETSC_ERR_LIB;
   }
@@ -110,11 +148,12 @@ PetscErrorCode apply_richardson(PC pc, Vec b, Vec x, Vec, PetscReal, PetscReal, 
   return 0;
 }
 
-PetscErrorCode apply_once(PC pc, Vec b, Vec x) {  // y = M⁻¹ b: one symmetric sweep from zero
+PetscErrorCode apply_once(PC pc, Vec b, Vec x) {  // y = M⁻¹ b: one sweep from zero
   void* ctx = nullptr;
   PetscCall(PCShellGetContext(pc, &ctx));
   try {
-    static_cast<BlockGaussSeidelSmoother*>(ctx)->smooth(b, x, 1, true);
+    const auto* shell = static_cast<BlockGaussSeidelSmoother::Shell*>(ctx);
+    shell->smoother->smooth(b, x, 1, true, shell->order);
   } catch (const std::exception&) {
     return PETSC_ERR_LIB;
   }
@@ -123,15 +162,17 @@ PetscErrorCode apply_once(PC pc, Vec b, Vec x) {  // y = M⁻¹ b: one symmetric
 
 }  // namespace
 
-void BlockGaussSeidelSmoother::as_pcmg_smoother(KSP ksp) {
+void BlockGaussSeidelSmoother::as_pcmg_smoother(KSP ksp, SweepOrder order) {
   PC pc;
   CMG_PETSC_CALL(KSPSetType(ksp, KSPRICHARDSON));
   CMG_PETSC_CALL(KSPGetPC(ksp, &pc));
   CMG_PETSC_CALL(PCSetType(pc, PCSHELL));
-  CMG_PETSC_CALL(PCShellSetContext(pc, this));
+  CMG_PETSC_CALL(PCShellSetContext(pc, &shells_[order == SweepOrder::forward ? 0 : 1]));
   CMG_PETSC_CALL(PCShellSetApply(pc, &apply_once));
   CMG_PETSC_CALL(PCShellSetApplyRichardson(pc, &apply_richardson));
-  CMG_PETSC_CALL(PCShellSetName(pc, "ContactMG block Gauss-Seidel (l1 across ranks)"));
+  CMG_PETSC_CALL(PCShellSetName(pc, coupling_ == RankCoupling::coloured
+                                        ? "ContactMG block Gauss-Seidel (rank-coloured order)"
+                                        : "ContactMG block Gauss-Seidel (Jacobi across ranks)"));
 }
 
 }  // namespace cmg::parallel

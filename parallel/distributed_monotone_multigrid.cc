@@ -47,7 +47,7 @@ DistributedMonotoneMultigrid::DistributedMonotoneMultigrid(const DistributedGrid
       lower_(lower),
       upper_(upper),
       options_(options),
-      fine_smoother_(system.A, std::move(lower), std::move(upper), true, system.block_size),
+      fine_smoother_(system.A, std::move(lower), std::move(upper), RankCoupling::coloured, system.block_size),
       galerkin_(h, system, level),
       frozen_(system.fixed) {
   const int L = galerkin_.n_levels() - 1;
@@ -60,7 +60,8 @@ DistributedMonotoneMultigrid::DistributedMonotoneMultigrid(const DistributedGrid
     CMG_PETSC_CALL(MatGetLocalSize(A, &n, nullptr));
     c->lo.assign(n, -inf);
     c->hi.assign(n, inf);
-    c->smoother = std::make_unique<ProcessorBlockGaussSeidel>(A, c->lo, c->hi, true, system.block_size);
+    c->smoother =
+        std::make_unique<ProcessorBlockGaussSeidel>(A, c->lo, c->hi, RankCoupling::coloured, system.block_size);
     levels_[l] = std::move(c);
   }
   prolongation_rows_.resize(L + 1);
@@ -226,7 +227,7 @@ bool DistributedMonotoneMultigrid::truncate(Vec x, bool first, DistributedMonoto
   res.active.push_back(counts[0]);
   if (counts[1] == 0) return false;
   ++res.truncation_updates;
-  galerkin_.update(frozen_);
+  galerkin_.update(frozen_, false);  // the fine matrix is the same: only rows of P̂ change
   for (auto& c : levels_) c->smoother->update_values();
   for (std::size_t l = 1; l < prolongation_rows_.size(); ++l) prolongation_rows_[l]->refresh();
   return true;

@@ -3,8 +3,9 @@
 // Numer. Math. 69 (1994); DESIGN.md "Kornhuber's truncated monotone
 // multigrid"), the same V-cycle with its parts replaced by parallel ones:
 //
-//  1. ν₁ projected sweeps on the finest level (ProcessorBlockGaussSeidel: the
-//     ℓ1 diagonal makes every sweep an energy descent on any partition);
+//  1. ν₁ projected sweeps on the finest level (ProcessorBlockGaussSeidel in
+//     the rank-coloured order: exact Gauß–Seidel, an energy descent on any
+//     partition);
 //     N = the dofs on a bound;
 //  2. the coarse basis functions truncated at N (DistributedGalerkinHierarchy,
 //     recomputed only when N changed; numerically, patterns kept); the defect
@@ -15,7 +16,7 @@
 //     conservative symmetric rule |w_I| ≤ min_j min(−lo_j, hi_j) / Σ_K |P_jK|
 //     (rotated frames: QᵀP has negative weights) — the max/min across ranks
 //     by the reverse ghost scatter of P̂'s columns (LocalRows::combine_into_owners);
-//  4. on each coarser level projected ℓ1 sweeps within the coarse obstacles,
+//  4. on each coarser level projected sweeps within the coarse obstacles,
 //     restriction of residual and obstacles, recursion, prolongation, sweeps;
 //     on the coarsest level the unconstrained solution (PCREDUNDANT + LU)
 //     scaled back to its largest feasible multiple t·w* (t ∈ [0, 1]: J

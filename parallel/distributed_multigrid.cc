@@ -40,22 +40,45 @@ DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHier
     CMG_PETSC_CALL(PCMGSetCycleType(pc, options.cycle_gamma == 2 ? PC_MG_CYCLE_W : PC_MG_CYCLE_V));
     CMG_PETSC_CALL(PCMGSetGalerkin(pc, PC_MG_GALERKIN_NONE));
     for (int l = 1; l < n; ++l) CMG_PETSC_CALL(PCMGSetInterpolation(pc, l, galerkin_.prolongation(l)));
+    // Distinct smoothers before (forward) and after (backward) the coarse
+    // correction, as the serial cycle: a symmetric V-cycle.
+    CMG_PETSC_CALL(PCMGSetDistinctSmoothUp(pc));
     CMG_PETSC_CALL(PCMGSetNumberSmooth(pc, options.smoothing));
     for (int l = 0; l < n; ++l) {
-      KSP s;
-      PC spc;
-      CMG_PETSC_CALL(PCMGGetSmoother(pc, l, &s));
-      CMG_PETSC_CALL(KSPSetOperators(s, matrix(l), matrix(l)));
-      CMG_PETSC_CALL(KSPGetPC(s, &spc));
       if (l == 0) {
+        KSP s;
+        PC spc;
+        CMG_PETSC_CALL(PCMGGetCoarseSolve(pc, &s));
+        CMG_PETSC_CALL(KSPSetOperators(s, matrix(l), matrix(l)));
+        CMG_PETSC_CALL(KSPGetPC(s, &spc));
         CMG_PETSC_CALL(KSPSetType(s, KSPPREONLY));
         redundant_lu(spc);
-      } else if (options.smoother == LevelSmoother::block_gauss_seidel) {
+        continue;
+      }
+      if (options.smoother == LevelSmoother::block_gauss_seidel)
         smoothers_[l] = std::make_unique<BlockGaussSeidelSmoother>(matrix(l), d);
-        smoothers_[l]->as_pcmg_smoother(s);
-      } else {
-        CMG_PETSC_CALL(KSPSetType(s, KSPRICHARDSON));
-        CMG_PETSC_CALL(PCSetType(spc, PCSOR));
+      for (const SweepOrder order : {SweepOrder::forward, SweepOrder::backward}) {
+        KSP s;
+        PC spc;
+        if (order == SweepOrder::forward)
+          CMG_PETSC_CALL(PCMGGetSmootherDown(pc, l, &s));
+        else
+          CMG_PETSC_CALL(PCMGGetSmootherUp(pc, l, &s));
+        CMG_PETSC_CALL(KSPSetOperators(s, matrix(l), matrix(l)));
+        CMG_PETSC_CALL(KSPGetPC(s, &spc));
+        // A W-cycle visits a coarse level twice with the same right-hand
+        // side: the second pre-smoothing must start from the first visit's
+        // result, not from zero (PETSc zeroes a coarse correction itself
+        // before its first visit).
+        if (order == SweepOrder::forward && l < n - 1) CMG_PETSC_CALL(KSPSetInitialGuessNonzero(s, PETSC_TRUE));
+        if (smoothers_[l]) {
+          smoothers_[l]->as_pcmg_smoother(s, order);
+        } else {
+          CMG_PETSC_CALL(KSPSetType(s, KSPRICHARDSON));
+          CMG_PETSC_CALL(PCSetType(spc, PCSOR));
+          CMG_PETSC_CALL(PCSORSetSymmetric(
+              spc, order == SweepOrder::forward ? SOR_LOCAL_FORWARD_SWEEP : SOR_LOCAL_BACKWARD_SWEEP));
+        }
       }
     }
   }
@@ -64,10 +87,14 @@ DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHier
   setup_seconds_ = MPI_Wtime() - t0;
 }
 
-void DistributedMultigridSolver::update(const std::vector<char>& drop) {
-  galerkin_.update(drop);
-  for (std::size_t l = 1; l < smoothers_.size(); ++l)
-    if (smoothers_[l]) smoothers_[l]->update_values(matrix(static_cast<int>(l)));
+void DistributedMultigridSolver::update(const std::vector<char>& drop, bool fine_values_changed) {
+  galerkin_.update(drop, fine_values_changed);
+  const std::size_t finest = smoothers_.size() - 1;
+  for (std::size_t l = 1; l < smoothers_.size(); ++l) {
+    if (!smoothers_[l]) continue;
+    if (l < finest || fine_values_changed) smoothers_[l]->update_values(matrix(static_cast<int>(l)));
+    if (l == finest) smoothers_[l]->set_mask(drop);
+  }
 }
 
 void DistributedMultigridSolver::set_stop_criterion(double tolerance, int max_iterations) {

@@ -5,11 +5,12 @@
 //  * coarse matrices A_{l−1} = P_lᵀ A_l P_l by MatPtAP on ContactMG's own
 //    prolongations, the rows of the finest P at Dirichlet dofs dropped, dead
 //    coarse dofs decoupled (DistributedGalerkinHierarchy);
-//  * smoothing by ContactMG's symmetric block Gauß–Seidel (exact inside each
-//    rank, Jacobi across ranks with the ℓ1 diagonal: the processor-block
-//    Gauß–Seidel of DESIGN.md, block_gauss_seidel_smoother.hh), or PETSc's
-//    pointwise SOR for comparison, `smoothing` sweeps before and after the
-//    coarse correction;
+//  * smoothing by ContactMG's block Gauß–Seidel (the processor-block
+//    Gauß–Seidel of DESIGN.md in the rank-coloured order, exact Gauß–Seidel
+//    on any partition: block_gauss_seidel_smoother.hh), or PETSc's
+//    pointwise SOR for comparison: `smoothing` forward sweeps before and as
+//    many backward ones after the coarse correction (the serial cycle's
+//    "symmetric" smoother: a symmetric V-cycle);
 //  * the coarsest level gathered onto every rank (PCREDUNDANT) and factorised
 //    there (LU), which is exact and cheap while the coarsest level is small.
 //
@@ -30,14 +31,14 @@ namespace cmg::parallel {
 
 /// The smoother of the levels above the coarsest.
 enum class LevelSmoother {
-  block_gauss_seidel,  ///< BlockGaussSeidelSmoother: d × d blocks, ℓ1 across ranks (the default)
+  block_gauss_seidel,  ///< BlockGaussSeidelSmoother: d × d blocks, rank-coloured order (the default)
   petsc_sor            ///< PETSc's SOR: pointwise, plain hybrid across ranks
 };
 
 struct DistributedMultigridOptions {
   LevelSmoother smoother = LevelSmoother::block_gauss_seidel;
   bool cg = true;           ///< mg-cg; false: mg (Richardson on the cycle)
-  int smoothing = 2;        ///< SOR sweeps before and after the coarse correction
+  int smoothing = 2;        ///< sweeps before (forward) and after (backward) the coarse correction
   int cycle_gamma = 1;      ///< 1 = V-cycle, 2 = W-cycle
   double tolerance = 1e-8;  ///< ‖b − A x‖ ≤ tolerance · ‖b − A x₀‖
   int max_iterations = 100;
@@ -59,11 +60,16 @@ class DistributedMultigridSolver {
   DistributedMultigridSolver(const DistributedGridHierarchy& h, const DistributedLinearSystem& system,
                              DistributedMultigridOptions options = {}, int level = -1);
 
-  /// The fine matrix's values changed (same pattern), or the rows of the
-  /// finest prolongation to drop (one flag per owned dof: fixed and frozen
-  /// dofs) did: the coarse matrices are recomputed, numerically only.
-  /// The next solve refactorises the coarsest matrix. Collective.
-  void update(const std::vector<char>& drop);
+  /// The fine matrix's values changed (same pattern; fine_values_changed),
+  /// or the rows of the finest prolongation to drop (one flag per owned dof:
+  /// fixed and frozen dofs) did: the coarse matrices are recomputed,
+  /// numerically only (DistributedGalerkinHierarchy::update), and the finest
+  /// smoother leaves the dropped dofs alone — so with the fine matrix
+  /// unchanged the cycle is the one on the truncated matrix (rows and
+  /// columns of the dropped dofs cut) without that matrix being formed,
+  /// provided the dropped entries of the right-hand side and of the start
+  /// are zero. The next solve refactorises the coarsest matrix. Collective.
+  void update(const std::vector<char>& drop, bool fine_values_changed = true);
   /// Solves A x = b from x (collective); x's fixed entries hold their values.
   DistributedSolveResult solve(Vec x) const;
   /// Replaces the options' tolerance and max_iterations for the next solves.

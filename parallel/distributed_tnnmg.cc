@@ -25,14 +25,17 @@ DistributedTnnmg::DistributedTnnmg(const DistributedGridHierarchy& h, const Dist
       lower_(lower),
       upper_(upper),
       options_(options),
-      smoother_(system.A, std::move(lower), std::move(upper), true, system.block_size) {
+      smoother_(system.A, std::move(lower), std::move(upper), RankCoupling::coloured, system.block_size) {
   if (lower_.size() != system.fixed.size())
     throw std::invalid_argument("DistributedTnnmg: bounds are not one per owned dof");
   // The truncated system: A's pattern, values and mask set per iteration.
   truncated_.block_size = system.block_size;
   truncated_.fixed = system.fixed;
   truncated_.frames = system.frames;  // the finest prolongation QᵀP
-  CMG_PETSC_CALL(MatDuplicate(system.A, MAT_COPY_VALUES, truncated_.A.out()));
+  // A itself: the cycle leaves the frozen dofs alone (update(mask, false)),
+  // which is the cycle on the truncated matrix without forming it.
+  CMG_PETSC_CALL(PetscObjectReference(reinterpret_cast<PetscObject>(system.A.get())));
+  truncated_.A = Handle<Mat>(system.A.get());
   CMG_PETSC_CALL(VecDuplicate(system.b, truncated_.b.out()));
   DistributedMultigridOptions mo;
   mo.cg = options_.pcg;
@@ -65,14 +68,11 @@ void DistributedTnnmg::smooth(Vec x, int sweeps) {
 }
 
 // Truncation: GS puts constrained dofs exactly on their bounds. The
-// truncated matrix only when the frozen set changed: once the active set
+// truncated hierarchy only when the frozen set changed: once the active set
 // has settled, an iteration is a linear multigrid cycle on the same
 // matrices (and the coarsest factorisation is kept).
 bool DistributedTnnmg::truncate(Vec x, bool first_iteration, DistributedTnnmgResult& res) {
-  PetscInt first = 0, end = 0;
-  CMG_PETSC_CALL(VecGetOwnershipRange(x, &first, &end));
   std::vector<char>& mask = truncated_.fixed;
-  std::vector<PetscInt> frozen;
   long counts[2] = {0, 0};  // frozen dofs, dofs whose flag flipped
   const PetscScalar* a = nullptr;
   CMG_PETSC_CALL(VecGetArrayRead(x, &a));
@@ -80,18 +80,14 @@ bool DistributedTnnmg::truncate(Vec x, bool first_iteration, DistributedTnnmgRes
     const char now = a[i] == lower_[i] || a[i] == upper_[i];
     counts[1] += now != mask[i] || first_iteration;
     mask[i] = now;
-    if (now) frozen.push_back(first + static_cast<PetscInt>(i));
+    counts[0] += now;
   }
   CMG_PETSC_CALL(VecRestoreArrayRead(x, &a));
-  counts[0] = static_cast<long>(frozen.size());
   long totals[2] = {0, 0};
   MPI_Allreduce(counts, totals, 2, MPI_LONG, MPI_SUM, h_.comm());
   res.active.push_back(totals[0]);
   if (totals[1] == 0) return false;
   ++res.truncation_updates;
-  CMG_PETSC_CALL(MatCopy(system_.A, truncated_.A, SAME_NONZERO_PATTERN));
-  CMG_PETSC_CALL(
-      MatZeroRowsColumns(truncated_.A, static_cast<PetscInt>(frozen.size()), frozen.data(), 1.0, nullptr, nullptr));
   return true;
 }
 
@@ -155,7 +151,7 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
     for (PetscInt i = 0; i < n; ++i)
       if (truncated_.fixed[i]) a[i] = 0.0;
     CMG_PETSC_CALL(VecRestoreArray(truncated_.b, &a));
-    if (changed) cycle_->update(truncated_.fixed);
+    if (changed) cycle_->update(truncated_.fixed, false);
     res.truncation_seconds += MPI_Wtime() - t0;
 
     t0 = MPI_Wtime();

@@ -2,14 +2,16 @@
 // (Gräser & Kornhuber 2009; DESIGN.md "One TNNMG iteration") with its parts
 // replaced by their parallel counterparts:
 //
-//  1. ν₁ projected sweeps: ProcessorBlockGaussSeidel (ℓ1 diagonal, an energy
-//     descent on every partition), forward then backward per sweep;
-//  2. truncation: the dofs on a bound after the sweeps are frozen — rows and
-//     columns of A zeroed with a unit diagonal (MatZeroRowsColumns), their
-//     rows of the finest prolongation dropped;
+//  1. ν₁ projected sweeps: ProcessorBlockGaussSeidel (rank-coloured order:
+//     exact Gauß–Seidel, an energy descent on every partition), forward then
+//     backward per sweep;
+//  2. truncation: the dofs on a bound after the sweeps are frozen — their
+//     rows of the finest prolongation dropped, the finest smoother of the
+//     cycle leaves them alone (so the cycle is the one on A with their rows
+//     and columns cut, without that matrix being formed);
 //  3. the linear correction: one V-cycle (or `linear_cycles` CG steps
 //     preconditioned by it) of DistributedMultigridSolver on the truncated
-//     matrix, coarse matrices by MatPtAP of the truncated ones;
+//     problem, coarse matrices P̂ᵀAP̂;
 //  4. projection of the correction onto the defect box and the exact line
 //     search on J along it, step in [0, α_max] (global reductions: two dot
 //     products and a min);
@@ -19,8 +21,9 @@
 //
 // The truncated hierarchy is recomputed when the frozen set changed, numerically only:
 // frozen rows keep their place in the patterns (zero values), so PtAP reuses
-// its symbolic product and the coarsest factorisation its analysis; the
-// serial solver's incremental (dirty-row) update is not carried over yet.
+// its symbolic product and the coarsest factorisation its analysis, and when
+// few flags changed the first coarse matrix is corrected by the changed rows'
+// contributions alone (DistributedGalerkinHierarchy).
 #pragma once
 
 #include <memory>

@@ -12,8 +12,8 @@
 namespace cmg::parallel {
 
 ProcessorBlockGaussSeidel::ProcessorBlockGaussSeidel(Mat A, std::vector<double> lower, std::vector<double> upper,
-                                                     bool l1, int block_size)
-    : A_(A), l1_(l1), block_size_(block_size), rows_(A) {
+                                                     RankCoupling coupling, int block_size)
+    : A_(A), coupling_(coupling), block_size_(block_size), rows_(A), order_(A, block_size) {
   if (block_size < 1 || block_size > 3 || rows_.n_rows() % block_size != 0)
     throw std::invalid_argument("ProcessorBlockGaussSeidel: block size " + std::to_string(block_size) +
                                 " does not fit the rank's " + std::to_string(rows_.n_rows()) + " rows");
@@ -29,14 +29,13 @@ void ProcessorBlockGaussSeidel::compute_diagonal() {
   for (PetscInt i = 0; i < n; ++i) {
     for (PetscInt k = rows_.start[i]; k < rows_.start[i + 1]; ++k)
       if (rows_.column[k] == i) diag_[i] += rows_.value[k];
-    if (l1_)
+    if (coupling_ == RankCoupling::l1)
       for (PetscInt k = rows_.off_start[i]; k < rows_.off_start[i + 1]; ++k) diag_[i] += std::abs(rows_.off_value[k]);
     if (!(diag_[i] > 0.0))
       throw std::invalid_argument("ProcessorBlockGaussSeidel: diagonal entry of row " + std::to_string(first + i) +
                                   " is not positive");
   }
   const int d = block_size_;
-  if (d == 1) return;
   blocks_.assign(static_cast<std::size_t>(n) * d, 0.0);
   for (PetscInt i = 0; i < n; ++i) {
     const PetscInt node = i / d, a = i % d;
@@ -50,33 +49,68 @@ void ProcessorBlockGaussSeidel::compute_diagonal() {
 }
 
 template <int BS>
-double ProcessorBlockGaussSeidel::block_sweep(const double* ga, const double* ba, double* xa, SweepOrder order) const {
-  const int nodes = n_owned() / BS;
-  double majorant = 0.0;
-  for (int step = 0; step < nodes; ++step) {
-    const int v = order == SweepOrder::forward ? step : nodes - 1 - step;
-    double r[BS], before[BS];
-    for (int a = 0; a < BS; ++a) {
-      const int i = BS * v + a;
-      double rho = ba[i];
-      for (PetscInt k = rows_.start[i]; k < rows_.start[i + 1]; ++k) rho -= rows_.value[k] * xa[rows_.column[k]];
-      for (PetscInt k = rows_.off_start[i]; k < rows_.off_start[i + 1]; ++k)
-        rho -= rows_.off_value[k] * ga[rows_.off_column[k]];
-      r[a] = rho;
-      before[a] = xa[i];
-    }
-    // r is the residual of A; the step minimises ½δᵀDδ − rᵀδ with D the
-    // block plus ℓ1 on its diagonal (blocks_).
-    const double* D = blocks_.data() + static_cast<std::size_t>(v) * BS * BS;
-    solver::solve_local_box<BS>(D, r, lower_.data() + BS * v, upper_.data() + BS * v, xa + BS * v);
-    for (int a = 0; a < BS; ++a) {
-      const double da = xa[BS * v + a] - before[a];
-      double Dd = 0.0;
-      for (int c = 0; c < BS; ++c) Dd += D[a * BS + c] * (xa[BS * v + c] - before[c]);
-      majorant += da * (0.5 * Dd - r[a]);
-    }
+double ProcessorBlockGaussSeidel::block_step(int v, const double* ga, const double* ba, double* xa) const {
+  double r[BS], before[BS];
+  for (int a = 0; a < BS; ++a) {
+    const int i = BS * v + a;
+    double rho = ba[i];
+    for (PetscInt k = rows_.start[i]; k < rows_.start[i + 1]; ++k) rho -= rows_.value[k] * xa[rows_.column[k]];
+    for (PetscInt k = rows_.off_start[i]; k < rows_.off_start[i + 1]; ++k)
+      rho -= rows_.off_value[k] * ga[rows_.off_column[k]];
+    r[a] = rho;
+    before[a] = xa[i];
   }
-  return majorant;
+  // r is the residual of A; the step minimises ½δᵀDδ − rᵀδ over the box,
+  // D the block (with ℓ1 on its diagonal for RankCoupling::l1).
+  const double* D = blocks_.data() + static_cast<std::size_t>(v) * BS * BS;
+  if constexpr (BS == 1)
+    xa[v] = std::clamp(xa[v] + r[0] / D[0], lower_[v], upper_[v]);
+  else
+    solver::solve_local_box<BS>(D, r, lower_.data() + BS * v, upper_.data() + BS * v, xa + BS * v);
+  double change = 0.0;
+  for (int a = 0; a < BS; ++a) {
+    const double da = xa[BS * v + a] - before[a];
+    double Dd = 0.0;
+    for (int c = 0; c < BS; ++c) Dd += D[a * BS + c] * (xa[BS * v + c] - before[c]);
+    change += da * (0.5 * Dd - r[a]);
+  }
+  return change;
+}
+
+template <int BS>
+double ProcessorBlockGaussSeidel::sweep_blocks(Vec x, Vec b, const std::vector<int>* blocks, const double* ghosts,
+                                               SweepOrder order) const {
+  PetscScalar* xa = nullptr;
+  const PetscScalar* ba = nullptr;
+  CMG_PETSC_CALL(VecGetArray(x, &xa));
+  CMG_PETSC_CALL(VecGetArrayRead(b, &ba));
+  const int n = blocks ? static_cast<int>(blocks->size()) : n_owned() / BS;
+  double change = 0.0;
+  for (int step = 0; step < n; ++step) {
+    const int k = order == SweepOrder::forward ? step : n - 1 - step;
+    change += block_step<BS>(blocks ? (*blocks)[k] : k, ghosts, ba, xa);
+  }
+  CMG_PETSC_CALL(VecRestoreArrayRead(b, &ba));
+  CMG_PETSC_CALL(VecRestoreArray(x, &xa));
+  return change;
+}
+
+template <int BS>
+double ProcessorBlockGaussSeidel::typed_sweep(Vec x, Vec b, SweepOrder order) {
+  if (coupling_ != RankCoupling::coloured) return sweep_blocks<BS>(x, b, nullptr, rows_.ghosts(x), order);
+  // RankColouredOrder: interior blocks, then the interface blocks colour by
+  // colour with the ghosts brought before each colour (reversed backward).
+  const int C = order_.n_colours();
+  const bool communicate = C > 1 || !order_.interface().empty();
+  double change = 0.0;
+  if (order == SweepOrder::forward) change += sweep_blocks<BS>(x, b, &order_.interior(), nullptr, order);
+  for (int step = 0; step < C && communicate; ++step) {
+    const int c = order == SweepOrder::forward ? step : C - 1 - step;
+    const double* ghosts = rows_.ghosts(x);
+    if (c == order_.colour()) change += sweep_blocks<BS>(x, b, &order_.interface(), ghosts, order);
+  }
+  if (order == SweepOrder::backward) change += sweep_blocks<BS>(x, b, &order_.interior(), nullptr, order);
+  return change;
 }
 
 void ProcessorBlockGaussSeidel::update_values() {
@@ -96,29 +130,9 @@ void ProcessorBlockGaussSeidel::set_bounds(std::vector<double> lower, std::vecto
 }
 
 double ProcessorBlockGaussSeidel::sweep(Vec x, Vec b, SweepOrder order) {
-  const double* ga = rows_.ghosts(x);
-  PetscScalar* xa = nullptr;
-  const PetscScalar* ba = nullptr;
-  CMG_PETSC_CALL(VecGetArray(x, &xa));
-  CMG_PETSC_CALL(VecGetArrayRead(b, &ba));
-  const int n = n_owned();
-  double majorant = 0.0;
-  if (block_size_ == 2) majorant = block_sweep<2>(ga, ba, xa, order);
-  if (block_size_ == 3) majorant = block_sweep<3>(ga, ba, xa, order);
-  for (int step = 0; step < n && block_size_ == 1; ++step) {
-    const int i = order == SweepOrder::forward ? step : n - 1 - step;
-    double rho = ba[i];
-    for (PetscInt k = rows_.start[i]; k < rows_.start[i + 1]; ++k) rho -= rows_.value[k] * xa[rows_.column[k]];
-    for (PetscInt k = rows_.off_start[i]; k < rows_.off_start[i + 1]; ++k)
-      rho -= rows_.off_value[k] * ga[rows_.off_column[k]];
-    const double updated = std::clamp(xa[i] + rho / diag_[i], lower_[i], upper_[i]);
-    const double delta = updated - xa[i];
-    majorant += delta * (0.5 * diag_[i] * delta - rho);
-    xa[i] = updated;
-  }
-  CMG_PETSC_CALL(VecRestoreArrayRead(b, &ba));
-  CMG_PETSC_CALL(VecRestoreArray(x, &xa));
-  return majorant;
+  if (block_size_ == 2) return typed_sweep<2>(x, b, order);
+  if (block_size_ == 3) return typed_sweep<3>(x, b, order);
+  return typed_sweep<1>(x, b, order);
 }
 
 }  // namespace cmg::parallel

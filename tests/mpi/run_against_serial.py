@@ -62,12 +62,11 @@ with tempfile.TemporaryDirectory() as tmp:
                     f"{r['iterations']} iterations (serial {level['iterations']})")
             line += f" {' '.join(mpi_only)}"
             bad = abs(e_p - e_s) > 1e-9 * abs(e_s) or not r["converged"]
-            # mmg has no line search to make up for the ℓ1-weakened sweeps at the
-            # rank interfaces, and with rotated frames its conservative obstacle
-            # restriction is weak anyway (indentation level 2, 14,739 dofs: 23
-            # serial, 22 on 1 rank, 27 on 2, 33 on 4): half the serial count more.
-            mmg = "solver.type=mmg" in sets
-            allowed = (lambda n: n + 2 + (n // 2 if mmg and ranks > 1 else 0))
+            # The bound for every solver: the parallel sweeps run in
+            # the rank-coloured order (exact Gauss-Seidel), so more ranks do
+            # not weaken them (with the l1 sweeps mmg took 27 and 33
+            # iterations on 2 and 4 ranks for indentation level 2, serial 23).
+            allowed = (lambda n: n + 2)
             bad = bad or (not mpi_only and r["iterations"] > allowed(level["iterations"]))
             if len(serial_levels) > 1:  # every level of a level study
                 if len(r["levels"]) != len(serial_levels):

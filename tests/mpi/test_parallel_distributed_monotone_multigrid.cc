@@ -42,10 +42,10 @@ TEST_P(DistributedMonotoneMultigridTest, AgreesWithTheSerialMonotoneMultigrid) {
   EXPECT_GT(a.active_serial, 20);
   EXPECT_EQ(a.active_parallel, a.active_serial);
   // On one rank the sweeps are the serial ones: the serial iteration count.
-  // Across ranks the ℓ1 terms weaken the sweeps near the rank interfaces,
-  // a large part of these small meshes (measured on the hex8 body, 14
-  // serial: 17 on 2 ranks, 18 on 4; the membrane 12: 13 and 13).
-  EXPECT_LE(r.iterations, serial.iterations + (dp->hierarchy.n_ranks() == 1 ? 0 : 4));
+  // Across ranks they run in the rank-coloured order (exact Gauß–Seidel in
+  // another order): within two of it (with ℓ1 sweeps across ranks the hex8
+  // body took 17 and 18 iterations on 2 and 4 ranks, serial 14).
+  EXPECT_LE(r.iterations, serial.iterations + (dp->hierarchy.n_ranks() == 1 ? 0 : 2));
   std::printf("%s mmg on %d ranks: %d iterations (serial %d), %ld coarse cut-backs, energy-norm difference %.2e\n",
               p.name.c_str(), dp->hierarchy.n_ranks(), r.iterations, serial.iterations, r.cutbacks,
               a.energy_norm_difference);

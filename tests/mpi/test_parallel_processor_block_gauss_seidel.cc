@@ -1,7 +1,9 @@
 // The parallel projected Gauß–Seidel smoother on an obstacle problem, on
-// every rank count the test is started with: every sweep lowers the energy,
-// by at least the ℓ1 majorant's decrease (the bound the header proves), and
-// the sweeps converge to the serial TNNMG solution.
+// every rank count the test is started with, in both descent forms: every
+// sweep lowers the energy — in the rank-coloured order by exactly the change
+// the sweep reports (exact Gauß–Seidel), with the ℓ1 diagonal by at least the
+// majorant's decrease (the bound the header proves) — and the sweeps
+// converge to the serial TNNMG solution.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -49,7 +51,10 @@ double energy(Mat A, Vec b, Vec x) {
   return 0.5 * xAx - bx;
 }
 
-TEST(ProcessorBlockGaussSeidel, DescendsByTheMajorantAndConvergesToTheSerialTnnmgSolution) {
+class CouplingTest : public ::testing::TestWithParam<RankCoupling> {};
+
+TEST_P(CouplingTest, DescendsByTheReportedChangeAndConvergesToTheSerialTnnmgSolution) {
+  const RankCoupling coupling = GetParam();
   const grid::Mesh coarse = structured_mesh(grid::CellType::tri3, 4, 0.2);
   const int refinements = 3;
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -82,25 +87,29 @@ TEST(ProcessorBlockGaussSeidel, DescendsByTheMajorantAndConvergesToTheSerialTnnm
     lower[v] = sys.fixed[v] ? 0.0 : obstacle(fine.mesh.nodes[v]);
     upper[v] = sys.fixed[v] ? 0.0 : inf;
   }
-  ProcessorBlockGaussSeidel gs(sys.A, lower, upper);
+  ProcessorBlockGaussSeidel gs(sys.A, lower, upper, coupling);
   Handle<Vec> x;
   CMG_PETSC_CALL(VecDuplicate(sys.b, x.out()));
   CMG_PETSC_CALL(VecSet(x, 0.0));
   double J = energy(sys.A, sys.b, x);
-  int rises = 0, above_majorant = 0;
+  int rises = 0, above_majorant = 0, not_exact = 0;
   for (int k = 0; k < 3000; ++k) {
     const double mine = gs.sweep(x, sys.b, k % 2 == 0 ? SweepOrder::forward : SweepOrder::backward);
-    double bound = 0.0;  // Σ_p m_p(δ_p)
+    double bound = 0.0;  // Σ_p of the reported changes
     MPI_Allreduce(&mine, &bound, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
     const double J_new = energy(sys.A, sys.b, x);
     const double roundoff = 1e-14 * (1.0 + std::abs(J));
     EXPECT_LE(bound, roundoff);
     rises += J_new > J + roundoff;
     above_majorant += J_new - J > bound + roundoff;
+    not_exact += std::abs(J_new - J - bound) > roundoff;
     J = J_new;
   }
   EXPECT_EQ(rises, 0);
   EXPECT_EQ(above_majorant, 0);
+  if (coupling == RankCoupling::coloured) {
+    EXPECT_EQ(not_exact, 0);  // exact Gauß–Seidel: the reported change is J's
+  }
 
   std::vector<double> x_all;
   std::vector<grid::Point> xyz;
@@ -120,14 +129,19 @@ TEST(ProcessorBlockGaussSeidel, DescendsByTheMajorantAndConvergesToTheSerialTnnm
   EXPECT_LT(error, 1e-9);
   EXPECT_GT(active_serial, 100);  // a real contact zone
   EXPECT_EQ(active_parallel, active_serial);
-  std::printf("projected Gauss-Seidel on %d ranks: energy-norm difference to serial TNNMG %.2e, %ld active nodes\n",
-              h.n_ranks(), error, active_parallel);
+  std::printf(
+      "projected Gauss-Seidel (%s) on %d ranks: energy-norm difference to serial TNNMG %.2e, %ld active nodes\n",
+      coupling == RankCoupling::coloured ? "coloured" : "l1", h.n_ranks(), error, active_parallel);
 }
 
+INSTANTIATE_TEST_SUITE_P(Couplings, CouplingTest, ::testing::Values(RankCoupling::coloured, RankCoupling::l1),
+                         [](const auto& info) { return info.param == RankCoupling::coloured ? "coloured" : "l1"; });
+
 /// Four dofs coupled by 0.9 (eigenvalues 3.7 and 0.1), spread over the
-/// ranks: across ranks the sweep is Jacobi-like, and plain Jacobi raises the
-/// energy of this matrix (ρ(D⁻¹A) = 3.7 > 2); the ℓ1 sweep must not.
-TEST(ProcessorBlockGaussSeidel, TheL1DiagonalKeepsAStronglyCoupledSweepADescent) {
+/// ranks: across ranks the hybrid sweep is Jacobi-like, and plain Jacobi
+/// raises the energy of this matrix (ρ(D⁻¹A) = 3.7 > 2); the ℓ1 and the
+/// coloured sweeps must not.
+TEST(ProcessorBlockGaussSeidel, TheL1DiagonalAndTheColouredOrderKeepAStronglyCoupledSweepADescent) {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
@@ -141,9 +155,10 @@ TEST(ProcessorBlockGaussSeidel, TheL1DiagonalKeepsAStronglyCoupledSweepADescent)
   CMG_PETSC_CALL(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
   CMG_PETSC_CALL(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
   constexpr double inf = std::numeric_limits<double>::infinity();
-  int rises[2] = {0, 0};
-  for (int l1 = 0; l1 < 2; ++l1) {
-    ProcessorBlockGaussSeidel gs(A, std::vector<double>(n, -inf), std::vector<double>(n, inf), l1 == 1);
+  const RankCoupling couplings[3] = {RankCoupling::hybrid, RankCoupling::l1, RankCoupling::coloured};
+  int rises[3] = {0, 0, 0};
+  for (int c = 0; c < 3; ++c) {
+    ProcessorBlockGaussSeidel gs(A, std::vector<double>(n, -inf), std::vector<double>(n, inf), couplings[c]);
     Handle<Vec> x, b;
     CMG_PETSC_CALL(MatCreateVecs(A, x.out(), b.out()));
     CMG_PETSC_CALL(VecSet(x, 1.0));
@@ -152,11 +167,12 @@ TEST(ProcessorBlockGaussSeidel, TheL1DiagonalKeepsAStronglyCoupledSweepADescent)
     for (int k = 0; k < 20; ++k) {
       gs.sweep(x, b, k % 2 == 0 ? SweepOrder::forward : SweepOrder::backward);
       const double J_new = energy(A, b, x);
-      rises[l1] += J_new > J * (1 + 1e-14) + 1e-300;
+      rises[c] += J_new > J * (1 + 1e-14) + 1e-300;
       J = J_new;
     }
   }
   EXPECT_EQ(rises[1], 0);
+  EXPECT_EQ(rises[2], 0);
   if (ranks > 1) {
     EXPECT_GT(rises[0], 0);  // the test can see a rise
   }
