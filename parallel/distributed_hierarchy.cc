@@ -220,6 +220,7 @@ std::vector<long> exchange(MPI_Comm comm, int n_ranks, const std::vector<int>& d
 void number_copies(MPI_Comm comm, int n_ranks, const std::vector<Key>& keys, DistributedLevel& lev) {
   constexpr int kW = 8 + 1 + 3;  // key, global number, coordinates (as bits)
   const int n = lev.mesh.n_nodes();
+  if (n_ranks == 1 && n == lev.n_owned_nodes) return;  // no copies: nothing to ask (1 rank: 0.3 s at 386,657 nodes)
   std::vector<int> dest;
   std::vector<long> items;
   for (int v = 0; v < lev.n_owned_nodes; ++v) {

@@ -127,8 +127,9 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
   if (static_cast<std::size_t>(n) != lower_.size())
     throw std::invalid_argument("DistributedTnnmg::solve: x does not fit the system");
   project(x);
-  Handle<Vec> Ax, r, c, Ac, x_old, d;
-  for (Vec* v : {Ax.out(), r.out(), c.out(), Ac.out(), x_old.out(), d.out()}) CMG_PETSC_CALL(VecDuplicate(x, v));
+  Handle<Vec> Ax, r, c, Ac, x_old, Ax_old, d;
+  for (Vec* v : {Ax.out(), r.out(), c.out(), Ac.out(), x_old.out(), Ax_old.out(), d.out()})
+    CMG_PETSC_CALL(VecDuplicate(x, v));
 
   DistributedTnnmgResult res;
   const CommunicationCount c0 = CommunicationCount::now();
@@ -136,6 +137,7 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
   res.energies.push_back(energy(x, Ax));
   for (int k = 1; k <= options_.max_iterations; ++k) {
     CMG_PETSC_CALL(VecCopy(x, x_old));
+    CMG_PETSC_CALL(VecCopy(Ax, Ax_old));
     double t0 = MPI_Wtime();
     smooth(x, options_.pre_smoothing);
     res.smoothing_seconds += MPI_Wtime() - t0;
@@ -173,8 +175,10 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
       CMG_PETSC_CALL(VecAXPY(Ax, alpha, Ac));
     else
       CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
+    // ‖x − x_old‖_A with A(x − x_old) = Ax − Ax_old: no matvec (as accurate
+    // as x − x_old itself, which cancels the same way near convergence).
     CMG_PETSC_CALL(VecWAXPY(d, -1.0, x_old, x));
-    CMG_PETSC_CALL(MatMult(system_.A, d, Ac));
+    CMG_PETSC_CALL(VecWAXPY(Ac, -1.0, Ax_old, Ax));
     PetscScalar dAd = 0;
     CMG_PETSC_CALL(VecDot(d, Ac, &dAd));
     const double correction = std::sqrt(std::max(0.0, dAd));

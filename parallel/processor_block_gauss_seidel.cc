@@ -8,6 +8,7 @@
 #include <string>
 
 #include "solver/projected_gauss_seidel.hh"
+#include "solver/sweep_kernel.hh"
 
 namespace cmg::parallel {
 
@@ -49,15 +50,19 @@ void ProcessorBlockGaussSeidel::compute_diagonal() {
 }
 
 template <int BS>
-double ProcessorBlockGaussSeidel::block_step(int v, const double* ga, const double* ba, double* xa) const {
+double ProcessorBlockGaussSeidel::block_step(int v, const double* ga, const double* ba, double* xa,
+                                             bool forward) const {
+  static_assert(sizeof(PetscInt) == sizeof(int), "the serial kernels take int indices");
+  // The rank's own columns by the serial kernel (solver/sweep_kernel.hh:
+  // shared column lists of a node's rows), the off-rank ones after.
+  const solver::kernel::Csr own(rows_.start, rows_.column, rows_.value);
   double r[BS], before[BS];
+  solver::kernel::block_residual<BS>(own, ba, xa, v, r, forward);
   for (int a = 0; a < BS; ++a) {
     const int i = BS * v + a;
-    double rho = ba[i];
-    for (PetscInt k = rows_.start[i]; k < rows_.start[i + 1]; ++k) rho -= rows_.value[k] * xa[rows_.column[k]];
-    for (PetscInt k = rows_.off_start[i]; k < rows_.off_start[i + 1]; ++k)
-      rho -= rows_.off_value[k] * ga[rows_.off_column[k]];
-    r[a] = rho;
+    if (ga)
+      for (PetscInt k = rows_.off_start[i]; k < rows_.off_start[i + 1]; ++k)
+        r[a] -= rows_.off_value[k] * ga[rows_.off_column[k]];
     before[a] = xa[i];
   }
   // r is the residual of A; the step minimises ½δᵀDδ − rᵀδ over the box,
@@ -88,7 +93,7 @@ double ProcessorBlockGaussSeidel::sweep_blocks(Vec x, Vec b, const std::vector<i
   double change = 0.0;
   for (int step = 0; step < n; ++step) {
     const int k = order == SweepOrder::forward ? step : n - 1 - step;
-    change += block_step<BS>(blocks ? (*blocks)[k] : k, ghosts, ba, xa);
+    change += block_step<BS>(blocks ? (*blocks)[k] : k, ghosts, ba, xa, order == SweepOrder::forward);
   }
   CMG_PETSC_CALL(VecRestoreArrayRead(b, &ba));
   CMG_PETSC_CALL(VecRestoreArray(x, &xa));

@@ -71,7 +71,7 @@ class ProcessorBlockGaussSeidel {
   template <int BS>
   double sweep_blocks(Vec x, Vec b, const std::vector<int>* blocks, const double* ghosts, SweepOrder order) const;
   template <int BS>
-  double block_step(int block, const double* ghosts, const double* b, double* x) const;
+  double block_step(int block, const double* ghosts, const double* b, double* x, bool forward) const;
   Mat A_;
   RankCoupling coupling_;
   int block_size_;
