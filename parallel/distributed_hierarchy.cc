@@ -221,9 +221,33 @@ void number_copies(MPI_Comm comm, int n_ranks, const std::vector<Key>& keys, Dis
   constexpr int kW = 8 + 1 + 3;  // key, global number, coordinates (as bits)
   const int n = lev.mesh.n_nodes();
   if (n_ranks == 1 && n == lev.n_owned_nodes) return;  // no copies: nothing to ask (1 rank: 0.3 s at 386,657 nodes)
+  // Only owned nodes that another rank can hold as a copy are published:
+  // those within two cell layers (the ghost depth of extract) of a cell
+  // this rank does not own. (A copy of v on rank q lies in a cell of q's
+  // mesh, at most two layers from q's own cells, so some cell not owned
+  // here is at most two layers from v.) The rest stay off the rendezvous.
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  const grid::Mesh& m = lev.mesh;
+  const int npc = grid::nodes_per_cell(m.cell_type);
+  std::vector<char> near(n, 0);
+  for (int c = 0; c < m.n_cells(); ++c)
+    if (lev.cell_owner[c] != rank)
+      for (int k = 0; k < npc; ++k) near[m.cell_node(c, k)] = 1;
+  for (int layer = 0; layer < 2; ++layer) {
+    std::vector<char> next = near;
+    for (int c = 0; c < m.n_cells(); ++c) {
+      bool touches = false;
+      for (int k = 0; k < npc && !touches; ++k) touches = near[m.cell_node(c, k)];
+      if (touches)
+        for (int k = 0; k < npc; ++k) next[m.cell_node(c, k)] = 1;
+    }
+    near.swap(next);
+  }
   std::vector<int> dest;
   std::vector<long> items;
   for (int v = 0; v < lev.n_owned_nodes; ++v) {
+    if (!near[v]) continue;
     dest.push_back(rendezvous_rank(keys[v], n_ranks));
     items.insert(items.end(), keys[v].begin(), keys[v].end());
     items.push_back(lev.node_global[v]);
