@@ -108,17 +108,9 @@ void BlockGaussSeidelSmoother::sweep(Vec b, Vec x, bool forward) {
     sweep_blocks<BS>(b, x, nullptr, rows_.n_ghosts() > 0 ? rows_.ghosts(x) : nullptr, forward);
     return;
   }
-  // RankColouredOrder: interior blocks, then the interface blocks colour by
-  // colour, the ghosts brought before each colour (reversed backward).
-  const int C = order_.n_colours();
-  const bool communicate = C > 1 || !order_.interface().empty();
-  if (forward) sweep_blocks<BS>(b, x, &order_.interior(), nullptr, forward);
-  for (int step = 0; step < C && communicate; ++step) {
-    const int c = forward ? step : C - 1 - step;
-    const double* ghost = rows_.ghosts(x);
-    if (c == order_.colour()) sweep_blocks<BS>(b, x, &order_.interface(), ghost, forward);
-  }
-  if (!forward) sweep_blocks<BS>(b, x, &order_.interior(), nullptr, forward);
+  order_.sweep(rows_, x, forward, [&](const std::vector<int>& blocks, const double* ghost) {
+    sweep_blocks<BS>(b, x, &blocks, ghost, forward);
+  });
 }
 
 void BlockGaussSeidelSmoother::smooth(Vec b, Vec x, int sweeps, bool zero_guess, SweepOrder order) {

@@ -217,20 +217,14 @@ std::vector<long> exchange(MPI_Comm comm, int n_ranks, const std::vector<int>& d
 
 /// Global numbers and owner coordinates of the copies: owners publish
 /// (key, number, coordinates) to the key's rendezvous rank, copies ask there.
-void number_copies(MPI_Comm comm, int n_ranks, const std::vector<Key>& keys, DistributedLevel& lev) {
-  constexpr int kW = 8 + 1 + 3;  // key, global number, coordinates (as bits)
-  const int n = lev.mesh.n_nodes();
-  if (n_ranks == 1 && n == lev.n_owned_nodes) return;  // no copies: nothing to ask (1 rank: 0.3 s at 386,657 nodes)
-  // Only owned nodes that another rank can hold as a copy are published:
-  // those within two cell layers (the ghost depth of extract) of a cell
-  // this rank does not own. (A copy of v on rank q lies in a cell of q's
-  // mesh, at most two layers from q's own cells, so some cell not owned
-  // here is at most two layers from v.) The rest stay off the rendezvous.
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
+/// The local nodes another rank can hold as a copy: those within two cell
+/// layers (the ghost depth of extract) of a cell this rank does not own. (A
+/// copy of v on rank q lies in a cell of q's mesh, at most two layers from
+/// q's own cells, so some cell not owned here is at most two layers from v.)
+std::vector<char> near_foreign_cells(const DistributedLevel& lev, int rank) {
   const grid::Mesh& m = lev.mesh;
   const int npc = grid::nodes_per_cell(m.cell_type);
-  std::vector<char> near(n, 0);
+  std::vector<char> near(m.n_nodes(), 0);
   for (int c = 0; c < m.n_cells(); ++c)
     if (lev.cell_owner[c] != rank)
       for (int k = 0; k < npc; ++k) near[m.cell_node(c, k)] = 1;
@@ -244,6 +238,18 @@ void number_copies(MPI_Comm comm, int n_ranks, const std::vector<Key>& keys, Dis
     }
     near.swap(next);
   }
+  return near;
+}
+
+// Only the owned nodes near a foreign cell are published; the rest stay
+// off the rendezvous.
+void number_copies(MPI_Comm comm, int n_ranks, const std::vector<Key>& keys, DistributedLevel& lev) {
+  constexpr int kW = 8 + 1 + 3;  // key, global number, coordinates (as bits)
+  const int n = lev.mesh.n_nodes();
+  if (n_ranks == 1 && n == lev.n_owned_nodes) return;  // no copies: nothing to ask (1 rank: 0.3 s at 386,657 nodes)
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  const std::vector<char> near = near_foreign_cells(lev, rank);
   std::vector<int> dest;
   std::vector<long> items;
   for (int v = 0; v < lev.n_owned_nodes; ++v) {

@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "solver/primal_dual_active_set.hh"
+
 namespace cmg::parallel {
 namespace {
 
@@ -271,16 +273,9 @@ bool DistributedPrimalDualActiveSet::stop_before_step(int k, State& st, Distribu
 // (serial solver, PdasOptions::forcing_max) times ‖F_{k−1}‖, the final
 // accuracy for an unchanged set.
 double DistributedPrimalDualActiveSet::forcing_target(int k, State& st) const {
-  double eta = options_.forcing_max;
-  if (k > 1 && st.f_prev > 0.0) {
-    eta = options_.forcing_gamma * std::pow(st.f / st.f_prev, options_.forcing_exponent);
-    const double safeguard = options_.forcing_gamma * std::pow(st.eta_prev, options_.forcing_exponent);
-    if (safeguard > 0.1) eta = std::max(eta, safeguard);
-    eta = std::min(eta, options_.forcing_max);
-  }
-  if (k > 1 && st.changes == 0) eta = 0.0;
-  st.eta_prev = eta;
-  return std::max(eta * st.f, 0.1 * options_.tolerance * st.s);
+  st.eta_prev = solver::eisenstat_walker_forcing(k, st.f, st.f_prev, st.eta_prev, st.changes != 0, options_.forcing_max,
+                                                 options_.forcing_gamma, options_.forcing_exponent);
+  return std::max(st.eta_prev * st.f, 0.1 * options_.tolerance * st.s);
 }
 
 DistributedPdasResult DistributedPrimalDualActiveSet::solve(Vec x) {

@@ -103,18 +103,10 @@ double ProcessorBlockGaussSeidel::sweep_blocks(Vec x, Vec b, const std::vector<i
 template <int BS>
 double ProcessorBlockGaussSeidel::typed_sweep(Vec x, Vec b, SweepOrder order) {
   if (coupling_ != RankCoupling::coloured) return sweep_blocks<BS>(x, b, nullptr, rows_.ghosts(x), order);
-  // RankColouredOrder: interior blocks, then the interface blocks colour by
-  // colour with the ghosts brought before each colour (reversed backward).
-  const int C = order_.n_colours();
-  const bool communicate = C > 1 || !order_.interface().empty();
   double change = 0.0;
-  if (order == SweepOrder::forward) change += sweep_blocks<BS>(x, b, &order_.interior(), nullptr, order);
-  for (int step = 0; step < C && communicate; ++step) {
-    const int c = order == SweepOrder::forward ? step : C - 1 - step;
-    const double* ghosts = rows_.ghosts(x);
-    if (c == order_.colour()) change += sweep_blocks<BS>(x, b, &order_.interface(), ghosts, order);
-  }
-  if (order == SweepOrder::backward) change += sweep_blocks<BS>(x, b, &order_.interior(), nullptr, order);
+  order_.sweep(rows_, x, order == SweepOrder::forward, [&](const std::vector<int>& blocks, const double* ghosts) {
+    change += sweep_blocks<BS>(x, b, &blocks, ghosts, order);
+  });
   return change;
 }
 

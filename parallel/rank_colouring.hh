@@ -27,6 +27,7 @@
 
 #include <vector>
 
+#include "parallel/local_rows.hh"
 #include "parallel/petsc_handle.hh"
 
 namespace cmg::parallel {
@@ -49,6 +50,23 @@ class RankColouredOrder {
   /// Block indices (node numbers on this rank), ascending.
   const std::vector<int>& interior() const { return interior_; }
   const std::vector<int>& interface() const { return interface_; }
+
+  /// One sweep of x in this order: sweep_blocks(blocks, ghosts) on the
+  /// interior blocks (ghosts nullptr), and for each colour, after a ghost
+  /// update of x through `rows`, on this rank's interface blocks in its
+  /// colour's turn; backward: the reverse. The smoothers' one driver of the
+  /// order. Collective (the ghost updates).
+  template <class SweepBlocks>
+  void sweep(LocalRows& rows, Vec x, bool forward, SweepBlocks&& sweep_blocks) const {
+    const bool communicate = n_colours_ > 1 || !interface_.empty();
+    if (forward) sweep_blocks(interior_, nullptr);
+    for (int step = 0; step < n_colours_ && communicate; ++step) {
+      const int c = forward ? step : n_colours_ - 1 - step;
+      const double* ghosts = rows.ghosts(x);
+      if (c == colour_) sweep_blocks(interface_, ghosts);
+    }
+    if (!forward) sweep_blocks(interior_, nullptr);
+  }
 
  private:
   int colour_ = 0, n_colours_ = 1;

@@ -379,21 +379,24 @@ bool PrimalDualActiveSet::stop_before_step(int k, SolveState& st) const {
   return true;
 }
 
+double eisenstat_walker_forcing(int k, double f, double f_prev, double eta_prev, bool set_changed, double forcing_max,
+                                double gamma, double exponent) {
+  double eta = forcing_max;
+  if (k > 1 && f_prev > 0.0) {
+    eta = gamma * std::pow(f / f_prev, exponent);
+    const double safeguard = gamma * std::pow(eta_prev, exponent);
+    if (safeguard > 0.1) eta = std::max(eta, safeguard);
+    eta = std::min(eta, forcing_max);
+  }
+  if (k > 1 && !set_changed) eta = 0.0;
+  return eta;
+}
+
 // η_k of the inexact inner solve of step k (PdasOptions::forcing_max).
 double PrimalDualActiveSet::forcing_term(int k, SolveState& st) const {
-  double eta = options_.forcing_max;
-  if (k > 1 && st.f_prev > 0.0) {
-    eta = options_.forcing_gamma * std::pow(st.f / st.f_prev, options_.forcing_exponent);
-    const double safeguard = options_.forcing_gamma * std::pow(st.eta_prev, options_.forcing_exponent);
-    if (safeguard > 0.1) eta = std::max(eta, safeguard);
-    eta = std::min(eta, options_.forcing_max);
-  }
-  // An unchanged active set makes the Newton system the linear problem
-  // whose solution is the answer (if the set is right): solve it to the
-  // final tolerance instead of creeping towards it by forcing terms.
-  if (k > 1 && st.changes == 0) eta = 0.0;
-  st.eta_prev = eta;
-  return eta;
+  st.eta_prev = eisenstat_walker_forcing(k, st.f, st.f_prev, st.eta_prev, st.changes != 0, options_.forcing_max,
+                                         options_.forcing_gamma, options_.forcing_exponent);
+  return st.eta_prev;
 }
 
 // Step k on the predicted set: the reduced solve, the new multiplier and

@@ -229,4 +229,14 @@ class PrimalDualActiveSet {
   double setup_seconds_ = 0.0;
 };
 
+/// The Eisenstat–Walker forcing term η_k of step k's inexact inner solve
+/// (their choice 2, safeguarded): η = γ (‖F_k‖/‖F_{k−1}‖)^α, raised to
+/// γ η_{k−1}^α when that exceeds 0.1, at most forcing_max (also at k = 1);
+/// 0 for an unchanged active set after the first step (the Newton system is
+/// then the linear problem whose solution is the answer: solve it to the
+/// final tolerance instead of creeping towards it). Shared by the serial and
+/// the distributed PDAS.
+double eisenstat_walker_forcing(int k, double f, double f_prev, double eta_prev, bool set_changed, double forcing_max,
+                                double gamma, double exponent);
+
 }  // namespace cmg::solver
