@@ -49,10 +49,15 @@ if(TARGET contactmg_parallel)
 endif()
 
 # contactmg-mpi: `contactmg run` on a distributed hierarchy (the parts that
-# run in parallel so far; apps/parallel/mpi_main.cc), without the HDF5 writer.
+# run in parallel so far; apps/parallel/mpi_main.cc).
+# Its solution file is written collectively through Open MPI's parallel
+# libhdf5 (the one PETSc links; Debian: libhdf5-openmpi-dev).
 if(TARGET contactmg_parallel)
+  pkg_check_modules(HDF5_MPI REQUIRED IMPORTED_TARGET GLOBAL hdf5-openmpi)
+  add_library(contactmg_apps_hdf5_mpi STATIC parallel/distributed_xdmf_writer.cc xdmf_writer_none.cc)
+  target_link_libraries(contactmg_apps_hdf5_mpi PUBLIC contactmg_apps contactmg_parallel PkgConfig::HDF5_MPI)
   add_executable(contactmg-mpi parallel/mpi_main.cc parallel/mpi_level.cc)
-  target_link_libraries(contactmg-mpi PRIVATE contactmg_apps contactmg_apps_nohdf5 contactmg_parallel CLI11::CLI11
+  target_link_libraries(contactmg-mpi PRIVATE contactmg_apps contactmg_apps_hdf5_mpi contactmg_parallel CLI11::CLI11
     fmt::fmt)
   install(TARGETS contactmg-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

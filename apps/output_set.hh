@@ -41,6 +41,7 @@ class OutputSet {
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
 
+  const std::string& run_id() const { return run_id_; }
   /// The run folder: writers put the set's files here.
   const std::string& folder() const { return folder_; }
   /// Declares `file_name` (a plain name, no '/') a member of the set: after

@@ -10,65 +10,13 @@
 #include <memory>
 #include <stdexcept>
 
+#include "apps/xdmf_text.hh"
 #include "grid/bodies.hh"
 
 namespace cmg::apps {
 namespace {
 
-const char* xdmf_topology(grid::CellType t) {
-  switch (t) {
-    case grid::CellType::tri3:
-      return "Triangle";
-    case grid::CellType::quad4:
-      return "Quadrilateral";
-    case grid::CellType::tet4:
-      return "Tetrahedron";
-    case grid::CellType::hex8:
-      return "Hexahedron";
-  }
-  return "Mixed";
-}
-
-const char* attribute_type(int components) {
-  return components == 1 ? "Scalar" : components == 3 ? "Vector" : components == 6 ? "Tensor6" : "Matrix";
-}
-
-std::string topology_xml(const std::string& indent, const char* type, std::size_t n_cells, int per_cell,
-                         const std::string& h5_name, const std::string& dataset) {
-  return fmt::format(
-      "{0}   <Topology TopologyType=\"{1}\" NumberOfElements=\"{2}\">\n{0}    <DataItem Dimensions=\"{2} {3}\" "
-      "NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{4}:{5}</DataItem>\n{0}   </Topology>\n",
-      indent, type, n_cells, per_cell, h5_name, dataset);
-}
-
-std::string geometry_xml(const std::string& indent, std::size_t n_nodes, const std::string& h5_name,
-                         const std::string& dataset) {
-  return fmt::format(
-      "{0}   <Geometry GeometryType=\"XYZ\">\n{0}    <DataItem Dimensions=\"{1} 3\" NumberType=\"Float\" "
-      "Precision=\"8\" Format=\"HDF\">{2}:{3}</DataItem>\n{0}   </Geometry>\n",
-      indent, n_nodes, h5_name, dataset);
-}
-
-std::string attribute_xml(const std::string& indent, const Field& f, std::size_t n, const std::string& h5_name,
-                          const std::string& dataset) {
-  return fmt::format(
-      "{0}   <Attribute Name=\"{1}\" AttributeType=\"{2}\" Center=\"{3}\">\n{0}    <DataItem Dimensions=\"{4} "
-      "{5}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{6}:{7}</DataItem>\n{0}   </Attribute>\n",
-      indent, f.name, attribute_type(f.components), f.center == Field::Center::node ? "Node" : "Cell", n, f.components,
-      h5_name, dataset);
-}
-
-std::string information_xml(const std::string& run_id, const std::string& status) {
-  return fmt::format("  <Information Name=\"run_id\" Value=\"{}\"/>\n  <Information Name=\"status\" Value=\"{}\"/>\n",
-                     run_id, status);
-}
-
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
-}
+using xdmf::write_text;
 
 /// The number of a field's entities in `mesh`; a field of another size is a programming error.
 std::size_t check_field_size(const Field& f, const grid::Mesh& mesh) {
@@ -171,8 +119,9 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
       const std::string indent = split ? "  " : "";
       grids += fmt::format("{}  <Grid Name=\"{}\" GridType=\"Uniform\">\n", indent,
                            (split ? mesh.bodies[b].name : name) + grid_suffix);
-      grids += topology_xml(indent, xdmf_topology(mesh.cell_type), n_cells, npc, h5_name, prefix + "/mesh/topology");
-      grids += geometry_xml(indent, n_nodes, h5_name, prefix + "/mesh/geometry");
+      grids +=
+          xdmf::topology(indent, xdmf::topology_name(mesh.cell_type), n_cells, npc, h5_name, prefix + "/mesh/topology");
+      grids += xdmf::geometry(indent, n_nodes, h5_name, prefix + "/mesh/geometry");
       for (const Field& f : fields) {
         check_field_size(f, mesh);
         const std::vector<int>& entities = f.center == Field::Center::node ? part.nodes : part.cells;
@@ -184,7 +133,7 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
         const hsize_t n = entities.size();
         file.write(prefix + "/fields/" + f.name, split ? values.data() : f.values.data(), n, f.components,
                    H5T_NATIVE_DOUBLE);
-        grids += attribute_xml(indent, f, n, h5_name, prefix + "/fields/" + f.name);
+        grids += xdmf::attribute(indent, f, n, h5_name, prefix + "/fields/" + f.name);
       }
       grids += indent + "  </Grid>\n";
     }
@@ -196,7 +145,7 @@ void write_xdmf(const std::string& directory, const std::string& name, const gri
 
   std::string x;
   x += "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
-  x += information_xml(mark.run_id, status);
+  x += xdmf::information(mark.run_id, status);
   if (split)
     x += fmt::format("  <Grid Name=\"{}{}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n", name, grid_suffix);
   x += grids;
@@ -219,7 +168,7 @@ struct XdmfTimeSeries::Impl {
 
   void write_light(const std::string& status, const std::string& suffix) const {
     std::string x = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
-    x += information_xml(run_id, status);
+    x += xdmf::information(run_id, status);
     x += fmt::format("  <Grid Name=\"{}{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n", name, suffix);
     x += steps;
     x += "  </Grid>\n </Domain>\n</Xdmf>\n";
@@ -245,13 +194,15 @@ XdmfTimeSeries::XdmfTimeSeries(const std::string& directory, const std::string& 
   const int npc = grid::nodes_per_cell(mesh.cell_type);
   m.file->write("/mesh/geometry", mesh.nodes.data()->data(), mesh.nodes.size(), 3, H5T_NATIVE_DOUBLE);
   m.file->write("/mesh/topology", mesh.cells.data(), mesh.n_cells(), npc, H5T_NATIVE_INT);
-  m.topology = topology_xml("   ", xdmf_topology(mesh.cell_type), mesh.n_cells(), npc, m.h5_name, "/mesh/topology") +
-               geometry_xml("   ", mesh.nodes.size(), m.h5_name, "/mesh/geometry");
+  m.topology =
+      xdmf::topology("   ", xdmf::topology_name(mesh.cell_type), mesh.n_cells(), npc, m.h5_name, "/mesh/topology") +
+      xdmf::geometry("   ", mesh.nodes.size(), m.h5_name, "/mesh/geometry");
   if (surface) {
     m.has_surface = true;
     m.surface_name = surface->name;
     m.file->write("/surface/topology", surface->triangles.data()->data(), surface->triangles.size(), 3, H5T_NATIVE_INT);
-    m.surface_topology = topology_xml("   ", "Triangle", surface->triangles.size(), 3, m.h5_name, "/surface/topology");
+    m.surface_topology =
+        xdmf::topology("   ", "Triangle", surface->triangles.size(), 3, m.h5_name, "/surface/topology");
     int top = -1;
     for (const auto& t : surface->triangles) top = std::max({top, t[0], t[1], t[2]});
     m.n_surface_points = static_cast<std::size_t>(top + 1);
@@ -280,7 +231,7 @@ void XdmfTimeSeries::add_step(double time, const std::vector<Field>& fields,
   for (const Field& f : fields) {
     const std::size_t n = check_field_size(f, *m.mesh);
     m.file->write(step + "/fields/" + f.name, f.values.data(), n, f.components, H5T_NATIVE_DOUBLE);
-    body += attribute_xml("   ", f, n, m.h5_name, step + "/fields/" + f.name);
+    body += xdmf::attribute("   ", f, n, m.h5_name, step + "/fields/" + f.name);
   }
   body += "    </Grid>\n";
   if (!m.has_surface) {
@@ -293,7 +244,7 @@ void XdmfTimeSeries::add_step(double time, const std::vector<Field>& fields,
     m.steps += body;
     m.steps += fmt::format("    <Grid Name=\"{} {}\" GridType=\"Uniform\">\n", m.surface_name, k);
     m.steps += m.surface_topology;
-    m.steps += geometry_xml("   ", surface_points.size(), m.h5_name, step + "/surface/geometry");
+    m.steps += xdmf::geometry("   ", surface_points.size(), m.h5_name, step + "/surface/geometry");
     m.steps += "    </Grid>\n   </Grid>\n";
   }
   ++m.n_steps;

@@ -8,6 +8,7 @@ PACKAGES=(build-essential cmake ninja-build pkg-config
   strace             # the kill test of the output set (CTest output_kill)
   clang-14 libclang-rt-14-dev  # the libFuzzer harnesses (scripts/run_fuzz.sh)
   libpetsc-real-dev   # optional: contactmg-petsc (petsc-rsls/ssls of compare), contactmg-mpi, contactmg::parallel
+  libhdf5-openmpi-dev # contactmg-mpi's solution file (parallel HDF5, the one PETSc links)
   openmpi-bin)        # mpiexec for contactmg-mpi and its tests
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -95,11 +95,14 @@ if(TARGET contactmg_parallel AND MPIEXEC_EXECUTABLE)
     set_tests_properties(parallel_np${np} PROPERTIES TIMEOUT ${test_timeout} PROCESSORS ${np}
       ENVIRONMENT "${test_environment};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
-  # contactmg-mpi run against contactmg run on shipped parameter files.
+  # contactmg-mpi run against contactmg run on shipped parameter files
+  # (reports, and the solution files by compare_solution_files).
   if(TARGET contactmg AND TARGET contactmg-mpi AND Python3_Interpreter_FOUND)
+    add_executable(compare_solution_files mpi/compare_solution_files.cc)
+    target_link_libraries(compare_solution_files PRIVATE PkgConfig::HDF5_MPI MPI::MPI_C)
     add_test(NAME parallel_run_against_serial COMMAND ${Python3_EXECUTABLE}
       ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_against_serial.py $<TARGET_FILE:contactmg> $<TARGET_FILE:contactmg-mpi>
-      ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/data)
+      ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/data $<TARGET_FILE:compare_solution_files>)
     set_tests_properties(parallel_run_against_serial PROPERTIES TIMEOUT ${test_timeout} PROCESSORS 2)
     # A rank killed mid-run ends the whole run: non-zero, the rank named, no report.
     add_test(NAME parallel_kill_rank COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/kill_rank_test.py

@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 #include <mpi.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 
 #include "apps/constrained_solve.hh"
+#include "apps/run_output.hh"
 #include "contact/assembly.hh"
 #include "parallel/distributed_monotone_multigrid.hh"
 #include "parallel/distributed_multigrid.hh"
@@ -429,5 +432,65 @@ void report_contact(const parallel::DistributedGridHierarchy& h, const LevelProb
 }
 
 void to_global(const LevelProblem& p, Vec x) { rotate(x, p.sys.frames, p.sys.block_size, true); }
+
+solver::Vector local_values(const parallel::DistributedLevel& level, int d, Vec x) {
+  const long n = static_cast<long>(level.mesh.n_nodes()) * d;
+  std::vector<PetscInt> global(n);
+  for (long i = 0; i < n; ++i) global[i] = static_cast<PetscInt>(level.node_global[i / d] * d + i % d);
+  parallel::Handle<IS> from;
+  CMG_PETSC_CALL(
+      ISCreateGeneral(PETSC_COMM_SELF, static_cast<PetscInt>(n), global.data(), PETSC_USE_POINTER, from.out()));
+  solver::Vector out(n);
+  parallel::Handle<Vec> local;
+  CMG_PETSC_CALL(VecCreateSeqWithArray(PETSC_COMM_SELF, 1, static_cast<PetscInt>(n), out.data(), local.out()));
+  parallel::Handle<VecScatter> scatter;
+  CMG_PETSC_CALL(VecScatterCreate(x, from, local, nullptr, scatter.out()));
+  CMG_PETSC_CALL(VecScatterBegin(scatter, x, local, INSERT_VALUES, SCATTER_FORWARD));
+  CMG_PETSC_CALL(VecScatterEnd(scatter, x, local, INSERT_VALUES, SCATTER_FORWARD));
+  return out;
+}
+
+std::vector<Field> output_fields(const ProblemData& data, const parallel::DistributedGridHierarchy& h,
+                                 const LevelProblem& p, Vec x) {
+  const parallel::DistributedLevel& level = h.level(p.level);
+  const grid::Mesh& mesh = level.mesh;
+  const int d = p.sys.block_size;
+  parallel::Handle<Vec> u;
+  CMG_PETSC_CALL(VecDuplicate(x, u.out()));
+  CMG_PETSC_CALL(VecCopy(x, u));
+  to_global(p, u);
+  Json ignored = Json::object();
+  std::vector<Field> fields = solution_fields(data, mesh, local_values(level, d, u), nullptr, ignored);
+  if (p.signorini) {
+    // As ContactProblem::summarize: the residual r̃ = b̃ − Ãx̃ in the frames,
+    // active within round-off of the geometry's size.
+    parallel::Handle<Vec> res;
+    CMG_PETSC_CALL(VecDuplicate(x, res.out()));
+    CMG_PETSC_CALL(MatMult(p.sys.A, x, res));
+    CMG_PETSC_CALL(VecAYPX(res, -1.0, p.sys.b));
+    double lo[3], hi[3], glo[3], ghi[3];
+    for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
+    for (const grid::Point& q : mesh.nodes)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
+    MPI_Allreduce(lo, glo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(hi, ghi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    const double extent = std::hypot(ghi[0] - glo[0], ghi[1] - glo[1], ghi[2] - glo[2]);
+    const contact::ContactSummary s = contact::summarize_contact(
+        *p.signorini, mesh, local_values(level, d, x), local_values(level, d, res), 1e-12 * std::max(extent, 1.0));
+    std::vector<int> nodes;
+    for (const contact::ContactNode& c : p.signorini->nodes()) nodes.push_back(c.node);
+    add_contact_fields(mesh, nodes, s, fields);
+  } else if (!p.lower.empty()) {
+    // The obstacle problem: a node is active where its value sits on a bound.
+    Field act{Field::Center::node, "active", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
+    const PetscScalar* xa = nullptr;
+    CMG_PETSC_CALL(VecGetArrayRead(x, &xa));
+    for (std::size_t i = 0; i < p.lower.size(); ++i)
+      if (!p.sys.fixed[i] && (xa[i] == p.lower[i] || xa[i] == p.upper[i])) act.values[i / d] = 1.0;
+    CMG_PETSC_CALL(VecRestoreArrayRead(x, &xa));
+    fields.push_back(std::move(act));
+  }
+  return fields;
+}
 
 }  // namespace cmg::apps::mpi

@@ -13,6 +13,7 @@
 #include "apps/json.hh"
 #include "apps/problem_data.hh"
 #include "apps/run_config.hh"
+#include "apps/xdmf_writer.hh"
 #include "contact/signorini.hh"
 #include "parallel/communication.hh"
 #include "parallel/distributed_system.hh"
@@ -74,5 +75,17 @@ void report_contact(const parallel::DistributedGridHierarchy& h, const LevelProb
 
 /// x from the level's frames into global coordinates, in place.
 void to_global(const LevelProblem& p, Vec x);
+
+/// The values of x (owned dofs) at every node of the level's local mesh,
+/// owned nodes and copies (node-major, d per node). Collective.
+solver::Vector local_values(const parallel::DistributedLevel& level, int d, Vec x);
+
+/// The solution file's fields of the level, as contactmg run writes them
+/// (apps/run_output.hh: displacement or solution, stress and von Mises,
+/// material id; contact pressure, gap and active flags with an obstacle, or
+/// the active flags of an obstacle problem), computed on the rank's local
+/// mesh; x in the level's frames. Collective.
+std::vector<Field> output_fields(const ProblemData& data, const parallel::DistributedGridHierarchy& h,
+                                 const LevelProblem& p, Vec x);
 
 }  // namespace cmg::apps::mpi

@@ -13,8 +13,11 @@
 // petsc-ssls; on the
 // finest level or on all levels, nested or not (solver.levels,
 // solver.nested). Everything else (mortar pairs, pgs, large
-// deformations, the discretization stop, solution files) is refused with a
-// message naming the key, not ignored.
+// deformations, the discretization stop, per-level solution files) is
+// refused with a message naming the key, not ignored. The solution file of
+// the finest level (output.write) is one HDF5 file written by all ranks and
+// one XDMF file (apps/parallel/distributed_xdmf_writer.hh), published as
+// contactmg run's output set (out/NAME.xdmf, out/NAME.h5).
 //
 // `compare` runs every solver on the finest level of one distributed problem
 // in this one run, each from the same start, and measures each solution
@@ -37,6 +40,8 @@
 
 #include "apps/json.hh"
 #include "apps/mesh_input.hh"
+#include "apps/output_set.hh"
+#include "apps/parallel/distributed_xdmf_writer.hh"
 #include "apps/parallel/mpi_level.hh"
 #include "apps/parameters.hh"
 #include "apps/problem_data.hh"
@@ -51,7 +56,7 @@ using apps::InputError;
 namespace mpi = apps::mpi;
 
 struct Options {
-  std::string parameter_file, json_report;
+  std::string parameter_file, json_report, output_directory = "out";
   std::vector<std::string> overrides, solvers;  // solvers: compare's --solvers
   bool quiet = false;
 };
@@ -78,8 +83,7 @@ void check_supported(const apps::RunConfig& c, const std::vector<std::string>& t
   if (c.solver.pre_smoothing != c.solver.post_smoothing)
     refuse("solver.pre_smoothing different from solver.post_smoothing");
   if (c.solver.smoother != "symmetric") refuse(fmt::format("solver.smoother = \"{}\"", c.solver.smoother));
-  if (c.write_output)
-    throw InputError(c.file + ": contactmg-mpi writes no solution files yet: set output.write = false");
+  if (c.write_output && c.output_per_level) refuse("output.per_level = true (contactmg-mpi writes the finest level)");
 }
 
 /// The input, read on every rank, its errors agreed on collectively, and the
@@ -148,11 +152,12 @@ struct LevelOutcome {
   apps::Json report = apps::Json::object();
   parallel::Handle<Vec> u;
   bool converged = false;
+  std::vector<apps::Field> fields;  ///< the solution file's, on the local mesh (when asked for)
 };
 
 LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& data,
                          const parallel::DistributedGridHierarchy& h, int level, const LevelOutcome* previous,
-                         bool quiet, int rank) {
+                         bool quiet, int rank, bool with_fields) {
   const mpi::LevelProblem p = mpi::assemble_level(cfg, data, h, level);
   parallel::Handle<Vec> x = mpi::start_vector(h, p, previous ? previous->u.get() : nullptr);
   LevelOutcome out;
@@ -184,9 +189,44 @@ LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& da
         level + h.replicated_refinements(), fine.n_global_nodes * d, h.n_ranks(), cfg.solver.type,
         out.converged ? "converged" : "did NOT converge", s.iterations, energy, p.assembly_seconds, s.setup_seconds,
         s.solve_seconds);
+  if (with_fields) out.fields = mpi::output_fields(data, h, p, x);
   mpi::to_global(p, x);  // the solution in global coordinates
   out.u = std::move(x);
   return out;
+}
+
+/// The solution file of the finest level: rank 0 makes the run folder and
+/// the run id, every rank writes its part (apps/parallel/
+/// distributed_xdmf_writer.hh). `set` gets rank 0's unpublished set.
+void write_solution_file(const Options& o, const apps::RunConfig& cfg, const parallel::DistributedLevel& level,
+                         const std::vector<apps::Field>& fields, bool converged, int rank,
+                         std::optional<apps::OutputSet>& set) {
+  std::string folder, run_id, error;
+  if (rank == 0) {
+    try {
+      run_id = apps::make_run_id();
+      set.emplace(o.output_directory, cfg.output_name, run_id);
+      folder = set->folder();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  auto broadcast = [](std::string& v) {
+    int n = static_cast<int>(v.size());
+    MPI_Bcast(&n, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    v.resize(n);
+    MPI_Bcast(v.data(), n, MPI_CHAR, 0, MPI_COMM_WORLD);
+  };
+  broadcast(error);
+  if (!error.empty()) throw std::runtime_error(error);
+  broadcast(folder);
+  broadcast(run_id);
+  mpi::write_distributed_xdmf(MPI_COMM_WORLD, folder, cfg.output_name, level, fields,
+                              apps::OutputMark{run_id, converged});
+  if (set) {
+    set->add(cfg.output_name + ".h5");
+    set->add(cfg.output_name + ".xdmf");
+  }
 }
 
 int run(const Options& o, int rank, int ranks) {
@@ -215,7 +255,8 @@ int run(const Options& o, int rank, int ranks) {
   std::optional<LevelOutcome> last;
   bool all_converged = true;
   for (int l : levels) {
-    LevelOutcome lo = solve_level(cfg, in->data, h, l, cfg.solver.nested && last ? &*last : nullptr, o.quiet, rank);
+    LevelOutcome lo = solve_level(cfg, in->data, h, l, cfg.solver.nested && last ? &*last : nullptr, o.quiet, rank,
+                                  cfg.write_output && l == levels.back());
     all_converged = all_converged && lo.converged;
     report["levels"].push_back(lo.report);
     last = std::move(lo);
@@ -224,11 +265,24 @@ int run(const Options& o, int rank, int ranks) {
   for (const char* key : {"level", "dofs", "energy", "iterations", "converged", "contact_force", "active_nodes",
                           "active_dofs", "energy_increases", "owned_dofs_per_rank"})
     if (last->report.has(key)) report[key] = last->report.at(key);
+  std::optional<apps::OutputSet> files;  // rank 0's; published after the collective write
+  if (cfg.write_output) {
+    const double t = MPI_Wtime();
+    write_solution_file(o, cfg, h.level(levels.back()), last->fields, all_converged, rank, files);
+    report["run_id"] = files ? files->run_id() : std::string();
+    report["time_output"] = mpi::max_over_ranks(MPI_Wtime() - t);
+  }
   const double t_total = mpi::max_over_ranks(MPI_Wtime() - t0);
   report["time_mesh"] = in->t_mesh;
   report["time_hierarchy"] = in->t_hierarchy;
   report["time_total"] = t_total;
   if (rank != 0) return all_converged ? 0 : 1;
+  if (files) {
+    files->publish();
+    if (!o.quiet)
+      fmt::print("output: {}/{}.xdmf (run {}{})\n", o.output_directory, cfg.output_name, files->run_id(),
+                 all_converged ? "" : ", NOT CONVERGED");
+  }
   fmt::print("contactmg-mpi: {} on {} rank(s): mesh {:.2f} s, hierarchy {:.2f} s, total {:.2f} s{}\n", cfg.problem,
              ranks, in->t_mesh, in->t_hierarchy, t_total, all_converged ? "" : "; a level did NOT converge");
   write_report(report, o.json_report);
@@ -338,6 +392,7 @@ int main(int argc, char** argv) {
     cmd->add_option("--json", o.json_report, "write the JSON report to this file (rank 0)");
   }
   run_cmd->add_flag("--quiet,-q", o.quiet, "no iteration table");
+  run_cmd->add_option("--output", o.output_directory, "output directory (HDF5/XDMF, written collectively)");
   compare_cmd->add_option("--solvers", solver_list,
                           "comma-separated solvers (default: all parallel ones: tnnmg,mmg,pdas-mg,pdas-cholmod,"
                           "petsc-rsls,petsc-ssls; mg,mg-cg for linear problems)");

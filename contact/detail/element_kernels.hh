@@ -111,24 +111,35 @@ class MaterialCache {
 // Adds the element matrix K (NN*B square, node-major) of the cell with the
 // given nodes into the block pattern of A. A node's row holds its few
 // neighbours (7 in a regular triangulation, about 15 for tetrahedra, 27 for
-// hexahedra), sorted: a linear scan finds a column faster than bisection
-// (measured: the tri3 loop at 1.4e6 nodes in 0.6x the time).
+// hexahedra), sorted: with the cell's nodes sorted too, one forward walk
+// along each row finds all NN columns (a linear scan per column beat
+// bisection; the walk beats the scans on hexahedra, 0.79x the time on a
+// 60³ hex8 cube, and ties on simplices, where the loop waits on memory).
 template <int NN, int B>
 void scatter(const DofMap& dofs, const int* nodes, const double (&K)[NN * B][NN * B], solver::Matrix& A) {
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   double* val = A.valuePtr();
+  // The cell's local nodes in increasing column order (insertion sort: NN ≤ 8).
+  int order[NN], col[NN];
+  for (int a = 0; a < NN; ++a) {
+    const int c = dofs.first_dof(nodes[a]);
+    int p = a;
+    for (; p > 0 && col[p - 1] > c; --p) col[p] = col[p - 1], order[p] = order[p - 1];
+    col[p] = c, order[p] = a;
+  }
   for (int a = 0; a < NN; ++a) {
     const int row0 = dofs.first_dof(nodes[a]);
-    const int* cols = inner + outer[row0];
-    const int len = outer[row0 + 1] - outer[row0];
-    for (int b = 0; b < NN; ++b) {
-      const int col = dofs.first_dof(nodes[b]);
-      int k = 0;
-      while (k < len && cols[k] != col) k += B;
+    const int start = outer[row0];
+    const int* cols = inner + start;
+    const int len = outer[row0 + 1] - start;
+    int k = 0;
+    for (int s = 0; s < NN; ++s) {
+      while (k < len && cols[k] != col[s]) k += B;
       if (k >= len) throw std::logic_error("stiffness assembly: matrix lacks the mesh's sparsity pattern");
+      const int b = order[s];
       for (int i = 0; i < B; ++i) {
-        double* dst = val + outer[row0 + i] + k;
+        double* dst = val + outer[row0 + i] + k;  // the B rows of a node share the column list
         for (int j = 0; j < B; ++j) dst[j] += K[a * B + i][b * B + j];
       }
     }

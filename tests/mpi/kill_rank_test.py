@@ -2,10 +2,13 @@
 """A rank of `mpiexec -n 2 contactmg-mpi run` killed in the middle of the run
 (SIGKILL, as a crash or the batch system would): the whole run must end
 (no hang), with a non-zero exit status, a message naming the dead rank,
-and no JSON report that looks complete.
+no JSON report that looks complete, and the solution files of the run
+before it still the visible ones (out/NAME.xdmf and out/NAME.h5 of the
+earlier run id, no file of the killed run under those names).
 
 usage: kill_rank_test.py CONTACTMG_MPI MPIEXEC DATA_DIR
 """
+import json
 import os
 import signal
 import subprocess
@@ -37,10 +40,27 @@ def ranks_of(parent):
     return sorted(out)
 
 
+def visible_run_id(out_dir):
+    """The run id of the visible solution file (its XDMF's <Information>)."""
+    with open(os.path.join(out_dir, "membrane_obstacle.xdmf")) as f:
+        text = f.read()
+    return text.split('Name="run_id" Value="', 1)[1].split('"', 1)[0]
+
+
 with tempfile.TemporaryDirectory() as tmp:
     report = os.path.join(tmp, "report.json")
-    p = subprocess.Popen([mpiexec, "-n", "2", contactmg_mpi, "run", os.path.join(data, "membrane_obstacle.toml"),
-                          "--set", "mesh.levels=8", "--set", "output.write=false", "--set", "solver.tolerance=1e-14",
+    out_dir = os.path.join(tmp, "out")
+    membrane = os.path.join(data, "membrane_obstacle.toml")
+    # A complete earlier run whose files must survive the killed one.
+    subprocess.run([mpiexec, "-n", "2", contactmg_mpi, "run", membrane, "--set", "mesh.levels=2", "-q",
+                    "--output", out_dir, "--json", report], env=env, check=True, stdout=subprocess.DEVNULL)
+    with open(report) as f:
+        earlier = json.load(f)["run_id"]
+    os.remove(report)
+    if visible_run_id(out_dir) != earlier:
+        sys.exit(f"FAILED: the first run's files are not the visible ones ({visible_run_id(out_dir)}, {earlier})")
+    p = subprocess.Popen([mpiexec, "-n", "2", contactmg_mpi, "run", membrane,
+                          "--set", "mesh.levels=8", "--set", "solver.tolerance=1e-14", "--output", out_dir,
                           "-q", "--json", report], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     ranks = []
     for _ in range(100):  # until both ranks are up
@@ -68,5 +88,9 @@ with tempfile.TemporaryDirectory() as tmp:
         failures.append("no message naming the rank")
     if os.path.exists(report):
         failures.append("a complete-looking report was written")
+    if visible_run_id(out_dir) != earlier:
+        failures.append("the visible solution file is no longer the earlier run's")
+    if not os.path.exists(os.path.join(out_dir, "membrane_obstacle.h5")):
+        failures.append("the earlier run's .h5 is gone")
     if failures:
         sys.exit("FAILED: " + "; ".join(failures))

@@ -7,7 +7,11 @@ active nodes; `contactmg-mpi compare` with every solver agreeing with the
 reference to 1e-8 in the energy norm; and bad input refused with exit status
 2 and a message naming the key (also when only one rank finds it).
 
-usage: run_against_serial.py CONTACTMG CONTACTMG_MPI MPIEXEC DATA_DIR
+The solution files too: on some of the cases both runs write their
+XDMF/HDF5 pair and compare_solution_files matches every field of the serial
+file with the parallel one (nodes by their coordinates) to 1e-7 relative.
+
+usage: run_against_serial.py CONTACTMG CONTACTMG_MPI MPIEXEC DATA_DIR COMPARE_SOLUTION_FILES
 """
 import json
 import os
@@ -15,10 +19,17 @@ import subprocess
 import sys
 import tempfile
 
-contactmg, contactmg_mpi, mpiexec, data = sys.argv[1:5]
+contactmg, contactmg_mpi, mpiexec, data, compare_files = sys.argv[1:6]
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1", OPENBLAS_NUM_THREADS="1")
 failures = []
+
+
+def r_id(report):
+    """The run id of a contactmg-mpi report."""
+    return json.load(open(report))["run_id"]
+
+
 cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          ("cube.toml", ["mesh.levels=2"]),
          ("square.toml", ["mesh.levels=4"]),
@@ -26,6 +37,12 @@ cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          ("indentation.toml", ["mesh.levels=2"]),       # Signorini, sphere obstacle: rotated frames
          ("hertz_cylinder.toml", ["mesh.levels=3"]),    # Signorini in 2D (plane strain)
          ("quarter_sphere.toml", ["mesh.levels=1"]),    # elasticity with symmetry planes
+         # the solution files compared too ("files"): scalar obstacle, Signorini with plane and
+         # sphere (rotated frames), 2D elasticity
+         ("membrane_obstacle.toml", ["mesh.levels=3"], [], "files"),
+         ("hertz_sphere.toml", ["mesh.levels=1"], [], "files"),
+         ("indentation.toml", ["mesh.levels=1"], [], "files"),
+         ("square.toml", ["mesh.levels=3"], [], "files"),
          # nested iteration over all levels (every level compared)
          ("membrane_obstacle.toml", ["mesh.levels=5", "solver.levels=all", "solver.nested=true"]),
          ("hertz_sphere.toml", ["mesh.levels=2", "solver.levels=all", "solver.nested=true"]),
@@ -43,19 +60,33 @@ cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          ("membrane_obstacle.toml", ["mesh.levels=4"], ["solver.type=petsc-ssls"]),
          ("hertz_sphere.toml", ["mesh.levels=1"], ["solver.type=petsc-rsls"])]
 with tempfile.TemporaryDirectory() as tmp:
-    for name, sets, *mpi_only in cases:
-        mpi_only = mpi_only[0] if mpi_only else []
-        args = sum((["--set", s] for s in sets + ["output.write=false"]), [])
+    for name, sets, *rest in cases:
+        mpi_only = rest[0] if rest else []
+        files = len(rest) > 1 and rest[1] == "files"
+        stem = name[:-len(".toml")]
+        args = sum((["--set", s] for s in sets + ([] if files else ["output.write=false"])), [])
         mpi_args = args + sum((["--set", s] for s in mpi_only), [])
         serial_json = os.path.join(tmp, "serial.json")
-        subprocess.run([contactmg, "run", os.path.join(data, name), "-q", "--json", serial_json] + args,
+        subprocess.run([contactmg, "run", os.path.join(data, name), "-q", "--json", serial_json,
+                        "--output", os.path.join(tmp, "serial_out")] + args,
                        check=True, env=env, stdout=subprocess.DEVNULL)
         serial_levels = json.load(open(serial_json))["levels"]
         level = serial_levels[-1]
         for ranks in (1, 2, 4):
             mpi_json = os.path.join(tmp, "mpi.json")
+            mpi_out = os.path.join(tmp, f"mpi_out_{ranks}")
             subprocess.run([mpiexec, "-n", str(ranks), contactmg_mpi, "run", os.path.join(data, name), "-q",
-                            "--json", mpi_json] + mpi_args, check=True, env=env, stdout=subprocess.DEVNULL)
+                            "--json", mpi_json, "--output", mpi_out] + mpi_args,
+                           check=True, env=env, stdout=subprocess.DEVNULL)
+            if files:
+                c = subprocess.run([compare_files, os.path.join(tmp, "serial_out", stem + ".h5"),
+                                    os.path.join(mpi_out, stem + ".h5"), "1e-7"], env=env, capture_output=True,
+                                   text=True)
+                print(f"{name} on {ranks} ranks, solution files:\n  " + c.stdout.strip().replace("\n", "\n  "))
+                xdmf = os.path.join(mpi_out, stem + ".xdmf")
+                if c.returncode != 0 or not os.path.exists(xdmf) or r_id(mpi_json) not in open(xdmf).read():
+                    failures.append(f"{name} on {ranks} ranks: solution files differ or are incomplete "
+                                    f"({c.stdout.strip()} {c.stderr.strip()})")
             r = json.load(open(mpi_json))
             e_s, e_p = level["energy"], r["energy"]
             line = (f"{name} on {ranks} ranks: energy {e_p:.12e} (serial {e_s:.12e}), "
@@ -105,7 +136,7 @@ with tempfile.TemporaryDirectory() as tmp:
     for name, sets, expect in [
             ("hertz_two_cylinders.toml", [], "[[contact.pair]]"),
             ("membrane_obstacle.toml", ["obstacle.upper=-1"], "is not ≤ obstacle.upper"),
-            ("membrane_obstacle.toml", ["output.write=true"], "output.write = false"),
+            ("membrane_obstacle.toml", ["output.write=true", "output.per_level=true"], "output.per_level"),
             ("membrane_obstacle.toml", ["solver.type=pgs"], "solver 'pgs'")]:
         args = sum((["--set", s] for s in sets + (["output.write=false"] if "output.write=true" not in sets else [])), [])
         p = subprocess.run([mpiexec, "-n", "2", contactmg_mpi, "run", os.path.join(data, name)] + args, env=env,
