@@ -119,6 +119,8 @@ SolverOutcome run_tnnmg(const RunConfig& cfg, const parallel::DistributedGridHie
   to.tolerance = cfg.solver.tolerance;
   to.max_iterations = cfg.solver.max_iterations;
   to.relative_to_iterate = true;  // contactmg run's criterion (contact::ContactSolveOptions)
+  to.discretization_stop = cfg.solver.discretization_stop && p.nested_start;
+  to.discretization_fraction = cfg.solver.discretization_fraction;
   SolverOutcome out;
   double t = MPI_Wtime();
   parallel::DistributedTnnmg tnnmg(h, p.sys, p.lower, p.upper, to, p.level);
@@ -131,6 +133,7 @@ SolverOutcome run_tnnmg(const RunConfig& cfg, const parallel::DistributedGridHie
   report["history"] = correction_history(r.corrections, r.energies, r.active);
   report["energy_increases"] = r.energy_increases;
   report["truncation_updates"] = r.truncation_updates;
+  report["stop_reason"] = r.reason;
   report_communication(report, r.communication, r.iterations);
   report["active_dofs"] = r.active.empty() ? 0L : r.active.back();
   report["tnnmg_phases"] = Json::object();
@@ -150,6 +153,8 @@ SolverOutcome run_mmg(const RunConfig& cfg, const parallel::DistributedGridHiera
   mo.tolerance = cfg.solver.tolerance;
   mo.max_iterations = cfg.solver.max_iterations;
   mo.relative_to_iterate = true;  // contactmg run's criterion
+  mo.discretization_stop = cfg.solver.discretization_stop && p.nested_start;
+  mo.discretization_fraction = cfg.solver.discretization_fraction;
   SolverOutcome out;
   double t = MPI_Wtime();
   parallel::DistributedMonotoneMultigrid mmg(h, p.sys, p.lower, p.upper, mo, p.level);
@@ -162,6 +167,7 @@ SolverOutcome run_mmg(const RunConfig& cfg, const parallel::DistributedGridHiera
   report["history"] = correction_history(r.corrections, r.energies, r.active);
   report["energy_increases"] = r.energy_increases;
   report["truncation_updates"] = r.truncation_updates;
+  report["stop_reason"] = r.reason;
   report["coarse_cutbacks"] = r.cutbacks;
   Json monotone = Json::array();
   for (char m : r.monotone_levels) monotone.push_back(m ? "monotone" : "conservative");

@@ -46,6 +46,7 @@ struct LevelProblem {
   parallel::DistributedLinearSystem sys;
   std::optional<contact::SignoriniContact> signorini;
   std::vector<double> lower, upper;  ///< per owned dof (constrained problems)
+  bool nested_start = false;         ///< the start is the coarser level's solution (the discretization stop)
   double assembly_seconds = 0.0;     ///< slowest rank
 };
 LevelProblem assemble_level(const RunConfig& cfg, const ProblemData& data, const parallel::DistributedGridHierarchy& h,

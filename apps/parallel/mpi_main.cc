@@ -12,8 +12,9 @@
 // pdas-cholmod (its direct solves by MUMPS in parallel), petsc-rsls,
 // petsc-ssls; on the
 // finest level or on all levels, nested or not (solver.levels,
-// solver.nested). Everything else (mortar pairs, pgs, large
-// deformations, the discretization stop, per-level solution files) is
+// solver.nested; tnnmg and mmg also to discretization accuracy,
+// solver.tolerance = "discretization"). Everything else (mortar pairs, pgs,
+// large deformations, per-level solution files) is
 // refused with a message naming the key, not ignored. The solution file of
 // the finest level (output.write) is one HDF5 file written by all ranks and
 // one XDMF file (apps/parallel/distributed_xdmf_writer.hh), published as
@@ -72,7 +73,6 @@ void check_supported(const apps::RunConfig& c, const std::vector<std::string>& t
   if (!c.contact.pairs.empty()) refuse("[[contact.pair]]");
   if (c.problem == "signorini" && !c.has_obstacle()) refuse("signorini without a rigid obstacle");
   if (c.large_deformation()) refuse("a material model other than linear");
-  if (c.solver.discretization_stop) refuse("solver.tolerance = \"discretization\"");
   const std::vector<std::string> available = mpi::parallel_solvers(c);
   for (const std::string& t : types)
     if (std::find(available.begin(), available.end(), t) == available.end()) {
@@ -158,7 +158,8 @@ struct LevelOutcome {
 LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& data,
                          const parallel::DistributedGridHierarchy& h, int level, const LevelOutcome* previous,
                          bool quiet, int rank, bool with_fields) {
-  const mpi::LevelProblem p = mpi::assemble_level(cfg, data, h, level);
+  mpi::LevelProblem p = mpi::assemble_level(cfg, data, h, level);
+  p.nested_start = previous != nullptr;
   parallel::Handle<Vec> x = mpi::start_vector(h, p, previous ? previous->u.get() : nullptr);
   LevelOutcome out;
   apps::Json& report = out.report;

@@ -47,6 +47,11 @@ cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          ("membrane_obstacle.toml", ["mesh.levels=5", "solver.levels=all", "solver.nested=true"]),
          ("hertz_sphere.toml", ["mesh.levels=2", "solver.levels=all", "solver.nested=true"]),
          ("cube.toml", ["mesh.levels=2", "solver.levels=all", "solver.nested=true"]),
+         # nested iteration stopped at discretization accuracy (the same rule and estimates)
+         ("membrane_exact.toml", ["mesh.levels=5", "solver.levels=all", "solver.nested=true",
+                                  "solver.tolerance=discretization"]),
+         ("membrane_obstacle.toml", ["mesh.levels=4", "solver.levels=all", "solver.nested=true",
+                                     "solver.tolerance=discretization", "solver.type=mmg"]),
          # PDAS against the serial PDAS (pdas-cholmod: MUMPS in parallel, CHOLMOD in serial)
          ("membrane_obstacle.toml", ["mesh.levels=4", "solver.type=pdas-cholmod"]),
          ("hertz_cylinder.toml", ["mesh.levels=3", "solver.type=pdas-cholmod"]),
@@ -92,7 +97,21 @@ with tempfile.TemporaryDirectory() as tmp:
             line = (f"{name} on {ranks} ranks: energy {e_p:.12e} (serial {e_s:.12e}), "
                     f"{r['iterations']} iterations (serial {level['iterations']})")
             line += f" {' '.join(mpi_only)}"
-            bad = abs(e_p - e_s) > 1e-9 * abs(e_s) or not r["converged"]
+            # The discretization stop promises an algebraic error of at most
+            # 0.1 times the discretization error estimate eta (by its own
+            # estimate), and on more ranks the iterate is another one within
+            # that distance: the energies of the two then differ by about
+            # the square of it (measured: 4.5e-8 against (0.1 eta)^2 = 1.3e-6
+            # for mmg on the membrane's level 2), not by round-off.
+            discretization = "solver.tolerance=discretization" in sets
+
+            def energy_tol(report_level, energy):
+                reason = report_level.get("stop_reason", "")
+                if discretization and "discretization error estimate" in reason:
+                    return (0.1 * float(reason.rsplit(" ", 1)[1])) ** 2
+                return 1e-9 * abs(energy)
+
+            bad = abs(e_p - e_s) > energy_tol(r["levels"][-1], e_s) or not r["converged"]
             # The bound for every solver: the parallel sweeps run in
             # the rank-coloured order (exact Gauss-Seidel), so more ranks do
             # not weaken them (with the l1 sweeps mmg took 27 and 33
@@ -105,7 +124,9 @@ with tempfile.TemporaryDirectory() as tmp:
                 for ls, lp in zip(serial_levels, r["levels"]):
                     line += f"; level {lp['level']}: {lp['iterations']} (serial {ls['iterations']}) iterations"
                     bad = bad or ls["level"] != lp["level"] or lp["iterations"] > allowed(ls["iterations"])
-                    bad = bad or abs(lp["energy"] - ls["energy"]) > 1e-9 * abs(ls["energy"])
+                    bad = bad or abs(lp["energy"] - ls["energy"]) > energy_tol(lp, ls["energy"])
+                    if discretization and lp is not r["levels"][0]:  # the stop taken, not the iteration limit
+                        bad = bad or not lp["stop_reason"].startswith("algebraic error estimate")
             if "contact_force" in r:  # the force on the body and the touching nodes, as contactmg reports them
                 c = json.load(open(serial_json))["result"]["contact"]
                 f_s, f_p = c["total_force"], r["contact_force"]
