@@ -98,15 +98,18 @@ SolverOutcome run_linear(const std::string& type, const RunConfig& cfg, const pa
   SolverOutcome out;
   double t = MPI_Wtime();
   const parallel::DistributedMultigridSolver mg(h, p.sys, mo, p.level);
-  out.setup_seconds = max_over_ranks(MPI_Wtime() - t);
+  out.rank_setup_seconds = MPI_Wtime() - t;
+  out.setup_seconds = max_over_ranks(out.rank_setup_seconds);
   const parallel::DistributedSolveResult r = mg.solve(x);
-  out.solve_seconds = max_over_ranks(r.solve_seconds);
+  out.rank_solve_seconds = r.solve_seconds;
+  out.solve_seconds = max_over_ranks(out.rank_solve_seconds);
   out.converged = r.converged;
   out.iterations = r.iterations;
   Json history = Json::array();
   for (double v : r.residual_norms) history.push_back(v);
   report["residual_history"] = std::move(history);
   report["stop_reason"] = r.reason;
+  out.rank_communication = r.communication;
   report_communication(report, r.communication, r.iterations);
   return out;
 }
@@ -124,16 +127,19 @@ SolverOutcome run_tnnmg(const RunConfig& cfg, const parallel::DistributedGridHie
   SolverOutcome out;
   double t = MPI_Wtime();
   parallel::DistributedTnnmg tnnmg(h, p.sys, p.lower, p.upper, to, p.level);
-  out.setup_seconds = max_over_ranks(MPI_Wtime() - t);
+  out.rank_setup_seconds = MPI_Wtime() - t;
+  out.setup_seconds = max_over_ranks(out.rank_setup_seconds);
   t = MPI_Wtime();
   const parallel::DistributedTnnmgResult r = tnnmg.solve(x);  // projects the start onto the box first
-  out.solve_seconds = max_over_ranks(MPI_Wtime() - t);
+  out.rank_solve_seconds = MPI_Wtime() - t;
+  out.solve_seconds = max_over_ranks(out.rank_solve_seconds);
   out.converged = r.converged;
   out.iterations = r.iterations;
   report["history"] = correction_history(r.corrections, r.energies, r.active);
   report["energy_increases"] = r.energy_increases;
   report["truncation_updates"] = r.truncation_updates;
   report["stop_reason"] = r.reason;
+  out.rank_communication = r.communication;
   report_communication(report, r.communication, r.iterations);
   report["active_dofs"] = r.active.empty() ? 0L : r.active.back();
   report["tnnmg_phases"] = Json::object();
@@ -158,10 +164,12 @@ SolverOutcome run_mmg(const RunConfig& cfg, const parallel::DistributedGridHiera
   SolverOutcome out;
   double t = MPI_Wtime();
   parallel::DistributedMonotoneMultigrid mmg(h, p.sys, p.lower, p.upper, mo, p.level);
-  out.setup_seconds = max_over_ranks(MPI_Wtime() - t);
+  out.rank_setup_seconds = MPI_Wtime() - t;
+  out.setup_seconds = max_over_ranks(out.rank_setup_seconds);
   t = MPI_Wtime();
   const parallel::DistributedMonotoneMultigridResult r = mmg.solve(x);
-  out.solve_seconds = max_over_ranks(MPI_Wtime() - t);
+  out.rank_solve_seconds = MPI_Wtime() - t;
+  out.solve_seconds = max_over_ranks(out.rank_solve_seconds);
   out.converged = r.converged;
   out.iterations = r.iterations;
   report["history"] = correction_history(r.corrections, r.energies, r.active);
@@ -172,6 +180,7 @@ SolverOutcome run_mmg(const RunConfig& cfg, const parallel::DistributedGridHiera
   Json monotone = Json::array();
   for (char m : r.monotone_levels) monotone.push_back(m ? "monotone" : "conservative");
   report["obstacle_restriction"] = std::move(monotone);
+  out.rank_communication = r.communication;
   report_communication(report, r.communication, r.iterations);
   report["active_dofs"] = r.active.empty() ? 0L : r.active.back();
   report["mmg_phases"] = Json::object();
@@ -195,9 +204,11 @@ SolverOutcome run_pdas(const std::string& type, const RunConfig& cfg, const para
   SolverOutcome out;
   double t = MPI_Wtime();
   parallel::DistributedPrimalDualActiveSet pdas(h, p.sys, p.lower, p.upper, po, p.level);
-  out.setup_seconds = max_over_ranks(MPI_Wtime() - t);
+  out.rank_setup_seconds = MPI_Wtime() - t;
+  out.setup_seconds = max_over_ranks(out.rank_setup_seconds);
   const parallel::DistributedPdasResult r = pdas.solve(x);
-  out.solve_seconds = max_over_ranks(r.solve_seconds);
+  out.rank_solve_seconds = r.solve_seconds;
+  out.solve_seconds = max_over_ranks(out.rank_solve_seconds);
   out.converged = r.converged;
   out.iterations = r.iterations;
   Json history = Json::array();
@@ -218,6 +229,7 @@ SolverOutcome run_pdas(const std::string& type, const RunConfig& cfg, const para
   report["linear_iterations"] = inner;
   report["inner_not_converged"] = r.inner_not_converged;
   report["stop_reason"] = r.reason;
+  out.rank_communication = r.communication;
   report_communication(report, r.communication, r.iterations);
   report["active_dofs"] = r.active.empty() ? 0L : r.active.back();
   report["pdas_phases"] = Json::object();
@@ -242,12 +254,14 @@ SolverOutcome run_vi(const std::string& type, const RunConfig& cfg, const parall
   SolverOutcome out;
   const double t = MPI_Wtime();
   const parallel::DistributedViResult v = parallel::solve_variational_inequality(p.sys, p.lower, p.upper, x, vo);
-  out.solve_seconds = max_over_ranks(MPI_Wtime() - t);
+  out.rank_solve_seconds = MPI_Wtime() - t;
+  out.solve_seconds = max_over_ranks(out.rank_solve_seconds);
   out.converged = v.converged;
   out.iterations = v.iterations;
   report["history"] = correction_history(v.corrections, v.energies, {});
   report["linear_iterations"] = v.linear_iterations;
   report["stop_reason"] = v.reason;
+  out.rank_communication = v.communication;
   report_communication(report, v.communication, v.iterations);
   report["preconditioner"] = type == "petsc-rsls" ? "PCMG on ContactMG's prolongations" : "BoomerAMG";
   if (h.rank() == 0 && !quiet) print_table(v.corrections, v.energies, {});
@@ -351,7 +365,8 @@ LevelProblem assemble_level(const RunConfig& cfg, const ProblemData& data, const
     CMG_PETSC_CALL(VecRestoreArrayRead(p.sys.b, &ba));
     agree_on_input_error(bad);
   }
-  p.assembly_seconds = max_over_ranks(MPI_Wtime() - t);
+  p.rank_assembly_seconds = MPI_Wtime() - t;
+  p.assembly_seconds = max_over_ranks(p.rank_assembly_seconds);
   return p;
 }
 

@@ -45,9 +45,10 @@ struct LevelProblem {
   int level = 0;
   parallel::DistributedLinearSystem sys;
   std::optional<contact::SignoriniContact> signorini;
-  std::vector<double> lower, upper;  ///< per owned dof (constrained problems)
-  bool nested_start = false;         ///< the start is the coarser level's solution (the discretization stop)
-  double assembly_seconds = 0.0;     ///< slowest rank
+  std::vector<double> lower, upper;    ///< per owned dof (constrained problems)
+  bool nested_start = false;           ///< the start is the coarser level's solution (the discretization stop)
+  double assembly_seconds = 0.0;       ///< slowest rank
+  double rank_assembly_seconds = 0.0;  ///< this rank
 };
 LevelProblem assemble_level(const RunConfig& cfg, const ProblemData& data, const parallel::DistributedGridHierarchy& h,
                             int level);
@@ -62,7 +63,9 @@ parallel::Handle<Vec> start_vector(const parallel::DistributedGridHierarchy& h, 
 struct SolverOutcome {
   bool converged = false;
   int iterations = 0;
-  double setup_seconds = 0.0, solve_seconds = 0.0;  ///< slowest rank
+  double setup_seconds = 0.0, solve_seconds = 0.0;            ///< slowest rank
+  double rank_setup_seconds = 0.0, rank_solve_seconds = 0.0;  ///< this rank
+  parallel::CommunicationCount rank_communication;            ///< this rank's, during the solve
 };
 SolverOutcome run_solver(const std::string& type, const RunConfig& cfg, const parallel::DistributedGridHierarchy& h,
                          const LevelProblem& p, Vec x, bool quiet, Json& report);

@@ -174,12 +174,34 @@ LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& da
   report["energy"] = energy;
   report["iterations"] = s.iterations;
   report["converged"] = out.converged;
-  const long owned = static_cast<long>(p.sys.fixed.size());
-  std::vector<long> per_rank(h.n_ranks());
-  MPI_Gather(&owned, 1, MPI_LONG, per_rank.data(), 1, MPI_LONG, 0, MPI_COMM_WORLD);
-  apps::Json owned_dofs = apps::Json::array();
-  for (long v : per_rank) owned_dofs.push_back(v);
+  // Per rank (rank 0 reports): owned dofs, its own times and what it sent.
+  constexpr int n_figures = 7;
+  const double mine[n_figures] = {static_cast<double>(p.sys.fixed.size()),
+                                  p.rank_assembly_seconds,
+                                  s.rank_setup_seconds,
+                                  s.rank_solve_seconds,
+                                  s.rank_communication.bytes_sent,
+                                  s.rank_communication.messages_sent,
+                                  s.rank_communication.reductions};
+  std::vector<double> all(static_cast<std::size_t>(n_figures) * h.n_ranks());
+  MPI_Gather(mine, n_figures, MPI_DOUBLE, all.data(), n_figures, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  apps::Json owned_dofs = apps::Json::array(), per_rank = apps::Json::array();
+  for (int r = 0; r < h.n_ranks(); ++r) {
+    const double* f = all.data() + static_cast<std::size_t>(n_figures) * r;
+    owned_dofs.push_back(static_cast<long>(f[0]));
+    apps::Json row = apps::Json::object();
+    row["rank"] = r;
+    row["dofs"] = static_cast<long>(f[0]);
+    row["time_assembly"] = f[1];
+    row["time_setup"] = f[2];
+    row["time_solve"] = f[3];
+    row["bytes_sent"] = f[4];
+    row["messages_sent"] = f[5];
+    row["reductions"] = f[6];
+    per_rank.push_back(std::move(row));
+  }
   report["owned_dofs_per_rank"] = std::move(owned_dofs);
+  report["per_rank"] = std::move(per_rank);
   report["time_assembly"] = p.assembly_seconds;
   report["time_setup"] = s.setup_seconds;
   report["time_solve"] = s.solve_seconds;

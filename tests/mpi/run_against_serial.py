@@ -127,6 +127,11 @@ with tempfile.TemporaryDirectory() as tmp:
                     bad = bad or abs(lp["energy"] - ls["energy"]) > energy_tol(lp, ls["energy"])
                     if discretization and lp is not r["levels"][0]:  # the stop taken, not the iteration limit
                         bad = bad or not lp["stop_reason"].startswith("algebraic error estimate")
+            # The per-rank figures: one row per rank, adding up to the level's dofs and bytes sent.
+            rows = r["levels"][-1]["per_rank"]
+            bad = bad or len(rows) != ranks or sum(row["dofs"] for row in rows) != r["dofs"]
+            bad = bad or abs(sum(row["bytes_sent"] for row in rows) -
+                             r["levels"][-1]["communication"]["bytes_sent"]) > 0.5
             if "contact_force" in r:  # the force on the body and the touching nodes, as contactmg reports them
                 c = json.load(open(serial_json))["result"]["contact"]
                 f_s, f_p = c["total_force"], r["contact_force"]
