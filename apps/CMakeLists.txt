@@ -59,5 +59,6 @@ if(TARGET contactmg_parallel)
   add_executable(contactmg-mpi parallel/mpi_main.cc parallel/mpi_level.cc)
   target_link_libraries(contactmg-mpi PRIVATE contactmg_apps contactmg_apps_hdf5_mpi contactmg_parallel CLI11::CLI11
     fmt::fmt)
+  target_compile_definitions(contactmg-mpi PRIVATE CONTACTMG_DATA_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/data")
   install(TARGETS contactmg-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -3,6 +3,7 @@
 //
 //   mpiexec -n 4 contactmg-mpi run PARAMS.toml [--set section.key=value ...] [--json REPORT.json] [-q]
 //   mpiexec -n 4 contactmg-mpi compare PARAMS.toml [--solvers tnnmg,pdas-mg,...] [--set ...] [--json F]
+//   mpiexec -n 4 contactmg-mpi bench [--quick] [--output F] [--set ...]
 //
 // What runs in parallel so far: problem.type = elasticity | laplace with
 // solver.type = mg | mg-cg (PCMG on ContactMG's prolongations,
@@ -35,6 +36,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -58,6 +60,8 @@ namespace mpi = apps::mpi;
 
 struct Options {
   std::string parameter_file, json_report, output_directory = "out";
+  std::string data_directory = CONTACTMG_DATA_DIR_DEFAULT, bench_output = "out/bench_mpi.json";  // bench
+  bool quick = false;
   std::vector<std::string> overrides, solvers;  // solvers: compare's --solvers
   bool quiet = false;
 };
@@ -252,7 +256,8 @@ void write_solution_file(const Options& o, const apps::RunConfig& cfg, const par
   }
 }
 
-int run(const Options& o, int rank, int ranks) {
+/// `bench_report`: the report also goes there (bench's cases).
+int run(const Options& o, int rank, int ranks, apps::Json* bench_report = nullptr) {
   const double t0 = MPI_Wtime();
   const std::unique_ptr<Input> in = read_input(o, nullptr);
   const apps::RunConfig& cfg = in->cfg;
@@ -306,10 +311,95 @@ int run(const Options& o, int rank, int ranks) {
       fmt::print("output: {}/{}.xdmf (run {}{})\n", o.output_directory, cfg.output_name, files->run_id(),
                  all_converged ? "" : ", NOT CONVERGED");
   }
-  fmt::print("contactmg-mpi: {} on {} rank(s): mesh {:.2f} s, hierarchy {:.2f} s, total {:.2f} s{}\n", cfg.problem,
-             ranks, in->t_mesh, in->t_hierarchy, t_total, all_converged ? "" : "; a level did NOT converge");
+  if (!bench_report)  // bench prints its own line per case
+    fmt::print("contactmg-mpi: {} on {} rank(s): mesh {:.2f} s, hierarchy {:.2f} s, total {:.2f} s{}\n", cfg.problem,
+               ranks, in->t_mesh, in->t_hierarchy, t_total, all_converged ? "" : "; a level did NOT converge");
   write_report(report, o.json_report);
+  if (bench_report) *bench_report = std::move(report);
   return all_converged ? 0 : 1;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+/// `contactmg-mpi bench`: `contactmg bench`'s fixed set, as far as it runs in
+/// parallel (not its two mortar cases), each case a `run` in this one
+/// mpiexec job; one JSON file (rank 0) with every case's report.
+int bench(const Options& o, int rank, int ranks) {
+  struct Case {
+    std::string name, file;
+    std::vector<std::string> sets;
+  };
+  const bool q = o.quick;
+  auto levels = [q](int full, int quick) { return fmt::format("mesh.levels={}", q ? quick : full); };
+  const std::vector<Case> cases = {
+      {"membrane_exact_nested_discretization",
+       "membrane_exact.toml",
+       {levels(8, 4), "solver.nested=true", "solver.levels=all", "solver.tolerance=discretization"}},
+      {"hertz_sphere_uniform_tnnmg_nested",
+       "hertz_sphere_uniform.toml",
+       {"mesh.size=0.5", levels(4, 1), "solver.nested=true", "solver.levels=all"}},
+      {"hertz_sphere_uniform_pdas_mg_nested",
+       "hertz_sphere_uniform.toml",
+       {"mesh.size=0.5", levels(4, 1), "solver.nested=true", "solver.levels=all", "solver.type=pdas-mg"}},
+      {"membrane_obstacle_tnnmg", "membrane_obstacle.toml", {levels(8, 4)}},
+      {"membrane_obstacle_tnnmg_nested",
+       "membrane_obstacle.toml",
+       {levels(8, 4), "solver.nested=true", "solver.levels=all"}},
+      {"hertz_cylinder_tnnmg", "hertz_cylinder.toml", {levels(5, 2)}},
+      {"hertz_sphere_tnnmg", "hertz_sphere.toml", {levels(3, 1)}},
+      {"indentation_tnnmg", "indentation.toml", {levels(3, 1)}},
+      {"cube_tet4_mg_cg", "cube.toml", {levels(4, 2)}},
+      {"cube_hex8_mg_cg", "cube_hex.toml", {levels(4, 2)}},
+  };
+  apps::Json report = apps::Json::object();
+  report["ranks"] = ranks;
+  report["quick"] = q;
+  report["cpu"] = cpu_model();
+  report["cases"] = apps::Json::array();
+  int status = 0;
+  for (const Case& c : cases) {
+    Options co = o;
+    co.parameter_file = (std::filesystem::path(o.data_directory) / c.file).string();
+    co.overrides = c.sets;
+    co.overrides.push_back("output.write=false");
+    co.overrides.insert(co.overrides.end(), o.overrides.begin(), o.overrides.end());
+    co.json_report.clear();
+    co.quiet = true;
+    apps::Json r = apps::Json::object();
+    int code = 0;
+    std::string message;
+    try {
+      code = run(co, rank, ranks, &r);
+    } catch (const mpi::ReportedInputError&) {  // printed by the rank that found it
+      code = 2;
+    } catch (const InputError& e) {
+      code = 2;
+      message = e.what();
+    }
+    if (rank != 0) continue;
+    if (!message.empty()) fmt::print(stderr, "contactmg-mpi: {}: error: {}\n", c.name, message);
+    apps::Json entry = apps::Json::object();
+    entry["name"] = c.name;
+    entry["parameters"] = c.file;
+    entry["status"] = code;
+    if (code <= 1) {
+      const apps::Json& l = r.at("levels").at(r.at("levels").size() - 1);
+      fmt::print("bench: {}: {} dofs, {} iterations, set-up {:.2f} s, solve {:.2f} s, whole run {:.2f} s{}\n", c.name,
+                 l.at("dofs").number(), l.at("iterations").number(), l.at("time_setup").number(),
+                 l.at("time_solve").number(), r.at("time_total").number(), code == 1 ? " (NOT CONVERGED)" : "");
+    }
+    entry["report"] = std::move(r);
+    report["cases"].push_back(std::move(entry));
+    status = std::max(status, code);
+  }
+  if (rank == 0) write_report(report, o.bench_output);
+  return status;
 }
 
 /// ‖x − y‖_A / ‖y‖_A (collective).
@@ -407,6 +497,13 @@ int main(int argc, char** argv) {
   std::string solver_list;
   auto* run_cmd = app.add_subcommand("run", "solve the problem described by a parameter file");
   auto* compare_cmd = app.add_subcommand("compare", "every parallel solver on the finest level of one problem");
+  auto* bench_cmd = app.add_subcommand("bench", "contactmg bench's fixed set, as far as it runs in parallel");
+  bench_cmd->add_flag("--quick", o.quick, "small versions of the cases (seconds)");
+  bench_cmd->add_option("--output", o.bench_output, "the JSON file (rank 0)");
+  bench_cmd->add_option("--data", o.data_directory, "the folder of the shipped parameter files");
+  bench_cmd->add_option("--set", o.overrides, "override a parameter of every case: section.key=value")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   for (CLI::App* cmd : {run_cmd, compare_cmd}) {
     cmd->add_option("parameters", o.parameter_file, "TOML parameter file")->required();
     cmd->add_option("--set", o.overrides, "override a parameter: section.key=value")
@@ -434,7 +531,9 @@ int main(int argc, char** argv) {
   int status = 0;
   std::string message;
   try {
-    status = compare_cmd->parsed() ? compare(o, rank, ranks) : run(o, rank, ranks);
+    status = compare_cmd->parsed() ? compare(o, rank, ranks)
+             : bench_cmd->parsed() ? bench(o, rank, ranks)
+                                   : run(o, rank, ranks);
   } catch (const mpi::ReportedInputError&) {
     status = 2;
   } catch (const InputError& e) {

@@ -158,6 +158,19 @@ with tempfile.TemporaryDirectory() as tmp:
                 any(not r["converged"] or r["energy_norm_difference"] > 1e-8 for r in rows):
             failures.append(line)
 
+    # contactmg-mpi bench --quick on 2 ranks: every case converged, on 2 ranks, the
+    # membrane study stopped at discretization accuracy.
+    out = os.path.join(tmp, "bench.json")
+    p = subprocess.run([mpiexec, "-n", "2", contactmg_mpi, "bench", "--quick", "--output", out, "--data", data],
+                       env=env, capture_output=True, text=True, timeout=300)
+    cases = json.load(open(out))["cases"] if p.returncode == 0 else []
+    line = f"bench --quick on 2 ranks: exit {p.returncode}, " + ", ".join(
+        f"{c['name']} {c['status']}" for c in cases)
+    print(line)
+    if p.returncode != 0 or len(cases) != 10 or any(c["status"] != 0 or c["report"]["ranks"] != 2 for c in cases) or \
+            not cases[0]["report"]["levels"][-1]["stop_reason"].startswith("algebraic error estimate"):
+        failures.append(line + " " + p.stderr[-400:])
+
     # Bad input: a refused feature, and bounds that cross on some ranks' nodes.
     for name, sets, expect in [
             ("hertz_two_cylinders.toml", [], "[[contact.pair]]"),
