@@ -51,6 +51,7 @@
 #include "apps/run_config.hh"
 #include "grid/gmsh_reader.hh"
 #include "parallel/petsc_handle.hh"
+#include "parallel/rank_colouring.hh"
 
 namespace {
 
@@ -179,14 +180,20 @@ LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& da
   report["iterations"] = s.iterations;
   report["converged"] = out.converged;
   // Per rank (rank 0 reports): owned dofs, its own times and what it sent.
-  constexpr int n_figures = 7;
+  // The rank colouring of the parallel sweeps (parallel/rank_colouring.hh):
+  // each rank's colour and its interface nodes (those with off-rank
+  // couplings, swept colour by colour after a ghost update each).
+  const parallel::RankColouredOrder order(p.sys.A, d);
+  constexpr int n_figures = 9;
   const double mine[n_figures] = {static_cast<double>(p.sys.fixed.size()),
                                   p.rank_assembly_seconds,
                                   s.rank_setup_seconds,
                                   s.rank_solve_seconds,
                                   s.rank_communication.bytes_sent,
                                   s.rank_communication.messages_sent,
-                                  s.rank_communication.reductions};
+                                  s.rank_communication.reductions,
+                                  static_cast<double>(order.colour()),
+                                  static_cast<double>(order.interface().size())};
   std::vector<double> all(static_cast<std::size_t>(n_figures) * h.n_ranks());
   MPI_Gather(mine, n_figures, MPI_DOUBLE, all.data(), n_figures, MPI_DOUBLE, 0, MPI_COMM_WORLD);
   apps::Json owned_dofs = apps::Json::array(), per_rank = apps::Json::array();
@@ -202,8 +209,11 @@ LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& da
     row["bytes_sent"] = f[4];
     row["messages_sent"] = f[5];
     row["reductions"] = f[6];
+    row["colour"] = static_cast<long>(f[7]);
+    row["interface_nodes"] = static_cast<long>(f[8]);
     per_rank.push_back(std::move(row));
   }
+  report["rank_colours"] = order.n_colours();
   report["owned_dofs_per_rank"] = std::move(owned_dofs);
   report["per_rank"] = std::move(per_rank);
   report["time_assembly"] = p.assembly_seconds;

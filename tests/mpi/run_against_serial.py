@@ -132,6 +132,11 @@ with tempfile.TemporaryDirectory() as tmp:
             bad = bad or len(rows) != ranks or sum(row["dofs"] for row in rows) != r["dofs"]
             bad = bad or abs(sum(row["bytes_sent"] for row in rows) -
                              r["levels"][-1]["communication"]["bytes_sent"]) > 0.5
+            # The rank colouring: one colour on one rank (no interface), at least two otherwise.
+            colours = r["levels"][-1]["rank_colours"]
+            bad = bad or not (colours == 1 if ranks == 1 else 2 <= colours <= ranks)
+            bad = bad or any(not 0 <= row["colour"] < colours for row in rows)
+            bad = bad or (ranks == 1 and rows[0]["interface_nodes"] != 0)
             if "contact_force" in r:  # the force on the body and the touching nodes, as contactmg reports them
                 c = json.load(open(serial_json))["result"]["contact"]
                 f_s, f_p = c["total_force"], r["contact_force"]
