@@ -32,14 +32,6 @@ std::string slurp(const std::string& file) {
   return ss.str();
 }
 
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
-}
-
 /// Which BLAS the dynamic linker resolves (Debian alternatives).
 std::string blas_in_use() {
   std::error_code ec;
@@ -137,6 +129,14 @@ std::string quote(const std::string& s) {
 }
 
 }  // namespace
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
 
 int bench_command(const BenchOptions& options, const char* self) {
   char buf[4096];

@@ -38,4 +38,7 @@ struct BenchOptions {
 int compare_command(const CompareOptions& options, const char* self);
 int bench_command(const BenchOptions& options, const char* self);
 
+/// The processor's model name (/proc/cpuinfo), for bench reports.
+std::string cpu_model();
+
 }  // namespace cmg::apps

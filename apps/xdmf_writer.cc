@@ -10,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "apps/hdf5_attribute.hh"
 #include "apps/xdmf_text.hh"
 #include "grid/bodies.hh"
 
@@ -40,16 +41,8 @@ class H5File {
   H5File& operator=(const H5File&) = delete;
 
   void attribute(const std::string& name, const std::string& value) {
-    hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, value.size() + 1);
-    H5Tset_strpad(type, H5T_STR_NULLTERM);
-    hid_t space = H5Screate(H5S_SCALAR);
-    hid_t attr = H5Acreate2(id_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t status = attr >= 0 ? H5Awrite(attr, type, value.c_str()) : -1;
-    if (attr >= 0) H5Aclose(attr);
-    H5Sclose(space);
-    H5Tclose(type);
-    if (status < 0) throw std::runtime_error("cannot write attribute '" + name + "' to '" + path_ + "'");
+    if (!write_string_attribute(id_, name, value))
+      throw std::runtime_error("cannot write attribute '" + name + "' to '" + path_ + "'");
   }
 
   void flush() {

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "parallel/distance_to_start.hh"
+
 namespace cmg::parallel {
 namespace {
 
@@ -135,14 +137,7 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
   const CommunicationCount c0 = CommunicationCount::now();
   CMG_PETSC_CALL(MatMult(system_.A, x, Ax));
   res.energies.push_back(energy(x, Ax));
-  // The discretization stop's ‖x_k − x_0‖_A = √((x_k − x_0)ᵀ(Ax_k − Ax_0)).
-  Handle<Vec> x0, Ax0;
-  if (options_.discretization_stop) {
-    CMG_PETSC_CALL(VecDuplicate(x, x0.out()));
-    CMG_PETSC_CALL(VecDuplicate(x, Ax0.out()));
-    CMG_PETSC_CALL(VecCopy(x, x0));
-    CMG_PETSC_CALL(VecCopy(Ax, Ax0));
-  }
+  const DistanceToStart distance_to_start(options_.discretization_stop, x, Ax);
   for (int k = 1; k <= options_.max_iterations; ++k) {
     CMG_PETSC_CALL(VecCopy(x, x_old));
     CMG_PETSC_CALL(VecCopy(Ax, Ax_old));
@@ -192,14 +187,7 @@ DistributedTnnmgResult DistributedTnnmg::solve(Vec x) {
     const double correction = std::sqrt(std::max(0.0, dAd));
     PetscScalar xAx = 0;
     if (options_.relative_to_iterate) CMG_PETSC_CALL(VecDot(x, Ax, &xAx));
-    double to_start = 0.0;
-    if (options_.discretization_stop) {
-      CMG_PETSC_CALL(VecWAXPY(d, -1.0, x0, x));
-      CMG_PETSC_CALL(VecWAXPY(Ac, -1.0, Ax0, Ax));
-      PetscScalar e = 0;
-      CMG_PETSC_CALL(VecDot(d, Ac, &e));
-      to_start = std::sqrt(std::max(0.0, static_cast<double>(e)));
-    }
+    const double to_start = distance_to_start(x, Ax, d, Ac);  // 0 without the discretization stop
     if (res.record(k, energy(x, Ax), correction, std::sqrt(std::max(0.0, static_cast<double>(xAx))), to_start,
                    options_))
       break;

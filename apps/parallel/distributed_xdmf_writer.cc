@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "apps/hdf5_attribute.hh"
 #include "apps/xdmf_text.hh"
 
 #ifndef H5_HAVE_PARALLEL
@@ -47,16 +48,7 @@ class ParallelH5File {
 
   /// The same string attribute on the root, written by every rank.
   void attribute(const std::string& name, const std::string& value) {
-    hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, value.size() + 1);
-    H5Tset_strpad(type, H5T_STR_NULLTERM);
-    hid_t space = H5Screate(H5S_SCALAR);
-    hid_t attr = H5Acreate2(id_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
-    const herr_t status = attr >= 0 ? H5Awrite(attr, type, value.c_str()) : -1;
-    if (attr >= 0) H5Aclose(attr);
-    H5Sclose(space);
-    H5Tclose(type);
-    check(status >= 0, "attribute '" + name + "'");
+    check(write_string_attribute(id_, name, value), "attribute '" + name + "'");
   }
 
   /// Dataset `name` of global_rows × cols; this rank's `rows` rows from `first_row`.

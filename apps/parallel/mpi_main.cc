@@ -41,6 +41,7 @@
 #include <optional>
 #include <sstream>
 
+#include "apps/compare_command.hh"
 #include "apps/json.hh"
 #include "apps/mesh_input.hh"
 #include "apps/output_set.hh"
@@ -329,14 +330,6 @@ int run(const Options& o, int rank, int ranks, apps::Json* bench_report = nullpt
   return all_converged ? 0 : 1;
 }
 
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
-}
-
 /// `contactmg-mpi bench`: `contactmg bench`'s fixed set, as far as it runs in
 /// parallel (not its two mortar cases), each case a `run` in this one
 /// mpiexec job; one JSON file (rank 0) with every case's report.
@@ -370,7 +363,7 @@ int bench(const Options& o, int rank, int ranks) {
   apps::Json report = apps::Json::object();
   report["ranks"] = ranks;
   report["quick"] = q;
-  report["cpu"] = cpu_model();
+  report["cpu"] = apps::cpu_model();
   report["cases"] = apps::Json::array();
   int status = 0;
   for (const Case& c : cases) {
