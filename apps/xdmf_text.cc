@@ -58,6 +58,14 @@ std::string information(const std::string& run_id, const std::string& status) {
                      run_id, status);
 }
 
+std::size_t check_field_size(const Field& f, const grid::Mesh& mesh) {
+  const std::size_t n = f.center == Field::Center::node ? mesh.nodes.size() : mesh.n_cells();
+  if (f.values.size() != n * f.components)
+    throw std::logic_error(
+        fmt::format("field '{}' has {} values, expected {}", f.name, f.values.size(), n * f.components));
+  return n;
+}
+
 void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
   out << text;

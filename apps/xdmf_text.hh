@@ -33,6 +33,10 @@ std::string attribute(const std::string& indent, const Field& f, std::size_t n, 
 /// The run id and status as <Information> entries.
 std::string information(const std::string& run_id, const std::string& status);
 
+/// The number of a field's entities in `mesh`; throws std::logic_error for
+/// a field of another size (a programming error).
+std::size_t check_field_size(const Field& f, const grid::Mesh& mesh);
+
 /// Writes `text` to `path`; throws std::runtime_error naming it on failure.
 void write_text(const std::filesystem::path& path, const std::string& text);
 

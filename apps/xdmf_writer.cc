@@ -17,16 +17,8 @@
 namespace cmg::apps {
 namespace {
 
+using xdmf::check_field_size;
 using xdmf::write_text;
-
-/// The number of a field's entities in `mesh`; a field of another size is a programming error.
-std::size_t check_field_size(const Field& f, const grid::Mesh& mesh) {
-  const std::size_t n = f.center == Field::Center::node ? mesh.nodes.size() : mesh.n_cells();
-  if (f.values.size() != n * f.components)
-    throw std::logic_error(
-        fmt::format("field '{}' has {} values, expected {}", f.name, f.values.size(), n * f.components));
-  return n;
-}
 
 class H5File {
  public:

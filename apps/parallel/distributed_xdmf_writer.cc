@@ -113,13 +113,8 @@ void write_distributed_xdmf(MPI_Comm comm, const std::string& directory, const s
   const hsize_t n_nodes = level.n_owned_nodes, n_cells = level.n_owned_cells;
   long first_cell = 0, owned_cells = level.n_owned_cells;
   MPI_Exscan(&owned_cells, &first_cell, 1, MPI_LONG, MPI_SUM, comm);
-  if (rank == 0) first_cell = 0;  // MPI_Exscan leaves rank 0's result undefined
-  for (const Field& f : fields) {
-    const std::size_t n = f.center == Field::Center::node ? mesh.nodes.size() : mesh.n_cells();
-    if (f.values.size() != n * f.components)
-      throw std::logic_error(
-          fmt::format("field '{}' has {} values, expected {}", f.name, f.values.size(), n * f.components));
-  }
+  if (rank == 0) first_cell = 0;                                  // MPI_Exscan leaves rank 0's result undefined
+  for (const Field& f : fields) xdmf::check_field_size(f, mesh);  // sized for the local mesh
 
   const std::string h5_name = name + ".h5";
   const fs::path h5_path = fs::path(directory) / h5_name;

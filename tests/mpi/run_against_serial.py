@@ -100,9 +100,11 @@ with tempfile.TemporaryDirectory() as tmp:
             # The discretization stop promises an algebraic error of at most
             # 0.1 times the discretization error estimate eta (by its own
             # estimate), and on more ranks the iterate is another one within
-            # that distance: the energies of the two then differ by about
-            # the square of it (measured: 4.5e-8 against (0.1 eta)^2 = 1.3e-6
-            # for mmg on the membrane's level 2), not by round-off.
+            # that distance: the energies of the two then differ by at most
+            # about the square of it, not by round-off. A loose bound
+            # (measured 4.5e-8 against (0.1 eta)^2 = 1.3e-4 for mmg on the
+            # membrane's level 2): the sharp checks here are the iteration
+            # counts and the stop taken on every nested level.
             discretization = "solver.tolerance=discretization" in sets
 
             def energy_tol(report_level, energy):
