@@ -56,7 +56,7 @@ if(TARGET contactmg_parallel)
   pkg_check_modules(HDF5_MPI REQUIRED IMPORTED_TARGET GLOBAL hdf5-openmpi)
   add_library(contactmg_apps_hdf5_mpi STATIC parallel/distributed_xdmf_writer.cc xdmf_writer_none.cc)
   target_link_libraries(contactmg_apps_hdf5_mpi PUBLIC contactmg_apps contactmg_parallel PkgConfig::HDF5_MPI)
-  add_executable(contactmg-mpi parallel/mpi_main.cc parallel/mpi_level.cc)
+  add_executable(contactmg-mpi parallel/mpi_main.cc parallel/mpi_level.cc parallel/mpi_pairs.cc)
   target_link_libraries(contactmg-mpi PRIVATE contactmg_apps contactmg_apps_hdf5_mpi contactmg_parallel CLI11::CLI11
     fmt::fmt)
   target_compile_definitions(contactmg-mpi PRIVATE CONTACTMG_DATA_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/data")

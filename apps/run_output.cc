@@ -96,8 +96,11 @@ void add_cauchy_stress_fields(const ProblemData& data, const grid::Mesh& mesh, c
 
 void add_constraint_fields(const grid::Mesh& mesh, const contact::Solution& sol, std::vector<Field>& fields) {
   if (!sol.contact) {
+    // Per node: some dof at a bound (sol.active is per dof).
     Field act{Field::Center::node, "active", 1, std::vector<double>(mesh.n_nodes(), 0.0)};
-    for (int i = 0; i < mesh.n_nodes(); ++i) act.values[i] = sol.active[i];
+    const std::size_t d = sol.active.size() / std::max<std::size_t>(1, mesh.nodes.size());
+    for (std::size_t i = 0; i < sol.active.size(); ++i)
+      if (sol.active[i]) act.values[i / d] = 1.0;
     fields.push_back(std::move(act));
     return;
   }

@@ -109,14 +109,14 @@ DistributedGalerkinHierarchy::DistributedGalerkinHierarchy(const DistributedGrid
     : system_(system) {
   if (level < 0) level = h.n_levels() - 1;
   if (level >= h.n_levels()) throw std::out_of_range("DistributedGalerkinHierarchy: no such level");
-  const int n = level + 1, d = system.block_size;
+  const int n = level + 1;
   P_full_.resize(n);
   P_.resize(n);
   coarse_.resize(n);
   dead_.resize(n);
   p_rows_.resize(n);
   for (int l = 1; l < n; ++l) {
-    P_full_[l] = distributed_prolongation(h, l, d, nullptr, l == n - 1 ? &system.frames : nullptr);
+    P_full_[l] = solver_prolongation(h, system, n - 1, l);
     CMG_PETSC_CALL(MatDuplicate(P_full_[l], MAT_COPY_VALUES, P_[l].out()));
     CMG_PETSC_CALL(MatSetOption(P_[l], MAT_KEEP_NONZERO_PATTERN, PETSC_TRUE));
     p_rows_[l] = std::make_unique<LocalRows>(P_full_[l]);

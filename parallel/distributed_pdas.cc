@@ -79,6 +79,7 @@ DistributedPrimalDualActiveSet::DistributedPrimalDualActiveSet(const Distributed
   truncated_.block_size = system.block_size;
   truncated_.fixed = system.fixed;
   truncated_.frames = system.frames;
+  truncated_.prolongations = system.prolongations;
   CMG_PETSC_CALL(MatDuplicate(system.A, MAT_COPY_VALUES, truncated_.A.out()));
   CMG_PETSC_CALL(VecDuplicate(system.b, truncated_.b.out()));
   if (options_.inner == DistributedPdasOptions::Inner::multigrid) {

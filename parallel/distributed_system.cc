@@ -7,24 +7,19 @@
 #include <stdexcept>
 
 namespace cmg::parallel {
-namespace {
-
-/// Rows in CSR with global column numbers, sorted within each row, as PETSc's
-/// preallocation from CSR wants them.
-struct GlobalRows {
-  std::vector<PetscInt> start{0}, column;
-  std::vector<PetscScalar> value;
-
-  void add_row(std::vector<std::pair<PetscInt, PetscScalar>>& entries) {
-    std::sort(entries.begin(), entries.end());
-    for (const auto& [c, v] : entries) {
-      column.push_back(c);
-      value.push_back(v);
+void GlobalRows::add_row(std::vector<std::pair<PetscInt, PetscScalar>>& entries) {
+  std::sort(entries.begin(), entries.end());
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (i > 0 && entries[i].first == entries[i - 1].first) {
+      value.back() += entries[i].second;
+      continue;
     }
-    start.push_back(static_cast<PetscInt>(column.size()));
-    entries.clear();
+    column.push_back(entries[i].first);
+    value.push_back(entries[i].second);
   }
-};
+  start.push_back(static_cast<PetscInt>(column.size()));
+  entries.clear();
+}
 
 Handle<Mat> make_matrix(MPI_Comm comm, PetscInt local_rows, PetscInt local_cols, PetscInt rows, PetscInt cols,
                         int block_size, const GlobalRows& csr) {
@@ -36,8 +31,6 @@ Handle<Mat> make_matrix(MPI_Comm comm, PetscInt local_rows, PetscInt local_cols,
   CMG_PETSC_CALL(MatMPIAIJSetPreallocationCSR(M, csr.start.data(), csr.column.data(), csr.value.data()));
   return M;
 }
-
-}  // namespace
 
 DistributedLinearSystem distribute(const DistributedGridHierarchy& h, int level, const contact::LinearSystem& local) {
   const DistributedLevel& lev = h.level(level);
@@ -125,6 +118,28 @@ Handle<Mat> distributed_prolongation(const DistributedGridHierarchy& h, int l, i
   return make_matrix(h.comm(), static_cast<PetscInt>(fine.n_owned_nodes) * d,
                      static_cast<PetscInt>(coarse.n_owned_nodes) * d, static_cast<PetscInt>(fine.n_global_nodes) * d,
                      static_cast<PetscInt>(coarse.n_global_nodes) * d, d, csr);
+}
+
+Handle<Mat> solver_prolongation(const DistributedGridHierarchy& h, const DistributedLinearSystem& system, int level,
+                                int l, const std::vector<char>* drop_rows) {
+  if (!system.prolongations)
+    return distributed_prolongation(h, l, system.block_size, drop_rows, l == level ? &system.frames : nullptr);
+  Handle<Mat> P;
+  CMG_PETSC_CALL(MatDuplicate(system.prolongations->at(l), MAT_COPY_VALUES, P.out()));
+  if (drop_rows) {
+    Handle<Vec> keep;
+    CMG_PETSC_CALL(MatCreateVecs(P, nullptr, keep.out()));
+    PetscScalar* k = nullptr;
+    PetscInt n = 0;
+    CMG_PETSC_CALL(VecGetLocalSize(keep, &n));
+    if (static_cast<std::size_t>(n) != drop_rows->size())
+      throw std::invalid_argument("solver_prolongation: not one flag per owned dof");
+    CMG_PETSC_CALL(VecGetArray(keep, &k));
+    for (PetscInt i = 0; i < n; ++i) k[i] = (*drop_rows)[i] ? 0.0 : 1.0;
+    CMG_PETSC_CALL(VecRestoreArray(keep, &k));
+    CMG_PETSC_CALL(MatDiagonalScale(P, keep, nullptr));
+  }
+  return P;
 }
 
 std::vector<double> owned_values(Vec v) {

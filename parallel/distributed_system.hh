@@ -8,6 +8,7 @@
 // equal the serial rows entry by entry and nothing is communicated.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "contact/assembly.hh"
@@ -36,7 +37,27 @@ struct DistributedLinearSystem {
   /// The owned rows' share of the Dirichlet energy offset (assemble_*'s
   /// energy_offset_rows): J = ½xᵀAx − bᵀx + Σ_ranks offset.
   double energy_offset = 0.0;
+  /// Mortar pairs (parallel/distributed_mortar.hh): u = change · x̃, the
+  /// pairs' basis changes composed with every rotated frame (`frames` is
+  /// then empty), and its inverse; null without pairs.
+  Handle<Mat> change, change_inverse;
+  /// With mortar pairs: the solvers' prolongations P̂_1..P̂_level in solver
+  /// coordinates ([l]: level l−1 → l; [0] empty) — the finest one
+  /// change⁻¹ P, glued pairs' changes on every level. Shared by the copies
+  /// of the system that the solvers truncate.
+  std::shared_ptr<const std::vector<Handle<Mat>>> prolongations;
 };
+
+/// Rows in CSR with global column numbers (sorted within each row, as
+/// PETSc's preallocation from CSR wants them), and the MATMPIAIJ made of them.
+struct GlobalRows {
+  std::vector<PetscInt> start{0}, column;
+  std::vector<PetscScalar> value;
+  /// Appends a row (entries sorted here, duplicates summed); clears `entries`.
+  void add_row(std::vector<std::pair<PetscInt, PetscScalar>>& entries);
+};
+Handle<Mat> make_matrix(MPI_Comm comm, PetscInt local_rows, PetscInt local_cols, PetscInt rows, PetscInt cols,
+                        int block_size, const GlobalRows& csr);
 
 /// The owned rows of `local` (assembled on h.level(level).mesh; assembled with
 /// energy_offset_rows = the owned dofs, its energy_offset is this rank's share).
@@ -51,6 +72,13 @@ DistributedLinearSystem distribute(const DistributedGridHierarchy& h, int level,
 Handle<Mat> distributed_prolongation(const DistributedGridHierarchy& h, int l, int block_size,
                                      const std::vector<char>* drop_rows = nullptr,
                                      const std::vector<double>* frames = nullptr);
+
+/// The prolongation into level l the solvers of `system` (on level `level`)
+/// use: system.prolongations[l] if set, else the grid's P_l with the frames
+/// on the finest (distributed_prolongation); rows marked in `drop_rows`
+/// (owned dofs of level l, may be null) zero. Collective.
+Handle<Mat> solver_prolongation(const DistributedGridHierarchy& h, const DistributedLinearSystem& system, int level,
+                                int l, const std::vector<char>* drop_rows = nullptr);
 
 /// The owned entries of v, as a std::vector (for gather_nodal).
 std::vector<double> owned_values(Vec v);

@@ -34,6 +34,7 @@ DistributedTnnmg::DistributedTnnmg(const DistributedGridHierarchy& h, const Dist
   truncated_.block_size = system.block_size;
   truncated_.fixed = system.fixed;
   truncated_.frames = system.frames;  // the finest prolongation QᵀP
+  truncated_.prolongations = system.prolongations;
   // A itself: the cycle leaves the frozen dofs alone (update(mask, false)),
   // which is the cycle on the truncated matrix without forming it.
   CMG_PETSC_CALL(PetscObjectReference(reinterpret_cast<PetscObject>(system.A.get())));

@@ -178,8 +178,7 @@ void build_shells(const DistributedLinearSystem& system, const DistributedViOpti
     shells.contexts[l] = {&shells, l};
   }
   for (int l = 1; l < n; ++l) {
-    shells.interp[l] =
-        distributed_prolongation(h, l, d, l == n - 1 ? &system.fixed : nullptr, l == n - 1 ? &system.frames : nullptr);
+    shells.interp[l] = solver_prolongation(h, system, n - 1, l, l == n - 1 ? &system.fixed : nullptr);
     shells.inject[l] = absolute_values(shells.interp[l]);
   }
 }

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "apps/constrained_solve.hh"
+#include "apps/parallel/mpi_pairs.hh"
 #include "apps/run_output.hh"
 #include "contact/assembly.hh"
 #include "parallel/distributed_monotone_multigrid.hh"
@@ -117,6 +118,10 @@ SolverOutcome run_linear(const std::string& type, const RunConfig& cfg, const pa
 SolverOutcome run_tnnmg(const RunConfig& cfg, const parallel::DistributedGridHierarchy& h, const LevelProblem& p, Vec x,
                         bool quiet, Json& report) {
   parallel::DistributedTnnmgOptions to;
+  to.pre_smoothing = cfg.solver.nonlinear_pre_smoothing;
+  to.post_smoothing = cfg.solver.nonlinear_post_smoothing;
+  to.pcg = cfg.solver.linear_correction == "pcg";
+  to.linear_cycles = cfg.solver.linear_steps;
   to.cycle_smoothing = cfg.solver.pre_smoothing;
   to.cycle_gamma = cfg.solver.cycle == "W" ? 2 : 1;
   to.tolerance = cfg.solver.tolerance;
@@ -268,6 +273,51 @@ SolverOutcome run_vi(const std::string& type, const RunConfig& cfg, const parall
   return out;
 }
 
+/// The contact sets of the level (the obstacle's, the contact pairs'; glued
+/// pairs left out, as ContactProblem::summarize) summarised on the rank's
+/// owned contact nodes, merged; `nodes` the local nodes in that order. The
+/// residual r̃ = b̃ − Ãx̃ in the frames, active within round-off of the
+/// geometry's size. Collective; nothing without contact sets.
+struct LevelContact {
+  std::vector<int> nodes;
+  contact::ContactSummary summary;
+};
+LevelContact summarize_level_contact(const parallel::DistributedGridHierarchy& h, const LevelProblem& p, Vec x) {
+  std::vector<const contact::SignoriniContact*> sets;
+  if (p.signorini) sets.push_back(&*p.signorini);
+  for (const contact::SignoriniContact& pc : p.pairs)
+    if (!pc.glued()) sets.push_back(&pc);
+  LevelContact out;
+  if (sets.empty()) return out;
+  const parallel::DistributedLevel& level = h.level(p.level);
+  const int d = p.sys.block_size;
+  parallel::Handle<Vec> res;
+  CMG_PETSC_CALL(VecDuplicate(x, res.out()));
+  CMG_PETSC_CALL(MatMult(p.sys.A, x, res));
+  CMG_PETSC_CALL(VecAYPX(res, -1.0, p.sys.b));
+  double lo[3], hi[3], glo[3], ghi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
+  for (const grid::Point& q : level.mesh.nodes)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
+  MPI_Allreduce(lo, glo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(hi, ghi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  const double extent = std::hypot(ghi[0] - glo[0], ghi[1] - glo[1], ghi[2] - glo[2]);
+  const solver::Vector xl = local_values(level, d, x), rl = local_values(level, d, res);
+  contact::ContactSummary& all = out.summary;
+  for (const contact::SignoriniContact* set : sets) {
+    const contact::ContactSummary s =
+        contact::summarize_contact(*set, level.mesh, xl, rl, 1e-12 * std::max(extent, 1.0));
+    for (const contact::ContactNode& c : set->nodes()) out.nodes.push_back(c.node);
+    all.pressure.insert(all.pressure.end(), s.pressure.begin(), s.pressure.end());
+    all.gap.insert(all.gap.end(), s.gap.begin(), s.gap.end());
+    all.active.insert(all.active.end(), s.active.begin(), s.active.end());
+    all.n_contact_nodes += s.n_contact_nodes;
+    all.n_active += s.n_active;
+    for (int k = 0; k < 3; ++k) all.total_force[k] += s.total_force[k];
+  }
+  return out;
+}
+
 }  // namespace
 
 void agree_on_input_error(const std::string& message) {
@@ -316,7 +366,7 @@ LevelProblem assemble_level(const RunConfig& cfg, const ProblemData& data, const
   // (contact/signorini.hh on the local mesh: exact for the owned rows and
   // their columns, whose boundary facets the ghost layers hold).
   solver::Vector local_lower, local_upper;
-  if (cfg.problem == "signorini") {
+  if (cfg.problem == "signorini" && cfg.has_obstacle()) {
     const std::shared_ptr<const contact::Obstacle> rigid = make_obstacle(cfg);
     contact::SignoriniOptions so;
     so.search_distance = cfg.contact.search_distance;
@@ -333,6 +383,7 @@ LevelProblem assemble_level(const RunConfig& cfg, const ProblemData& data, const
   }
   p.sys = parallel::distribute(h, level, local);
   if (p.signorini && p.signorini->n_rotated() > 0) p.sys.frames = owned_frames(*p.signorini, fine.n_owned_nodes);
+  if (!cfg.contact.pairs.empty()) add_mortar_pairs(cfg, h, level, local, p, local_lower, local_upper);
   contact::LinearSystem().swap(local);
 
   if (cfg.constrained()) {
@@ -350,7 +401,7 @@ LevelProblem assemble_level(const RunConfig& cfg, const ProblemData& data, const
     std::string bad;
     for (long i = 0; i < owned && bad.empty(); ++i) {
       const grid::Point& x = fine.mesh.nodes[i / d];
-      if (p.signorini) {
+      if (p.signorini || !p.pairs.empty()) {
         p.lower[i] = local_lower[i];
         p.upper[i] = local_upper[i];
       } else {
@@ -364,6 +415,9 @@ LevelProblem assemble_level(const RunConfig& cfg, const ProblemData& data, const
     }
     CMG_PETSC_CALL(VecRestoreArrayRead(p.sys.b, &ba));
     agree_on_input_error(bad);
+    // A dof held by its bounds (lower = upper: glued slave dofs) is fixed
+    // for the solvers, as solver::BoxConstrainedProblem makes it serially.
+    for (long i = 0; i < owned; ++i) p.sys.fixed[i] = p.sys.fixed[i] || p.lower[i] == p.upper[i];
   }
   p.rank_assembly_seconds = MPI_Wtime() - t;
   p.assembly_seconds = max_over_ranks(p.rank_assembly_seconds);
@@ -377,8 +431,15 @@ parallel::Handle<Vec> start_vector(const parallel::DistributedGridHierarchy& h, 
   CMG_PETSC_CALL(VecDuplicate(p.sys.b, x.out()));
   if (coarse_solution) {
     const parallel::Handle<Mat> P = parallel::distributed_prolongation(h, p.level, d);
-    CMG_PETSC_CALL(MatMult(P, coarse_solution, x));
-    rotate(x, p.sys.frames, d, false);
+    if (p.sys.change_inverse.get()) {
+      parallel::Handle<Vec> u;
+      CMG_PETSC_CALL(VecDuplicate(x, u.out()));
+      CMG_PETSC_CALL(MatMult(P, coarse_solution, u));
+      CMG_PETSC_CALL(MatMult(p.sys.change_inverse, u, x));
+    } else {
+      CMG_PETSC_CALL(MatMult(P, coarse_solution, x));
+      rotate(x, p.sys.frames, d, false);
+    }
   } else {
     CMG_PETSC_CALL(VecSet(x, 0.0));
   }
@@ -386,8 +447,10 @@ parallel::Handle<Vec> start_vector(const parallel::DistributedGridHierarchy& h, 
   const PetscScalar* ba = nullptr;
   CMG_PETSC_CALL(VecGetArray(x, &xa));
   CMG_PETSC_CALL(VecGetArrayRead(p.sys.b, &ba));
+  // Fixed dofs at their values: b's entries, unless a basis change mixed
+  // them into b̃ (then the bounds hold them, lower = upper).
   for (std::size_t i = 0; i < p.sys.fixed.size(); ++i)
-    if (p.sys.fixed[i]) xa[i] = ba[i];
+    if (p.sys.fixed[i]) xa[i] = p.lower.empty() ? ba[i] : p.lower[i];
   CMG_PETSC_CALL(VecRestoreArrayRead(p.sys.b, &ba));
   CMG_PETSC_CALL(VecRestoreArray(x, &xa));
   return x;
@@ -418,6 +481,22 @@ double physical_energy(const LevelProblem& p, Vec x) {
 }
 
 void report_contact(const parallel::DistributedGridHierarchy& h, const LevelProblem& p, Vec x, Json& report) {
+  bool contact_pairs = false;
+  for (const contact::SignoriniContact& pc : p.pairs) contact_pairs = contact_pairs || !pc.glued();
+  if (!p.signorini && contact_pairs) {
+    // Mortar pairs: the force on the slave bodies and the active slave
+    // nodes, as ContactProblem::summarize gives them (glued pairs left out).
+    const LevelContact c = summarize_level_contact(h, p, x);
+    double total[3] = {0, 0, 0};
+    long active = c.summary.n_active, all_active = 0;
+    MPI_Allreduce(c.summary.total_force.data(), total, 3, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Allreduce(&active, &all_active, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+    Json f = Json::array();
+    for (double v : total) f.push_back(v);
+    report["contact_force"] = std::move(f);
+    report["active_nodes"] = all_active;
+    return;
+  }
   if (!p.signorini) return;
   // The force on the body, Σ −Q r̃ over the owned contact nodes' free dofs
   // (r̃ = b̃ − Ãx̃, contact/signorini.hh), summed over the ranks.
@@ -452,7 +531,16 @@ void report_contact(const parallel::DistributedGridHierarchy& h, const LevelProb
   report["active_nodes"] = all_touching;
 }
 
-void to_global(const LevelProblem& p, Vec x) { rotate(x, p.sys.frames, p.sys.block_size, true); }
+void to_global(const LevelProblem& p, Vec x) {
+  if (!p.sys.change.get()) {
+    rotate(x, p.sys.frames, p.sys.block_size, true);
+    return;
+  }
+  parallel::Handle<Vec> u;
+  CMG_PETSC_CALL(VecDuplicate(x, u.out()));
+  CMG_PETSC_CALL(MatMult(p.sys.change, x, u));
+  CMG_PETSC_CALL(VecCopy(u, x));
+}
 
 solver::Vector local_values(const parallel::DistributedLevel& level, int d, Vec x) {
   const long n = static_cast<long>(level.mesh.n_nodes()) * d;
@@ -482,25 +570,11 @@ std::vector<Field> output_fields(const ProblemData& data, const parallel::Distri
   to_global(p, u);
   Json ignored = Json::object();
   std::vector<Field> fields = solution_fields(data, mesh, local_values(level, d, u), nullptr, ignored);
-  if (p.signorini) {
-    // As ContactProblem::summarize: the residual r̃ = b̃ − Ãx̃ in the frames,
-    // active within round-off of the geometry's size.
-    parallel::Handle<Vec> res;
-    CMG_PETSC_CALL(VecDuplicate(x, res.out()));
-    CMG_PETSC_CALL(MatMult(p.sys.A, x, res));
-    CMG_PETSC_CALL(VecAYPX(res, -1.0, p.sys.b));
-    double lo[3], hi[3], glo[3], ghi[3];
-    for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
-    for (const grid::Point& q : mesh.nodes)
-      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
-    MPI_Allreduce(lo, glo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
-    MPI_Allreduce(hi, ghi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-    const double extent = std::hypot(ghi[0] - glo[0], ghi[1] - glo[1], ghi[2] - glo[2]);
-    const contact::ContactSummary s = contact::summarize_contact(
-        *p.signorini, mesh, local_values(level, d, x), local_values(level, d, res), 1e-12 * std::max(extent, 1.0));
-    std::vector<int> nodes;
-    for (const contact::ContactNode& c : p.signorini->nodes()) nodes.push_back(c.node);
-    add_contact_fields(mesh, nodes, s, fields);
+  bool contact_sets = p.signorini.has_value();
+  for (const contact::SignoriniContact& pc : p.pairs) contact_sets = contact_sets || !pc.glued();
+  if (contact_sets) {
+    const LevelContact c = summarize_level_contact(h, p, x);
+    add_contact_fields(mesh, c.nodes, c.summary, fields);
   } else if (!p.lower.empty()) {
     // The obstacle problem: a node is active where its value sits on a bound.
     Field act{Field::Center::node, "active", 1, std::vector<double>(mesh.n_nodes(), 0.0)};

@@ -45,6 +45,9 @@ struct LevelProblem {
   int level = 0;
   parallel::DistributedLinearSystem sys;
   std::optional<contact::SignoriniContact> signorini;
+  /// The mortar pairs' constraints in their order (owned slave nodes;
+  /// apps/parallel/mpi_pairs.hh); the system is then in their coordinates.
+  std::vector<contact::SignoriniContact> pairs;
   std::vector<double> lower, upper;    ///< per owned dof (constrained problems)
   bool nested_start = false;           ///< the start is the coarser level's solution (the discretization stop)
   double assembly_seconds = 0.0;       ///< slowest rank

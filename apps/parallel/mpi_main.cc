@@ -14,7 +14,9 @@
 // petsc-ssls; on the
 // finest level or on all levels, nested or not (solver.levels,
 // solver.nested; tnnmg and mmg also to discretization accuracy,
-// solver.tolerance = "discretization"). Everything else (mortar pairs, pgs,
+// solver.tolerance = "discretization"); mortar pairs ([[contact.pair]],
+// contact and glued, dual basis; parallel/distributed_mortar.hh). Everything
+// else (the standard multiplier basis, pairs beside an obstacle, pgs,
 // large deformations, per-level solution files) is
 // refused with a message naming the key, not ignored. The solution file of
 // the finest level (output.write) is one HDF5 file written by all ranks and
@@ -76,8 +78,11 @@ void check_supported(const apps::RunConfig& c, const std::vector<std::string>& t
   };
   if (c.problem != "elasticity" && c.problem != "laplace" && c.problem != "obstacle" && c.problem != "signorini")
     refuse(fmt::format("problem.type = \"{}\"", c.problem));
-  if (!c.contact.pairs.empty()) refuse("[[contact.pair]]");
-  if (c.problem == "signorini" && !c.has_obstacle()) refuse("signorini without a rigid obstacle");
+  if (!c.contact.pairs.empty() && c.has_obstacle()) refuse("[[contact.pair]] beside a rigid obstacle");
+  for (const apps::PairInput& pair : c.contact.pairs)
+    if (pair.basis == "standard") refuse(fmt::format("[{}]: basis = \"standard\"", pair.where));
+  if (c.problem == "signorini" && !c.has_obstacle() && c.contact.pairs.empty())
+    refuse("signorini without a rigid obstacle or a contact pair");
   if (c.large_deformation()) refuse("a material model other than linear");
   const std::vector<std::string> available = mpi::parallel_solvers(c);
   for (const std::string& t : types)

@@ -3,8 +3,9 @@
 rank counts: the same energy (to 1e-9 relative; the files' Dirichlet data are
 the ranks' shares of the Dirichlet offset added) and iteration counts within
 two of the serial run, for Signorini also the contact force (to 1e-7) and the
-active nodes; `contactmg-mpi compare` with every solver agreeing with the
-reference to 1e-8 in the energy norm; and bad input refused with exit status
+active nodes (mortar pairs too: two-body contact in 2D and 3D, several
+pairs, a glued interface); `contactmg-mpi compare` with every solver
+agreeing with the reference to 1e-8 in the energy norm; and bad input refused with exit status
 2 and a message naming the key (also when only one rank finds it).
 
 The solution files too: on some of the cases both runs write their
@@ -60,6 +61,18 @@ cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          # Kornhuber's monotone multigrid (monotone restriction; rotated frames: conservative)
          ("membrane_obstacle.toml", ["mesh.levels=4", "solver.type=mmg"]),
          ("indentation.toml", ["mesh.levels=2", "solver.type=mmg"]),
+         # mortar pairs on distributed rows (parallel/distributed_mortar.hh): contact pairs in 2D
+         # and 3D, bodies from separate files, two pairs with their crosspoints removed, a glued
+         # interface of hexahedra (changed on every level); nested, and with PDAS
+         ("hertz_two_cylinders.toml", ["mesh.levels=3"]),
+         ("hertz_two_cylinders_files.toml", ["mesh.levels=2"]),
+         ("hertz_sphere_on_block.toml", ["mesh.levels=1"]),
+         ("hertz_sphere_on_block_files.toml", ["mesh.levels=1"]),
+         ("leaf_spring.toml", []),
+         ("glued_bending.toml", []),
+         ("hertz_two_cylinders.toml", ["mesh.levels=3", "solver.levels=all", "solver.nested=true"]),
+         ("hertz_two_cylinders.toml", ["mesh.levels=3", "solver.type=pdas-mg"]),
+         ("glued_bending.toml", ["solver.type=pdas-mg"]),
          # PETSc's VI Newton methods in parallel against the serial TNNMG (energy only)
          ("membrane_obstacle.toml", ["mesh.levels=4"], ["solver.type=petsc-rsls"]),
          ("membrane_obstacle.toml", ["mesh.levels=4"], ["solver.type=petsc-ssls"]),
@@ -152,7 +165,9 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # compare: every solver against the reference on 2 ranks.
     for name, sets, solvers in [("membrane_obstacle.toml", ["mesh.levels=4"], []),
-                                ("indentation.toml", ["mesh.levels=1"], ["--solvers", "tnnmg,mmg,pdas-mg,pdas-cholmod,petsc-rsls"])]:
+                                ("indentation.toml", ["mesh.levels=1"], ["--solvers", "tnnmg,mmg,pdas-mg,pdas-cholmod,petsc-rsls"]),
+                                ("hertz_two_cylinders.toml", ["mesh.levels=3"],  # a mortar pair
+                                 ["--solvers", "tnnmg,mmg,pdas-mg,pdas-cholmod,petsc-rsls"])]:
         out = os.path.join(tmp, "compare.json")
         args = sum((["--set", s] for s in sets + ["output.write=false"]), [])
         subprocess.run([mpiexec, "-n", "2", contactmg_mpi, "compare", os.path.join(data, name), "--json", out] + args +
@@ -178,9 +193,22 @@ with tempfile.TemporaryDirectory() as tmp:
             not cases[0]["report"]["levels"][-1]["stop_reason"].startswith("algebraic error estimate"):
         failures.append(line + " " + p.stderr[-400:])
 
-    # Bad input: a refused feature, and bounds that cross on some ranks' nodes.
+    # Bad input: refused features, a pair whose surfaces never meet, and bounds that cross on
+    # some ranks' nodes. (Changed copies of shipped files, their mesh by its absolute path.)
+    def changed(name, old, new):
+        text = open(os.path.join(data, name)).read()
+        assert old in text, (name, old)
+        text = text.replace(old, new)
+        mesh = text.split('file = "', 1)[1].split('"', 1)[0]
+        text = text.replace(f'file = "{mesh}"', f'file = "{os.path.join(data, mesh)}"', 1)
+        path = os.path.join(tmp, "changed_" + name)
+        open(path, "w").write(text)
+        return path
+    standard = changed("glued_bending.toml", 'crosspoints = "remove"', 'crosspoints = "remove"\nbasis = "standard"')
+    apart = changed("hertz_two_cylinders.toml", 'master = "lower_contact"', 'master = "lower_bottom"')  # faces away
     for name, sets, expect in [
-            ("hertz_two_cylinders.toml", [], "[[contact.pair]]"),
+            (standard, [], 'basis = "standard"'),
+            (apart, [], "never come within the search distance"),
             ("membrane_obstacle.toml", ["obstacle.upper=-1"], "is not ≤ obstacle.upper"),
             ("membrane_obstacle.toml", ["output.write=true", "output.per_level=true"], "output.per_level"),
             ("membrane_obstacle.toml", ["solver.type=pgs"], "solver 'pgs'")]:
