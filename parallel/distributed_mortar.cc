@@ -237,7 +237,8 @@ DistributedPairRows couple_pair(const DistributedGridHierarchy& h, int level, co
   Box mine{};
   for (int k = 0; k < 3; ++k) mine[k] = std::numeric_limits<double>::infinity(), mine[3 + k] = -mine[k];
   for (const grid::Point& x : slave.x)
-    for (int k = 0; k < 3; ++k) mine[k] = std::min(mine[k], x[k] - search), mine[3 + k] = std::max(mine[3 + k], x[k] + search);
+    for (int k = 0; k < 3; ++k)
+      mine[k] = std::min(mine[k], x[k] - search), mine[3 + k] = std::max(mine[3 + k], x[k] + search);
   std::vector<Box> boxes(h.n_ranks());
   check_mpi(MPI_Allgather(mine.data(), 6, MPI_DOUBLE, boxes.data(), 6, MPI_DOUBLE, comm), "MPI_Allgather");
   std::vector<long> master_global;

@@ -142,6 +142,23 @@ Handle<Mat> solver_prolongation(const DistributedGridHierarchy& h, const Distrib
   return P;
 }
 
+solver::Vector local_values(const DistributedLevel& level, int d, Vec x) {
+  const long n = static_cast<long>(level.mesh.n_nodes()) * d;
+  std::vector<PetscInt> global(n);
+  for (long i = 0; i < n; ++i) global[i] = static_cast<PetscInt>(level.node_global[i / d] * d + i % d);
+  Handle<IS> from;
+  CMG_PETSC_CALL(
+      ISCreateGeneral(PETSC_COMM_SELF, static_cast<PetscInt>(n), global.data(), PETSC_USE_POINTER, from.out()));
+  solver::Vector out(n);
+  Handle<Vec> local;
+  CMG_PETSC_CALL(VecCreateSeqWithArray(PETSC_COMM_SELF, 1, static_cast<PetscInt>(n), out.data(), local.out()));
+  Handle<VecScatter> scatter;
+  CMG_PETSC_CALL(VecScatterCreate(x, from, local, nullptr, scatter.out()));
+  CMG_PETSC_CALL(VecScatterBegin(scatter, x, local, INSERT_VALUES, SCATTER_FORWARD));
+  CMG_PETSC_CALL(VecScatterEnd(scatter, x, local, INSERT_VALUES, SCATTER_FORWARD));
+  return out;
+}
+
 std::vector<double> owned_values(Vec v) {
   PetscInt n = 0;
   CMG_PETSC_CALL(VecGetLocalSize(v, &n));

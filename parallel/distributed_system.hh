@@ -80,6 +80,10 @@ Handle<Mat> distributed_prolongation(const DistributedGridHierarchy& h, int l, i
 Handle<Mat> solver_prolongation(const DistributedGridHierarchy& h, const DistributedLinearSystem& system, int level,
                                 int l, const std::vector<char>* drop_rows = nullptr);
 
+/// The values of x (owned dofs) at every node of the level's local mesh,
+/// owned nodes and copies (node-major, d per node). Collective.
+solver::Vector local_values(const DistributedLevel& level, int d, Vec x);
+
 /// The owned entries of v, as a std::vector (for gather_nodal).
 std::vector<double> owned_values(Vec v);
 

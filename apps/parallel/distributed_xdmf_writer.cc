@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
 #include "apps/hdf5_attribute.hh"
 #include "apps/xdmf_text.hh"
+#include "parallel/distributed_system.hh"
 
 #ifndef H5_HAVE_PARALLEL
 #error "contactmg-mpi's writer needs the parallel HDF5 (Debian: libhdf5-openmpi-dev)"
@@ -100,6 +102,68 @@ class ParallelH5File {
   hid_t id_ = -1, xfer_ = -1;
 };
 
+/// The rows one grid of the file writes: a body's owned nodes and cells
+/// (all of them without bodies), the global rows they take, and the cells'
+/// nodes in the grid's global numbering (64-bit: readable past 2³¹ nodes).
+struct GridRows {
+  std::vector<int> nodes, cells;  ///< local numbers, owned only
+  hsize_t first_node = 0, n_nodes = 0, first_cell = 0, n_cells = 0;
+  std::vector<long long> topology;
+};
+
+/// first = Σ of `count` over the lower ranks; total over all.
+void prefix_sum(MPI_Comm comm, long count, hsize_t& first, hsize_t& total) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  long before = 0, all = 0;
+  MPI_Exscan(&count, &before, 1, MPI_LONG, MPI_SUM, comm);
+  if (rank == 0) before = 0;  // MPI_Exscan leaves rank 0's result undefined
+  MPI_Allreduce(&count, &all, 1, MPI_LONG, MPI_SUM, comm);
+  first = static_cast<hsize_t>(before);
+  total = static_cast<hsize_t>(all);
+}
+
+/// One grid per body (as the serial writer, apps/xdmf_writer.cc), each with
+/// its own node numbering: a body's owned nodes numbered after the lower
+/// ranks' nodes of that body, copies given their owner's number by one
+/// scatter. Collective.
+std::vector<GridRows> grid_rows(MPI_Comm comm, const parallel::DistributedLevel& level) {
+  const grid::Mesh& mesh = level.mesh;
+  const int n_bodies = mesh.n_bodies(), npc = grid::nodes_per_cell(mesh.cell_type);
+  std::vector<GridRows> grids(n_bodies);
+  auto body_of_node = [&](int v) { return n_bodies > 1 ? mesh.node_body[v] : 0; };
+  auto body_of_cell = [&](int c) { return n_bodies > 1 ? mesh.cell_body[c] : 0; };
+  for (int v = 0; v < level.n_owned_nodes; ++v) grids[body_of_node(v)].nodes.push_back(v);
+  for (int c = 0; c < level.n_owned_cells; ++c) grids[body_of_cell(c)].cells.push_back(c);
+  for (GridRows& g : grids) {
+    hsize_t total = 0;
+    prefix_sum(comm, static_cast<long>(g.nodes.size()), g.first_node, total);
+    g.n_nodes = total;
+    prefix_sum(comm, static_cast<long>(g.cells.size()), g.first_cell, total);
+    g.n_cells = total;
+  }
+  // The grid number of every local node: the global node number without
+  // bodies, else the owner's number in its body's grid.
+  std::vector<double> number(mesh.n_nodes());
+  if (n_bodies == 1) {
+    for (int v = 0; v < mesh.n_nodes(); ++v) number[v] = static_cast<double>(level.node_global[v]);
+  } else {
+    parallel::Handle<Vec> owned;
+    CMG_PETSC_CALL(VecCreateMPI(comm, level.n_owned_nodes, static_cast<PetscInt>(level.n_global_nodes), owned.out()));
+    PetscScalar* a = nullptr;
+    CMG_PETSC_CALL(VecGetArray(owned, &a));
+    for (const GridRows& g : grids)
+      for (std::size_t i = 0; i < g.nodes.size(); ++i) a[g.nodes[i]] = static_cast<double>(g.first_node + i);
+    CMG_PETSC_CALL(VecRestoreArray(owned, &a));
+    const solver::Vector all = parallel::local_values(level, 1, owned);
+    for (int v = 0; v < mesh.n_nodes(); ++v) number[v] = all[v];
+  }
+  for (GridRows& g : grids)
+    for (int c : g.cells)
+      for (int k = 0; k < npc; ++k) g.topology.push_back(std::llround(number[mesh.cell_node(c, k)]));
+  return grids;
+}
+
 }  // namespace
 
 void write_distributed_xdmf(MPI_Comm comm, const std::string& directory, const std::string& name,
@@ -110,11 +174,11 @@ void write_distributed_xdmf(MPI_Comm comm, const std::string& directory, const s
   MPI_Comm_rank(comm, &rank);
   const grid::Mesh& mesh = level.mesh;
   const int npc = grid::nodes_per_cell(mesh.cell_type);
-  const hsize_t n_nodes = level.n_owned_nodes, n_cells = level.n_owned_cells;
-  long first_cell = 0, owned_cells = level.n_owned_cells;
-  MPI_Exscan(&owned_cells, &first_cell, 1, MPI_LONG, MPI_SUM, comm);
-  if (rank == 0) first_cell = 0;                                  // MPI_Exscan leaves rank 0's result undefined
   for (const Field& f : fields) xdmf::check_field_size(f, mesh);  // sized for the local mesh
+  // One grid without bodies; with bodies one per body under /bodies/b, each
+  // numbered on its own (the serial layout, apps/xdmf_writer.cc).
+  const std::vector<GridRows> grids = grid_rows(comm, level);
+  const bool split = grids.size() > 1;
 
   const std::string h5_name = name + ".h5";
   const fs::path h5_path = fs::path(directory) / h5_name;
@@ -123,16 +187,24 @@ void write_distributed_xdmf(MPI_Comm comm, const std::string& directory, const s
     ParallelH5File file(comm, h5_path.string());
     file.attribute("run_id", mark.run_id);
     file.attribute("status", status);
-    file.write("/mesh/geometry", mesh.nodes.data()->data(), level.first_node, n_nodes, level.n_global_nodes, 3,
-               H5T_NATIVE_DOUBLE);
-    std::vector<long long> topology(n_cells * npc);
-    for (std::size_t c = 0; c < n_cells; ++c)
-      for (int k = 0; k < npc; ++k) topology[c * npc + k] = level.node_global[mesh.cell_node(static_cast<int>(c), k)];
-    file.write("/mesh/topology", topology.data(), first_cell, n_cells, level.n_global_cells, npc, H5T_NATIVE_LLONG);
-    for (const Field& f : fields) {
-      const bool node = f.center == Field::Center::node;
-      file.write("/fields/" + f.name, f.values.data(), node ? level.first_node : first_cell, node ? n_nodes : n_cells,
-                 node ? level.n_global_nodes : level.n_global_cells, f.components, H5T_NATIVE_DOUBLE);
+    for (std::size_t b = 0; b < grids.size(); ++b) {
+      const GridRows& g = grids[b];
+      const std::string prefix = split ? fmt::format("/bodies/{}", b) : std::string();
+      std::vector<double> xyz;
+      for (int v : g.nodes) xyz.insert(xyz.end(), mesh.nodes[v].begin(), mesh.nodes[v].end());
+      file.write(prefix + "/mesh/geometry", xyz.data(), g.first_node, g.nodes.size(), g.n_nodes, 3, H5T_NATIVE_DOUBLE);
+      file.write(prefix + "/mesh/topology", g.topology.data(), g.first_cell, g.cells.size(), g.n_cells, npc,
+                 H5T_NATIVE_LLONG);
+      for (const Field& f : fields) {
+        const bool node = f.center == Field::Center::node;
+        std::vector<double> values;
+        for (int e : node ? g.nodes : g.cells)
+          values.insert(values.end(), f.values.begin() + static_cast<long>(e) * f.components,
+                        f.values.begin() + static_cast<long>(e + 1) * f.components);
+        file.write(prefix + "/fields/" + f.name, values.data(), node ? g.first_node : g.first_cell,
+                   node ? g.nodes.size() : g.cells.size(), node ? g.n_nodes : g.n_cells, f.components,
+                   H5T_NATIVE_DOUBLE);
+      }
     }
     file.close();
   }
@@ -143,15 +215,25 @@ void write_distributed_xdmf(MPI_Comm comm, const std::string& directory, const s
     const std::string suffix = mark.converged ? "" : " (NOT CONVERGED)";
     std::string x = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
     x += xdmf::information(mark.run_id, status);
-    x += fmt::format("  <Grid Name=\"{}{}\" GridType=\"Uniform\">\n", name, suffix);
-    x += xdmf::topology("", xdmf::topology_name(mesh.cell_type), level.n_global_cells, npc, h5_name, "/mesh/topology",
-                        8);
-    x += xdmf::geometry("", level.n_global_nodes, h5_name, "/mesh/geometry");
-    for (const Field& f : fields) {
-      const bool node = f.center == Field::Center::node;
-      x += xdmf::attribute("", f, node ? level.n_global_nodes : level.n_global_cells, h5_name, "/fields/" + f.name);
+    if (split)
+      x += fmt::format("  <Grid Name=\"{}{}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n", name, suffix);
+    for (std::size_t b = 0; b < grids.size(); ++b) {
+      const GridRows& g = grids[b];
+      const std::string prefix = split ? fmt::format("/bodies/{}", b) : std::string();
+      const std::string indent = split ? "  " : "";
+      x += fmt::format("{}  <Grid Name=\"{}{}\" GridType=\"Uniform\">\n", indent, split ? mesh.bodies[b].name : name,
+                       suffix);
+      x += xdmf::topology(indent, xdmf::topology_name(mesh.cell_type), g.n_cells, npc, h5_name,
+                          prefix + "/mesh/topology", 8);
+      x += xdmf::geometry(indent, g.n_nodes, h5_name, prefix + "/mesh/geometry");
+      for (const Field& f : fields) {
+        const bool node = f.center == Field::Center::node;
+        x += xdmf::attribute(indent, f, node ? g.n_nodes : g.n_cells, h5_name, prefix + "/fields/" + f.name);
+      }
+      x += indent + "  </Grid>\n";
     }
-    x += "  </Grid>\n </Domain>\n</Xdmf>\n";
+    if (split) x += "  </Grid>\n";
+    x += " </Domain>\n</Xdmf>\n";
     try {
       xdmf::write_text(fs::path(directory) / (name + ".xdmf"), x);
     } catch (const std::exception& e) {

@@ -4,10 +4,14 @@
 // serial writer's (apps/xdmf_writer.hh: /mesh/geometry, /mesh/topology,
 // /fields/<name>), so that ParaView opens either the same way.
 //
-// Each rank writes the rows of what it owns: its owned nodes at their
-// global numbers (DistributedLevel::first_node ...), its owned cells after
-// the cells of the lower ranks (prefix sums), their node numbers global
-// (64-bit: a run past 2³¹ nodes stays readable). Fields come as the serial
+// A mesh of several bodies gets one grid per body (/bodies/b/mesh/...,
+// /bodies/b/fields/..., a spatial collection in the XDMF file), each
+// numbered on its own, as the serial writer does.
+//
+// Each rank writes the rows of what it owns: its owned nodes (of each body)
+// after the lower ranks' and its owned cells after theirs (prefix sums), the
+// cells' nodes by their owners' numbers (one scatter for the copies; 64-bit:
+// a run past 2³¹ nodes stays readable). Fields come as the serial
 // post-processing computes them on the rank's local mesh (owned entities
 // first, ghosts after, which are not written).
 //

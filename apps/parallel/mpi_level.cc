@@ -302,7 +302,7 @@ LevelContact summarize_level_contact(const parallel::DistributedGridHierarchy& h
   MPI_Allreduce(lo, glo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
   MPI_Allreduce(hi, ghi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
   const double extent = std::hypot(ghi[0] - glo[0], ghi[1] - glo[1], ghi[2] - glo[2]);
-  const solver::Vector xl = local_values(level, d, x), rl = local_values(level, d, res);
+  const solver::Vector xl = parallel::local_values(level, d, x), rl = parallel::local_values(level, d, res);
   contact::ContactSummary& all = out.summary;
   for (const contact::SignoriniContact* set : sets) {
     const contact::ContactSummary s =
@@ -542,23 +542,6 @@ void to_global(const LevelProblem& p, Vec x) {
   CMG_PETSC_CALL(VecCopy(u, x));
 }
 
-solver::Vector local_values(const parallel::DistributedLevel& level, int d, Vec x) {
-  const long n = static_cast<long>(level.mesh.n_nodes()) * d;
-  std::vector<PetscInt> global(n);
-  for (long i = 0; i < n; ++i) global[i] = static_cast<PetscInt>(level.node_global[i / d] * d + i % d);
-  parallel::Handle<IS> from;
-  CMG_PETSC_CALL(
-      ISCreateGeneral(PETSC_COMM_SELF, static_cast<PetscInt>(n), global.data(), PETSC_USE_POINTER, from.out()));
-  solver::Vector out(n);
-  parallel::Handle<Vec> local;
-  CMG_PETSC_CALL(VecCreateSeqWithArray(PETSC_COMM_SELF, 1, static_cast<PetscInt>(n), out.data(), local.out()));
-  parallel::Handle<VecScatter> scatter;
-  CMG_PETSC_CALL(VecScatterCreate(x, from, local, nullptr, scatter.out()));
-  CMG_PETSC_CALL(VecScatterBegin(scatter, x, local, INSERT_VALUES, SCATTER_FORWARD));
-  CMG_PETSC_CALL(VecScatterEnd(scatter, x, local, INSERT_VALUES, SCATTER_FORWARD));
-  return out;
-}
-
 std::vector<Field> output_fields(const ProblemData& data, const parallel::DistributedGridHierarchy& h,
                                  const LevelProblem& p, Vec x) {
   const parallel::DistributedLevel& level = h.level(p.level);
@@ -569,7 +552,7 @@ std::vector<Field> output_fields(const ProblemData& data, const parallel::Distri
   CMG_PETSC_CALL(VecCopy(x, u));
   to_global(p, u);
   Json ignored = Json::object();
-  std::vector<Field> fields = solution_fields(data, mesh, local_values(level, d, u), nullptr, ignored);
+  std::vector<Field> fields = solution_fields(data, mesh, parallel::local_values(level, d, u), nullptr, ignored);
   bool contact_sets = p.signorini.has_value();
   for (const contact::SignoriniContact& pc : p.pairs) contact_sets = contact_sets || !pc.glued();
   if (contact_sets) {

@@ -83,10 +83,6 @@ void report_contact(const parallel::DistributedGridHierarchy& h, const LevelProb
 /// x from the level's frames into global coordinates, in place.
 void to_global(const LevelProblem& p, Vec x);
 
-/// The values of x (owned dofs) at every node of the level's local mesh,
-/// owned nodes and copies (node-major, d per node). Collective.
-solver::Vector local_values(const parallel::DistributedLevel& level, int d, Vec x);
-
 /// The solution file's fields of the level, as contactmg run writes them
 /// (apps/run_output.hh: displacement or solution, stress and von Mises,
 /// material id; contact pressure, gap and active flags with an obstacle, or

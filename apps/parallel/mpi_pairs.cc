@@ -77,16 +77,16 @@ void check_overlap(const RunConfig& cfg, const std::vector<contact::PairOptions>
     double h = 0.0;
     for (std::size_t i = 0; i < rows.nodes.size(); ++i)
       if (rows.nodes[i] == node) h = rows.face_size[i];
-    const std::string where =
-        fmt::format("by up to {:.4g}, deepest at slave node {} ({:.6g}, {:.6g}, {:.6g})", pc.max_penetration(),
-                    lev.node_global[node], q[0], q[1], q[2]);
+    const std::string where = fmt::format("by up to {:.4g}, deepest at slave node {} ({:.6g}, {:.6g}, {:.6g})",
+                                          pc.max_penetration(), lev.node_global[node], q[0], q[1], q[2]);
     if (pc.max_penetration() > 0.5 * h)
       bad = pair_message(cfg, pairs, k,
                          fmt::format("the bodies overlap initially {}, more than half the slave face size {:.4g} "
                                      "there: the bodies are placed into each other, not in contact; move them apart",
                                      where, h));
     else
-      fmt::print(stderr, "contactmg-mpi: warning: [{}]: the bodies overlap initially {} (an interference fit); the "
+      fmt::print(stderr,
+                 "contactmg-mpi: warning: [{}]: the bodies overlap initially {} (an interference fit); the "
                  "constraint pushes them apart\n",
                  cfg.contact.pairs[k].where, where);
   }

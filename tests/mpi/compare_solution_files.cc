@@ -5,7 +5,9 @@
 // them at the same points) and cells by their matched nodes; then every
 // field of the serial file must be in the parallel one, with the same
 // number of entities, and agree to TOLERANCE relative to the field's largest
-// value. Prints one line per field; exit 0 if all agree, 1 otherwise.
+// value. Files of meshes with several bodies hold one grid per body
+// (/bodies/b/...), compared body by body. Prints one line per field; exit 0
+// if all agree, 1 otherwise.
 #include <hdf5.h>
 #include <mpi.h>
 
@@ -48,9 +50,10 @@ class File {
     if (status < 0) throw std::runtime_error("cannot read " + name + " from " + path_);
     return t;
   }
-  std::vector<std::string> fields() const {
+  bool has(const std::string& name) const { return H5Lexists(id_, name.c_str(), H5P_DEFAULT) > 0; }
+  std::vector<std::string> fields(const std::string& prefix) const {
     std::vector<std::string> names;
-    hid_t group = H5Gopen2(id_, "/fields", H5P_DEFAULT);
+    hid_t group = H5Gopen2(id_, (prefix + "/fields").c_str(), H5P_DEFAULT);
     if (group < 0) return names;
     H5Literate(
         group, H5_INDEX_NAME, H5_ITER_INC, nullptr,
@@ -72,10 +75,10 @@ std::array<long, 3> key(const double* p) {
   return {std::lround(p[0] * 1e9), std::lround(p[1] * 1e9), std::lround(p[2] * 1e9)};
 }
 
-int compare(const std::string& serial_path, const std::string& parallel_path, double tolerance) {
-  const File serial(serial_path), parallel(parallel_path);
-  const Table xs = serial.read("/mesh/geometry"), xp = parallel.read("/mesh/geometry");
-  const Table ts = serial.read("/mesh/topology"), tp = parallel.read("/mesh/topology");
+/// One grid: the file's root, or a body's group (prefix "/bodies/b").
+int compare_grid(const File& serial, const File& parallel, const std::string& prefix, double tolerance) {
+  const Table xs = serial.read(prefix + "/mesh/geometry"), xp = parallel.read(prefix + "/mesh/geometry");
+  const Table ts = serial.read(prefix + "/mesh/topology"), tp = parallel.read(prefix + "/mesh/topology");
   if (xs.rows != xp.rows || ts.rows != tp.rows || ts.cols != tp.cols) {
     std::printf("meshes differ: %zu nodes, %zu cells against %zu nodes, %zu cells\n", xs.rows, ts.rows, xp.rows,
                 tp.rows);
@@ -114,14 +117,14 @@ int compare(const std::string& serial_path, const std::string& parallel_path, do
     cell_of[c] = it->second;
   }
   int status = 0;
-  const std::vector<std::string> parallel_fields = parallel.fields();
-  for (const std::string& name : serial.fields()) {
+  const std::vector<std::string> parallel_fields = parallel.fields(prefix);
+  for (const std::string& name : serial.fields(prefix)) {
     if (std::find(parallel_fields.begin(), parallel_fields.end(), name) == parallel_fields.end()) {
       std::printf("field %s: missing in the parallel file\n", name.c_str());
       status = 1;
       continue;
     }
-    const Table fs = serial.read("/fields/" + name), fp = parallel.read("/fields/" + name);
+    const Table fs = serial.read(prefix + "/fields/" + name), fp = parallel.read(prefix + "/fields/" + name);
     if (fs.rows != fp.rows || fs.cols != fp.cols) {
       std::printf("field %s: %zu x %zu against %zu x %zu\n", name.c_str(), fs.rows, fs.cols, fp.rows, fp.cols);
       status = 1;
@@ -135,9 +138,25 @@ int compare(const std::string& serial_path, const std::string& parallel_path, do
         diff = std::max(diff, std::abs(fp.values[r * fs.cols + k] - fs.values[map[r] * fs.cols + k]));
     const double relative = diff / (scale > 0 ? scale : 1.0);
     const bool ok = relative <= tolerance;
-    std::printf("field %s: %zu x %zu, largest difference %.3e relative to %.3e%s\n", name.c_str(), fs.rows, fs.cols,
-                relative, scale, ok ? "" : "  FAILED");
+    std::printf("%sfield %s: %zu x %zu, largest difference %.3e relative to %.3e%s\n",
+                prefix.empty() ? "" : (prefix.substr(1) + ": ").c_str(), name.c_str(), fs.rows, fs.cols, relative,
+                scale, ok ? "" : "  FAILED");
     status = ok ? status : 1;
+  }
+  return status;
+}
+
+/// Every grid of the serial file (one per body, if it has bodies) against
+/// the parallel file's grid of the same name.
+int compare(const std::string& serial_path, const std::string& parallel_path, double tolerance) {
+  const File serial(serial_path), parallel(parallel_path);
+  if (!serial.has("/bodies")) return compare_grid(serial, parallel, "", tolerance);
+  int status = 0, b = 0;
+  for (; serial.has("/bodies/" + std::to_string(b)); ++b)
+    status = std::max(status, compare_grid(serial, parallel, "/bodies/" + std::to_string(b), tolerance));
+  if (parallel.has("/bodies/" + std::to_string(b))) {
+    std::printf("the parallel file has more bodies than the serial one's %d\n", b);
+    status = 1;
   }
   return status;
 }

@@ -63,13 +63,14 @@ cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          ("indentation.toml", ["mesh.levels=2", "solver.type=mmg"]),
          # mortar pairs on distributed rows (parallel/distributed_mortar.hh): contact pairs in 2D
          # and 3D, bodies from separate files, two pairs with their crosspoints removed, a glued
-         # interface of hexahedra (changed on every level); nested, and with PDAS
-         ("hertz_two_cylinders.toml", ["mesh.levels=3"]),
+         # interface of hexahedra (changed on every level); nested, and with PDAS. The solution
+         # files of the first (one grid per body) compared too.
+         ("hertz_two_cylinders.toml", ["mesh.levels=3"], [], "files"),
          ("hertz_two_cylinders_files.toml", ["mesh.levels=2"]),
          ("hertz_sphere_on_block.toml", ["mesh.levels=1"]),
          ("hertz_sphere_on_block_files.toml", ["mesh.levels=1"]),
-         ("leaf_spring.toml", []),
-         ("glued_bending.toml", []),
+         ("leaf_spring.toml", [], [], "files"),
+         ("glued_bending.toml", [], [], "files"),
          ("hertz_two_cylinders.toml", ["mesh.levels=3", "solver.levels=all", "solver.nested=true"]),
          ("hertz_two_cylinders.toml", ["mesh.levels=3", "solver.type=pdas-mg"]),
          ("glued_bending.toml", ["solver.type=pdas-mg"]),
