@@ -165,7 +165,7 @@ std::vector<double> node_face_sizes(const transfer::Surface& s) {
   return h;
 }
 
-/// Identity plus `sign` E of one pair's rows (owned dofs of `lev`).
+/// `sign` E of one pair's rows (owned dofs of `lev`; the other rows empty).
 Handle<Mat> pair_matrix(const DistributedGridHierarchy& h, const DistributedLevel& lev, int d,
                         const DistributedPairRows& rows, double sign) {
   std::vector<int> row_of(lev.n_owned_nodes, -1);
@@ -174,7 +174,6 @@ Handle<Mat> pair_matrix(const DistributedGridHierarchy& h, const DistributedLeve
   std::vector<std::pair<PetscInt, PetscScalar>> row;
   for (int v = 0; v < lev.n_owned_nodes; ++v)
     for (int j = 0; j < d; ++j) {
-      row.emplace_back(static_cast<PetscInt>(lev.node_global[v] * d + j), 1.0);
       if (row_of[v] >= 0)
         for (const auto& [g, w] : rows.weights[row_of[v]]) row.emplace_back(static_cast<PetscInt>(g * d + j), sign * w);
       csr.add_row(row);
@@ -183,16 +182,19 @@ Handle<Mat> pair_matrix(const DistributedGridHierarchy& h, const DistributedLeve
   return make_matrix(h.comm(), n, n, N, N, d, csr);
 }
 
-/// The rotation x = R x̃ (or Rᵀ) of the owned nodes' frames.
-Handle<Mat> rotation_matrix(const DistributedGridHierarchy& h, const DistributedLevel& lev, int d,
+/// R − I (or Rᵀ − I) of the owned nodes' frames: rows of rotated nodes only.
+Handle<Mat> rotation_change(const DistributedGridHierarchy& h, const DistributedLevel& lev, int d,
                             const std::vector<double>& frames, bool transposed) {
   GlobalRows csr;
   std::vector<std::pair<PetscInt, PetscScalar>> row;
   for (int v = 0; v < lev.n_owned_nodes; ++v) {
     const double* Q = frames.data() + static_cast<std::size_t>(v) * 9;
+    bool identity = true;
+    for (int r = 0; r < d; ++r)
+      for (int c = 0; c < d; ++c) identity = identity && Q[3 * r + c] == (r == c ? 1.0 : 0.0);
     for (int r = 0; r < d; ++r) {
-      for (int c = 0; c < d; ++c) {
-        const double q = transposed ? Q[3 * c + r] : Q[3 * r + c];
+      for (int c = 0; c < d && !identity; ++c) {
+        const double q = (transposed ? Q[3 * c + r] : Q[3 * r + c]) - (r == c ? 1.0 : 0.0);
         if (q != 0.0) row.emplace_back(static_cast<PetscInt>(lev.node_global[v] * d + c), q);
       }
       csr.add_row(row);
@@ -206,6 +208,161 @@ Handle<Mat> product(Mat a, Mat b) {
   Handle<Mat> c;
   CMG_PETSC_CALL(MatMatMult(a, b, MAT_INITIAL_MATRIX, PETSC_DEFAULT, c.out()));
   return c;
+}
+
+/// The owned rows of a MATMPIAIJ read in place: the diagonal block (local
+/// columns) and the off-rank block (columns through garray), so that rows
+/// can be merged without PETSc's per-row calls (MatGetRow on all rows of a
+/// 1e6-dof level cost seconds, and most rows of the changes are empty).
+class OwnedRows {
+ public:
+  explicit OwnedRows(Mat m) {
+    CMG_PETSC_CALL(MatMPIAIJGetSeqAIJ(m, &d_, &o_, &garray_));
+    PetscBool done = PETSC_FALSE;
+    CMG_PETSC_CALL(MatGetRowIJ(d_, 0, PETSC_FALSE, PETSC_FALSE, &n_, &di_, &dj_, &done));
+    CMG_PETSC_CALL(MatGetRowIJ(o_, 0, PETSC_FALSE, PETSC_FALSE, &n_, &oi_, &oj_, &done));
+    CMG_PETSC_CALL(MatSeqAIJGetArrayRead(d_, &da_));
+    CMG_PETSC_CALL(MatSeqAIJGetArrayRead(o_, &oa_));
+    PetscInt end = 0;
+    CMG_PETSC_CALL(MatGetOwnershipRangeColumn(m, &first_column_, &end));
+  }
+  ~OwnedRows() {
+    PetscBool done = PETSC_FALSE;
+    MatSeqAIJRestoreArrayRead(o_, &oa_);
+    MatSeqAIJRestoreArrayRead(d_, &da_);
+    MatRestoreRowIJ(o_, 0, PETSC_FALSE, PETSC_FALSE, &n_, &oi_, &oj_, &done);
+    MatRestoreRowIJ(d_, 0, PETSC_FALSE, PETSC_FALSE, &n_, &di_, &dj_, &done);
+  }
+  OwnedRows(const OwnedRows&) = delete;
+  OwnedRows& operator=(const OwnedRows&) = delete;
+  bool empty(PetscInt i) const { return di_[i + 1] == di_[i] && oi_[i + 1] == oi_[i]; }
+  std::size_t entries() const { return static_cast<std::size_t>(di_[n_] + oi_[n_]); }
+  PetscInt first_column() const { return first_column_; }
+  /// Row i's diagonal-block entries (columns local) and off-rank entries
+  /// (columns global), each sorted.
+  void split(PetscInt i, const PetscInt*& dc, const PetscScalar*& dv, PetscInt& dn, const PetscInt*& oc,
+             const PetscScalar*& ov, PetscInt& on) const {
+    dc = dj_ + di_[i], dv = da_ + di_[i], dn = di_[i + 1] - di_[i];
+    oc = oj_ + oi_[i], ov = oa_ + oi_[i], on = oi_[i + 1] - oi_[i];
+  }
+  const PetscInt* garray() const { return garray_; }
+  /// Row i's entries, global columns.
+  void append(PetscInt i, std::vector<std::pair<PetscInt, PetscScalar>>& row) const {
+    for (PetscInt k = di_[i]; k < di_[i + 1]; ++k) row.emplace_back(first_column_ + dj_[k], da_[k]);
+    for (PetscInt k = oi_[i]; k < oi_[i + 1]; ++k) row.emplace_back(garray_[oj_[k]], oa_[k]);
+  }
+
+ private:
+  Mat d_ = nullptr, o_ = nullptr;
+  const PetscInt* garray_ = nullptr;
+  PetscInt n_ = 0, first_column_ = 0;
+  const PetscInt *di_ = nullptr, *dj_ = nullptr, *oi_ = nullptr, *oj_ = nullptr;
+  const PetscScalar *da_ = nullptr, *oa_ = nullptr;
+};
+
+/// a + b (square, same layout; patterns may differ), merged row by row from
+/// their arrays (PETSc's MatAXPY with DIFFERENT_NONZERO_PATTERN inserts
+/// value by value: 5.8 s for A + G at 1e6 dofs on 1 rank).
+Handle<Mat> sum(Mat a, Mat b);
+
+/// Appends the merge of two sorted (column, value) lists, columns through
+/// column_of_a / column_of_b, equal columns summed.
+template <class ColumnOfA, class ColumnOfB>
+void merge_sorted(const PetscInt* ac, const PetscScalar* av, PetscInt an, ColumnOfA&& column_of_a, const PetscInt* bc,
+                  const PetscScalar* bv, PetscInt bn, ColumnOfB&& column_of_b, std::vector<PetscInt>& col,
+                  std::vector<PetscScalar>& val) {
+  PetscInt i = 0, j = 0;
+  while (i < an || j < bn) {
+    const PetscInt ca = i < an ? column_of_a(ac[i]) : 0, cb = j < bn ? column_of_b(bc[j]) : 0;
+    if (j >= bn || (i < an && ca < cb)) {
+      col.push_back(ca), val.push_back(av[i++]);
+    } else if (i >= an || cb < ca) {
+      col.push_back(cb), val.push_back(bv[j++]);
+    } else {
+      col.push_back(ca), val.push_back(av[i++] + bv[j++]);
+    }
+  }
+}
+
+/// A MATMPIAIJ on split arrays that it owns: PETSc uses them in place
+/// (MatCreateMPIAIJWithSplitArrays, no insertion value by value, which costs
+/// about a second per 3e6 rows even when they are empty), and a container
+/// composed with the matrix frees them with it.
+Handle<Mat> split_matrix(MPI_Comm comm, PetscInt n, PetscInt N, DistributedLinearSystem::SplitRows rows) {
+  auto* owned = new DistributedLinearSystem::SplitRows(std::move(rows));
+  owned->off_column.push_back(0);  // PETSc reads the off-rank arrays at index 0 even when they are empty
+  owned->off_value.push_back(0.0);
+  Handle<Mat> M;
+  CMG_PETSC_CALL(MatCreateMPIAIJWithSplitArrays(comm, n, n, N, N, owned->start.data(), owned->column.data(),
+                                                owned->value.data(), owned->off_start.data(), owned->off_column.data(),
+                                                owned->off_value.data(), M.out()));
+  PetscContainer container = nullptr;
+  CMG_PETSC_CALL(PetscContainerCreate(comm, &container));
+  CMG_PETSC_CALL(PetscContainerSetPointer(container, owned));
+  CMG_PETSC_CALL(PetscContainerSetUserDestroy(container, [](void* p) -> PetscErrorCode {
+    delete static_cast<DistributedLinearSystem::SplitRows*>(p);
+    return 0;
+  }));
+  CMG_PETSC_CALL(PetscObjectCompose(reinterpret_cast<PetscObject>(M.get()), "cmg_split_rows",
+                                    reinterpret_cast<PetscObject>(container)));
+  CMG_PETSC_CALL(PetscContainerDestroy(&container));  // the matrix holds it now
+  return M;
+}
+
+Handle<Mat> sum(Mat a, Mat b) {
+  PetscInt first = 0, end = 0, N = 0, cols = 0, local_cols = 0;
+  CMG_PETSC_CALL(MatGetOwnershipRange(a, &first, &end));
+  CMG_PETSC_CALL(MatGetSize(a, &N, &cols));
+  CMG_PETSC_CALL(MatGetLocalSize(a, nullptr, &local_cols));
+  const PetscInt n = end - first;
+  MPI_Comm comm = MPI_COMM_NULL;
+  CMG_PETSC_CALL(PetscObjectGetComm(reinterpret_cast<PetscObject>(a), &comm));
+  if (cols != N || local_cols != n) {  // rectangular (prolongations): through PETSc's CSR preallocation
+    PetscInt bs = 1;
+    CMG_PETSC_CALL(MatGetBlockSize(a, &bs));
+    GlobalRows csr;
+    {
+      const OwnedRows ra(a), rb(b);
+      csr.column.reserve(ra.entries() + rb.entries());
+      csr.value.reserve(ra.entries() + rb.entries());
+      std::vector<std::pair<PetscInt, PetscScalar>> row;
+      for (PetscInt i = 0; i < n; ++i) {
+        if (!ra.empty(i)) ra.append(i, row);
+        if (!rb.empty(i)) rb.append(i, row);
+        csr.add_row(row);
+      }
+    }
+    return make_matrix(comm, n, local_cols, N, cols, static_cast<int>(bs), csr);
+  }
+  DistributedLinearSystem::SplitRows out;
+  {
+    const OwnedRows ra(a), rb(b);
+    out.start.reserve(n + 1), out.off_start.reserve(n + 1);
+    out.start.push_back(0), out.off_start.push_back(0);
+    const PetscInt *ga = ra.garray(), *gb = rb.garray();
+    auto same = [](PetscInt c) { return c; };
+    for (PetscInt i = 0; i < n; ++i) {
+      const PetscInt *adc = nullptr, *aoc = nullptr, *bdc = nullptr, *boc = nullptr;
+      const PetscScalar *adv = nullptr, *aov = nullptr, *bdv = nullptr, *bov = nullptr;
+      PetscInt adn = 0, aon = 0, bdn = 0, bon = 0;
+      ra.split(i, adc, adv, adn, aoc, aov, aon);
+      rb.split(i, bdc, bdv, bdn, boc, bov, bon);
+      merge_sorted(adc, adv, adn, same, bdc, bdv, bdn, same, out.column, out.value);
+      merge_sorted(
+          aoc, aov, aon, [&](PetscInt c) { return ga[c]; }, boc, bov, bon, [&](PetscInt c) { return gb[c]; },
+          out.off_column, out.off_value);
+      out.start.push_back(static_cast<PetscInt>(out.column.size()));
+      out.off_start.push_back(static_cast<PetscInt>(out.off_column.size()));
+    }
+  }
+  return split_matrix(comm, n, N, std::move(out));
+}
+
+/// (I + F)(I + E) − I = F + E + F E: the changed rows stay few, so no
+/// product ever touches the identity rows of a whole level.
+Handle<Mat> compose(Mat F, Mat E) {
+  const Handle<Mat> fe = product(F, E), f_e = sum(F, E);
+  return sum(f_e, fe);
 }
 
 }  // namespace
@@ -334,22 +491,22 @@ DistributedBasisChange basis_change(const DistributedGridHierarchy& h, int level
   const int d = block_size;
   if (!frames.empty() && frames.size() != static_cast<std::size_t>(lev.n_owned_nodes) * 9)
     throw std::invalid_argument("basis_change: not one frame per owned node");
+  // T = T_1 ⋯ T_m R = I + F and T⁻¹ = Rᵀ T_m⁻¹ ⋯ T_1⁻¹ = I + F⁻, composed as
+  // (I + F)(I + E_k) and (I − E_k)(I + F⁻), then R = I + G on the right of T
+  // and Rᵀ = I + Gᵀ on the left of T⁻¹.
+  const DistributedPairRows none;
   DistributedBasisChange out;
-  // T = T_1 ⋯ T_m R and T⁻¹ = Rᵀ T_m⁻¹ ⋯ T_1⁻¹.
+  out.F = pair_matrix(h, lev, d, none, 1.0);
+  out.F_inverse = pair_matrix(h, lev, d, none, 1.0);
   for (const DistributedPairRows* r : rows) {
-    Handle<Mat> t = pair_matrix(h, lev, d, *r, 1.0), ti = pair_matrix(h, lev, d, *r, -1.0);
-    out.T = out.T.get() ? product(out.T, t) : std::move(t);
-    out.T_inverse = out.T_inverse.get() ? product(ti, out.T_inverse) : std::move(ti);
+    const Handle<Mat> e = pair_matrix(h, lev, d, *r, 1.0), minus_e = pair_matrix(h, lev, d, *r, -1.0);
+    out.F = compose(out.F, e);
+    out.F_inverse = compose(minus_e, out.F_inverse);
   }
   if (!frames.empty()) {
-    Handle<Mat> r = rotation_matrix(h, lev, d, frames, false), rt = rotation_matrix(h, lev, d, frames, true);
-    out.T = out.T.get() ? product(out.T, r) : std::move(r);
-    out.T_inverse = out.T_inverse.get() ? product(rt, out.T_inverse) : std::move(rt);
-  }
-  if (!out.T.get()) {  // no pair, no frame: the identity
-    const DistributedPairRows none;
-    out.T = pair_matrix(h, lev, d, none, 1.0);
-    out.T_inverse = pair_matrix(h, lev, d, none, -1.0);
+    const Handle<Mat> g = rotation_change(h, lev, d, frames, false), gt = rotation_change(h, lev, d, frames, true);
+    out.F = compose(out.F, g);
+    out.F_inverse = compose(gt, out.F_inverse);
   }
   return out;
 }
@@ -361,23 +518,30 @@ void apply_basis_change(const DistributedGridHierarchy& h, int level, Distribute
     throw std::invalid_argument("apply_basis_change: the frames belong into the change (basis_change)");
   if (glued.size() < static_cast<std::size_t>(level) || glued_slave.size() < static_cast<std::size_t>(level))
     throw std::invalid_argument("apply_basis_change: not one glued change per coarse level");
-  Handle<Mat> At;
-  CMG_PETSC_CALL(MatPtAP(system.A, fine.T, MAT_INITIAL_MATRIX, 2.0, At.out()));
-  system.A = std::move(At);  // the split arrays held the old matrix only
-  system.storage = {};
+  // Ã = (I + F)ᵀ A (I + F) = A + AF + (AF)ᵀ + Fᵀ(AF), A symmetric: the
+  // products have rows only near the changed dofs, so only the last sum
+  // touches all of A (MatPtAP with T itself took 14 s at 1e6 dofs, 1 rank).
+  const Handle<Mat> af = product(system.A, fine.F);
+  Handle<Mat> fafa, aft;
+  CMG_PETSC_CALL(MatTransposeMatMult(fine.F, af, MAT_INITIAL_MATRIX, PETSC_DEFAULT, fafa.out()));
+  CMG_PETSC_CALL(MatTranspose(af, MAT_INITIAL_MATRIX, aft.out()));
+  const Handle<Mat> g = sum(sum(af, aft), fafa);
+  system.A = sum(system.A, g);
+  system.storage = {};  // the old matrix's arrays (it is gone)
   Handle<Vec> bt;
   CMG_PETSC_CALL(VecDuplicate(system.b, bt.out()));
-  CMG_PETSC_CALL(MatMultTranspose(fine.T, system.b, bt));
+  CMG_PETSC_CALL(MatMultTransposeAdd(fine.F, system.b, system.b, bt));  // b̃ = b + Fᵀb
   system.b = std::move(bt);
 
+  // P̂_l = (I + F⁻_l) P_l (I + F_{l−1}) = P + F⁻P + (P + F⁻P) F.
   const int d = system.block_size;
   auto prolongations = std::make_shared<std::vector<Handle<Mat>>>(level + 1);
   for (int l = 1; l <= level; ++l) {
     Handle<Mat> P = distributed_prolongation(h, l, d);
-    const Mat left = l == level ? fine.T_inverse.get() : glued[l].T_inverse.get();
-    if (left) P = product(left, P);
-    if (glued[l - 1].T.get()) {
-      P = product(P, glued[l - 1].T);
+    const Mat left = l == level ? fine.F_inverse.get() : glued[l].F_inverse.get();
+    if (left) P = sum(P, product(left, P));
+    if (glued[l - 1].F.get()) {
+      P = sum(P, product(P, glued[l - 1].F));
       // The coarse glued slave dofs leave the coarse space (dead columns).
       Handle<Vec> keep;
       CMG_PETSC_CALL(MatCreateVecs(P, keep.out(), nullptr));
@@ -390,8 +554,8 @@ void apply_basis_change(const DistributedGridHierarchy& h, int level, Distribute
     (*prolongations)[l] = std::move(P);
   }
   system.prolongations = std::move(prolongations);
-  system.change = std::move(fine.T);
-  system.change_inverse = std::move(fine.T_inverse);
+  system.change = std::move(fine.F);
+  system.change_inverse = std::move(fine.F_inverse);
 }
 
 }  // namespace cmg::parallel

@@ -31,7 +31,8 @@
 // nodes, −D_pb / D_pp at removed slave nodes), T_k⁻¹ = I − E_k. The pairs
 // compose in their order (contact/mortar_pairs.hh), then the rotations R of
 // the constrained nodes' frames: u = S x̃, S = T_1 ⋯ T_m R, and the solver
-// sees Ã = Sᵀ A S (MatPtAP), b̃ = Sᵀ b and the finest prolongation S⁻¹ P.
+// sees Ã = Sᵀ A S, b̃ = Sᵀ b and the finest prolongation S⁻¹ P — all formed
+// from S − I, which has rows only at the changed dofs.
 // Glued pairs are changed on every level ("Coarse levels" in
 // transfer/basis_change.hh): P̂_l = G_l⁻¹ P_l G_{l−1} without the columns of
 // the coarse glued slave dofs.
@@ -75,17 +76,19 @@ std::vector<contact::PairNodes> gather_pair_nodes(const DistributedGridHierarchy
 
 /// x = T x̃ on h.level(level): T = T_1 ⋯ T_m of `rows` (in that order) times
 /// the rotations `frames` (per owned node 9 numbers, row-major Q; empty:
-/// none), and its inverse. Collective.
+/// none), as T = I + F and T⁻¹ = I + F_inverse — F has rows only at the
+/// changed dofs, so nothing of the size of the level is multiplied.
+/// Collective.
 struct DistributedBasisChange {
-  Handle<Mat> T, T_inverse;
+  Handle<Mat> F, F_inverse;
 };
 DistributedBasisChange basis_change(const DistributedGridHierarchy& h, int level, int block_size,
                                     const std::vector<const DistributedPairRows*>& rows,
                                     const std::vector<double>& frames = {});
 
 /// Puts `system` (on h.level(level), nodal basis, no frames) into the
-/// coordinates of `fine` (its A, b, change, change_inverse and
-/// prolongations); `glued[l]` (l < level; T null: none) are the glued pairs'
+/// coordinates of `fine` (its A, b, change = fine.F, change_inverse =
+/// fine.F_inverse and prolongations); `glued[l]` (l < level; T null: none) are the glued pairs'
 /// changes of the coarse levels and `glued_slave[l]` their constrained
 /// dofs (per owned dof of level l), whose columns the prolongation into
 /// level l + 1 loses. Collective.

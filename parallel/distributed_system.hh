@@ -37,9 +37,10 @@ struct DistributedLinearSystem {
   /// The owned rows' share of the Dirichlet energy offset (assemble_*'s
   /// energy_offset_rows): J = ½xᵀAx − bᵀx + Σ_ranks offset.
   double energy_offset = 0.0;
-  /// Mortar pairs (parallel/distributed_mortar.hh): u = change · x̃, the
-  /// pairs' basis changes composed with every rotated frame (`frames` is
-  /// then empty), and its inverse; null without pairs.
+  /// Mortar pairs (parallel/distributed_mortar.hh): u = x̃ + change · x̃, the
+  /// pairs' basis changes composed with every rotated frame minus the
+  /// identity (`frames` is then empty), and x̃ = u + change_inverse · u;
+  /// null without pairs.
   Handle<Mat> change, change_inverse;
   /// With mortar pairs: the solvers' prolongations P̂_1..P̂_level in solver
   /// coordinates ([l]: level l−1 → l; [0] empty) — the finest one

@@ -435,7 +435,7 @@ parallel::Handle<Vec> start_vector(const parallel::DistributedGridHierarchy& h, 
       parallel::Handle<Vec> u;
       CMG_PETSC_CALL(VecDuplicate(x, u.out()));
       CMG_PETSC_CALL(MatMult(P, coarse_solution, u));
-      CMG_PETSC_CALL(MatMult(p.sys.change_inverse, u, x));
+      CMG_PETSC_CALL(MatMultAdd(p.sys.change_inverse, u, u, x));  // x̃ = u + (T⁻¹ − I) u
     } else {
       CMG_PETSC_CALL(MatMult(P, coarse_solution, x));
       rotate(x, p.sys.frames, d, false);
@@ -538,7 +538,7 @@ void to_global(const LevelProblem& p, Vec x) {
   }
   parallel::Handle<Vec> u;
   CMG_PETSC_CALL(VecDuplicate(x, u.out()));
-  CMG_PETSC_CALL(MatMult(p.sys.change, x, u));
+  CMG_PETSC_CALL(MatMultAdd(p.sys.change, x, x, u));  // u = x̃ + (T − I) x̃
   CMG_PETSC_CALL(VecCopy(u, x));
 }
 

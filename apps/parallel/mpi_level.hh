@@ -51,6 +51,8 @@ struct LevelProblem {
   std::vector<double> lower, upper;    ///< per owned dof (constrained problems)
   bool nested_start = false;           ///< the start is the coarser level's solution (the discretization stop)
   double assembly_seconds = 0.0;       ///< slowest rank
+  double mortar_seconds = 0.0;         ///< of which the mortar pairs (couplings, basis change; slowest rank)
+  long master_faces_received = 0;      ///< by all ranks for their couplings (the pairs' halo)
   double rank_assembly_seconds = 0.0;  ///< this rank
 };
 LevelProblem assemble_level(const RunConfig& cfg, const ProblemData& data, const parallel::DistributedGridHierarchy& h,

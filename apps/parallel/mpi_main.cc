@@ -223,6 +223,11 @@ LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& da
   report["owned_dofs_per_rank"] = std::move(owned_dofs);
   report["per_rank"] = std::move(per_rank);
   report["time_assembly"] = p.assembly_seconds;
+  if (!cfg.contact.pairs.empty()) {  // part of the assembly
+    report["mortar"] = apps::Json::object();
+    report["mortar"]["seconds"] = p.mortar_seconds;
+    report["mortar"]["master_faces_received"] = p.master_faces_received;
+  }
   report["time_setup"] = s.setup_seconds;
   report["time_solve"] = s.solve_seconds;
   if (rank == 0)
@@ -335,9 +340,8 @@ int run(const Options& o, int rank, int ranks, apps::Json* bench_report = nullpt
   return all_converged ? 0 : 1;
 }
 
-/// `contactmg-mpi bench`: `contactmg bench`'s fixed set, as far as it runs in
-/// parallel (not its two mortar cases), each case a `run` in this one
-/// mpiexec job; one JSON file (rank 0) with every case's report.
+/// `contactmg-mpi bench`: `contactmg bench`'s fixed set, each case a `run`
+/// in this one mpiexec job; one JSON file (rank 0) with every case's report.
 int bench(const Options& o, int rank, int ranks) {
   struct Case {
     std::string name, file;
@@ -362,6 +366,8 @@ int bench(const Options& o, int rank, int ranks) {
       {"hertz_cylinder_tnnmg", "hertz_cylinder.toml", {levels(5, 2)}},
       {"hertz_sphere_tnnmg", "hertz_sphere.toml", {levels(3, 1)}},
       {"indentation_tnnmg", "indentation.toml", {levels(3, 1)}},
+      {"hertz_two_cylinders_mortar_tnnmg", "hertz_two_cylinders.toml", {levels(5, 2)}},
+      {"hertz_sphere_on_block_mortar_tnnmg", "hertz_sphere_on_block.toml", {levels(3, 1)}},
       {"cube_tet4_mg_cg", "cube.toml", {levels(4, 2)}},
       {"cube_hex8_mg_cg", "cube_hex.toml", {levels(4, 2)}},
   };

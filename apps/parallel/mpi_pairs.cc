@@ -98,6 +98,7 @@ void check_overlap(const RunConfig& cfg, const std::vector<contact::PairOptions>
 void add_mortar_pairs(const RunConfig& cfg, const parallel::DistributedGridHierarchy& h, int level,
                       const contact::LinearSystem& local, LevelProblem& p, solver::Vector& lower,
                       solver::Vector& upper) {
+  const double t0 = MPI_Wtime();
   const parallel::DistributedLevel& lev = h.level(level);
   const int d = local.block_size;
   std::vector<contact::PairOptions> pairs;
@@ -195,6 +196,10 @@ void add_mortar_pairs(const RunConfig& cfg, const parallel::DistributedGridHiera
   for (long i = 0; i < n; ++i)
     if (local.fixed[i]) lower[i] = upper[i] = local.dirichlet_values[i];
   for (const contact::SignoriniContact& pc : p.pairs) pc.add_bounds(lower, upper);
+  p.mortar_seconds = max_over_ranks(MPI_Wtime() - t0);
+  long received = 0;
+  for (const auto& r : rows) received += r.master_faces_received;
+  MPI_Allreduce(&received, &p.master_faces_received, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
 }
 
 }  // namespace cmg::apps::mpi

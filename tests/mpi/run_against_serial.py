@@ -190,7 +190,7 @@ with tempfile.TemporaryDirectory() as tmp:
     line = f"bench --quick on 2 ranks: exit {p.returncode}, " + ", ".join(
         f"{c['name']} {c['status']}" for c in cases)
     print(line)
-    if p.returncode != 0 or len(cases) != 10 or any(c["status"] != 0 or c["report"]["ranks"] != 2 for c in cases) or \
+    if p.returncode != 0 or len(cases) != 12 or any(c["status"] != 0 or c["report"]["ranks"] != 2 for c in cases) or \
             not cases[0]["report"]["levels"][-1]["stop_reason"].startswith("algebraic error estimate"):
         failures.append(line + " " + p.stderr[-400:])
 

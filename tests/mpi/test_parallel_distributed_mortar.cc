@@ -88,7 +88,7 @@ TEST_P(DistributedMortarTest, RowsAreTheSerialCouplingAndPassThePatchTest) {
   const int d = 3;
   const DistributedBasisChange ch = basis_change(h, level, d, {&rows});
   Handle<Vec> u, ut, back;
-  CMG_PETSC_CALL(MatCreateVecs(ch.T, u.out(), ut.out()));
+  CMG_PETSC_CALL(MatCreateVecs(ch.F, u.out(), ut.out()));
   CMG_PETSC_CALL(VecDuplicate(u, back.out()));
   PetscScalar* ua = nullptr;
   CMG_PETSC_CALL(VecGetArray(u, &ua));
@@ -97,8 +97,8 @@ TEST_P(DistributedMortarTest, RowsAreTheSerialCouplingAndPassThePatchTest) {
     for (int j = 0; j < d; ++j) ua[v * d + j] = f[j];
   }
   CMG_PETSC_CALL(VecRestoreArray(u, &ua));
-  CMG_PETSC_CALL(MatMult(ch.T_inverse, u, ut));
-  CMG_PETSC_CALL(MatMult(ch.T, ut, back));
+  CMG_PETSC_CALL(MatMultAdd(ch.F_inverse, u, u, ut));  // T⁻¹ u
+  CMG_PETSC_CALL(MatMultAdd(ch.F, ut, ut, back));      // T T⁻¹ u
   const PetscScalar* ta = nullptr;
   CMG_PETSC_CALL(VecGetArrayRead(ut, &ta));
   double worst = 0.0;
