@@ -295,13 +295,7 @@ LevelContact summarize_level_contact(const parallel::DistributedGridHierarchy& h
   CMG_PETSC_CALL(VecDuplicate(x, res.out()));
   CMG_PETSC_CALL(MatMult(p.sys.A, x, res));
   CMG_PETSC_CALL(VecAYPX(res, -1.0, p.sys.b));
-  double lo[3], hi[3], glo[3], ghi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
-  for (const grid::Point& q : level.mesh.nodes)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
-  MPI_Allreduce(lo, glo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
-  MPI_Allreduce(hi, ghi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  const double extent = std::hypot(ghi[0] - glo[0], ghi[1] - glo[1], ghi[2] - glo[2]);
+  const double extent = global_extent(level.mesh);
   const solver::Vector xl = parallel::local_values(level, d, x), rl = parallel::local_values(level, d, res);
   contact::ContactSummary& all = out.summary;
   for (const contact::SignoriniContact* set : sets) {
@@ -336,6 +330,16 @@ void agree_on_input_error(const std::string& message) {
                  count, message);
   }
   throw ReportedInputError();
+}
+
+double global_extent(const grid::Mesh& mesh) {
+  double lo[3], hi[3], glo[3], ghi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
+  for (const grid::Point& q : mesh.nodes)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
+  MPI_Allreduce(lo, glo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(hi, ghi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return std::hypot(ghi[0] - glo[0], ghi[1] - glo[1], ghi[2] - glo[2]);
 }
 
 double max_over_ranks(double t) {

@@ -36,6 +36,10 @@ void agree_on_input_error(const std::string& message);
 
 double max_over_ranks(double t);
 
+/// The diagonal of the bounding box of all ranks' meshes (the round-off
+/// scale of gaps). Collective.
+double global_extent(const grid::Mesh& mesh);
+
 /// The solvers contactmg-mpi runs for a problem of this configuration (the
 /// names of solver.type; pdas-cholmod factorises with MUMPS in parallel).
 std::vector<std::string> parallel_solvers(const RunConfig& c);

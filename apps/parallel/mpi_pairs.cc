@@ -44,17 +44,6 @@ auto agreed(const std::string& context, F&& f) {
   throw ReportedInputError();  // not reached: the error was agreed on
 }
 
-/// The diagonal of the whole body's bounding box (round-off scale of gaps).
-double global_extent(const grid::Mesh& mesh) {
-  double lo[3], hi[3], glo[3], ghi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
-  for (const grid::Point& q : mesh.nodes)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
-  MPI_Allreduce(lo, glo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
-  MPI_Allreduce(hi, ghi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  return std::hypot(ghi[0] - glo[0], ghi[1] - glo[1], ghi[2] - glo[2]);
-}
-
 /// contactmg run's check of an initial overlap (contact/contact_problem_pairs.cc):
 /// below 1e-6 of the extent nothing; up to half the slave face size a
 /// warning (an interference fit); beyond, the bodies are placed into each
