@@ -197,7 +197,11 @@ ConstrainedLevel solve_constrained_level(const RunConfig& cfg, const grid::GridH
       throw InputError(fmt::format("{}: the reference solution has the wrong size", cfg.file));
     so.reference = *reference;
   }
-  out.solution = cp.solve(*box_solver, so);
+  try {
+    out.solution = cp.solve(*box_solver, so);
+  } catch (const contact::ProblemDataError& e) {  // a pair that missed slave nodes (found after the solve)
+    rethrow_with_key(cfg, e);
+  }
   if (cfg.solver.compare_linear) out.linear_reference = cp.solve_without_constraints(linear_options(cfg.solver), so);
   return out;
 }

@@ -134,4 +134,60 @@ void ContactProblem::build_pairs() {
   }
 }
 
+// After a solve: the slave nodes the reference coupling gave no constraint
+// (beyond the search distance then, or covered by slivers only) must not
+// have passed through the master surface. They would, silently, if the
+// search distance is shorter than the approach: the solve then constrains
+// only the nodes within it and lets the rest of the slave surface
+// interpenetrate (hertz_two_cylinders with search_distance = 1e-6: energy
+// 2.69e-5 against 4.88e-5). The coupling is evaluated again on the deformed
+// surfaces x + u, with the same search distance; removed rim nodes
+// (crosspoints = "remove") are held by their neighbours' multipliers and are
+// not checked. Tolerance: what the linearised constraint lets touching
+// nodes penetrate (second order in the slip over the curvature) is at
+// constrained nodes; an unconstrained node that penetrates by more than a
+// hundredth of its slave face size has been missed, not resolved.
+void ContactProblem::check_unconstrained_slave_nodes(const solver::Vector& u) const {
+  const TransformedSystem& ts = *system_;
+  const grid::Mesh& m = mesh();
+  const int d = block_size_;
+  if (d != m.dim) return;  // pairs are elasticity only
+  for (std::size_t i = 0; i < ts.pair_order_.size(); ++i) {
+    const int k = ts.pair_order_[i];
+    const PairOptions& pair = pairs_[k];
+    if (pair.glued) continue;
+    std::vector<char> constrained(m.n_nodes(), 0);
+    for (const auto& c : ts.pair_constraints_[i].nodes()) constrained[c.node] = 1;
+    std::array<transfer::Surface, 2> s{transfer::make_surface(m, {pair.slave}),
+                                       transfer::make_surface(m, {pair.master})};
+    if (std::all_of(s[0].mesh_node.begin(), s[0].mesh_node.end(), [&](int node) { return constrained[node]; }))
+      continue;
+    for (transfer::Surface& surface : s)
+      for (int p = 0; p < surface.n_nodes(); ++p)
+        for (int c = 0; c < d; ++c) surface.x[p][c] += u[static_cast<long>(surface.mesh_node[p]) * d + c];
+    const transfer::MortarCoupling deformed(std::move(s[0]), std::move(s[1]), pair.mortar);
+    const bool rim_removed = pair.mortar.boundary == transfer::SurfaceBoundary::remove;
+    double depth = 0.0, h_deepest = 0.0;
+    int deepest = -1, missed = 0;
+    for (int p = 0; p < deformed.n_slave_nodes(); ++p) {
+      const int node = deformed.slave().mesh_node[p];
+      const double dpp = deformed.d_diagonal()[p];
+      if (constrained[node] || (rim_removed && deformed.on_surface_boundary()[p]) || dpp <= 0.0) continue;
+      const double penetration = -deformed.weighted_gap()[p] / dpp;
+      const double h = slave_face_size_at(deformed.slave(), node);
+      if (penetration <= 1e-2 * h + 1e-9 * extent_) continue;
+      ++missed;
+      if (penetration > depth) depth = penetration, deepest = node, h_deepest = h;
+    }
+    if (missed == 0) continue;
+    const auto& q = m.nodes[deepest];
+    throw ProblemDataError(
+        ProblemPart::pair, k, pair_name(k),
+        fmt::format("after the solve {} slave nodes that carry no constraint have passed through the master surface, "
+                    "by up to {:.4g} (slave face size {:.4g} there) at slave node {} ({:.6g}, {:.6g}, {:.6g}): the "
+                    "search distance {:.4g} is shorter than the approach there; raise search_distance",
+                    missed, depth, h_deepest, deepest, q[0], q[1], q[2], deformed.search_distance()));
+  }
+}
+
 }  // namespace cmg::contact

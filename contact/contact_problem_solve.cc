@@ -105,6 +105,7 @@ Solution ContactProblem::solve(solver::BoxSolver& box_solver, const ContactSolve
   ts.problem().active_set(x, s.active);
   summarize(x, s);
   s.u = ts.to_global(x);
+  if (!ts.pair_constraints_.empty()) check_unconstrained_slave_nodes(s.u);
   return s;
 }
 

@@ -231,7 +231,13 @@ void DistributedGalerkinHierarchy::add_changed_rows(const std::vector<char>& old
   CMG_PETSC_CALL(VecRestoreArray(code, &c));
   const double* ghost_code = fine_rows_->ghosts(code);
 
-  struct Row {  // a row of P_full: global columns and values
+  // Per changed row k the pairs (k, m) share the factor p_k, so they are
+  // summed first: C += p_k ⊗ v_k + w_k ⊗ p_k with v_k = Σ_m s_km a_km p_m and
+  // w_k = Σ_{m unchanged} c_k a_km p_m. One outer product per changed row
+  // instead of one per pair cuts the insertions by about the stencil size —
+  // what matters when the rows of P̂ are wide (mortar slave rows (I + F⁻)P)
+  // and many of them land in other ranks' rows of C through the stash.
+  struct Row {  // a sparse coarse vector: global columns and values
     std::vector<PetscInt> col;
     std::vector<PetscScalar> val;
   };
@@ -243,44 +249,66 @@ void DistributedGalerkinHierarchy::add_changed_rows(const std::vector<char>& old
       r.val.push_back(v);
     });
   };
-  auto ghost_row = [&](int g, Row& r) {
-    r.col.assign(pg.column + pg.start[g], pg.column + pg.start[g + 1]);
-    r.val.assign(pg.value + pg.start[g], pg.value + pg.start[g + 1]);
+  using Terms = std::vector<std::pair<PetscInt, PetscScalar>>;
+  auto accumulate_own = [&](Terms& t, double s, int m) {
+    p_own.for_each(m, [&](PetscInt j, double v) { t.emplace_back(j, s * v); });
+  };
+  auto accumulate_ghost = [&](Terms& t, double s, int g) {
+    for (PetscInt e = pg.start[g]; e < pg.start[g + 1]; ++e) t.emplace_back(pg.column[e], s * pg.value[e]);
+  };
+  auto merge = [](Terms& t, Row& r) {  // sorted, equal columns summed
+    std::sort(t.begin(), t.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    r.col.clear();
+    r.val.clear();
+    for (const auto& [j, v] : t) {
+      if (!r.col.empty() && r.col.back() == j)
+        r.val.back() += v;
+      else
+        r.col.push_back(j), r.val.push_back(v);
+    }
+    t.clear();
   };
   std::vector<PetscScalar> block;
-  auto add = [&](double s, const Row& a, const Row& b) {  // C += s · a ⊗ b
+  auto add = [&](const Row& a, const Row& b) {  // C += a ⊗ b
+    if (a.col.empty() || b.col.empty()) return;
     block.resize(a.col.size() * b.col.size());
     for (std::size_t p = 0; p < a.col.size(); ++p)
-      for (std::size_t q = 0; q < b.col.size(); ++q) block[p * b.col.size() + q] = s * a.val[p] * b.val[q];
+      for (std::size_t q = 0; q < b.col.size(); ++q) block[p * b.col.size() + q] = a.val[p] * b.val[q];
     CMG_PETSC_CALL(MatSetValues(C, static_cast<PetscInt>(a.col.size()), a.col.data(),
                                 static_cast<PetscInt>(b.col.size()), b.col.data(), block.data(), ADD_VALUES));
   };
 
-  Row pk, pm;
+  Row pk, v, w;
+  Terms tv, tw;
   for (int k = 0; k < ar.n_rows(); ++k) {
     if (old_drop[k] == new_drop[k]) continue;
     const int alive_old_k = !old_drop[k], alive_new_k = !new_drop[k];
-    own_row(k, pk);
-    auto pair = [&](double a_km, bool m_old, bool m_new, bool m_changed) {
-      const int alive_old_m = !m_old, alive_new_m = !m_new;
-      const int s = alive_new_k * alive_new_m - alive_old_k * alive_old_m;
-      if (s != 0) add(s * a_km, pk, pm);
-      if (!m_changed && alive_new_m) add((alive_new_k - alive_old_k) * a_km, pm, pk);  // the pair (m, k)
+    // s: the factor of the pair (k, m); c: of (m, k) for an unchanged live m.
+    auto factors = [&](bool m_old, bool m_new) {
+      const int s = alive_new_k * !m_new - alive_old_k * !m_old;
+      const int c = m_old == m_new && !m_new ? alive_new_k - alive_old_k : 0;
+      return std::pair{s, c};
     };
     for (PetscInt e = ar.start[k]; e < ar.start[k + 1]; ++e) {
       const int m = static_cast<int>(ar.column[e]);
       if (ar.value[e] == 0.0) continue;
-      own_row(m, pm);
-      pair(ar.value[e], old_drop[m], new_drop[m], old_drop[m] != new_drop[m]);
+      const auto [s, c] = factors(old_drop[m], new_drop[m]);
+      if (s != 0) accumulate_own(tv, s * ar.value[e], m);
+      if (c != 0) accumulate_own(tw, c * ar.value[e], m);
     }
     for (PetscInt e = ar.off_start[k]; e < ar.off_start[k + 1]; ++e) {
       const int g = static_cast<int>(ar.off_column[e]);
       if (ar.off_value[e] == 0.0) continue;
-      ghost_row(g, pm);
       const int cg = static_cast<int>(ghost_code[g]);
-      const bool m_old = cg >= 2, m_new = cg % 2 == 1;
-      pair(ar.off_value[e], m_old, m_new, m_old != m_new);
+      const auto [s, c] = factors(cg >= 2, cg % 2 == 1);
+      if (s != 0) accumulate_ghost(tv, s * ar.off_value[e], g);
+      if (c != 0) accumulate_ghost(tw, c * ar.off_value[e], g);
     }
+    own_row(k, pk);
+    merge(tv, v);
+    merge(tw, w);
+    add(pk, v);
+    add(w, pk);
   }
   CMG_PETSC_CALL(MatAssemblyBegin(C, MAT_FINAL_ASSEMBLY));
   CMG_PETSC_CALL(MatAssemblyEnd(C, MAT_FINAL_ASSEMBLY));

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "parallel/coarsest_solve.hh"
 #include "parallel/distance_to_start.hh"
 #include "parallel/local_rows.hh"
 
@@ -88,13 +89,9 @@ DistributedMonotoneMultigrid::DistributedMonotoneMultigrid(const DistributedGrid
     CMG_PETSC_CALL(KSPSetOptionsPrefix(coarsest_, "contactmg_mmg_coarse_"));
     CMG_PETSC_CALL(KSPSetOperators(coarsest_, galerkin_.matrix(0), galerkin_.matrix(0)));
     CMG_PETSC_CALL(KSPSetType(coarsest_, KSPPREONLY));
-    PC pc, ipc;
-    KSP inner;
+    PC pc;
     CMG_PETSC_CALL(KSPGetPC(coarsest_, &pc));
-    CMG_PETSC_CALL(PCSetType(pc, PCREDUNDANT));
-    CMG_PETSC_CALL(PCRedundantGetKSP(pc, &inner));
-    CMG_PETSC_CALL(KSPGetPC(inner, &ipc));
-    CMG_PETSC_CALL(PCSetType(ipc, PCLU));
+    use_redundant_direct_solve(pc);
     CMG_PETSC_CALL(KSPSetFromOptions(coarsest_));
   }
 }

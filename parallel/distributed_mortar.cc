@@ -367,7 +367,8 @@ Handle<Mat> compose(Mat F, Mat E) {
 
 }  // namespace
 
-DistributedPairRows couple_pair(const DistributedGridHierarchy& h, int level, const contact::PairOptions& pair) {
+DistributedPairRows couple_pair(const DistributedGridHierarchy& h, int level, const contact::PairOptions& pair,
+                                const solver::Vector* displacement) {
   const DistributedLevel& lev = h.level(level);
   MPI_Comm comm = h.comm();
   DistributedPairRows out;
@@ -379,6 +380,14 @@ DistributedPairRows couple_pair(const DistributedGridHierarchy& h, int level, co
       throw std::runtime_error("the standard multiplier basis is not available in parallel (use the dual basis)");
     slave = local_surface(lev.mesh, pair.slave);
     master = local_surface(lev.mesh, pair.master);
+    if (displacement) {
+      const int d = lev.mesh.dim;
+      if (displacement->size() != static_cast<long>(lev.mesh.n_nodes()) * d)
+        throw std::invalid_argument("couple_pair: not dim values per local node in the displacement");
+      for (transfer::Surface* s : {&slave, &master})
+        for (int i = 0; i < s->n_nodes(); ++i)
+          for (int c = 0; c < d; ++c) s->x[i][c] += (*displacement)[static_cast<long>(s->mesh_node[i]) * d + c];
+    }
   } catch (const std::exception& e) {
     error = e.what();
   }

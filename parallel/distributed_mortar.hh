@@ -65,8 +65,11 @@ struct DistributedPairRows {
 /// The coupling of `pair` on h.level(level), this rank's rows. Collective;
 /// an error of any rank (a boundary name the mesh lacks, a failed
 /// coupling) is thrown as std::runtime_error on every rank, with the
-/// message of the lowest rank that found one.
-DistributedPairRows couple_pair(const DistributedGridHierarchy& h, int level, const contact::PairOptions& pair);
+/// message of the lowest rank that found one. `displacement` (per local
+/// node of the level's mesh, dim values each; nullptr: none) moves both
+/// surfaces first: the coupling of the deformed configuration x + u.
+DistributedPairRows couple_pair(const DistributedGridHierarchy& h, int level, const contact::PairOptions& pair,
+                                const solver::Vector* displacement = nullptr);
 
 /// The global node numbers of the slave and master surfaces of each pair on
 /// h.level(level), gathered on every rank (for contact::mortar_pair_order).

@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "parallel/coarsest_solve.hh"
+
 namespace cmg::parallel {
 DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHierarchy& h,
                                                        const DistributedLinearSystem& system,
@@ -23,16 +25,8 @@ DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHier
   CMG_PETSC_CALL(KSPSetResidualHistory(ksp_, nullptr, options.max_iterations + 1, PETSC_TRUE));
   PC pc;
   CMG_PETSC_CALL(KSPGetPC(ksp_, &pc));
-  auto redundant_lu = [](PC p) {
-    CMG_PETSC_CALL(PCSetType(p, PCREDUNDANT));
-    KSP inner;
-    PC ipc;
-    CMG_PETSC_CALL(PCRedundantGetKSP(p, &inner));
-    CMG_PETSC_CALL(KSPGetPC(inner, &ipc));
-    CMG_PETSC_CALL(PCSetType(ipc, PCLU));
-  };
   if (n == 1) {
-    redundant_lu(pc);
+    use_redundant_direct_solve(pc);
   } else {
     CMG_PETSC_CALL(PCSetType(pc, PCMG));
     CMG_PETSC_CALL(PCMGSetLevels(pc, n, nullptr));
@@ -52,7 +46,7 @@ DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHier
         CMG_PETSC_CALL(KSPSetOperators(s, matrix(l), matrix(l)));
         CMG_PETSC_CALL(KSPGetPC(s, &spc));
         CMG_PETSC_CALL(KSPSetType(s, KSPPREONLY));
-        redundant_lu(spc);
+        use_redundant_direct_solve(spc);
         continue;
       }
       if (options.smoother == LevelSmoother::block_gauss_seidel)

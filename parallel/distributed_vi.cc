@@ -8,6 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "parallel/coarsest_solve.hh"
+
 namespace cmg::parallel {
 namespace {
 
@@ -186,7 +188,7 @@ void build_shells(const DistributedLinearSystem& system, const DistributedViOpti
 /// PCMG on the prolongations of the DM hierarchy (rsls), n levels.
 void use_multigrid(PC pc, const DistributedViOptions& options, int n) {
   if (n == 1) {
-    CMG_PETSC_CALL(PCSetType(pc, PCREDUNDANT));
+    use_redundant_direct_solve(pc);
     return;
   }
   CMG_PETSC_CALL(PCSetType(pc, PCMG));
@@ -208,7 +210,7 @@ void use_multigrid(PC pc, const DistributedViOptions& options, int n) {
   CMG_PETSC_CALL(PCMGGetCoarseSolve(pc, &coarse));
   CMG_PETSC_CALL(KSPSetType(coarse, KSPPREONLY));
   CMG_PETSC_CALL(KSPGetPC(coarse, &cpc));
-  CMG_PETSC_CALL(PCSetType(cpc, PCREDUNDANT));
+  use_redundant_direct_solve(cpc);
 }
 
 }  // namespace

@@ -167,8 +167,8 @@ TEST(MortarPatch, Glued3DHexahedraFinerLevel) { expect_patch(3, true, 1, 2, 3, 7
 
 /// Two unit-wide blocks meshed independently (built-in kernel, h = 0.125 below, 0.1 above): the lower one
 /// [0,1]x[0,0.5] clamped at its bottom, the upper one starting at y = 0.5 − overlap + gap, its top pushed down by
-/// 0.01; the pair: upper_interface (slave) / lower_interface.
-grid::GridHierarchy two_blocks(double overlap, double gap) {
+/// 0.01; the pair: upper_interface (slave) / lower_interface. `tilt` raises the upper block's right end by that much.
+grid::GridHierarchy two_blocks(double overlap, double gap, double tilt = 0.0) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("contactmg_pairs_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -178,7 +178,8 @@ grid::GridHierarchy two_blocks(double overlap, double gap) {
                         "Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};\n"
                         "Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};\n"
                      << "y0 = " << 0.5 - overlap + gap << ";\n"
-                     << "Point(5) = {0, y0, 0, 0.1}; Point(6) = {1, y0, 0, 0.1};\n"
+                     << "t = " << tilt << ";\n"
+                     << "Point(5) = {0, y0, 0, 0.1}; Point(6) = {1, y0 + t, 0, 0.1};\n"
                         "Point(7) = {1, y0 + 0.5, 0, 0.1}; Point(8) = {0, y0 + 0.5, 0, 0.1};\n"
                         "Line(5) = {5, 6}; Line(6) = {6, 7}; Line(7) = {7, 8}; Line(8) = {8, 5};\n"
                         "Curve Loop(2) = {5, 6, 7, 8}; Plane Surface(2) = {2};\n"
@@ -251,6 +252,22 @@ TEST(MortarPairs, PairsThatCannotWorkAreErrors) {
   EXPECT_GT(ts.lower().maxCoeff(), 0.003);
   const solver::Vector x = ts.to_solver(s.u);
   EXPECT_GE((x - ts.lower()).minCoeff(), -1e-10);
+}
+
+// A search distance shorter than the approach constrains only the slave nodes within it; the others must not
+// pass through the master silently. The upper block's interface rises from gap 0 at x = 0 to 0.004 at x = 1 and
+// its top is pushed down by 0.01: with search distance 0.001 only the nodes at x < 0.25 are constrained and the
+// rest of the slave surface ends up inside the lower block — an error naming the pair and the deepest node; with
+// 0.05 (every node constrained) the same problem solves.
+TEST(MortarPairs, SlaveNodesBeyondTheSearchDistanceThatPenetrateAreAnError) {
+  const grid::GridHierarchy tilted = two_blocks(0.0, 0.0, 0.004);
+  TwoBodySetup short_search = two_blocks_setup();
+  short_search.pairs[0].mortar.search_distance = 0.001;
+  const std::string missed = pair_error_of(tilted, short_search);
+  EXPECT_NE(missed.find("pair 0 (upper_interface / lower_interface)"), std::string::npos) << missed;
+  EXPECT_NE(missed.find("have passed through the master surface"), std::string::npos) << missed;
+  EXPECT_NE(missed.find("the search distance 0.001 is shorter than the approach"), std::string::npos) << missed;
+  EXPECT_EQ(pair_error_of(tilted, two_blocks_setup()), "");
 }
 
 // ---- Two-body Hertz ----------------------------------------------------------------------------------------------

@@ -52,6 +52,7 @@ struct LevelProblem {
   /// The mortar pairs' constraints in their order (owned slave nodes;
   /// apps/parallel/mpi_pairs.hh); the system is then in their coordinates.
   std::vector<contact::SignoriniContact> pairs;
+  std::vector<int> pair_keys;          ///< the [[contact.pair]] index of each entry of pairs
   std::vector<double> lower, upper;    ///< per owned dof (constrained problems)
   bool nested_start = false;           ///< the start is the coarser level's solution (the discretization stop)
   double assembly_seconds = 0.0;       ///< slowest rank

@@ -44,6 +44,16 @@ auto agreed(const std::string& context, F&& f) {
   throw ReportedInputError();  // not reached: the error was agreed on
 }
 
+/// `message` of rank `root` (empty: none) as the input error of every rank:
+/// a check all ranks made together, reported once without a rank count.
+void agree_on_message_of(int root, std::string message) {
+  int length = static_cast<int>(message.size());
+  MPI_Bcast(&length, 1, MPI_INT, root, MPI_COMM_WORLD);
+  message.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(message.data(), length, MPI_CHAR, root, MPI_COMM_WORLD);
+  agree_on_input_error(message);
+}
+
 /// contactmg run's check of an initial overlap (contact/contact_problem_pairs.cc):
 /// below 1e-6 of the extent nothing; up to half the slave face size a
 /// warning (an interference fit); beyond, the bodies are placed into each
@@ -79,7 +89,7 @@ void check_overlap(const RunConfig& cfg, const std::vector<contact::PairOptions>
                  "constraint pushes them apart\n",
                  cfg.contact.pairs[k].where, where);
   }
-  agree_on_input_error(bad);
+  agree_on_message_of(deepest.rank, bad);
 }
 
 }  // namespace
@@ -122,6 +132,7 @@ void add_mortar_pairs(const RunConfig& cfg, const parallel::DistributedGridHiera
       try {
         contact::check_slave_nodes_free(pairs[k], r.nodes, local.fixed, d);
         p.pairs.emplace_back(lev.mesh.n_nodes(), r.nodes, r.normals, r.bound, r.area, local.fixed, d, pairs[k].glued);
+        p.pair_keys.push_back(k);
       } catch (const std::exception& e) {
         throw std::runtime_error(pair_message(cfg, pairs, k, e.what()));
       }
@@ -189,6 +200,70 @@ void add_mortar_pairs(const RunConfig& cfg, const parallel::DistributedGridHiera
   long received = 0;
   for (const auto& r : rows) received += r.master_faces_received;
   MPI_Allreduce(&received, &p.master_faces_received, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+}
+
+void check_unconstrained_slave_nodes(const RunConfig& cfg, const parallel::DistributedGridHierarchy& h,
+                                     const LevelProblem& p, Vec x) {
+  bool contact_pairs = false;
+  for (const contact::SignoriniContact& pc : p.pairs) contact_pairs = contact_pairs || !pc.glued();
+  if (!contact_pairs) return;
+  const parallel::DistributedLevel& lev = h.level(p.level);
+  const int d = p.sys.block_size;
+  if (d != lev.mesh.dim) return;
+  parallel::Handle<Vec> u;
+  CMG_PETSC_CALL(VecDuplicate(x, u.out()));
+  CMG_PETSC_CALL(VecCopy(x, u));
+  to_global(p, u);
+  const solver::Vector ul = parallel::local_values(lev, d, u);
+  const double extent = global_extent(lev.mesh);
+  std::vector<contact::PairOptions> pairs;
+  for (const PairInput& pin : cfg.contact.pairs) pairs.push_back(pair_options(pin));
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  for (std::size_t i = 0; i < p.pairs.size(); ++i) {
+    if (p.pairs[i].glued()) continue;
+    const int k = p.pair_keys[i];
+    std::vector<char> constrained(lev.mesh.n_nodes(), 0);
+    for (const contact::ContactNode& c : p.pairs[i].nodes()) constrained[c.node] = 1;
+    const parallel::DistributedPairRows deformed = agreed("", [&] {
+      try {
+        return parallel::couple_pair(h, p.level, pairs[k], &ul);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(pair_message(cfg, pairs, k, e.what()));
+      }
+    });
+    // The same tolerance as contactmg run: a hundredth of the slave face size.
+    long missed = 0;
+    struct {
+      double depth;
+      int rank;
+    } mine{0.0, rank}, deepest{0.0, 0};
+    int node = -1;
+    double h_node = 0.0;
+    for (std::size_t j = 0; j < deformed.nodes.size(); ++j) {
+      const int v = deformed.nodes[j];
+      const double penetration = -deformed.bound[j];
+      if (constrained[v] || penetration <= 1e-2 * deformed.face_size[j] + 1e-9 * extent) continue;
+      ++missed;
+      if (penetration > mine.depth) mine.depth = penetration, node = v, h_node = deformed.face_size[j];
+    }
+    long all_missed = 0;
+    MPI_Allreduce(&missed, &all_missed, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+    if (all_missed == 0) continue;
+    MPI_Allreduce(&mine, &deepest, 1, MPI_DOUBLE_INT, MPI_MAXLOC, MPI_COMM_WORLD);
+    std::string bad;
+    if (rank == deepest.rank) {
+      const grid::Point& q = lev.mesh.nodes[node];
+      bad = pair_message(
+          cfg, pairs, k,
+          fmt::format("after the solve {} slave nodes that carry no constraint have passed through the master "
+                      "surface, by up to {:.4g} (slave face size {:.4g} there) at slave node {} ({:.6g}, {:.6g}, "
+                      "{:.6g}): the search distance {:.4g} is shorter than the approach there; raise search_distance",
+                      all_missed, mine.depth, h_node, lev.node_global[node], q[0], q[1], q[2],
+                      deformed.search_distance));
+    }
+    agree_on_message_of(deepest.rank, bad);
+  }
 }
 
 }  // namespace cmg::apps::mpi

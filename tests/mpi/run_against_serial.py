@@ -194,22 +194,25 @@ with tempfile.TemporaryDirectory() as tmp:
             not cases[0]["report"]["levels"][-1]["stop_reason"].startswith("algebraic error estimate"):
         failures.append(line + " " + p.stderr[-400:])
 
-    # Bad input: refused features, a pair whose surfaces never meet, and bounds that cross on
+    # Bad input: refused features, a pair whose surfaces never meet or that misses nodes, and bounds that cross on
     # some ranks' nodes. (Changed copies of shipped files, their mesh by its absolute path.)
-    def changed(name, old, new):
+    def changed(name, old, new, tag=""):
         text = open(os.path.join(data, name)).read()
         assert old in text, (name, old)
         text = text.replace(old, new)
         mesh = text.split('file = "', 1)[1].split('"', 1)[0]
         text = text.replace(f'file = "{mesh}"', f'file = "{os.path.join(data, mesh)}"', 1)
-        path = os.path.join(tmp, "changed_" + name)
+        path = os.path.join(tmp, f"changed{tag}_" + name)
         open(path, "w").write(text)
         return path
     standard = changed("glued_bending.toml", 'crosspoints = "remove"', 'crosspoints = "remove"\nbasis = "standard"')
     apart = changed("hertz_two_cylinders.toml", 'master = "lower_contact"', 'master = "lower_bottom"')  # faces away
+    # A search distance shorter than the approach: the nodes beyond it must not pass through silently.
+    short = changed("hertz_two_cylinders.toml", "search_distance = 0.2", "search_distance = 0.005", "_short")
     for name, sets, expect in [
             (standard, [], 'basis = "standard"'),
             (apart, [], "never come within the search distance"),
+            (short, [], "have passed through the master surface"),
             ("membrane_obstacle.toml", ["obstacle.upper=-1"], "is not ≤ obstacle.upper"),
             ("membrane_obstacle.toml", ["output.write=true", "output.per_level=true"], "output.per_level"),
             ("membrane_obstacle.toml", ["solver.type=pgs"], "solver 'pgs'")]:
