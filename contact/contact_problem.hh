@@ -189,6 +189,7 @@ class ContactProblem {
   std::shared_ptr<const Obstacle> obstacle_;
   ObstacleContactOptions obstacle_options_;
   std::vector<PairOptions> pairs_;
+  std::vector<std::array<transfer::Surface, 2>> pair_surfaces_;  // slave, master of each pair (reference configuration)
   std::optional<Expression> lower_, upper_;
   std::unique_ptr<TransformedSystem> system_;
   ContactSetupInfo info_;

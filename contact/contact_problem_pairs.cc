@@ -77,6 +77,7 @@ void ContactProblem::build_pairs() {
     pair_nodes.push_back({surfaces.back()[0].mesh_node, surfaces.back()[1].mesh_node, pair_name(k)});
   }
   check_rigid_modes(surfaces);
+  pair_surfaces_ = surfaces;  // for the check after a solve, on x + u
   try {
     ts.pair_order_ = mortar_pair_order(pair_nodes, m.n_nodes());
   } catch (const std::exception& e) {
@@ -158,8 +159,7 @@ void ContactProblem::check_unconstrained_slave_nodes(const solver::Vector& u) co
     if (pair.glued) continue;
     std::vector<char> constrained(m.n_nodes(), 0);
     for (const auto& c : ts.pair_constraints_[i].nodes()) constrained[c.node] = 1;
-    std::array<transfer::Surface, 2> s{transfer::make_surface(m, {pair.slave}),
-                                       transfer::make_surface(m, {pair.master})};
+    std::array<transfer::Surface, 2> s = pair_surfaces_[k];
     if (std::all_of(s[0].mesh_node.begin(), s[0].mesh_node.end(), [&](int node) { return constrained[node]; }))
       continue;
     for (transfer::Surface& surface : s)
@@ -167,14 +167,19 @@ void ContactProblem::check_unconstrained_slave_nodes(const solver::Vector& u) co
         for (int c = 0; c < d; ++c) surface.x[p][c] += u[static_cast<long>(surface.mesh_node[p]) * d + c];
     const transfer::MortarCoupling deformed(std::move(s[0]), std::move(s[1]), pair.mortar);
     const bool rim_removed = pair.mortar.boundary == transfer::SurfaceBoundary::remove;
+    const transfer::Surface& slave = deformed.slave();
+    std::vector<double> face_size(slave.n_nodes(), 0.0);  // the largest longest edge of a node's faces
+    for (int f = 0; f < slave.n_faces(); ++f)
+      for (int a = 0; a < slave.nodes_per_face(); ++a)
+        face_size[slave.face_node(f, a)] = std::max(face_size[slave.face_node(f, a)], transfer::longest_edge(slave, f));
     double depth = 0.0, h_deepest = 0.0;
     int deepest = -1, missed = 0;
     for (int p = 0; p < deformed.n_slave_nodes(); ++p) {
-      const int node = deformed.slave().mesh_node[p];
+      const int node = slave.mesh_node[p];
       const double dpp = deformed.d_diagonal()[p];
       if (constrained[node] || (rim_removed && deformed.on_surface_boundary()[p]) || dpp <= 0.0) continue;
       const double penetration = -deformed.weighted_gap()[p] / dpp;
-      const double h = slave_face_size_at(deformed.slave(), node);
+      const double h = face_size[p];
       if (penetration <= 1e-2 * h + 1e-9 * extent_) continue;
       ++missed;
       if (penetration > depth) depth = penetration, deepest = node, h_deepest = h;
