@@ -18,7 +18,28 @@ struct Context {
   const DistributedViOptions* options;
   Handle<Vec> previous, d, Ad;
   DistributedViResult* result;
+  const std::vector<double>* lower = nullptr;
+  const std::vector<double>* upper = nullptr;
+  std::vector<char> active;  // the previous iterate's: at a bound (free dofs)
 };
+
+/// Updates c.active from x; the number of dofs whose flag changed, over all ranks.
+long active_set_changes(Context& c, Vec x, MPI_Comm comm) {
+  const PetscScalar* a = nullptr;
+  CMG_PETSC_CALL(VecGetArrayRead(x, &a));
+  const std::vector<double>&lo = *c.lower, &hi = *c.upper;
+  c.active.resize(lo.size(), 0);
+  long changes = 0;
+  for (std::size_t i = 0; i < lo.size(); ++i) {
+    const char at_bound = lo[i] < hi[i] && (a[i] <= lo[i] || a[i] >= hi[i]);
+    changes += at_bound != c.active[i];
+    c.active[i] = at_bound;
+  }
+  CMG_PETSC_CALL(VecRestoreArrayRead(x, &a));
+  long all = 0;
+  MPI_Allreduce(&changes, &all, 1, MPI_LONG, MPI_SUM, comm);
+  return all;
+}
 
 double energy(Mat A, Vec b, Vec x, Vec work) {
   CMG_PETSC_CALL(MatMult(A, x, work));
@@ -54,6 +75,9 @@ PetscErrorCode converged(SNES snes, PetscInt it, PetscReal, PetscReal, PetscReal
   Vec x;
   PetscCall(SNESGetSolution(snes, &x));
   *reason = SNES_CONVERGED_ITERATING;
+  MPI_Comm comm;
+  PetscCall(PetscObjectGetComm(reinterpret_cast<PetscObject>(x), &comm));
+  const long changes = active_set_changes(*c, x, comm);
   if (it > 0) {
     PetscCall(VecWAXPY(c->d, -1.0, c->previous, x));
     PetscCall(MatMult(c->system->A, c->d, c->Ad));
@@ -67,9 +91,12 @@ PetscErrorCode converged(SNES snes, PetscInt it, PetscReal, PetscReal, PetscReal
     c->result->corrections.push_back(correction);
     c->result->energies.push_back(0.5 * xAx - bx);
     c->result->iterations = static_cast<int>(it);
-    if (!std::isfinite(fnorm) || !std::isfinite(correction))
-      *reason = SNES_DIVERGED_FNORM_NAN;
-    else if (correction <= c->options->tolerance * std::sqrt(std::max(0.0, static_cast<double>(xAx))))
+    if (!std::isfinite(fnorm) || !std::isfinite(correction)) *reason = SNES_DIVERGED_FNORM_NAN;
+    // The reduced-space method stops only on a step that left its active
+    // set as it was (petsc/petsc_vi.cc says why); the semismooth one's
+    // iterates reach the bounds only in the limit.
+    else if (correction <= c->options->tolerance * std::sqrt(std::max(0.0, static_cast<double>(xAx))) &&
+             (c->options->method != VariationalInequalityMethod::rsls || changes == 0))
       *reason = SNES_CONVERGED_SNORM_RELATIVE;
     else if (it >= c->options->max_iterations)
       *reason = SNES_DIVERGED_MAX_IT;
@@ -244,7 +271,7 @@ DistributedViResult solve_variational_inequality(const DistributedLinearSystem& 
     CMG_PETSC_CALL(VecRestoreArray(hi, &h));
     CMG_PETSC_CALL(VecRestoreArray(lo, &l));
   }
-  Context ctx{&system, &options, {}, {}, {}, &result};
+  Context ctx{&system, &options, {}, {}, {}, &result, &lower, &upper, {}};
   for (Vec* v : {ctx.previous.out(), ctx.d.out(), ctx.Ad.out()}) CMG_PETSC_CALL(VecDuplicate(x, v));
   result.energies.push_back(energy(system.A, system.b, x, ctx.Ad));
 

@@ -300,7 +300,16 @@ struct PetscViSolver::Impl {
       result.reason = "the Newton correction is zero";
       return SNES_CONVERGED_SNORM_RELATIVE;
     }
-    if (rec.norm <= lo.tolerance * scale) {
+    // The reduced-space method is an active-set method: a small step while
+    // its active set still moves is no sign of convergence (the active set
+    // grows a ring a step from a zero start; on the 1.44e6-dof membrane the
+    // step test alone stopped 2.9e-8 from the solution in the energy norm).
+    // So it stops only on a step that left the active set as it was, the
+    // criterion of primal-dual active-set methods (Hintermüller, Ito &
+    // Kunisch 2003). The semismooth method's iterates reach the bounds only
+    // in the limit: the step test alone.
+    const bool settled = options.method != ViMethod::rsls || changes == 0;
+    if (rec.norm <= lo.tolerance * scale && settled) {
       result.reason = "‖x_k − x_{k−1}‖_A = " + solver::scientific(rec.norm) + " ≤ " + solver::scientific(lo.tolerance) +
                       (lo.relative_to_iterate ? " · ‖x_k‖_A" : " · first correction");
       return SNES_CONVERGED_SNORM_RELATIVE;

@@ -62,5 +62,33 @@ INSTANTIATE_TEST_SUITE_P(Problems, DistributedViTest,
                                   (info.param.multigrid ? "_pcmg" : "_boomeramg");
                          });
 
+// The reduced-space method is an active-set method: its small steps while
+// the active set still grows are no convergence. With a loose step
+// tolerance (3e-2) and exact inner solves it must still stop only on a step
+// that left the active set as it was — then it has the discrete solution
+// (the active set of TNNMG's, the difference the inner solves' round-off).
+// The step test alone stopped there after 9 steps, 5.9e-3 from the solution
+// with the active set still moving.
+TEST(DistributedVi, TheReducedSpaceMethodStopsOnlyOnASettledActiveSet) {
+  const test::SerialSolution serial = test::serial_solution(membrane, "tnnmg", 1e-12);
+  const auto dp = test::distributed_problem(membrane);
+  DistributedViOptions vo;
+  vo.method = M::rsls;
+  vo.tolerance = 3e-2;
+  vo.linear_tolerance = 1e-12;
+  vo.hierarchy = &dp->hierarchy;
+  Handle<Vec> x;
+  CMG_PETSC_CALL(VecDuplicate(dp->system.b, x.out()));
+  CMG_PETSC_CALL(VecSet(x, 0.0));
+  const DistributedViResult r = solve_variational_inequality(dp->system, dp->lower, dp->upper, x, vo);
+  EXPECT_TRUE(r.converged) << r.reason;
+  const test::Agreement a = test::agreement(*dp, x, serial);
+  if (dp->hierarchy.rank() != 0) return;
+  EXPECT_EQ(a.active_parallel, a.active_serial);
+  EXPECT_LT(a.energy_norm_difference, 1e-9);
+  std::printf("rsls at step tolerance 3e-2 on %d ranks: %d Newton steps, difference to TNNMG %.2e\n",
+              dp->hierarchy.n_ranks(), r.iterations, a.energy_norm_difference);
+}
+
 }  // namespace
 }  // namespace cmg::parallel
