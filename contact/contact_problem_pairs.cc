@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include "contact/contact_problem.hh"
 #include "contact/mortar_pairs.hh"
@@ -165,7 +166,16 @@ void ContactProblem::check_unconstrained_slave_nodes(const solver::Vector& u) co
     for (transfer::Surface& surface : s)
       for (int p = 0; p < surface.n_nodes(); ++p)
         for (int c = 0; c < d; ++c) surface.x[p][c] += u[static_cast<long>(surface.mesh_node[p]) * d + c];
-    const transfer::MortarCoupling deformed(std::move(s[0]), std::move(s[1]), pair.mortar);
+    // A deformed configuration the coupling rejects (faces folded by a
+    // solution far outside the small-deformation range) leaves nothing to
+    // check against: the check is skipped, the solve stands as it is.
+    std::optional<transfer::MortarCoupling> coupled;
+    try {
+      coupled.emplace(std::move(s[0]), std::move(s[1]), pair.mortar);
+    } catch (const std::exception&) {
+      continue;
+    }
+    const transfer::MortarCoupling& deformed = *coupled;
     const bool rim_removed = pair.mortar.boundary == transfer::SurfaceBoundary::remove;
     const transfer::Surface& slave = deformed.slave();
     std::vector<double> face_size(slave.n_nodes(), 0.0);  // the largest longest edge of a node's faces

@@ -17,7 +17,10 @@
 //    p̂_k the old and p̂'_k the new row k of P̂ (either p_k or 0). The owner of
 //    a changed k adds the pairs (k, m) and, for unchanged m, (m, k), so each
 //    ordered pair is added once on any partition; rows of P at ghost dofs are
-//    fetched once. Cost ∝ changed rows × their stencil, against a product
+//    fetched once. The pairs of one k are summed before they are inserted
+//    (p̂'_k ⊗ Σ_m … p̂_m: one outer product per changed row), so that wide
+//    rows of P̂ (mortar slave rows) and the stash to other ranks' coarse rows
+//    stay cheap. Cost ∝ changed rows × their stencil, against a product
 //    over the whole fine matrix (1.16e6-dof Hertz: about 0.5 s per update).
 //  * Coarse dofs left without a live fine neighbour ("dead": every fine row
 //    of P with a nonzero in their column dropped) get a zero row and column
