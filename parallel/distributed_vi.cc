@@ -1,5 +1,6 @@
 #include "parallel/distributed_vi.hh"
 
+#include <fmt/format.h>
 #include <petscdmshell.h>
 #include <petscsnes.h>
 
@@ -300,6 +301,22 @@ DistributedViResult solve_variational_inequality(const DistributedLinearSystem& 
   CMG_PETSC_CALL(SNESVISetVariableBounds(snes, lo, hi));
   CMG_PETSC_CALL(SNESSetConvergenceTest(snes, &converged, &ctx, nullptr));
   CMG_PETSC_CALL(SNESSetTolerances(snes, 0.0, 0.0, 0.0, options.max_iterations + 1, 100000));
+  // -snes_vi_zero_tolerance has no setter in PETSc 3.18: through the options
+  // database under this solver's prefix, right before SNESSetFromOptions reads
+  // it (a value the user gives in PETSC_OPTIONS wins).
+  PetscBool user_zero_tolerance = PETSC_FALSE;
+  {
+    double scale = 1.0;
+    for (std::size_t i = 0; i < lower.size(); ++i) {
+      if (std::isfinite(lower[i])) scale = std::max(scale, std::fabs(lower[i]));
+      if (std::isfinite(upper[i])) scale = std::max(scale, std::fabs(upper[i]));
+    }
+    MPI_Allreduce(MPI_IN_PLACE, &scale, 1, MPI_DOUBLE, MPI_MAX, comm);
+    CMG_PETSC_CALL(PetscOptionsHasName(nullptr, "contactmg_vi_", "-snes_vi_zero_tolerance", &user_zero_tolerance));
+    if (!user_zero_tolerance)
+      CMG_PETSC_CALL(PetscOptionsSetValue(nullptr, "-contactmg_vi_snes_vi_zero_tolerance",
+                                          fmt::format("{:.17g}", options.zero_tolerance * scale).c_str()));
+  }
   KSP ksp;
   PC pc;
   CMG_PETSC_CALL(SNESGetKSP(snes, &ksp));
@@ -312,6 +329,8 @@ DistributedViResult solve_variational_inequality(const DistributedLinearSystem& 
   else
     CMG_PETSC_CALL(PCSetType(pc, PCHYPRE));  // BoomerAMG: rebuilt for every reduced matrix (GAMG keeps its old sizes)
   CMG_PETSC_CALL(SNESSetFromOptions(snes));
+  if (!user_zero_tolerance)  // ours: gone again, so that the next solve sets its own scale
+    CMG_PETSC_CALL(PetscOptionsClearValue(nullptr, "-contactmg_vi_snes_vi_zero_tolerance"));
   CMG_PETSC_CALL(SNESSolve(snes, nullptr, x));
   SNESConvergedReason reason;
   CMG_PETSC_CALL(SNESGetConvergedReason(snes, &reason));

@@ -48,6 +48,12 @@ struct DistributedViOptions {
   double tolerance = 1e-8;
   /// The inner Krylov solve's relative tolerance; ≤ 0: min(1e-6, 0.1 · tolerance).
   double linear_tolerance = 0.0;
+  /// SNES's absolute tolerance for "x sits on a bound" (-snes_vi_zero_tolerance),
+  /// relative to max(1, the largest finite bound over all ranks), as the
+  /// serial petsc-rsls (petsc/petsc_vi.hh). PETSc's default, 1e-8 absolute,
+  /// freezes dofs within 1e-8 above the obstacle near the free boundary: on
+  /// the 1.44e6-dof membrane petsc-rsls ended 2.9e-8 from the solution.
+  double zero_tolerance = 1e-12;
   /// rsls: PCMG on this hierarchy's levels 0..level (−1: the finest; the
   /// system lives on `level`); null: BoomerAMG.
   const DistributedGridHierarchy* hierarchy = nullptr;
