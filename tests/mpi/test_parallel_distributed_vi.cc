@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <utility>
 
 #include "mpi/box_problems.hh"
 #include "parallel/distributed_vi.hh"
@@ -20,6 +21,18 @@ struct Case {
   bool multigrid;
 };
 
+/// The VI solve of dp from zero (converged asserted) and its agreement with `serial`.
+std::pair<DistributedViResult, test::Agreement> solve_from_zero(const test::DistributedProblem& dp,
+                                                                const DistributedViOptions& vo,
+                                                                const test::SerialSolution& serial) {
+  Handle<Vec> x;
+  CMG_PETSC_CALL(VecDuplicate(dp.system.b, x.out()));
+  CMG_PETSC_CALL(VecSet(x, 0.0));
+  const DistributedViResult r = solve_variational_inequality(dp.system, dp.lower, dp.upper, x, vo);
+  EXPECT_TRUE(r.converged) << r.reason;
+  return {r, test::agreement(dp, x, serial)};
+}
+
 class DistributedViTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DistributedViTest, AgreesWithTheSerialTnnmg) {
@@ -30,12 +43,7 @@ TEST_P(DistributedViTest, AgreesWithTheSerialTnnmg) {
   vo.method = method;
   vo.tolerance = 1e-10;
   if (multigrid) vo.hierarchy = &dp->hierarchy;
-  Handle<Vec> x;
-  CMG_PETSC_CALL(VecDuplicate(dp->system.b, x.out()));
-  CMG_PETSC_CALL(VecSet(x, 0.0));
-  const DistributedViResult r = solve_variational_inequality(dp->system, dp->lower, dp->upper, x, vo);
-  EXPECT_TRUE(r.converged) << r.reason;
-  const test::Agreement a = test::agreement(*dp, x, serial);
+  const auto [r, a] = solve_from_zero(*dp, vo, serial);
   if (dp->hierarchy.rank() != 0) return;
   EXPECT_LT(a.energy_norm_difference, 1e-8);
   EXPECT_EQ(a.active_parallel, a.active_serial);
@@ -77,12 +85,7 @@ TEST(DistributedVi, TheReducedSpaceMethodStopsOnlyOnASettledActiveSet) {
   vo.tolerance = 3e-2;
   vo.linear_tolerance = 1e-12;
   vo.hierarchy = &dp->hierarchy;
-  Handle<Vec> x;
-  CMG_PETSC_CALL(VecDuplicate(dp->system.b, x.out()));
-  CMG_PETSC_CALL(VecSet(x, 0.0));
-  const DistributedViResult r = solve_variational_inequality(dp->system, dp->lower, dp->upper, x, vo);
-  EXPECT_TRUE(r.converged) << r.reason;
-  const test::Agreement a = test::agreement(*dp, x, serial);
+  const auto [r, a] = solve_from_zero(*dp, vo, serial);
   if (dp->hierarchy.rank() != 0) return;
   EXPECT_EQ(a.active_parallel, a.active_serial);
   EXPECT_LT(a.energy_norm_difference, 1e-9);
