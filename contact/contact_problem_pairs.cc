@@ -145,10 +145,7 @@ void ContactProblem::build_pairs() {
 // 2.69e-5 against 4.88e-5). The coupling is evaluated again on the deformed
 // surfaces x + u, with the same search distance; removed rim nodes
 // (crosspoints = "remove") are held by their neighbours' multipliers and are
-// not checked. Tolerance: what the linearised constraint lets touching
-// nodes penetrate (second order in the slip over the curvature) is at
-// constrained nodes; an unconstrained node that penetrates by more than a
-// hundredth of its slave face size has been missed, not resolved.
+// not checked. The tolerance: missed_by_search (contact/mortar_pairs.hh).
 void ContactProblem::check_unconstrained_slave_nodes(const solver::Vector& u) const {
   const TransformedSystem& ts = *system_;
   const grid::Mesh& m = mesh();
@@ -178,10 +175,7 @@ void ContactProblem::check_unconstrained_slave_nodes(const solver::Vector& u) co
     const transfer::MortarCoupling& deformed = *coupled;
     const bool rim_removed = pair.mortar.boundary == transfer::SurfaceBoundary::remove;
     const transfer::Surface& slave = deformed.slave();
-    std::vector<double> face_size(slave.n_nodes(), 0.0);  // the largest longest edge of a node's faces
-    for (int f = 0; f < slave.n_faces(); ++f)
-      for (int a = 0; a < slave.nodes_per_face(); ++a)
-        face_size[slave.face_node(f, a)] = std::max(face_size[slave.face_node(f, a)], transfer::longest_edge(slave, f));
+    const std::vector<double> face_size = transfer::node_face_sizes(slave);
     double depth = 0.0, h_deepest = 0.0;
     int deepest = -1, missed = 0;
     for (int p = 0; p < deformed.n_slave_nodes(); ++p) {
@@ -190,18 +184,14 @@ void ContactProblem::check_unconstrained_slave_nodes(const solver::Vector& u) co
       if (constrained[node] || (rim_removed && deformed.on_surface_boundary()[p]) || dpp <= 0.0) continue;
       const double penetration = -deformed.weighted_gap()[p] / dpp;
       const double h = face_size[p];
-      if (penetration <= 1e-2 * h + 1e-9 * extent_) continue;
+      if (!missed_by_search(penetration, h, extent_)) continue;
       ++missed;
       if (penetration > depth) depth = penetration, deepest = node, h_deepest = h;
     }
     if (missed == 0) continue;
-    const auto& q = m.nodes[deepest];
     throw ProblemDataError(
         ProblemPart::pair, k, pair_name(k),
-        fmt::format("after the solve {} slave nodes that carry no constraint have passed through the master surface, "
-                    "by up to {:.4g} (slave face size {:.4g} there) at slave node {} ({:.6g}, {:.6g}, {:.6g}): the "
-                    "search distance {:.4g} is shorter than the approach there; raise search_distance",
-                    missed, depth, h_deepest, deepest, q[0], q[1], q[2], deformed.search_distance()));
+        missed_slave_nodes_message(missed, depth, h_deepest, deepest, m.nodes[deepest], deformed.search_distance()));
   }
 }
 

@@ -27,6 +27,15 @@ void check_pair_meets(const PairOptions& pair, double overlap_area, const std::s
       pair.slave, pair.master, pair.mortar.search_distance, when));
 }
 
+std::string missed_slave_nodes_message(long count, double depth, double face_size, long node, const grid::Point& x,
+                                       double search_distance) {
+  return fmt::format(
+      "after the solve {} slave nodes that carry no constraint have passed through the master surface, by up to "
+      "{:.4g} (slave face size {:.4g} there) at slave node {} ({:.6g}, {:.6g}, {:.6g}): the search distance {:.4g} "
+      "is shorter than the approach there; raise search_distance",
+      count, depth, face_size, node, x[0], x[1], x[2], search_distance);
+}
+
 void check_slave_nodes_free(const PairOptions& pair, const std::vector<int>& constrained_nodes,
                             const solver::DofMask& fixed, int d) {
   for (int p : constrained_nodes)

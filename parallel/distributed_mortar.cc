@@ -154,17 +154,6 @@ transfer::Surface gather_master(const DistributedLevel& lev, const transfer::Sur
   }
   return m;
 }
-
-/// Per slave surface node the longest edge of its faces.
-std::vector<double> node_face_sizes(const transfer::Surface& s) {
-  std::vector<double> h(s.n_nodes(), 0.0);
-  for (int f = 0; f < s.n_faces(); ++f) {
-    const double e = transfer::longest_edge(s, f);
-    for (int a = 0; a < s.nodes_per_face(); ++a) h[s.face_node(f, a)] = std::max(h[s.face_node(f, a)], e);
-  }
-  return h;
-}
-
 /// `sign` E of one pair's rows (owned dofs of `lev`; the other rows empty).
 Handle<Mat> pair_matrix(const DistributedGridHierarchy& h, const DistributedLevel& lev, int d,
                         const DistributedPairRows& rows, double sign) {
@@ -418,7 +407,7 @@ DistributedPairRows couple_pair(const DistributedGridHierarchy& h, int level, co
       options.search_distance = search;
       const transfer::MortarCoupling c(std::move(slave), std::move(received), options);
       const transfer::Surface& s = c.slave();
-      const std::vector<double> sizes = node_face_sizes(s);
+      const std::vector<double> sizes = transfer::node_face_sizes(s);
       std::unordered_set<long> constrained;
       for (int i = 0; i < s.n_nodes(); ++i)
         if (c.has_multiplier()[i]) constrained.insert(lev.node_global[s.mesh_node[i]]);

@@ -223,6 +223,15 @@ double longest_edge(const Surface& s, int f) {
   return h;
 }
 
+std::vector<double> node_face_sizes(const Surface& s) {
+  std::vector<double> h(s.n_nodes(), 0.0);
+  for (int f = 0; f < s.n_faces(); ++f) {
+    const double e = longest_edge(s, f);
+    for (int a = 0; a < s.nodes_per_face(); ++a) h[s.face_node(f, a)] = std::max(h[s.face_node(f, a)], e);
+  }
+  return h;
+}
+
 double face_area(const Surface& s, int f) {
   double a = 0;
   integrate_face(FaceGeometry::of(s, f), [&](const double*, double w, const Vec3&) { a += w; });

@@ -77,5 +77,7 @@ double face_area(const Surface& s, int f);
 /// The longest edge of face f (in 2D its length): the mesh size h of the
 /// face for step and search bounds.
 double longest_edge(const Surface& s, int f);
+/// Per surface node the longest edge of its faces (the mesh size at a node).
+std::vector<double> node_face_sizes(const Surface& s);
 
 }  // namespace cmg::transfer

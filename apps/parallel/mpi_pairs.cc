@@ -233,7 +233,6 @@ void check_unconstrained_slave_nodes(const RunConfig& cfg, const parallel::Distr
     } catch (const std::exception&) {
       continue;
     }
-    // The same tolerance as contactmg run: a hundredth of the slave face size.
     long missed = 0;
     struct {
       double depth;
@@ -244,7 +243,7 @@ void check_unconstrained_slave_nodes(const RunConfig& cfg, const parallel::Distr
     for (std::size_t j = 0; j < deformed.nodes.size(); ++j) {
       const int v = deformed.nodes[j];
       const double penetration = -deformed.bound[j];
-      if (constrained[v] || penetration <= 1e-2 * deformed.face_size[j] + 1e-9 * extent) continue;
+      if (constrained[v] || !contact::missed_by_search(penetration, deformed.face_size[j], extent)) continue;
       ++missed;
       if (penetration > mine.depth) mine.depth = penetration, node = v, h_node = deformed.face_size[j];
     }
@@ -254,14 +253,9 @@ void check_unconstrained_slave_nodes(const RunConfig& cfg, const parallel::Distr
     MPI_Allreduce(&mine, &deepest, 1, MPI_DOUBLE_INT, MPI_MAXLOC, MPI_COMM_WORLD);
     std::string bad;
     if (rank == deepest.rank) {
-      const grid::Point& q = lev.mesh.nodes[node];
-      bad = pair_message(
-          cfg, pairs, k,
-          fmt::format("after the solve {} slave nodes that carry no constraint have passed through the master "
-                      "surface, by up to {:.4g} (slave face size {:.4g} there) at slave node {} ({:.6g}, {:.6g}, "
-                      "{:.6g}): the search distance {:.4g} is shorter than the approach there; raise search_distance",
-                      all_missed, mine.depth, h_node, lev.node_global[node], q[0], q[1], q[2],
-                      deformed.search_distance));
+      bad = pair_message(cfg, pairs, k,
+                         contact::missed_slave_nodes_message(all_missed, mine.depth, h_node, lev.node_global[node],
+                                                             lev.mesh.nodes[node], deformed.search_distance));
     }
     agree_on_message_of(deepest.rank, bad);
   }
