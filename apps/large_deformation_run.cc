@@ -144,7 +144,11 @@ LargeDeformationLevel run_large_deformation_level(const RunConfig& cfg, const Pr
       if (!checkpoints.write_dir.empty()) write_checkpoint(checkpoints.write_dir, level, config, s);
       if (series) series->add(s.done, s.u);
     };
-    out.result = problem.solve(o, observer, resume ? &*resume : nullptr);
+    try {
+      out.result = problem.solve(o, observer, resume ? &*resume : nullptr);
+    } catch (const contact::ProblemDataError& e) {  // nodes beyond the search distance inside the obstacle
+      rethrow_with_key(cfg, e);
+    }
     out.resumed_at = resume ? resume->done : 0.0;
     const double t_last = out.result.steps.empty() ? out.resumed_at : out.result.steps.back().load;
     if (out.result.u.allFinite()) out.contact = problem.contact_state(out.result.u, t_last);

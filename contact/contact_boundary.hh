@@ -20,4 +20,16 @@ struct BoundaryNodes {
 /// Throws std::runtime_error naming a boundary name the mesh lacks.
 BoundaryNodes boundary_nodes(const grid::Mesh& mesh, const std::vector<std::string>& names);
 
+/// After a solve, a node of a contact surface that carried no constraint
+/// (beyond the search distance) and now lies `penetration` inside the other
+/// side (a mortar pair's master: the deformed g̃_p/D_pp, negated; a rigid
+/// obstacle: its distance) was missed by the search distance, not resolved,
+/// when that is more than a hundredth of its face size (what the linearised
+/// constraint lets touching nodes penetrate is second order in the slip
+/// over the curvature, and at constrained nodes) plus round-off of the
+/// geometry's extent. The check of contactmg run and contactmg-mpi alike.
+inline bool missed_by_search(double penetration, double face_size, double extent) {
+  return penetration > 1e-2 * face_size + 1e-9 * extent;
+}
+
 }  // namespace cmg::contact

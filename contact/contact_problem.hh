@@ -175,6 +175,7 @@ class ContactProblem {
   void build_bounds();
   void summarize(const solver::Vector& x, Solution& s) const;
   void check_unconstrained_slave_nodes(const solver::Vector& u) const;
+  void check_unconstrained_obstacle_nodes(const solver::Vector& u) const;
   void warn(ProblemPart part, int index, std::string message);
   std::string pair_name(int k) const;
   void require_unbuilt(const char* what) const;

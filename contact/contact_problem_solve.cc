@@ -106,7 +106,23 @@ Solution ContactProblem::solve(solver::BoxSolver& box_solver, const ContactSolve
   summarize(x, s);
   s.u = ts.to_global(x);
   if (!ts.pair_constraints_.empty()) check_unconstrained_slave_nodes(s.u);
+  if (ts.obstacle_) check_unconstrained_obstacle_nodes(s.u);
   return s;
+}
+
+// After a solve: the contact-boundary nodes beyond the search distance
+// must not have passed into the obstacle (contact/signorini.hh,
+// missed_obstacle_nodes; 3D Hertz pushed by 0.3 with search_distance = 0.05
+// gave a contact radius of 0.31 against Hertz's 0.55, silently).
+void ContactProblem::check_unconstrained_obstacle_nodes(const solver::Vector& u) const {
+  const TransformedSystem& ts = *system_;
+  const MissedObstacleNodes missed =
+      missed_obstacle_nodes(mesh(), obstacle_options_.boundaries, *obstacle_, *ts.obstacle_, ts.fixed(), u, extent_);
+  if (missed.count == 0) return;
+  throw ProblemDataError(
+      ProblemPart::obstacle, -1, "contact with the obstacle",
+      missed_obstacle_nodes_message(missed.count, missed.depth, missed.face_size, missed.node,
+                                    mesh().nodes[missed.node], obstacle_options_.signorini.search_distance));
 }
 
 void ContactProblem::summarize(const solver::Vector& x, Solution& s) const {

@@ -109,14 +109,21 @@ void LargeDeformationProblem::set_obstacle(std::shared_ptr<const Obstacle> obsta
   motion.check_path();
   obstacle_ = std::move(obstacle);
   motion_ = motion;
+  search_distance_ = search_distance;
   const BoundaryNodes bn = boundary_nodes(mesh(), boundaries);
   contact_nodes_.clear();
   contact_areas_.clear();
+  outside_nodes_.clear();
+  outside_areas_.clear();
   int penetrating = 0, deepest = -1;
   double depth = 0.0;
   for (std::size_t i = 0; i < bn.nodes.size(); ++i) {
     const double dist = distance(mesh().nodes[bn.nodes[i]], 0.0);
-    if (std::abs(dist) > search_distance) continue;
+    if (std::abs(dist) > search_distance) {
+      outside_nodes_.push_back(bn.nodes[i]);
+      outside_areas_.push_back(bn.area[i]);
+      continue;
+    }
     contact_nodes_.push_back(bn.nodes[i]);
     contact_areas_.push_back(bn.area[i]);
     if (dist < -1e-12 * extent_) {
@@ -132,6 +139,32 @@ void LargeDeformationProblem::set_obstacle(std::shared_ptr<const Obstacle> obsta
         "obstacle.allow_initial_penetration = true",
         obstacle_->describe(), penetrating, depth, deepest, x[0], x[1], x[2]));
   }
+}
+
+// The nodes beyond the search distance at t = 0 carry no constraint, so a
+// search distance shorter than the obstacle's approach (or the body's
+// motion towards it) lets them pass into it silently (the indentation with
+// search_distance = 0.01: force 0.036 against 0.082, exit 0). At every
+// converged load step they are measured against the obstacle at t; the
+// rule is missed_by_search's (contact_boundary.hh), the face size estimated
+// from the node's boundary area.
+void LargeDeformationProblem::check_outside_nodes(const solver::Vector& u, double t, int load_step) const {
+  long missed = 0;
+  double depth = 0.0, h_deepest = 0.0;
+  int deepest = -1;
+  for (std::size_t i = 0; i < outside_nodes_.size(); ++i) {
+    const int p = outside_nodes_[i];
+    const double penetration = -distance(deformed(mesh(), u, p, d_), t);
+    const double h = d_ == 3 ? std::sqrt(outside_areas_[i]) : outside_areas_[i];
+    if (!missed_by_search(penetration, h, extent_)) continue;
+    ++missed;
+    if (penetration > depth) depth = penetration, deepest = p, h_deepest = h;
+  }
+  if (missed == 0) return;
+  throw ProblemDataError(ProblemPart::obstacle, -1, "contact with the obstacle",
+                         fmt::format("load step {} (t = {:g}): {}", load_step, t,
+                                     missed_obstacle_nodes_message(missed, depth, h_deepest, deepest,
+                                                                   mesh().nodes[deepest], search_distance_)));
 }
 
 void LargeDeformationProblem::set_pairs(std::vector<PairOptions> pairs, bool allow_initial_penetration) {
@@ -643,6 +676,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
         step.contact_force = s.total_force;
         step.active_nodes = s.n_active;
         if (pairs_) summarize_pairs(*pairs_at_u, u, t, result.steps, step);
+        check_outside_nodes(u, t, static_cast<int>(result.steps.size()) + 1);
         return true;
       }
     } else {

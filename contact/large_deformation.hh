@@ -296,6 +296,8 @@ class LargeDeformationProblem {
   };
   Linearisation linearise_contact(const solver::Vector& u, double t, bool with_curvature) const;
   double distance(const grid::Point& y, double t) const { return obstacle_->distance(motion_.to_reference(y, t)); }
+  /// At a converged load step: no node beyond the search distance inside the obstacle (ProblemDataError).
+  void check_outside_nodes(const solver::Vector& u, double t, int load_step) const;
 
   const grid::GridHierarchy& hierarchy_;
   int level_;
@@ -315,6 +317,11 @@ class LargeDeformationProblem {
   RigidMotion motion_;
   std::vector<int> contact_nodes_;
   std::vector<double> contact_areas_;
+  // The contact boundary's nodes beyond the search distance at t = 0 (and
+  // their boundary areas): checked at every converged load step.
+  std::vector<int> outside_nodes_;
+  double search_distance_ = 1e300;
+  std::vector<double> outside_areas_;
   std::shared_ptr<const DeformedMortarPairs> pairs_;
 };
 

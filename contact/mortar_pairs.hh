@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "contact/contact_boundary.hh"
 #include "grid/grid_hierarchy.hh"
 #include "solver/types.hh"
 #include "transfer/mortar_coupling.hh"
@@ -51,16 +52,9 @@ void check_pair_meets(const PairOptions& pair, double overlap_area, const std::s
 void check_slave_nodes_free(const PairOptions& pair, const std::vector<int>& constrained_nodes,
                             const solver::DofMask& fixed, int d);
 
-/// After a solve, a slave node that carried no constraint and now lies
-/// `penetration` inside the master (the deformed configuration's g̃_p/D_pp,
-/// negated) was missed by the search distance, not resolved, when that is
-/// more than a hundredth of its slave face size (what the linearised
-/// constraint lets touching nodes penetrate is second order in the slip
-/// over the curvature, and at constrained nodes) plus round-off of the
-/// geometry's extent. The check of contactmg run and contactmg-mpi alike.
-inline bool missed_by_search(double penetration, double face_size, double extent) {
-  return penetration > 1e-2 * face_size + 1e-9 * extent;
-}
+/// After a solve, slave nodes missed by the search distance: the rule is
+/// missed_by_search (contact/contact_boundary.hh), with the deformed
+/// configuration's g̃_p/D_pp as the penetration and the slave face size.
 /// The error text for `count` such nodes, the deepest at `node` (`x`).
 std::string missed_slave_nodes_message(long count, double depth, double face_size, long node, const grid::Point& x,
                                        double search_distance);

@@ -341,4 +341,45 @@ ContactSummary summarize_contact(const SignoriniContact& contact, const grid::Me
   return s;
 }
 
+MissedObstacleNodes missed_obstacle_nodes(const grid::Mesh& mesh, const std::vector<std::string>& boundaries,
+                                          const Obstacle& obstacle, const SignoriniContact& constraint,
+                                          const solver::DofMask& fixed, const solver::Vector& u, double extent,
+                                          long n_checked) {
+  const int d = constraint.block_size();
+  std::vector<char> constrained(mesh.n_nodes(), 0);
+  for (const ContactNode& c : constraint.nodes()) constrained[c.node] = 1;
+  const BoundaryNodes bn = boundary_nodes(mesh, boundaries);
+  MissedObstacleNodes out;
+  for (std::size_t i = 0; i < bn.nodes.size(); ++i) {
+    const int p = bn.nodes[i];
+    if (constrained[p] || (n_checked >= 0 && p >= n_checked)) continue;
+    bool all_fixed = true;
+    for (int k = 0; k < d; ++k) all_fixed = all_fixed && fixed[static_cast<long>(d) * p + k];
+    if (all_fixed) continue;
+    Point y = mesh.nodes[p];
+    for (int k = 0; k < d; ++k) y[k] += u[static_cast<long>(d) * p + k];
+    const double dist = obstacle.distance(y);
+    if (!(dist < 0.0)) continue;
+    Point g = obstacle.gradient(y);
+    if (d == 2) g[2] = 0.0;
+    const double gl = std::sqrt(dot3(g, g));
+    const double penetration = gl > 0.0 && std::isfinite(gl) ? -dist / gl : -dist;
+    const double h = d == 3 ? std::sqrt(bn.area[i]) : bn.area[i];
+    if (!missed_by_search(penetration, h, extent)) continue;
+    ++out.count;
+    if (penetration > out.depth) out.depth = penetration, out.node = p, out.face_size = h;
+  }
+  return out;
+}
+
+std::string missed_obstacle_nodes_message(long count, double depth, double face_size, long node, const Point& x,
+                                          double search_distance) {
+  return fmt::format(
+      "after the solve {} nodes of the contact boundary that carry no constraint (farther than the search "
+      "distance {:.4g} from the obstacle in the reference configuration) lie inside the obstacle, by up to {:.4g} "
+      "(boundary face size about {:.4g} there) at node {} ({:.6g}, {:.6g}, {:.6g}): the search distance is shorter "
+      "than the approach; raise search_distance",
+      count, search_distance, depth, face_size, node, x[0], x[1], x[2]);
+}
+
 }  // namespace cmg::contact

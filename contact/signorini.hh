@@ -130,4 +130,27 @@ struct ContactSummary {
 ContactSummary summarize_contact(const SignoriniContact& contact, const grid::Mesh& mesh, const solver::Vector& x_local,
                                  const solver::Vector& residual_local, double active_tolerance);
 
+/// The nodes of the contact boundary that the constraint left out (farther
+/// than the search distance from the obstacle in the reference
+/// configuration, not fully fixed) and that lie inside the obstacle after a
+/// solve with displacement `u` (block size d, per mesh node): nothing kept
+/// them out, so a search distance shorter than the approach gives a
+/// silently wrong solution. Counted by missed_by_search (contact_boundary.hh)
+/// with the penetration d(x + u)/|∇d| and the node's face size estimated
+/// from its share of the boundary, ∫φ_p dΓ ≈ h^(dim−1). Only the first
+/// `n_checked` mesh nodes are looked at (a rank's owned nodes; −1: all).
+struct MissedObstacleNodes {
+  long count = 0;
+  double depth = 0.0;      ///< the deepest penetration
+  double face_size = 0.0;  ///< at the deepest node
+  int node = -1;           ///< the deepest node (mesh number), −1 if none
+};
+MissedObstacleNodes missed_obstacle_nodes(const grid::Mesh& mesh, const std::vector<std::string>& boundaries,
+                                          const Obstacle& obstacle, const SignoriniContact& constraint,
+                                          const solver::DofMask& fixed, const solver::Vector& u, double extent,
+                                          long n_checked = -1);
+/// The error text for such nodes, the deepest at `node` (`x`).
+std::string missed_obstacle_nodes_message(long count, double depth, double face_size, long node, const grid::Point& x,
+                                          double search_distance);
+
 }  // namespace cmg::contact

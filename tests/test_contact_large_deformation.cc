@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "contact/contact_problem.hh"
 #include "contact/hyperelastic_energy.hh"
 #include "contact/large_deformation.hh"
 #include "contact/obstacle.hh"
@@ -479,6 +480,30 @@ TEST(LargeDeformation, TheObstacleCurvatureMakesTheLastStepsQuadratic) {
       with.history.size(), worst_last_ratio(with), without.history.size(), worst_last_ratio(without));
   EXPECT_LT(worst_last_ratio(with), 1e-2);
   EXPECT_LT(with.history.size() * 4, without.history.size() * 3);  // fewer by a quarter at least
+}
+
+// A search distance shorter than the obstacle's approach: the ball touches
+// the cube's top at its centre and moves down by 0.12, so the contact patch
+// grows to a radius of about √(2 · 0.6 · 0.12) ≈ 0.38, while search
+// distance 0.02 constrains only the nodes within r ≈ 0.15 of the centre.
+// The others pass into the ball: an error naming the load step at which
+// they are found, not a converged run with the wrong force.
+TEST(LargeDeformation, ContactNodesBeyondTheSearchDistanceThatPenetrateAreAnErrorWithTheLoadStep) {
+  const ClampedCube cube;
+  LargeDeformationProblem problem = cube.problem();
+  problem.set_obstacle(make_sphere_obstacle({0.5, 0.5, 1.6}, 0.6), {"back"}, RigidMotion{{0.0, 0.0, -0.12}}, 0.02);
+  LargeDeformationOptions o;
+  o.load_steps = 4;
+  try {
+    problem.solve(o);
+    FAIL() << "no error";
+  } catch (const ProblemDataError& e) {
+    EXPECT_EQ(e.part(), ProblemPart::obstacle);
+    EXPECT_NE(e.message().find("load step "), std::string::npos) << e.message();
+    EXPECT_NE(e.message().find("lie inside the obstacle"), std::string::npos) << e.message();
+    EXPECT_NE(e.message().find("search distance 0.02 from the obstacle"), std::string::npos) << e.message();
+    std::printf("%s\n", e.message().c_str());
+  }
 }
 
 }  // namespace

@@ -208,6 +208,41 @@ TEST(ContactProblem, NegativeSearchDistancesAreErrorsNotContactSwitchedOff) {
   }
 }
 
+// A search distance shorter than the approach constrains only the contact
+// nodes within it; the others must not pass into the obstacle silently. The
+// plane lies 0.01 below the bottom at x = 0 and 0.06 at x = 1 (slope 0.05),
+// and the top is pushed down by 0.05: with search distance 0.02 only the
+// nodes at x < 0.2 are constrained and 11 of the others end up inside the
+// plane, the deepest at x = 0.375 — an error naming the obstacle, the search
+// distance and that node; with the default (every node) the same problem
+// solves with no node inside.
+TEST(ContactProblem, ContactNodesBeyondTheSearchDistanceThatPenetrateAreAnError) {
+  const TiltedPlane tp(1, 0.05);
+  ContactProblem p(tp.hierarchy, 1, tp.assemble(1));
+  ObstacleContactOptions o{{"bottom"}, {}};
+  o.signorini.search_distance = 0.02;
+  p.add_obstacle(tp.obstacle, o);
+  try {
+    p.solve("tnnmg", {}, tight());
+    FAIL() << "no error";
+  } catch (const ProblemDataError& e) {
+    EXPECT_EQ(e.part(), ProblemPart::obstacle);
+    EXPECT_NE(e.message().find("lie inside the obstacle"), std::string::npos) << e.message();
+    EXPECT_NE(e.message().find("after the solve 11 nodes"), std::string::npos) << e.message();
+    EXPECT_NE(e.message().find("search distance 0.02 from the obstacle"), std::string::npos) << e.message();
+    EXPECT_NE(e.message().find("at node 223 (0.375, 0, 0)"), std::string::npos) << e.message();
+  }
+  const Solution s = tp.problem(1)->solve("tnnmg", {}, tight());  // the default search distance: all nodes
+  ASSERT_TRUE(s.result.converged);
+  const grid::Mesh& m = tp.hierarchy.level(1);
+  double deepest = 0.0;
+  for (int q = 0; q < m.n_nodes(); ++q)
+    deepest =
+        std::min(deepest, tp.obstacle->distance({m.nodes[q][0] + s.u[2 * q], m.nodes[q][1] + s.u[2 * q + 1], 0.0}));
+  EXPECT_GT(deepest, -1e-12);
+  EXPECT_GT(s.n_active, 0);
+}
+
 TEST(ContactProblem, AFloatingBodyIsAnErrorNotASingularSolve) {
   const TiltedPlane tp(1);
   // Contact alone does not hold a body: without Dirichlet data it can slide.

@@ -182,7 +182,7 @@ LevelOutcome solve_level(const apps::RunConfig& cfg, const apps::ProblemData& da
   const mpi::SolverOutcome s = mpi::run_solver(cfg.solver.type, cfg, h, p, x, quiet, report);
   out.converged = s.converged;
   mpi::report_contact(h, p, x, report);
-  mpi::check_unconstrained_slave_nodes(cfg, h, p, x);
+  mpi::check_unconstrained_contact_nodes(cfg, h, p, x);
   const double energy = mpi::physical_energy(p, x);
   report["energy"] = energy;
   report["iterations"] = s.iterations;
@@ -454,7 +454,7 @@ int compare(Options o, int rank, int ranks) {
   if (!ref.converged)
     throw std::runtime_error(fmt::format("the reference solve ({} to 1e-13) did not converge after {} iterations",
                                          ref_solver, ref.iterations));
-  mpi::check_unconstrained_slave_nodes(cfg, h, p, reference);
+  mpi::check_unconstrained_contact_nodes(cfg, h, p, reference);
 
   apps::Json report = apps::Json::object();
   report["parameters"] = cfg.file;

@@ -202,11 +202,11 @@ void add_mortar_pairs(const RunConfig& cfg, const parallel::DistributedGridHiera
   MPI_Allreduce(&received, &p.master_faces_received, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
 }
 
-void check_unconstrained_slave_nodes(const RunConfig& cfg, const parallel::DistributedGridHierarchy& h,
-                                     const LevelProblem& p, Vec x) {
+void check_unconstrained_contact_nodes(const RunConfig& cfg, const parallel::DistributedGridHierarchy& h,
+                                       const LevelProblem& p, Vec x) {
   bool contact_pairs = false;
   for (const contact::SignoriniContact& pc : p.pairs) contact_pairs = contact_pairs || !pc.glued();
-  if (!contact_pairs) return;
+  if (!contact_pairs && !p.signorini) return;
   const parallel::DistributedLevel& lev = h.level(p.level);
   const int d = p.sys.block_size;
   if (d != lev.mesh.dim) return;
@@ -216,10 +216,33 @@ void check_unconstrained_slave_nodes(const RunConfig& cfg, const parallel::Distr
   to_global(p, u);
   const solver::Vector ul = parallel::local_values(lev, d, u);
   const double extent = global_extent(lev.mesh);
-  std::vector<contact::PairOptions> pairs;
-  for (const PairInput& pin : cfg.contact.pairs) pairs.push_back(pair_options(pin));
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  struct {
+    double depth;
+    int rank;
+  } mine{0.0, rank}, deepest{0.0, 0};
+  if (p.signorini) {
+    const contact::MissedObstacleNodes missed =
+        contact::missed_obstacle_nodes(lev.mesh, cfg.contact.boundaries, *make_obstacle(cfg), *p.signorini, p.sys.fixed,
+                                       ul, extent, lev.n_owned_nodes);
+    long all_missed = 0;
+    MPI_Allreduce(&missed.count, &all_missed, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+    if (all_missed > 0) {
+      mine.depth = missed.depth;
+      MPI_Allreduce(&mine, &deepest, 1, MPI_DOUBLE_INT, MPI_MAXLOC, MPI_COMM_WORLD);
+      std::string bad;
+      if (rank == deepest.rank)
+        bad = fmt::format("{}: [contact]: {}", cfg.file,
+                          contact::missed_obstacle_nodes_message(
+                              all_missed, missed.depth, missed.face_size, lev.node_global[missed.node],
+                              lev.mesh.nodes[missed.node], cfg.contact.search_distance));
+      agree_on_message_of(deepest.rank, bad);
+    }
+  }
+  if (!contact_pairs) return;
+  std::vector<contact::PairOptions> pairs;
+  for (const PairInput& pin : cfg.contact.pairs) pairs.push_back(pair_options(pin));
   for (std::size_t i = 0; i < p.pairs.size(); ++i) {
     if (p.pairs[i].glued()) continue;
     const int k = p.pair_keys[i];
@@ -234,10 +257,7 @@ void check_unconstrained_slave_nodes(const RunConfig& cfg, const parallel::Distr
       continue;
     }
     long missed = 0;
-    struct {
-      double depth;
-      int rank;
-    } mine{0.0, rank}, deepest{0.0, 0};
+    mine.depth = 0.0;
     int node = -1;
     double h_node = 0.0;
     for (std::size_t j = 0; j < deformed.nodes.size(); ++j) {

@@ -18,14 +18,15 @@ void add_mortar_pairs(const RunConfig& cfg, const parallel::DistributedGridHiera
                       const contact::LinearSystem& local, LevelProblem& p, solver::Vector& lower,
                       solver::Vector& upper);
 
-/// After a solve (x in the level's coordinates): contactmg run's check that
-/// no slave node the coupling left unconstrained (beyond the search
-/// distance) has passed through the master surface
-/// (ContactProblem::check_unconstrained_slave_nodes): the pairs coupled
-/// again on the deformed configuration. Collective; a missed node is a
+/// After a solve (x in the level's coordinates): contactmg run's checks that
+/// no contact node left unconstrained by the search distance has passed
+/// into the rigid obstacle (contact::missed_obstacle_nodes, over the owned
+/// nodes) or through a pair's master surface
+/// (ContactProblem::check_unconstrained_slave_nodes: the pairs coupled
+/// again on the deformed configuration). Collective; a missed node is a
 /// ReportedInputError on every rank, printed by the rank holding the
 /// deepest one.
-void check_unconstrained_slave_nodes(const RunConfig& cfg, const parallel::DistributedGridHierarchy& h,
-                                     const LevelProblem& p, Vec x);
+void check_unconstrained_contact_nodes(const RunConfig& cfg, const parallel::DistributedGridHierarchy& h,
+                                       const LevelProblem& p, Vec x);
 
 }  // namespace cmg::apps::mpi

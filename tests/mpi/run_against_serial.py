@@ -209,10 +209,13 @@ with tempfile.TemporaryDirectory() as tmp:
     apart = changed("hertz_two_cylinders.toml", 'master = "lower_contact"', 'master = "lower_bottom"')  # faces away
     # A search distance shorter than the approach: the nodes beyond it must not pass through silently.
     short = changed("hertz_two_cylinders.toml", "search_distance = 0.2", "search_distance = 0.005", "_short")
+    # The same against a rigid obstacle: the hemisphere pushed by 0.3, its contact nodes searched within 0.05.
+    deep = changed("hertz_sphere.toml", "z = -0.02", "z = -0.3", "_deep")
     for name, sets, expect in [
             (standard, [], 'basis = "standard"'),
             (apart, [], "never come within the search distance"),
             (short, [], "have passed through the master surface"),
+            (deep, ["mesh.levels=1", "contact.search_distance=0.05"], "lie inside the obstacle"),
             ("membrane_obstacle.toml", ["obstacle.upper=-1"], "is not ≤ obstacle.upper"),
             ("membrane_obstacle.toml", ["output.write=true", "output.per_level=true"], "output.per_level"),
             ("membrane_obstacle.toml", ["solver.type=pgs"], "solver 'pgs'")]:
