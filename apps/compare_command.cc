@@ -74,7 +74,7 @@ namespace {
 
 /// --levels first:last (default 1..the file's mesh.levels).
 std::pair<int, int> level_range(const CompareOptions& options, const RunConfig& cfg) {
-  int first = 1, last = cfg.levels;
+  int first = std::min(1, cfg.levels), last = cfg.levels;
   if (options.levels.empty()) return {first, last};
   // The whole argument must be N or N:M (std::stoi alone would read "1:2:9" as 1:2).
   std::size_t end_first = 0, end_last = 0;

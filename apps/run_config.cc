@@ -635,6 +635,11 @@ void read_solver(ParameterSection& top, RunConfig& c) {
   v.coarsest_dofs = static_cast<int>(s.integer("coarsest_dofs"));
   v.levels = s.string("levels");
   v.first_level = static_cast<int>(s.integer("first_level"));
+  // A level study that starts past the finest level would solve the finest
+  // alone without saying so (the default, 1, on an unrefined mesh does that by design).
+  if (v.levels == "all" && s.has("first_level") && v.first_level > c.levels)
+    s.fail("first_level", fmt::format("level {} does not exist: mesh.levels = {} gives levels 0..{}", v.first_level,
+                                      c.levels, c.levels));
   v.nested = s.boolean("nested");
   if (v.discretization_stop && !v.nested)
     s.fail("tolerance", "\"discretization\" needs solver.nested = true (each level's start is the coarser solution)");

@@ -228,6 +228,18 @@ TEST(Parameters, SearchDistancesAndCountsAreBounded) {
   EXPECT_EQ(error_of(hertz, {"contact.search_distance=0.5", "solver.pre_smoothing=100"}), "");
 }
 
+// A level study that starts past the finest level is refused (it solved the
+// finest level alone, saying nothing); starting at the finest level is allowed.
+TEST(Parameters, ALevelStudyStartingPastTheFinestLevelIsRefused) {
+  const std::string hertz = std::string(CONTACTMG_DATA_DIR) + "/hertz_cylinder.toml";
+  const std::string e = error_of(hertz, {"mesh.levels=2", "solver.levels=all", "solver.first_level=3"});
+  EXPECT_NE(e.find("'solver.first_level': level 3 does not exist: mesh.levels = 2 gives levels 0..2"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(error_of(hertz, {"mesh.levels=2", "solver.levels=all", "solver.first_level=2"}), "");
+  EXPECT_EQ(error_of(hertz, {"mesh.levels=0", "solver.levels=all"}), "");  // the default first level, 1: level 0
+}
+
 TEST(Parameters, RepeatedBoundaryEntriesAndPathsAsOutputNamesAreRefused) {
   std::string twice = kValid;
   twice += "[[boundary]]\nname = \"left\"\ntype = \"dirichlet\"\ny = 0.0\n";
