@@ -83,6 +83,25 @@ DistributedMultigridSolver::DistributedMultigridSolver(const DistributedGridHier
 
 void DistributedMultigridSolver::update(const std::vector<char>& drop, bool fine_values_changed) {
   galerkin_.update(drop, fine_values_changed);
+  if (smoothers_.size() == 1) {
+    // No level below to cut the dropped dofs out of: the direct solve gets
+    // the truncated matrix itself (the serial TNNMG's single-level solve;
+    // with A itself the correction was wrong on the frozen dofs, and the
+    // single-level hertz_cylinder took 200+ iterations instead of 3).
+    if (!truncated_.get())
+      CMG_PETSC_CALL(MatDuplicate(system_.A, MAT_COPY_VALUES, truncated_.out()));
+    else
+      CMG_PETSC_CALL(MatCopy(system_.A, truncated_, SAME_NONZERO_PATTERN));
+    PetscInt first = 0;
+    CMG_PETSC_CALL(MatGetOwnershipRange(truncated_, &first, nullptr));
+    std::vector<PetscInt> rows;
+    for (std::size_t i = 0; i < drop.size(); ++i)
+      if (drop[i]) rows.push_back(first + static_cast<PetscInt>(i));
+    CMG_PETSC_CALL(
+        MatZeroRowsColumns(truncated_, static_cast<PetscInt>(rows.size()), rows.data(), 1.0, nullptr, nullptr));
+    CMG_PETSC_CALL(KSPSetOperators(ksp_, truncated_, truncated_));
+    return;
+  }
   const std::size_t finest = smoothers_.size() - 1;
   for (std::size_t l = 1; l < smoothers_.size(); ++l) {
     if (!smoothers_[l]) continue;

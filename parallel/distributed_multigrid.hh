@@ -68,7 +68,10 @@ class DistributedMultigridSolver {
   /// unchanged the cycle is the one on the truncated matrix (rows and
   /// columns of the dropped dofs cut) without that matrix being formed,
   /// provided the dropped entries of the right-hand side and of the start
-  /// are zero. The next solve refactorises the coarsest matrix. Collective.
+  /// are zero. The next solve refactorises the coarsest matrix. A single
+  /// level (no cycle, the direct solve of the system) forms the truncated
+  /// matrix: A with the dropped rows and columns replaced by the identity.
+  /// Collective.
   void update(const std::vector<char>& drop, bool fine_values_changed = true);
   /// Solves A x = b from x (collective); x's fixed entries hold their values.
   DistributedSolveResult solve(Vec x) const;
@@ -84,6 +87,7 @@ class DistributedMultigridSolver {
   DistributedGalerkinHierarchy galerkin_;
   std::vector<std::unique_ptr<BlockGaussSeidelSmoother>> smoothers_;  // [l], l ≥ 1
   Handle<KSP> ksp_;
+  Handle<Mat> truncated_;  // a single level: the truncated system matrix, once update() was called
   double setup_seconds_ = 0.0;
 };
 

@@ -37,6 +37,8 @@ cases = [("membrane_obstacle.toml", ["mesh.levels=4"]),
          ("hertz_sphere.toml", ["mesh.levels=2"]),      # Signorini, plane obstacle (bounds on u_z)
          ("indentation.toml", ["mesh.levels=2"]),       # Signorini, sphere obstacle: rotated frames
          ("hertz_cylinder.toml", ["mesh.levels=3"]),    # Signorini in 2D (plane strain)
+         ("hertz_cylinder.toml", ["mesh.levels=0"]),    # one level: the direct solve of the truncated system
+         ("hertz_cylinder.toml", ["mesh.levels=0", "solver.type=pdas-mg"]),
          ("quarter_sphere.toml", ["mesh.levels=1"]),    # elasticity with symmetry planes
          # the solution files compared too ("files"): scalar obstacle, Signorini with plane and
          # sphere (rotated frames), 2D elasticity
