@@ -45,6 +45,16 @@ int run_child(const std::string& exe, const std::string& params, const std::vect
   return WIFEXITED(status) ? WEXITSTATUS(status) : 99;
 }
 
+/// The last line of a child's log that says "error:" (what made it fail),
+/// or "" — so that compare names the cause, not only where to look.
+std::string error_line_of(const std::string& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find("error:") != std::string::npos) last = line;
+  return last;
+}
+
 Json read_json(const std::string& file) {
   std::ifstream in(file);
   if (!in) return Json();
@@ -175,8 +185,9 @@ int run_reference(const std::string& exe, const CompareOptions& options, const R
     std::fprintf(stderr, "compare: warning: the reference run stopped before 1e-13 (round-off?), see %s\n",
                  (dir / "reference.log").c_str());
   if (status != 0 && status != 1) {
-    std::fprintf(stderr, "compare: the reference run failed (status %d), see %s\n", status,
-                 (dir / "reference.log").c_str());
+    const std::string why = error_line_of((dir / "reference.log").string());
+    std::fprintf(stderr, "compare: the reference run failed (status %d), see %s%s%s\n", status,
+                 (dir / "reference.log").c_str(), why.empty() ? "" : ":\n  ", why.c_str());
     return status == 2 ? 2 : 3;  // bad input, or an error of another kind (README: exit status)
   }
   return 0;
@@ -262,8 +273,9 @@ int compare_command(const CompareOptions& options, const char* self) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Json report = read_json(json);
     if (report.is_null() || !report.has("levels")) {
-      std::fprintf(stderr, "compare: %s failed (status %d) without a report, see %s\n", s.c_str(), status,
-                   (dir / (file + ".log")).c_str());
+      const std::string why = error_line_of((dir / (file + ".log")).string());
+      std::fprintf(stderr, "compare: %s failed (status %d) without a report, see %s%s%s\n", s.c_str(), status,
+                   (dir / (file + ".log")).c_str(), why.empty() ? "" : ":\n  ", why.c_str());
       exit_status = worst_status(exit_status, status == 0 || status == 1 ? 3 : status);
       continue;
     }

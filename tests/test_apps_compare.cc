@@ -43,8 +43,9 @@ Json compare(const std::string& example, const std::string& levels, const std::v
   ss << in.rdbuf();
   for (const char* f : {"compare.csv", "compare.json", "convergence.png", "iterations.png", "time.png"}) {
     EXPECT_TRUE(fs::exists(fs::path(o.output_directory) / f)) << f;
-    if (fs::exists(fs::path(o.output_directory) / f))
+    if (fs::exists(fs::path(o.output_directory) / f)) {
       EXPECT_GT(fs::file_size(fs::path(o.output_directory) / f), 500u) << f;
+    }
   }
   return Json::parse(ss.str());
 }
@@ -115,6 +116,25 @@ TEST(Compare, BothOuterLoopsInOneTable) {
   o.parameter_file = std::string(CONTACTMG_DATA_DIR) + "/compression_neo_hooke.toml";
   o.solvers = {"line-search/tnnmg"};
   EXPECT_THROW(compare_command(o, "contactmg"), cmg::apps::InputError);
+}
+
+// A file the runs refuse: compare ends with the children's status (2, bad
+// input) and quotes the cause from the reference run's log, not only its path.
+TEST(Compare, ARefusedRunIsReportedWithItsCause) {
+  CompareOptions o;
+  o.parameter_file = std::string(CONTACTMG_DATA_DIR) + "/hertz_cylinder.toml";
+  o.solvers = {"tnnmg", "pdas-mg"};
+  o.levels = "1:1";
+  o.overrides = {"contact.search_distance=0.001"};  // shorter than the approach: nodes pass into the plane
+  o.output_directory = (scratch_directory("contactmg_test_compare") / "refused").string();
+  o.executable = std::string(CONTACTMG_BINARY_DIR) + "/apps/contactmg";
+  fs::remove_all(o.output_directory);
+  testing::internal::CaptureStderr();
+  const int status = compare_command(o, "contactmg");
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(status, 2);
+  EXPECT_NE(err.find("the reference run failed (status 2)"), std::string::npos) << err;
+  EXPECT_NE(err.find("lie inside the obstacle"), std::string::npos) << err;
 }
 
 TEST(Bench, QuickSetWritesOneReport) {
