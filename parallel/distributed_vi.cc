@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "parallel/coarsest_solve.hh"
+#include "petsc/vi_zero_tolerance.hh"
 
 namespace cmg::parallel {
 namespace {
@@ -301,10 +302,8 @@ DistributedViResult solve_variational_inequality(const DistributedLinearSystem& 
   CMG_PETSC_CALL(SNESVISetVariableBounds(snes, lo, hi));
   CMG_PETSC_CALL(SNESSetConvergenceTest(snes, &converged, &ctx, nullptr));
   CMG_PETSC_CALL(SNESSetTolerances(snes, 0.0, 0.0, 0.0, options.max_iterations + 1, 100000));
-  // -snes_vi_zero_tolerance has no setter in PETSc 3.18: through the options
-  // database under this solver's prefix, right before SNESSetFromOptions reads
-  // it (a value the user gives in PETSC_OPTIONS wins).
-  PetscBool user_zero_tolerance = PETSC_FALSE;
+  // The zero tolerance scaled by the largest bound (petsc/vi_zero_tolerance.hh).
+  bool own_zero_tolerance = false;
   {
     double scale = 1.0;
     for (std::size_t i = 0; i < lower.size(); ++i) {
@@ -312,10 +311,7 @@ DistributedViResult solve_variational_inequality(const DistributedLinearSystem& 
       if (std::isfinite(upper[i])) scale = std::max(scale, std::fabs(upper[i]));
     }
     MPI_Allreduce(MPI_IN_PLACE, &scale, 1, MPI_DOUBLE, MPI_MAX, comm);
-    CMG_PETSC_CALL(PetscOptionsHasName(nullptr, "contactmg_vi_", "-snes_vi_zero_tolerance", &user_zero_tolerance));
-    if (!user_zero_tolerance)
-      CMG_PETSC_CALL(PetscOptionsSetValue(nullptr, "-contactmg_vi_snes_vi_zero_tolerance",
-                                          fmt::format("{:.17g}", options.zero_tolerance * scale).c_str()));
+    CMG_PETSC_CALL(petsc::set_vi_zero_tolerance("contactmg_vi_", options.zero_tolerance, scale, own_zero_tolerance));
   }
   KSP ksp;
   PC pc;
@@ -329,8 +325,7 @@ DistributedViResult solve_variational_inequality(const DistributedLinearSystem& 
   else
     CMG_PETSC_CALL(PCSetType(pc, PCHYPRE));  // BoomerAMG: rebuilt for every reduced matrix (GAMG keeps its old sizes)
   CMG_PETSC_CALL(SNESSetFromOptions(snes));
-  if (!user_zero_tolerance)  // ours: gone again, so that the next solve sets its own scale
-    CMG_PETSC_CALL(PetscOptionsClearValue(nullptr, "-contactmg_vi_snes_vi_zero_tolerance"));
+  if (own_zero_tolerance) CMG_PETSC_CALL(petsc::clear_vi_zero_tolerance("contactmg_vi_"));
   CMG_PETSC_CALL(SNESSolve(snes, nullptr, x));
   SNESConvergedReason reason;
   CMG_PETSC_CALL(SNESGetConvergedReason(snes, &reason));

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "petsc/vi_zero_tolerance.hh"
 #include "solver/timer.hh"
 
 namespace cmg::petsc {
@@ -394,10 +395,8 @@ struct PetscViSolver::Impl {
     CMG_PETSC(SNESSetJacobian(snes, J, J, &jacobian, this));
     CMG_PETSC(SNESVISetVariableBounds(snes, lo, hi));
     CMG_PETSC(SNESSetConvergenceTest(snes, &converged, this, nullptr));
-    // -snes_vi_zero_tolerance has no setter in 3.18: through the options
-    // database, under this solver's prefix.
-    const std::string zt = std::to_string(options.zero_tolerance * bound_scale);
-    CMG_PETSC(PetscOptionsSetValue(nullptr, ("-" + prefix + "snes_vi_zero_tolerance").c_str(), zt.c_str()));
+    bool own_zero_tolerance = false;  // petsc/vi_zero_tolerance.hh
+    CMG_PETSC(set_vi_zero_tolerance(prefix, options.zero_tolerance, bound_scale, own_zero_tolerance));
 
     KSP ksp;
     PC pc;
@@ -438,6 +437,7 @@ struct PetscViSolver::Impl {
       CMG_PETSC(PCSetType(pc, PCLU));
     }
     CMG_PETSC(SNESSetFromOptions(snes));  // the user's PETSC_OPTIONS, and the zero tolerance above
+    if (own_zero_tolerance) CMG_PETSC(clear_vi_zero_tolerance(prefix));
   }
 };
 
