@@ -95,6 +95,18 @@ ProblemData resolve_problem(const RunConfig& c, const grid::Mesh& mesh, const st
   ProblemData p;
   p.elastic = c.problem == "elasticity" || c.problem == "signorini";
   p.block_size = p.elastic ? mesh.dim : 1;
+  // [verification]: one exact expression per solution component (fewer
+  // would compare the missing ones with 0 in the L2 error and leave them out
+  // of the nodal one), checked before anything is solved.
+  const std::size_t d = static_cast<std::size_t>(p.block_size);
+  if (!c.exact_solution.empty() && c.exact_solution.size() != d)
+    throw InputError(fmt::format("{}: [verification]: exact needs {} entries (one per solution component), got {}",
+                                 c.file, d, c.exact_solution.size()));
+  if (!c.exact_gradient.empty() && c.exact_gradient.size() != d * mesh.dim)
+    throw InputError(fmt::format("{}: [verification]: gradient needs {} entries (row-major du_i/dx_j), got {}", c.file,
+                                 d * mesh.dim, c.exact_gradient.size()));
+  if (!c.exact_gradient.empty() && c.exact_solution.empty())
+    throw InputError(fmt::format("{}: [verification]: gradient needs exact as well", c.file));
   resolve_materials(c, mesh, forced, p);
   for (const auto& b : c.boundaries) p.conditions.push_back(resolve_boundary(c, mesh, b, p.block_size));
   try {

@@ -42,9 +42,6 @@ Json verification(const RunConfig& cfg, const ProblemData& data, const grid::Mes
   vj["l2_error"] = contact::l2_error(mesh, x, d, exact_value);
   if (!cfg.exact_gradient.empty()) {
     const std::vector<contact::Expression> gx = expressions(cfg, cfg.exact_gradient);
-    if (static_cast<int>(gx.size()) != d * dim)
-      throw InputError(fmt::format("{}: [verification]: gradient needs {} entries (row-major du_i/dx_j), got {}",
-                                   cfg.file, d * dim, gx.size()));
     auto exact_grad = [&](const grid::Point& p) {
       std::array<double, 9> g{};
       for (int i = 0; i < d; ++i)

@@ -163,6 +163,22 @@ TEST(AppsOutput, NaNRunExitsOneWithNullSummaries) {
   EXPECT_EQ(h5_attribute(dir / "square.h5", "status"), "not converged");
 }
 
+// [verification] with fewer exact expressions than solution components
+// compared the missing ones with 0 in the L2 error and left them out of the
+// nodal error, silently; now an input error before the solve (also for a
+// gradient of the wrong size or without exact).
+TEST(AppsOutput, AnExactSolutionNeedsOneExpressionPerComponent) {
+  const std::string cube = test::kData + "/cube.toml";
+  const std::string one = test::input_error_of(cube, {"mesh.levels=0", "verification.exact=[\"x\"]"});
+  EXPECT_NE(one.find("[verification]: exact needs 3 entries (one per solution component), got 1"), std::string::npos)
+      << one;
+  const std::string grad = test::input_error_of(cube, {"mesh.levels=0", "verification.exact=[\"0\", \"0\", \"0\"]",
+                                                       "verification.gradient=[\"0\", \"0\", \"0\", \"0\"]"});
+  EXPECT_NE(grad.find("gradient needs 9 entries"), std::string::npos) << grad;
+  const Json ok = test::run_parameters(cube, {"mesh.levels=0", "verification.exact=[\"0\", \"0\", \"0\"]"});
+  EXPECT_GT(ok.at("result").at("verification").at("l2_error").number(), 0.0);
+}
+
 // As root, access() passes every path: the report path must be tried.
 TEST(AppsOutput, UnwritableReportIsFoundBeforeAnyWork) {
   const fs::path dir = scratch_dir("unwritable");
