@@ -614,7 +614,8 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     // and the error after taking it is of its square.
     // (Not for a shifted model: its steps converge linearly, and a step at
     // the round-off of E can still be far from the tolerance.)
-    const bool round_off = rec.shift == 0.0 && std::abs(pred) <= 1e-11 * std::max(std::abs(E), 1e-300);
+    const bool below_round_off = std::abs(pred) <= 1e-11 * std::max(std::abs(E), 1e-300);
+    const bool round_off = rec.shift == 0.0 && below_round_off;
     // A step cut short by the trust region is no Newton step, however small
     // the region has become (after rejections): it does not end the load
     // step (it used to, and a collapsed region then stopped far from the
@@ -641,8 +642,14 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
     } else if (pred > 0.0 && (theta <= theta_tol || pred >= filter->force_scale() * theta)) {
       // f-type: the model's decrease outweighs the current infeasibility
       // (at the force level of the model), so the energy decides: ρ.
-      accepted = rec.rho >= o.eta;
+      // Below E's round-off ρ is noise: a shifted model's step (whose
+      // iteration converges linearly, so it does not end the load step) is
+      // taken on the model's word. It used to be rejected, the region
+      // collapsed, and the load step failed 1e-9 from the solution
+      // (compression_neo_hooke with inner mmg at t = 0.76: 14 rejections in a row).
+      accepted = rec.rho >= o.eta || (below_round_off && pred > 0.0);
       if (!accepted) rec.note = "rho";
+      if (accepted && rec.rho < o.eta) rec.note = "round-off";
     } else {
       // θ-type (restoration; also a model without decrease, whose step the
       // linearised constraint forces): feasibility improves acceptably; the
@@ -664,7 +671,7 @@ bool LargeDeformationProblem::attempt_load_step(double t, solver::Vector& u, dou
       last_relative_step = step_norm / scale;
       if (rec.note != "restoration" && rec.rho > 0.75 && step_norm >= 0.8 * radius)
         radius = std::min(2.0 * radius, max_radius);
-      else if (rec.note != "restoration" && rec.rho < 0.25 && !small)
+      else if (rec.note != "restoration" && rec.note != "round-off" && rec.rho < 0.25 && !small)
         radius = std::max(0.5 * step_norm, 1e-3 * radius);
       if (small && theta_trial <= theta_tol) {
         // Converged: the contact force from the residual −∇E at the final state.

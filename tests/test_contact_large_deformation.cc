@@ -506,5 +506,29 @@ TEST(LargeDeformation, ContactNodesBeyondTheSearchDistanceThatPenetrateAreAnErro
   }
 }
 
+// Monotone multigrid as the inner solver needs a proximal shift on the
+// compressed cube (its coarse obstacles want positive diagonal blocks), and
+// a shifted model converges linearly: its last steps predict decreases
+// below E's round-off, where ρ is noise. Those steps are taken on the
+// model's word ("round-off"), not rejected until the region collapses (the
+// load step used to fail 1e-9 from the solution); the state is TNNMG's.
+TEST(LargeDeformation, AShiftedModelBelowTheRoundOffOfTheEnergyStillConverges) {
+  const CompressedCube cube;
+  const LargeDeformationProblem problem = cube.problem(0.5);
+  LargeDeformationOptions o;
+  o.load_steps = 5;
+  o.tolerance = 1e-10;
+  const LargeDeformationResult tnnmg = problem.solve(o);
+  o.inner_solver = "mmg";
+  const LargeDeformationResult mmg = problem.solve(o);
+  ASSERT_TRUE(tnnmg.converged) << tnnmg.reason;
+  ASSERT_TRUE(mmg.converged) << mmg.reason;
+  int shifted = 0, round_off = 0;
+  for (const auto& h : mmg.history) shifted += h.shift > 0.0, round_off += h.note == "round-off";
+  std::printf("inner mmg: %zu outer iterations, %d shifted models, %d steps taken below the round-off of E\n",
+              mmg.history.size(), shifted, round_off);
+  EXPECT_LT(relative_energy_difference(problem.mesh(), {{1, NeoHookeMaterial{1.0, 0.3}}}, mmg.u, tnnmg.u), 1e-8);
+}
+
 }  // namespace
 }  // namespace cmg::contact
