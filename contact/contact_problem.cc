@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "contact/mortar_pairs.hh"
 #include "solver/block_structure.hh"
@@ -171,6 +172,11 @@ void ContactProblem::build_bounds() {
       }
       if (upper_) ts.hi_[i] = (*upper_)(p[0], p[1], p[2]);
       if (lower_) ts.lo_[i] = (*lower_)(p[0], p[1], p[2]);
+      for (const auto& [e, v, which] :
+           {std::tuple{&lower_, ts.lo_[i], "lower"}, std::tuple{&upper_, ts.hi_[i], "upper"}})
+        if (std::isnan(v))
+          throw std::runtime_error(fmt::format("the {} obstacle '{}' is not a number at node {} ({}, {}, {})", which,
+                                               (*e)->text(), i, p[0], p[1], p[2]));
       if (ts.lo_[i] > ts.hi_[i])
         throw std::runtime_error(fmt::format("lower obstacle {} above upper obstacle {} at node {} ({}, {}, {})",
                                              ts.lo_[i], ts.hi_[i], i, p[0], p[1], p[2]));

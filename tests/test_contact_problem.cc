@@ -326,6 +326,18 @@ TEST(ContactProblem, DirichletDataOutsideTheObstaclesIsAnError) {
     EXPECT_EQ(e.part(), ProblemPart::bounds);
     EXPECT_NE(e.message().find("below the lower obstacle"), std::string::npos) << e.message();
   }
+  // An obstacle that is not a number somewhere (sqrt of a negative number
+  // for x < 0.5) is named with its text and the first free node.
+  ContactProblem nan(h, 1, assemble_laplace(h.level(1), k, Expression(-10.0), {zero}));
+  nan.set_bounds(std::nullopt, Expression("sqrt(x - 0.5)"));
+  try {
+    nan.system();
+    FAIL() << "no error";
+  } catch (const ProblemDataError& e) {
+    EXPECT_EQ(e.part(), ProblemPart::bounds);
+    EXPECT_NE(e.message().find("the upper obstacle 'sqrt(x - 0.5)' is not a number at node"), std::string::npos)
+        << e.message();
+  }
 }
 
 }  // namespace
