@@ -115,14 +115,22 @@ Solution ContactProblem::solve(solver::BoxSolver& box_solver, const ContactSolve
 // missed_obstacle_nodes; 3D Hertz pushed by 0.3 with search_distance = 0.05
 // gave a contact radius of 0.31 against Hertz's 0.55, silently).
 void ContactProblem::check_unconstrained_obstacle_nodes(const solver::Vector& u) const {
-  const TransformedSystem& ts = *system_;
-  const MissedObstacleNodes missed =
-      missed_obstacle_nodes(mesh(), obstacle_options_.boundaries, *obstacle_, *ts.obstacle_, ts.fixed(), u, extent_);
+  const SignoriniContact& c = *system_->obstacle_;
+  const grid::Mesh& m = mesh();
+  const int d = block_size_;
+  const MissedObstacleNodes missed = missed_obstacle_nodes(
+      c.outside_nodes(), c.outside_areas(), m.dim,
+      [&](int p) {
+        grid::Point y = m.nodes[p];
+        for (int k = 0; k < d; ++k) y[k] += u[static_cast<long>(d) * p + k];
+        return obstacle_penetration(*obstacle_, y, m.dim);
+      },
+      extent_);
   if (missed.count == 0) return;
   throw ProblemDataError(
       ProblemPart::obstacle, -1, "contact with the obstacle",
-      missed_obstacle_nodes_message(missed.count, missed.depth, missed.face_size, missed.node,
-                                    mesh().nodes[missed.node], obstacle_options_.signorini.search_distance));
+      missed_obstacle_nodes_message(missed.count, missed.depth, missed.face_size, missed.node, m.nodes[missed.node],
+                                    obstacle_options_.signorini.search_distance));
 }
 
 void ContactProblem::summarize(const solver::Vector& x, Solution& s) const {

@@ -145,26 +145,19 @@ void LargeDeformationProblem::set_obstacle(std::shared_ptr<const Obstacle> obsta
 // search distance shorter than the obstacle's approach (or the body's
 // motion towards it) lets them pass into it silently (the indentation with
 // search_distance = 0.01: force 0.036 against 0.082, exit 0). At every
-// converged load step they are measured against the obstacle at t; the
-// rule is missed_by_search's (contact_boundary.hh), the face size estimated
-// from the node's boundary area.
+// converged load step they are measured against the obstacle at t
+// (contact::missed_obstacle_nodes, as after a linear solve).
 void LargeDeformationProblem::check_outside_nodes(const solver::Vector& u, double t, int load_step) const {
-  long missed = 0;
-  double depth = 0.0, h_deepest = 0.0;
-  int deepest = -1;
-  for (std::size_t i = 0; i < outside_nodes_.size(); ++i) {
-    const int p = outside_nodes_[i];
-    const double penetration = -distance(deformed(mesh(), u, p, d_), t);
-    const double h = d_ == 3 ? std::sqrt(outside_areas_[i]) : outside_areas_[i];
-    if (!missed_by_search(penetration, h, extent_)) continue;
-    ++missed;
-    if (penetration > depth) depth = penetration, deepest = p, h_deepest = h;
-  }
-  if (missed == 0) return;
-  throw ProblemDataError(ProblemPart::obstacle, -1, "contact with the obstacle",
-                         fmt::format("load step {} (t = {:g}): {}", load_step, t,
-                                     missed_obstacle_nodes_message(missed, depth, h_deepest, deepest,
-                                                                   mesh().nodes[deepest], search_distance_)));
+  const MissedObstacleNodes missed = missed_obstacle_nodes(
+      outside_nodes_, outside_areas_, mesh().dim,
+      [&](int p) { return obstacle_penetration(*obstacle_, motion_.to_reference(deformed(mesh(), u, p, d_), t), d_); },
+      extent_);
+  if (missed.count == 0) return;
+  throw ProblemDataError(
+      ProblemPart::obstacle, -1, "contact with the obstacle",
+      fmt::format("load step {} (t = {:g}): {}", load_step, t,
+                  missed_obstacle_nodes_message(missed.count, missed.depth, missed.face_size, missed.node,
+                                                mesh().nodes[missed.node], search_distance_)));
 }
 
 void LargeDeformationProblem::set_pairs(std::vector<PairOptions> pairs, bool allow_initial_penetration) {

@@ -92,10 +92,14 @@ SignoriniContact::SignoriniContact(const grid::Mesh& mesh, const std::vector<std
     const int p = bn.nodes[i];
     const Point& x = mesh.nodes[p];
     const double dist = obstacle.distance(x);
-    if (dist > options.search_distance) continue;
     int n_fixed = 0;
     for (int k = 0; k < d_; ++k) n_fixed += fixed[d_ * p + k] ? 1 : 0;
     if (n_fixed == d_) continue;  // a fully fixed node cannot move: no constraint
+    if (dist > options.search_distance) {
+      outside_nodes_.push_back(p);
+      outside_areas_.push_back(bn.area[i]);
+      continue;
+    }
     Point g = obstacle.gradient(x);
     if (d_ == 2) g[2] = 0;
     const double gl = std::sqrt(dot3(g, g));
@@ -341,35 +345,29 @@ ContactSummary summarize_contact(const SignoriniContact& contact, const grid::Me
   return s;
 }
 
-MissedObstacleNodes missed_obstacle_nodes(const grid::Mesh& mesh, const std::vector<std::string>& boundaries,
-                                          const Obstacle& obstacle, const SignoriniContact& constraint,
-                                          const solver::DofMask& fixed, const solver::Vector& u, double extent,
+MissedObstacleNodes missed_obstacle_nodes(const std::vector<int>& nodes, const std::vector<double>& areas, int dim,
+                                          const std::function<double(int)>& penetration, double extent,
                                           long n_checked) {
-  const int d = constraint.block_size();
-  std::vector<char> constrained(mesh.n_nodes(), 0);
-  for (const ContactNode& c : constraint.nodes()) constrained[c.node] = 1;
-  const BoundaryNodes bn = boundary_nodes(mesh, boundaries);
   MissedObstacleNodes out;
-  for (std::size_t i = 0; i < bn.nodes.size(); ++i) {
-    const int p = bn.nodes[i];
-    if (constrained[p] || (n_checked >= 0 && p >= n_checked)) continue;
-    bool all_fixed = true;
-    for (int k = 0; k < d; ++k) all_fixed = all_fixed && fixed[static_cast<long>(d) * p + k];
-    if (all_fixed) continue;
-    Point y = mesh.nodes[p];
-    for (int k = 0; k < d; ++k) y[k] += u[static_cast<long>(d) * p + k];
-    const double dist = obstacle.distance(y);
-    if (!(dist < 0.0)) continue;
-    Point g = obstacle.gradient(y);
-    if (d == 2) g[2] = 0.0;
-    const double gl = std::sqrt(dot3(g, g));
-    const double penetration = gl > 0.0 && std::isfinite(gl) ? -dist / gl : -dist;
-    const double h = d == 3 ? std::sqrt(bn.area[i]) : bn.area[i];
-    if (!missed_by_search(penetration, h, extent)) continue;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const int p = nodes[i];
+    if (n_checked >= 0 && p >= n_checked) continue;
+    const double depth = penetration(p);
+    const double h = dim == 3 ? std::sqrt(areas[i]) : areas[i];
+    if (!missed_by_search(depth, h, extent)) continue;
     ++out.count;
-    if (penetration > out.depth) out.depth = penetration, out.node = p, out.face_size = h;
+    if (depth > out.depth) out.depth = depth, out.node = p, out.face_size = h;
   }
   return out;
+}
+
+double obstacle_penetration(const Obstacle& obstacle, const Point& y, int dim) {
+  const double dist = obstacle.distance(y);
+  if (!(dist < 0.0)) return 0.0;
+  Point g = obstacle.gradient(y);
+  if (dim == 2) g[2] = 0.0;
+  const double gl = std::sqrt(dot3(g, g));
+  return gl > 0.0 && std::isfinite(gl) ? -dist / gl : -dist;
 }
 
 std::string missed_obstacle_nodes_message(long count, double depth, double face_size, long node, const Point& x,

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,10 @@ class SignoriniContact {
   const std::vector<ContactNode>& nodes() const { return nodes_; }
   double max_penetration() const { return max_penetration_; }  ///< max(−g_p, 0)
   int deepest_node() const { return deepest_node_; }           ///< where it is reached, −1 if none
+  /// The contact-boundary nodes the search distance left out (not fully
+  /// fixed) and their ∫φ_p dΓ: checked after a solve (missed_obstacle_nodes).
+  const std::vector<int>& outside_nodes() const { return outside_nodes_; }
+  const std::vector<double>& outside_areas() const { return outside_areas_; }
   int n_rotated() const;
 
   /// A ← TᵀAT, b ← Tᵀb in place. Requires the block pattern of contact/
@@ -102,6 +107,8 @@ class SignoriniContact {
   int d_;
   bool glued_ = false;
   std::vector<ContactNode> nodes_;
+  std::vector<int> outside_nodes_;
+  std::vector<double> outside_areas_;
   double max_penetration_ = 0.0;
   int deepest_node_ = -1;
 };
@@ -130,25 +137,26 @@ struct ContactSummary {
 ContactSummary summarize_contact(const SignoriniContact& contact, const grid::Mesh& mesh, const solver::Vector& x_local,
                                  const solver::Vector& residual_local, double active_tolerance);
 
-/// The nodes of the contact boundary that the constraint left out (farther
-/// than the search distance from the obstacle in the reference
-/// configuration, not fully fixed) and that lie inside the obstacle after a
-/// solve with displacement `u` (block size d, per mesh node): nothing kept
-/// them out, so a search distance shorter than the approach gives a
-/// silently wrong solution. Counted by missed_by_search (contact_boundary.hh)
-/// with the penetration d(x + u)/|∇d| and the node's face size estimated
-/// from its share of the boundary, ∫φ_p dΓ ≈ h^(dim−1). Only the first
-/// `n_checked` mesh nodes are looked at (a rank's owned nodes; −1: all).
+/// Contact-boundary nodes that carried no constraint (beyond the search
+/// distance: SignoriniContact::outside_nodes, or a large-deformation
+/// problem's) and lie inside the obstacle after a solve: nothing kept them
+/// out, so a search distance shorter than the approach gives a silently
+/// wrong solution. `penetration(node)` is the depth inside (d(y)/|∇d| with
+/// the sign turned, at the deformed position y); counted by missed_by_search
+/// (contact_boundary.hh) with the face size estimated from the node's
+/// boundary share, ∫φ_p dΓ ≈ h^(dim−1). Only nodes below `n_checked` are
+/// looked at (a rank's owned nodes; −1: all).
 struct MissedObstacleNodes {
   long count = 0;
   double depth = 0.0;      ///< the deepest penetration
   double face_size = 0.0;  ///< at the deepest node
   int node = -1;           ///< the deepest node (mesh number), −1 if none
 };
-MissedObstacleNodes missed_obstacle_nodes(const grid::Mesh& mesh, const std::vector<std::string>& boundaries,
-                                          const Obstacle& obstacle, const SignoriniContact& constraint,
-                                          const solver::DofMask& fixed, const solver::Vector& u, double extent,
+MissedObstacleNodes missed_obstacle_nodes(const std::vector<int>& nodes, const std::vector<double>& areas, int dim,
+                                          const std::function<double(int)>& penetration, double extent,
                                           long n_checked = -1);
+/// −d(y)/|∇d(y)| of a rigid obstacle at the point y (2D: the gradient's z dropped).
+double obstacle_penetration(const Obstacle& obstacle, const grid::Point& y, int dim);
 /// The error text for such nodes, the deepest at `node` (`x`).
 std::string missed_obstacle_nodes_message(long count, double depth, double face_size, long node, const grid::Point& x,
                                           double search_distance);

@@ -371,13 +371,14 @@ LevelProblem assemble_level(const RunConfig& cfg, const ProblemData& data, const
   // their columns, whose boundary facets the ghost layers hold).
   solver::Vector local_lower, local_upper;
   if (cfg.problem == "signorini" && cfg.has_obstacle()) {
-    const std::shared_ptr<const contact::Obstacle> rigid = make_obstacle(cfg);
+    p.obstacle = make_obstacle(cfg);
+    const contact::Obstacle& rigid = *p.obstacle;
     contact::SignoriniOptions so;
     so.search_distance = cfg.contact.search_distance;
     so.allow_initial_penetration = cfg.obstacle.allow_initial_penetration;
     std::string bad;
     try {
-      p.signorini.emplace(fine.mesh, cfg.contact.boundaries, *rigid, local.fixed, d, so);
+      p.signorini.emplace(fine.mesh, cfg.contact.boundaries, rigid, local.fixed, d, so);
     } catch (const std::runtime_error& e) {  // data errors (penetration, Dirichlet/rotation): this rank's nodes
       bad = fmt::format("{}: {}", cfg.file, e.what());
     }

@@ -6,6 +6,7 @@
 // or not) and `contactmg-mpi compare` (every solver on one level).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,6 +50,7 @@ struct LevelProblem {
   int level = 0;
   parallel::DistributedLinearSystem sys;
   std::optional<contact::SignoriniContact> signorini;
+  std::shared_ptr<const contact::Obstacle> obstacle;  ///< the rigid obstacle of `signorini`
   /// The mortar pairs' constraints in their order (owned slave nodes;
   /// apps/parallel/mpi_pairs.hh); the system is then in their coordinates.
   std::vector<contact::SignoriniContact> pairs;

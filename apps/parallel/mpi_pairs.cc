@@ -223,9 +223,14 @@ void check_unconstrained_contact_nodes(const RunConfig& cfg, const parallel::Dis
     int rank;
   } mine{0.0, rank}, deepest{0.0, 0};
   if (p.signorini) {
-    const contact::MissedObstacleNodes missed =
-        contact::missed_obstacle_nodes(lev.mesh, cfg.contact.boundaries, *make_obstacle(cfg), *p.signorini, p.sys.fixed,
-                                       ul, extent, lev.n_owned_nodes);
+    const contact::MissedObstacleNodes missed = contact::missed_obstacle_nodes(
+        p.signorini->outside_nodes(), p.signorini->outside_areas(), lev.mesh.dim,
+        [&](int v) {
+          grid::Point y = lev.mesh.nodes[v];
+          for (int k = 0; k < d; ++k) y[k] += ul[static_cast<long>(d) * v + k];
+          return contact::obstacle_penetration(*p.obstacle, y, lev.mesh.dim);
+        },
+        extent, lev.n_owned_nodes);
     long all_missed = 0;
     MPI_Allreduce(&missed.count, &all_missed, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
     if (all_missed > 0) {
